@@ -1,0 +1,191 @@
+//! `owah`: the native command line — goal space, apartments, episodes, import, bench.
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> std::process::ExitCode {
+    cli::main()
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod cli {
+    use clap::{Parser, Subcommand};
+    use nopa::task::{enumerate, Episode, TaskType};
+    use nopa::world::{canonical, gen};
+    use std::process::ExitCode;
+
+    #[derive(Parser)]
+    #[command(name = "owah", about = "Online Watch-And-Help: world, tasks and benchmarks")]
+    struct Cli {
+        #[command(subcommand)]
+        cmd: Cmd,
+    }
+
+    #[derive(Subcommand)]
+    enum Cmd {
+        /// The goal space of the 5 task types.
+        Goals {
+            /// Print only the counts as JSON.
+            #[arg(long)]
+            summary: bool,
+        },
+        /// List the canonical apartments.
+        Apartments {
+            #[arg(long)]
+            json: bool,
+        },
+        /// Print a sampled episode as JSON.
+        EpisodeSample {
+            #[arg(long)]
+            apartment: u32,
+            #[arg(long)]
+            task: String,
+            #[arg(long, default_value_t = 0)]
+            seed: u64,
+        },
+        /// Benchmarks: medians and p99 over repeated batches.
+        Bench {
+            #[arg(long)]
+            json: bool,
+        },
+        /// Import a VirtualHome environment graph JSON and summarise it.
+        ImportVh {
+            file: std::path::PathBuf,
+            /// Print the imported scene and state as JSON instead of a summary.
+            #[arg(long)]
+            json: bool,
+        },
+        /// Generate a procedural apartment and print it as JSON.
+        GenApartment {
+            #[arg(long, default_value_t = 0)]
+            seed: u64,
+            /// grid, row or ell (default: chosen by the seed).
+            #[arg(long)]
+            layout: Option<String>,
+            #[arg(long)]
+            name: Option<String>,
+        },
+    }
+
+    fn fail(msg: impl std::fmt::Display) -> ExitCode {
+        eprintln!("owah: {msg}");
+        ExitCode::from(2)
+    }
+
+    pub fn main() -> ExitCode {
+        let cli = Cli::parse();
+        match cli.cmd {
+            Cmd::Goals { summary } => {
+                let mut by_task = serde_json::Map::new();
+                let mut total = 0;
+                let mut all = Vec::new();
+                for t in TaskType::ALL {
+                    let g = enumerate(t);
+                    total += g.len();
+                    by_task.insert(t.name().into(), g.len().into());
+                    all.push(serde_json::json!({"task": t.name(), "goals": g}));
+                }
+                let out = if summary {
+                    serde_json::json!({"total": total, "by_task": by_task})
+                } else {
+                    serde_json::json!({"total": total, "by_task": by_task, "goals": all})
+                };
+                println!("{out}");
+                ExitCode::SUCCESS
+            }
+            Cmd::Apartments { json } => {
+                let mut rows = Vec::new();
+                for id in 0..canonical::COUNT {
+                    let a = match canonical::canonical(id) {
+                        Ok(a) => a,
+                        Err(e) => return fail(e),
+                    };
+                    rows.push(serde_json::json!({
+                        "id": id, "name": a.name(), "split": canonical::split(id),
+                        "rooms": a.rooms().iter().map(|r| r.kind.name()).collect::<Vec<_>>(),
+                        "doors": a.doors().len(), "furniture": a.furniture().len(),
+                        "size_m": [a.bounds().width(), a.bounds().height()],
+                    }));
+                }
+                if json {
+                    println!("{}", serde_json::Value::Array(rows));
+                } else {
+                    println!("{:<3} {:<14} {:<6} {:>5} {:>9}  size (m)", "id", "name", "split", "doors", "furniture");
+                    for r in rows {
+                        println!(
+                            "{:<3} {:<14} {:<6} {:>5} {:>9}  {:.1} x {:.1}",
+                            r["id"].as_u64().unwrap_or(0), r["name"].as_str().unwrap_or(""), r["split"].as_str().unwrap_or(""),
+                            r["doors"].as_u64().unwrap_or(0), r["furniture"].as_u64().unwrap_or(0), r["size_m"][0].as_f64().unwrap_or(0.0), r["size_m"][1].as_f64().unwrap_or(0.0)
+                        );
+                    }
+                }
+                ExitCode::SUCCESS
+            }
+            Cmd::EpisodeSample { apartment, task, seed } => {
+                let Some(t) = TaskType::parse(&task) else {
+                    return fail(format!("unknown task '{task}': use setup_table, put_dishwasher, put_fridge, prepare_food or watch_tv"));
+                };
+                let apt = match canonical::canonical(apartment) {
+                    Ok(a) => a,
+                    Err(e) => return fail(e),
+                };
+                match Episode::sample(&apt, Some(apartment), t, seed) {
+                    Ok(ep) => {
+                        println!("{}", serde_json::to_string_pretty(&ep).unwrap_or_default());
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => fail(e),
+                }
+            }
+            Cmd::Bench { json } => {
+                let figs = nopa::bench::world();
+                if json {
+                    let m: serde_json::Map<String, serde_json::Value> = figs
+                        .iter()
+                        .map(|f| (f.name.to_string(), serde_json::json!({"median": f.median, "p99": f.p99, "unit": f.unit})))
+                        .collect();
+                    println!("{}", serde_json::Value::Object(m));
+                } else {
+                    println!("{:<24} {:>12} {:>12}  unit", "figure", "median", "p99");
+                    for f in figs {
+                        println!("{:<24} {:>12.1} {:>12.1}  {}", f.name, f.median, f.p99, f.unit);
+                    }
+                }
+                ExitCode::SUCCESS
+            }
+            Cmd::ImportVh { file, json } => {
+                let text = match std::fs::read_to_string(&file) {
+                    Ok(t) => t,
+                    Err(e) => return fail(format!("cannot read {}: {e}", file.display())),
+                };
+                match nopa::world::vh::import_vh(&text) {
+                    Ok(imp) if json => {
+                        println!("{}", serde_json::json!({"scene": imp.scene, "state": imp.state, "report": imp.report}));
+                        ExitCode::SUCCESS
+                    }
+                    Ok(imp) => {
+                        println!("{}", serde_json::to_string_pretty(&imp.report).unwrap_or_default());
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => fail(format!("{}: {e}", file.display())),
+                }
+            }
+            Cmd::GenApartment { seed, layout, name } => {
+                let layout = match layout.as_deref() {
+                    None => None,
+                    Some("grid") => Some(gen::Layout::Grid),
+                    Some("row") => Some(gen::Layout::Row),
+                    Some("ell") => Some(gen::Layout::Ell),
+                    Some(o) => return fail(format!("unknown layout '{o}': use grid, row or ell")),
+                };
+                let mut spec = gen::generate(seed, layout).spec().clone();
+                if let Some(n) = name {
+                    spec.name = n;
+                }
+                println!("{}", serde_json::to_string_pretty(&spec).unwrap_or_default());
+                ExitCode::SUCCESS
+            }
+        }
+    }
+}

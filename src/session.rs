@@ -1,0 +1,361 @@
+//! An interactive episode, as the page plays it: a visitor chooses the main agent's
+//! actions, a helper policy fills the other slot, and a walk goes on by itself, one
+//! step per tick, until it arrives. All rules stay in Rust; the UI only renders a
+//! [`View`] and sends back one of the [`Choice`]s it was offered.
+
+use crate::agents::{Idle, Observation, Policy};
+use crate::task::{describe, Episode, Goal};
+use crate::world::{
+    check, step_mut, Action, AgentId, ContainerClass, Effect, FurnId, ObjId, Outcome, Placement, RoomId,
+    Scene, State, Target,
+};
+use serde::{Deserialize, Serialize};
+
+/// Something on the floor plan a visitor can click.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "id", rename_all = "lowercase")]
+pub enum Entity {
+    Room(RoomId),
+    Furniture(FurnId),
+    Object(ObjId),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Choice {
+    pub label: String,
+    pub action: Action,
+}
+
+/// One played step: the joint action and what came of it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepRecord {
+    pub step: u32,
+    pub actions: [Action; 2],
+    pub outcomes: [Outcome; 2],
+    pub hash: String,
+}
+
+pub struct Session {
+    episode: Episode,
+    state: State,
+    helper: Box<dyn Policy>,
+    /// The main agent's chosen action; a walk stays here until it arrives or fails.
+    pending: Option<Action>,
+    last: [Option<(Action, Outcome)>; 2],
+    history: Vec<StepRecord>,
+    /// Step limit of O-WAH episodes.
+    pub max_steps: u32,
+}
+
+pub const MAX_STEPS: u32 = 250;
+
+impl Session {
+    pub fn new(episode: Episode) -> Self {
+        Session::with_helper(episode, Box::new(Idle))
+    }
+    pub fn with_helper(episode: Episode, helper: Box<dyn Policy>) -> Self {
+        let state = episode.init.clone();
+        Session { episode, state, helper, pending: None, last: [None, None], history: Vec::new(), max_steps: MAX_STEPS }
+    }
+    pub fn episode(&self) -> &Episode {
+        &self.episode
+    }
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+    pub fn scene(&self) -> &Scene {
+        &self.episode.scene
+    }
+    fn goal(&self) -> &Goal {
+        &self.episode.goal
+    }
+    pub fn history(&self) -> &[StepRecord] {
+        &self.history
+    }
+    pub fn success(&self) -> bool {
+        self.goal().is_satisfied(self.scene(), &self.state)
+    }
+    pub fn finished(&self) -> bool {
+        self.success() || self.state.step >= self.max_steps
+    }
+    /// Whether a chosen action is still being carried out.
+    pub fn busy(&self) -> bool {
+        self.pending.is_some()
+    }
+
+    /// The actions that make sense for the main agent at `e` right now.
+    pub fn options(&self, e: Entity) -> Vec<Choice> {
+        let sc = self.scene();
+        let me = AgentId::Main;
+        let mut v = Vec::new();
+        let mut push = |label: String, action: Action| {
+            if check(sc, &self.state, me, &action).is_ok() {
+                v.push(Choice { label, action });
+            }
+        };
+        let held: Vec<ObjId> = self.state.hands(me).into_iter().flatten().collect();
+        let near = self.state.agent(me).near;
+        match e {
+            Entity::Room(r) => push(format!("Walk to the {}", self.room_label(r)), Action::Walktowards { target: Target::Room(r) }),
+            Entity::Furniture(f) => {
+                let name = self.furniture_label(f);
+                if near != Some(f) {
+                    push(format!("Walk to the {name}"), Action::Walktowards { target: Target::Furniture(f) });
+                }
+                push(format!("Open the {name}"), Action::Open { furniture: f });
+                push(format!("Close the {name}"), Action::Close { furniture: f });
+                for &o in &held {
+                    let on = self.object_label(o);
+                    push(format!("Put the {on} on the {name}"), Action::Putback { obj: o, furniture: f });
+                    push(format!("Put the {on} in the {name}"), Action::Putin { obj: o, furniture: f });
+                }
+            }
+            Entity::Object(o) => {
+                let name = self.object_label(o);
+                if self.state.place(o).and_then(|p| p.furniture()) != near || near.is_none() {
+                    push(format!("Walk to the {name}"), Action::Walktowards { target: Target::Object(o) });
+                }
+                push(format!("Grab the {name}"), Action::Grab { obj: o });
+                if let (Some(f), true) = (near, held.contains(&o)) {
+                    let fname = self.furniture_label(f);
+                    push(format!("Put the {name} on the {fname}"), Action::Putback { obj: o, furniture: f });
+                    push(format!("Put the {name} in the {fname}"), Action::Putin { obj: o, furniture: f });
+                }
+            }
+        }
+        v
+    }
+
+    /// Queues the main agent's next action; refused (with the reason) if it cannot be done now.
+    pub fn choose(&mut self, a: Action) -> Result<(), crate::world::Failure> {
+        check(self.scene(), &self.state, AgentId::Main, &a)?;
+        self.pending = Some(a);
+        Ok(())
+    }
+
+    /// Cancels a walk in progress.
+    pub fn cancel(&mut self) {
+        self.pending = None;
+    }
+
+    /// Plays one step if the main agent has something to do; the world waits otherwise.
+    pub fn tick(&mut self) -> Option<&StepRecord> {
+        if self.finished() {
+            self.pending = None;
+            return None;
+        }
+        let main = self.pending?;
+        let helper = self.helper.act(&Observation { scene: &self.episode.scene, state: &self.state, other_last: self.last[0] });
+        let actions = [main, helper];
+        let outcomes = step_mut(&self.episode.scene, &mut self.state, actions);
+        self.last = [Some((main, outcomes[0])), Some((helper, outcomes[1]))];
+        // A walk continues until it arrives; anything else is done after one step.
+        if !(main.is_walk() && outcomes[0] == Ok(Effect::Walking)) {
+            self.pending = None;
+        }
+        self.history.push(StepRecord { step: self.state.step, actions, outcomes, hash: self.state.hash_hex() });
+        self.history.last()
+    }
+
+    pub fn room_label(&self, r: RoomId) -> String {
+        self.scene().apartment.room(r).map_or_else(|| format!("room {r}"), |x| x.kind.name().replace("livingroom", "living room"))
+    }
+    pub fn furniture_label(&self, f: FurnId) -> String {
+        furniture_label(self.scene(), f)
+    }
+    pub fn object_label(&self, o: ObjId) -> String {
+        object_label(self.scene(), o)
+    }
+
+    /// Everything the page draws, as plain data.
+    pub fn view(&self) -> View {
+        let sc = self.scene();
+        let apt = &sc.apartment;
+        let s = &self.state;
+        View {
+            step: s.step,
+            max_steps: self.max_steps,
+            success: self.success(),
+            finished: self.finished(),
+            busy: self.busy(),
+            hash: s.hash_hex(),
+            task: self.episode.task.name().into(),
+            task_title: self.episode.task.title().into(),
+            goal_text: describe(sc, self.goal()),
+            goal: (0..self.goal().preds.len())
+                .map(|k| {
+                    let p = self.goal().preds[k];
+                    GoalView {
+                        text: format!("{} {} {}", p.obj.words().1, if p.rel == crate::task::Rel::On { "on" } else { "in" }, self.furniture_label(p.container)),
+                        have: self.goal().satisfied_count(sc, s, k).min(p.count),
+                        need: p.count,
+                    }
+                })
+                .collect(),
+            apartment: ApartmentView {
+                name: apt.name().into(),
+                bounds: apt.bounds().into(),
+                rooms: apt
+                    .rooms()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| RoomView { id: i as u16, label: self.room_label(RoomId(i as u16)), rect: r.rect.into() })
+                    .collect(),
+                doors: apt.doors().iter().map(|d| d.at.into()).collect(),
+                furniture: apt
+                    .furniture()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, f)| {
+                        let id = FurnId(i as u16);
+                        FurnitureView {
+                            id: i as u16,
+                            class: f.class.clone(),
+                            label: self.furniture_label(id),
+                            rect: f.rect.into(),
+                            stand: apt.stand(id).into(),
+                            openable: f.openable,
+                            open: s.is_open(id),
+                        }
+                    })
+                    .collect(),
+            },
+            objects: sc
+                .object_ids()
+                .map(|o| ObjectView { id: o.0, class: sc.class(o).into(), label: self.object_label(o), place: s.objects[o.index()] })
+                .collect(),
+            agents: AgentId::BOTH
+                .map(|a| {
+                    let st = s.agent(a);
+                    AgentView {
+                        id: a,
+                        pos: st.pos.into(),
+                        room: st.room.0,
+                        near: st.near.map(|f| f.0),
+                        hands: s.hands(a).map(|h| h.map(|o| o.0)),
+                        last: self.last[a.index()].map(|(act, out)| LastView {
+                            text: self.action_text(&act),
+                            ok: out.is_ok(),
+                            why: out.err().map(|e| e.to_string()),
+                        }),
+                    }
+                })
+                .to_vec(),
+        }
+    }
+
+    /// "walk to the fridge", "grab the plate", …
+    pub fn action_text(&self, a: &Action) -> String {
+        match *a {
+            Action::Noop => "wait".into(),
+            Action::Walktowards { target: Target::Room(r) } => format!("walk to the {}", self.room_label(r)),
+            Action::Walktowards { target: Target::Furniture(f) } => format!("walk to the {}", self.furniture_label(f)),
+            Action::Walktowards { target: Target::Object(o) } => format!("walk to the {}", self.object_label(o)),
+            Action::Grab { obj } => format!("grab the {}", self.object_label(obj)),
+            Action::Open { furniture } => format!("open the {}", self.furniture_label(furniture)),
+            Action::Close { furniture } => format!("close the {}", self.furniture_label(furniture)),
+            Action::Putback { obj, furniture } => format!("put the {} on the {}", self.object_label(obj), self.furniture_label(furniture)),
+            Action::Putin { obj, furniture } => format!("put the {} in the {}", self.object_label(obj), self.furniture_label(furniture)),
+        }
+    }
+}
+
+/// "kitchen table", or "kitchen cabinet 2" when the apartment has several.
+pub fn furniture_label(sc: &Scene, f: FurnId) -> String {
+    let Some(fu) = sc.apartment.furn(f) else { return format!("furniture {f}") };
+    let base = ContainerClass::from_name(&fu.class).map(|c| c.words().to_string()).unwrap_or_else(|| spaced(&fu.class));
+    let same = sc.apartment.furniture_named(&fu.class);
+    if same.len() > 1 {
+        let k = same.iter().position(|x| *x == f).unwrap_or(0) + 1;
+        format!("{base} {k}")
+    } else {
+        base
+    }
+}
+
+pub fn object_label(sc: &Scene, o: ObjId) -> String {
+    if o.index() >= sc.num_objects() {
+        return format!("object {o}");
+    }
+    sc.goal_class(o).map(|g| g.words().0.to_string()).unwrap_or_else(|| spaced(sc.class(o)))
+}
+
+fn spaced(class: &str) -> String {
+    match class {
+        "kitchencounter" => "kitchen counter".into(),
+        "tvstand" => "TV stand".into(),
+        "bathroomcounter" => "bathroom counter".into(),
+        "cellphone" => "cell phone".into(),
+        c => c.to_string(),
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct View {
+    pub step: u32,
+    pub max_steps: u32,
+    pub success: bool,
+    pub finished: bool,
+    pub busy: bool,
+    pub hash: String,
+    pub task: String,
+    pub task_title: String,
+    pub goal_text: String,
+    pub goal: Vec<GoalView>,
+    pub apartment: ApartmentView,
+    pub objects: Vec<ObjectView>,
+    pub agents: Vec<AgentView>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct GoalView {
+    pub text: String,
+    pub have: u8,
+    pub need: u8,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct ApartmentView {
+    pub name: String,
+    pub bounds: [f64; 4],
+    pub rooms: Vec<RoomView>,
+    pub doors: Vec<[f64; 2]>,
+    pub furniture: Vec<FurnitureView>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct RoomView {
+    pub id: u16,
+    pub label: String,
+    pub rect: [f64; 4],
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct FurnitureView {
+    pub id: u16,
+    pub class: String,
+    pub label: String,
+    pub rect: [f64; 4],
+    pub stand: [f64; 2],
+    pub openable: bool,
+    pub open: bool,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectView {
+    pub id: u16,
+    pub class: String,
+    pub label: String,
+    pub place: Placement,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct AgentView {
+    pub id: AgentId,
+    pub pos: [f64; 2],
+    pub room: u16,
+    pub near: Option<u16>,
+    pub hands: [Option<u16>; 2],
+    pub last: Option<LastView>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct LastView {
+    pub text: String,
+    pub ok: bool,
+    pub why: Option<String>,
+}
+

@@ -1,0 +1,11 @@
+//! Tasks: the 136 predicates, goals, the 5 task types and episodes.
+
+pub mod episode;
+pub mod goal;
+pub mod predicates;
+pub mod tasks;
+
+pub use episode::{check_achievable, Episode, EpisodeError, EpisodeSpec};
+pub use goal::{describe, ClassGoal, Goal, GoalPred, Rel};
+pub use predicates::{counts, pred_index, pred_name, Counts, N_PRED};
+pub use tasks::{enumerate, sample, TaskType};

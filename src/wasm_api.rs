@@ -1,0 +1,99 @@
+//! The thin wasm-bindgen layer (`Raw*`, as in rapier.js). Values cross as plain JSON-
+//! compatible objects; errors as JS `Error`s whose message names what is wrong. The
+//! typed, documented TypeScript facade over this lives in `www/nopa.ts`.
+
+use crate::session::{Entity, Session};
+use crate::task::{Episode, TaskType};
+use crate::world::{canonical, Action};
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// The canonical apartments: `[{id, name, split}]`.
+#[wasm_bindgen(js_name = rawApartments)]
+pub fn raw_apartments() -> Result<JsValue, JsError> {
+    let v: Vec<_> = (0..canonical::COUNT)
+        .map(|id| serde_json::json!({"id": id, "split": canonical::split(id), "name": format!("Apartment {id}")}))
+        .collect();
+    to_js(&v)
+}
+
+/// The task types: `[{id, title}]`.
+#[wasm_bindgen(js_name = rawTasks)]
+pub fn raw_tasks() -> Result<JsValue, JsError> {
+    let v: Vec<_> = TaskType::ALL.iter().map(|t| serde_json::json!({"id": t.name(), "title": t.title()})).collect();
+    to_js(&v)
+}
+
+/// One interactive episode.
+#[wasm_bindgen]
+pub struct RawGame {
+    s: Session,
+}
+
+#[wasm_bindgen]
+impl RawGame {
+    /// Samples the episode (apartment id, task name, seed) and starts it.
+    #[wasm_bindgen(constructor)]
+    pub fn new(apartment: u32, task: &str, seed: u32) -> Result<RawGame, JsError> {
+        let t = TaskType::parse(task).ok_or_else(|| {
+            JsError::new(&format!("unknown task '{task}': use setup_table, put_dishwasher, put_fridge, prepare_food or watch_tv"))
+        })?;
+        let apt = canonical::canonical(apartment).map_err(|e| JsError::new(&e))?;
+        let ep = Episode::sample(&apt, Some(apartment), t, seed as u64).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(RawGame { s: Session::new(ep) })
+    }
+
+    /// Starts an episode from its JSON (as `episodeJson` writes it).
+    #[wasm_bindgen(js_name = fromEpisodeJson)]
+    pub fn from_episode_json(json: &str) -> Result<RawGame, JsError> {
+        let ep: Episode = serde_json::from_str(json).map_err(|e| JsError::new(&format!("episode file: {e}")))?;
+        Ok(RawGame { s: Session::new(ep) })
+    }
+
+    /// Everything to draw (see `View` in `src/session.rs`).
+    pub fn view(&self) -> Result<JsValue, JsError> {
+        to_js(&self.s.view())
+    }
+
+    /// Choices for a clicked entity: `kind` is "room", "furniture" or "object".
+    pub fn options(&self, kind: &str, id: u16) -> Result<JsValue, JsError> {
+        let e: Entity = serde_json::from_value(serde_json::json!({"kind": kind, "id": id}))
+            .map_err(|_| JsError::new(&format!("unknown entity kind '{kind}': use room, furniture or object")))?;
+        to_js(&self.s.options(e))
+    }
+
+    /// Queues one of the offered actions for the main agent; throws if it cannot be done now.
+    pub fn choose(&mut self, action: JsValue) -> Result<(), JsError> {
+        let a: Action = serde_wasm_bindgen::from_value(action).map_err(|e| JsError::new(&format!("not an action: {e}")))?;
+        self.s.choose(a).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    pub fn cancel(&mut self) {
+        self.s.cancel();
+    }
+
+    /// Plays one step if an action is queued; returns the step record or `null`.
+    pub fn tick(&mut self) -> Result<JsValue, JsError> {
+        match self.s.tick() {
+            Some(r) => to_js(r),
+            None => Ok(JsValue::NULL),
+        }
+    }
+
+    pub fn busy(&self) -> bool {
+        self.s.busy()
+    }
+
+    pub fn hash(&self) -> String {
+        self.s.state().hash_hex()
+    }
+
+    #[wasm_bindgen(js_name = episodeJson)]
+    pub fn episode_json(&self) -> String {
+        serde_json::to_string(self.s.episode()).unwrap_or_default()
+    }
+}

@@ -1,0 +1,109 @@
+//! Primitive actions and their outcomes (spec §2.1–2.2).
+
+use super::ids::{AgentId, FurnId, ObjId, RoomId};
+use serde::{Deserialize, Serialize};
+
+/// What a walk heads for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Target {
+    Room(RoomId),
+    Furniture(FurnId),
+    /// Walking to an object means walking to the furniture it is on or in.
+    Object(ObjId),
+}
+
+/// One agent's action for one step. Names follow the original scripts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "lowercase")]
+pub enum Action {
+    Noop,
+    /// Moves at most the agent's speed along the shortest path; arriving makes it close.
+    Walktowards { target: Target },
+    Grab { obj: ObjId },
+    Open { furniture: FurnId },
+    Close { furniture: FurnId },
+    /// Put ON a surface.
+    Putback { obj: ObjId, furniture: FurnId },
+    /// Put INSIDE a container.
+    Putin { obj: ObjId, furniture: FurnId },
+}
+
+/// The thing an action is first about; two agents acting on the same one conflict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Subject {
+    Room(RoomId),
+    Furniture(FurnId),
+    Object(ObjId),
+}
+
+impl Action {
+    pub fn subject(&self) -> Option<Subject> {
+        match *self {
+            Action::Noop => None,
+            Action::Walktowards { target: Target::Room(r) } => Some(Subject::Room(r)),
+            Action::Walktowards { target: Target::Furniture(f) } => Some(Subject::Furniture(f)),
+            Action::Walktowards { target: Target::Object(o) } => Some(Subject::Object(o)),
+            Action::Grab { obj } | Action::Putback { obj, .. } | Action::Putin { obj, .. } => Some(Subject::Object(obj)),
+            Action::Open { furniture } | Action::Close { furniture } => Some(Subject::Furniture(furniture)),
+        }
+    }
+    pub fn is_walk(&self) -> bool {
+        matches!(self, Action::Walktowards { .. })
+    }
+}
+
+/// What a successful action did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Effect {
+    Nothing,
+    /// Walked this step and is not there yet.
+    Walking,
+    /// Reached the walk target (now close to it).
+    Arrived,
+    Grabbed,
+    Opened,
+    Closed,
+    Put,
+}
+
+/// Why an action failed. A failed action changes nothing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, thiserror::Error)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+pub enum Failure {
+    #[error("there is no room {room}")]
+    UnknownRoom { room: RoomId },
+    #[error("there is no furniture {furniture}")]
+    UnknownFurniture { furniture: FurnId },
+    #[error("there is no object {obj}")]
+    UnknownObject { obj: ObjId },
+    #[error("the object is held by the {holder:?} agent")]
+    HeldBy { holder: AgentId },
+    #[error("the agent already holds this object")]
+    AlreadyHolding,
+    #[error("the agent does not hold this object")]
+    NotHolding,
+    #[error("the agent is not close enough; walk there first")]
+    NotClose,
+    #[error("the object is inside a closed container")]
+    InsideClosed { container: FurnId },
+    #[error("both hands are full")]
+    HandsFull,
+    #[error("this cannot be opened or closed")]
+    NotOpenable,
+    #[error("it is already open")]
+    AlreadyOpen,
+    #[error("it is already closed")]
+    AlreadyClosed,
+    #[error("nothing can be put on this")]
+    NotSurface,
+    #[error("nothing can be put inside this")]
+    NotContainer,
+    #[error("the container is closed; open it first")]
+    ContainerClosed,
+    #[error("the other agent acted on the same thing this step and went first")]
+    Conflict,
+}
+
+pub type Outcome = Result<Effect, Failure>;

@@ -1,0 +1,25 @@
+//! The Online Watch-And-Help world: a 2D apartment, objects in exactly one place each,
+//! two agents with two hands, and a pure joint step function.
+
+pub mod action;
+pub mod apartment;
+pub mod canonical;
+pub mod classes;
+pub mod gen;
+pub mod geom;
+pub mod ids;
+pub mod nav;
+pub mod random;
+pub mod scene;
+pub mod state;
+pub mod step;
+pub mod vh;
+
+pub use action::{Action, Effect, Failure, Outcome, Target};
+pub use apartment::{Apartment, ApartmentError, ApartmentSpec, Door, Furniture, Room};
+pub use classes::{ContainerClass, GoalClass, RoomKind};
+pub use geom::{Rect, Vec2};
+pub use ids::{AgentId, FurnId, Hand, ObjId, RoomId};
+pub use scene::{AgentSpec, ObjectSpec, Scene, SceneError, SceneSpec};
+pub use state::{AgentState, Placement, State, StateError};
+pub use step::{check, step, step_mut};

@@ -1,0 +1,22 @@
+//! Shared by the native and the wasm determinism tests.
+use nopa::task::{Episode, TaskType};
+use nopa::world::{canonical, random::random_rollout};
+
+#[derive(serde::Deserialize)]
+pub struct Golden {
+    pub apartment: u32,
+    pub task: String,
+    pub seed: u64,
+    pub actions_seed: u64,
+    pub steps: usize,
+    pub hash: String,
+}
+
+/// (computed hash, golden hash)
+pub fn run() -> (String, String) {
+    let g: Golden = serde_json::from_str(include_str!("rollout.json")).expect("golden file parses");
+    let apt = canonical::canonical(g.apartment).expect("apartment");
+    let ep = Episode::sample(&apt, Some(g.apartment), TaskType::parse(&g.task).expect("task"), g.seed).expect("episode");
+    let s = random_rollout(&ep.scene, &ep.init, g.actions_seed, g.steps);
+    (s.hash_hex(), g.hash)
+}
