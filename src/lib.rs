@@ -7,6 +7,8 @@
 pub mod agents;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
+pub mod eval;
+pub mod planner;
 pub mod session;
 pub mod task;
 pub mod world;

@@ -26,14 +26,7 @@ pub struct Choice {
     pub action: Action,
 }
 
-/// One played step: the joint action and what came of it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StepRecord {
-    pub step: u32,
-    pub actions: [Action; 2],
-    pub outcomes: [Outcome; 2],
-    pub hash: String,
-}
+pub use crate::eval::StepRecord;
 
 pub struct Session {
     episode: Episode,
@@ -47,7 +40,7 @@ pub struct Session {
     pub max_steps: u32,
 }
 
-pub const MAX_STEPS: u32 = 250;
+pub use crate::eval::MAX_STEPS;
 
 impl Session {
     pub fn new(episode: Episode) -> Self {
@@ -145,7 +138,13 @@ impl Session {
             return None;
         }
         let main = self.pending?;
-        let helper = self.helper.act(&Observation { scene: &self.episode.scene, state: &self.state, other_last: self.last[0] });
+        let helper = self.helper.act(&Observation {
+            scene: &self.episode.scene,
+            state: &self.state,
+            me: AgentId::Helper,
+            own_last: self.last[1],
+            other_last: self.last[0],
+        });
         let actions = [main, helper];
         let outcomes = step_mut(&self.episode.scene, &mut self.state, actions);
         self.last = [Some((main, outcomes[0])), Some((helper, outcomes[1]))];

@@ -10,3 +10,9 @@ fn reference_rollout_matches_the_golden_hash() {
     let (got, want) = rollout::run();
     assert_eq!(got, want, "native rollout hash changed; if the world rules changed on purpose, update tests/golden/rollout.json");
 }
+
+#[test]
+fn planner_trajectory_matches_the_golden_hash() {
+    let (got, want) = rollout::run_trajectory();
+    assert_eq!(got, want, "trajectory hash changed; if the planner changed on purpose, update tests/golden/trajectory.json");
+}

@@ -31,3 +31,9 @@ fn facade_plays_a_step_and_refuses_bad_input() {
     let bad = js_sys::JSON::parse(r#"{"type":"grab","obj":9999}"#).unwrap();
     assert!(g.choose(bad).is_err());
 }
+
+#[wasm_bindgen_test]
+fn planner_trajectory_matches_the_native_golden_hash() {
+    let (got, want) = rollout::run_trajectory();
+    assert_eq!(got, want);
+}

@@ -44,6 +44,41 @@ mod cli {
             #[arg(long, default_value_t = 0)]
             seed: u64,
         },
+        /// Play one test-set episode with the main planner agent and a helper.
+        Run {
+            /// Test-set episode id (0–99).
+            #[arg(long)]
+            episode: u32,
+            /// none, hp_gt or hp_rg.
+            #[arg(long, default_value = "none")]
+            helper: String,
+            #[arg(long, default_value_t = 0)]
+            seed: u64,
+            /// Print the whole trajectory and metrics as JSON.
+            #[arg(long)]
+            json: bool,
+            /// The helper's walking speed, metres per step.
+            #[arg(long, default_value_t = 1.0)]
+            helper_speed: f64,
+        },
+        /// Evaluate helpers on the test set: speedup ± SE, success rate, mean length.
+        Eval {
+            /// Comma-separated method keys: none, hp_gt, hp_rg.
+            #[arg(long, default_value = "none,hp_gt,hp_rg")]
+            helpers: String,
+            #[arg(long, default_value_t = 100)]
+            episodes: usize,
+            #[arg(long, default_value_t = 3)]
+            runs: u32,
+            /// The helper's walking speed, metres per step.
+            #[arg(long, default_value_t = 1.0)]
+            helper_speed: f64,
+            /// Directory for results.md and results.json.
+            #[arg(long)]
+            out: std::path::PathBuf,
+        },
+        /// Rebuild the test-set list (data/test_set.json) and print it.
+        TestSet,
         /// Benchmarks: medians and p99 over repeated batches.
         Bench {
             #[arg(long)]
@@ -138,8 +173,74 @@ mod cli {
                     Err(e) => fail(e),
                 }
             }
+            Cmd::Eval { helpers, episodes, runs, helper_speed, out } => {
+                let mut kinds = Vec::new();
+                for h in helpers.split(',').filter(|h| !h.trim().is_empty()) {
+                    match nopa::agents::HelperKind::parse(h) {
+                        Some(k) => kinds.push(k),
+                        None => return fail(format!("unknown helper '{h}': use none, hp_gt, hp_rg")),
+                    }
+                }
+                if !(helper_speed.is_finite() && helper_speed > 0.0) {
+                    return fail("--helper-speed must be a positive number of metres per step");
+                }
+                let set = match nopa::eval::testset::load() {
+                    Ok(s) => s,
+                    Err(e) => return fail(e),
+                };
+                let set = &set[..episodes.min(set.len())];
+                let total = (set.len() * (kinds.iter().filter(|k| **k != nopa::agents::HelperKind::None).count() + 1)) as u64 * runs as u64;
+                let bar = indicatif::ProgressBar::new(total);
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}")
+                        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                );
+                let cfg = nopa::eval::RunConfig { helper_speed, record: false };
+                let res = nopa::eval::evaluate::evaluate(set, &kinds, runs, &cfg, &|| bar.inc(1));
+                bar.finish_and_clear();
+                let md = nopa::eval::evaluate::markdown(&res);
+                if let Err(e) = std::fs::create_dir_all(&out)
+                    .and_then(|_| std::fs::write(out.join("results.md"), &md))
+                    .and_then(|_| std::fs::write(out.join("results.json"), serde_json::to_string_pretty(&res).unwrap_or_default()))
+                {
+                    return fail(format!("cannot write to {}: {e}", out.display()));
+                }
+                println!("{md}");
+                ExitCode::SUCCESS
+            }
+            Cmd::TestSet => {
+                println!("{}", serde_json::to_string_pretty(&nopa::eval::testset::build()).unwrap_or_default());
+                ExitCode::SUCCESS
+            }
+            Cmd::Run { episode, helper, seed, json, helper_speed } => {
+                let Some(h) = nopa::agents::HelperKind::parse(&helper) else {
+                    return fail(format!("unknown helper '{helper}': use none, hp_gt or hp_rg"));
+                };
+                let set = match nopa::eval::testset::load() {
+                    Ok(s) => s,
+                    Err(e) => return fail(e),
+                };
+                let Some((entry, ep)) = set.iter().find(|(t, _)| t.id == episode) else {
+                    return fail(format!("no test episode {episode}: ids are 0–{}", set.len().saturating_sub(1)));
+                };
+                let t0 = std::time::Instant::now();
+                let cfg = nopa::eval::RunConfig { helper_speed, record: json };
+                let traj = nopa::eval::run_episode(ep, h, seed, &cfg);
+                let secs = t0.elapsed().as_secs_f64();
+                if json {
+                    println!("{}", serde_json::json!({"episode": entry, "trajectory": traj, "seconds": secs}));
+                } else {
+                    println!(
+                        "episode {} ({} in apartment {}): helper {} seed {}: {} in {} steps ({} main planner calls, {:.2} s)",
+                        entry.id, entry.task.name(), entry.apartment, h.key(), seed,
+                        if traj.success { "success" } else { "FAILED" }, traj.length, traj.main_planner_calls, secs
+                    );
+                }
+                ExitCode::SUCCESS
+            }
             Cmd::Bench { json } => {
-                let figs = nopa::bench::world();
+                let mut figs = nopa::bench::world();
+                figs.extend(nopa::bench::planner());
                 if json {
                     let m: serde_json::Map<String, serde_json::Value> = figs
                         .iter()

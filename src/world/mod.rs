@@ -22,4 +22,4 @@ pub use geom::{Rect, Vec2};
 pub use ids::{AgentId, FurnId, Hand, ObjId, RoomId};
 pub use scene::{AgentSpec, ObjectSpec, Scene, SceneError, SceneSpec};
 pub use state::{AgentState, Placement, State, StateError};
-pub use step::{check, step, step_mut};
+pub use step::{apply_instant, check, step, step_mut, walk_goal};

@@ -121,6 +121,34 @@ pub fn check(scene: &Scene, s: &State, agent: AgentId, action: &Action) -> Resul
     }
 }
 
+/// Where a walk to `target` ends: the point, its room, and the furniture it makes the
+/// agent close to. `check` must have accepted the walk.
+pub fn walk_goal(scene: &Scene, s: &State, target: Target) -> (Vec2, RoomId, Option<FurnId>) {
+    let apt = &scene.apartment;
+    let f = match target {
+        Target::Room(r) => return (apt.rooms()[r.index()].rect.center(), r, None),
+        Target::Furniture(f) => f,
+        Target::Object(o) => s.objects[o.index()].furniture().unwrap_or(FurnId(0)),
+    };
+    (apt.stand(f), apt.furniture()[f.index()].room, Some(f))
+}
+
+/// Applies a checked action at once, a walk included (the planner's symbolic step:
+/// walking is a teleport there, as in the original's planning simulator).
+pub fn apply_instant(scene: &Scene, s: &mut State, agent: AgentId, action: &Action) -> Effect {
+    match *action {
+        Action::Walktowards { target } => {
+            let (to, room, near) = walk_goal(scene, s, target);
+            let a = &mut s.agents[agent.index()];
+            a.pos = to;
+            a.room = room;
+            a.near = near;
+            Effect::Arrived
+        }
+        a => apply(scene, s, agent, Plan::Act(a)),
+    }
+}
+
 /// A checked action with its walk goal resolved.
 enum Plan {
     Act(Action),
@@ -128,18 +156,10 @@ enum Plan {
 }
 
 fn plan(scene: &Scene, s: &State, action: &Action) -> Plan {
-    let apt = &scene.apartment;
     match *action {
         Action::Walktowards { target } => {
-            let f = match target {
-                Target::Room(r) => {
-                    return Plan::Walk { to: apt.rooms()[r.index()].rect.center(), room: r, near: None };
-                }
-                Target::Furniture(f) => f,
-                // `check` guarantees the object is on or in furniture.
-                Target::Object(o) => s.objects[o.index()].furniture().unwrap_or(FurnId(0)),
-            };
-            Plan::Walk { to: apt.stand(f), room: apt.furniture()[f.index()].room, near: Some(f) }
+            let (to, room, near) = walk_goal(scene, s, target);
+            Plan::Walk { to, room, near }
         }
         a => Plan::Act(a),
     }

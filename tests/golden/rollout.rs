@@ -20,3 +20,23 @@ pub fn run() -> (String, String) {
     let s = random_rollout(&ep.scene, &ep.init, g.actions_seed, g.steps);
     (s.hash_hex(), g.hash)
 }
+
+#[derive(serde::Deserialize)]
+pub struct GoldenTrajectory {
+    pub episode: u32,
+    pub helper: String,
+    pub seed: u64,
+    pub hash: String,
+}
+
+/// The planner-driven episode's trajectory hash: (computed, golden).
+pub fn run_trajectory() -> (String, String) {
+    use nopa::agents::HelperKind;
+    use nopa::eval::{run_episode, runner::trajectory_hash, testset, RunConfig};
+    let g: GoldenTrajectory = serde_json::from_str(include_str!("trajectory.json")).expect("golden file parses");
+    let set = testset::load().expect("test set");
+    let (_, ep) = set.iter().find(|(t, _)| t.id == g.episode).expect("episode");
+    let kind = HelperKind::parse(&g.helper).expect("helper");
+    let t = run_episode(ep, kind, g.seed, &RunConfig { record: true, ..RunConfig::default() });
+    (trajectory_hash(&t), g.hash)
+}

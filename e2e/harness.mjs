@@ -1,0 +1,167 @@
+// Helpers for browser tests (node --test e2e/*.test.mjs), driving Debian's /usr/bin/chromium
+// through playwright-core (never `playwright install`: no browser downloads here).
+//
+//   import { launch, serveDist, newPage, assertClean, screenshot } from "./harness.mjs";
+//   const browser = await launch();           // persistent context in a fresh temp profile
+//   const server = await serveDist();         // dist/ on 127.0.0.1:<random>
+//   const page = await newPage(browser);      // records console errors + third-party requests
+//   await page.goto(server.url);
+//   ...
+//   assertClean(page);                        // throws on console/page errors or non-local requests
+//   await screenshot(page, "smoke");          // artifacts/smoke.png
+//   await browser.close(); await server.close();
+//
+// or, in one go: const { page, url, close } = await openDemo(); ... await close(); (close asserts clean)
+import assert from "node:assert/strict";
+import { mkdir, mkdtemp, rm } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+import { startServer } from "../scripts/serve.mjs";
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
+export const ARTIFACTS = path.join(ROOT, "artifacts");
+export const DIST = path.join(ROOT, "dist");
+export const CHROMIUM_PATH = process.env.CHROMIUM_PATH || "/usr/bin/chromium";
+export const CHROMIUM_ARGS = [
+  "--no-sandbox",
+  "--headless",
+  "--disable-gpu",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+];
+const LOCAL_HOSTS = new Set(["localhost", "127.0.0.1", "[::1]", "::1"]);
+
+/** True for URLs that stay on this machine (or never hit the network: data:, blob:, about:, ...). */
+export function isLocalUrl(url) {
+  let u;
+  try {
+    u = new URL(url);
+  } catch {
+    return false;
+  }
+  if (u.protocol !== "http:" && u.protocol !== "https:" && u.protocol !== "ws:" && u.protocol !== "wss:") return true;
+  return LOCAL_HOSTS.has(u.hostname) || u.hostname.endsWith(".localhost");
+}
+
+/**
+ * Launch headless Chromium with a fresh temporary user-data-dir.
+ * Returns the playwright BrowserContext; its close() also deletes the profile directory.
+ * Requests to non-local hosts are aborted and recorded on every page (see newPage / assertClean).
+ */
+export async function launch({ viewport = { width: 1280, height: 800 }, ...options } = {}) {
+  const userDataDir = await mkdtemp(path.join(tmpdir(), "nopa-chromium-"));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM_PATH,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport,
+    ...options,
+  });
+  context.nopaExternal = [];
+  await context.route("**/*", (route) => {
+    const url = route.request().url();
+    if (isLocalUrl(url)) return route.continue();
+    context.nopaExternal.push(url);
+    return route.abort("blockedbyclient");
+  });
+  const close = context.close.bind(context);
+  context.close = async (...args) => {
+    try {
+      await close(...args);
+    } finally {
+      await rm(userDataDir, { recursive: true, force: true });
+    }
+  };
+  context.userDataDir = userDataDir;
+  return context;
+}
+
+/** Serve dist/ on 127.0.0.1 with a random port. Resolves to { url, port, close }. */
+export async function serveDist({ root = DIST } = {}) {
+  return startServer({ port: 0, root, host: "127.0.0.1" });
+}
+
+/**
+ * Attach recorders to a page: page.problems = { consoleErrors, pageErrors, externalRequests, failedRequests }.
+ * (The first page of a persistent context is reused if it is still blank.)
+ */
+export function watch(page) {
+  const problems = { consoleErrors: [], pageErrors: [], externalRequests: [], failedRequests: [] };
+  page.on("console", (msg) => {
+    if (msg.type() === "error") {
+      const loc = msg.location();
+      problems.consoleErrors.push(`${msg.text()}${loc?.url ? ` (${loc.url}:${loc.lineNumber})` : ""}`);
+    }
+  });
+  page.on("pageerror", (err) => problems.pageErrors.push(String(err?.stack || err)));
+  page.on("request", (req) => {
+    if (!isLocalUrl(req.url())) problems.externalRequests.push(req.url());
+  });
+  page.on("response", (res) => {
+    if (res.status() >= 400 && isLocalUrl(res.url())) problems.failedRequests.push(`${res.status()} ${res.url()}`);
+  });
+  page.problems = problems;
+  return page;
+}
+
+/** A new watched page in the context returned by launch(). */
+export async function newPage(context) {
+  const blank = context.pages().find((p) => p.url() === "about:blank" && !p.problems);
+  return watch(blank || (await context.newPage()));
+}
+
+/** Fail (AssertionError) if the page logged errors, threw, had local 4xx/5xx responses or asked for a third-party host. */
+export function assertClean(page, { allowConsoleErrors = [] } = {}) {
+  const p = page.problems;
+  assert.ok(p, "page is not watched: use newPage()/watch()");
+  const external = [...new Set([...p.externalRequests, ...(page.context().nopaExternal || [])])];
+  const consoleErrors = p.consoleErrors.filter((e) => !allowConsoleErrors.some((re) => re.test(e)));
+  assert.deepEqual(external, [], `page made third-party requests:\n  ${external.join("\n  ")}`);
+  assert.deepEqual(p.pageErrors, [], `uncaught page errors:\n  ${p.pageErrors.join("\n  ")}`);
+  assert.deepEqual(p.failedRequests, [], `failed requests:\n  ${p.failedRequests.join("\n  ")}`);
+  assert.deepEqual(consoleErrors, [], `console errors:\n  ${consoleErrors.join("\n  ")}`);
+}
+
+/** Save a PNG to artifacts/NAME.png (git-ignored). Returns the path. */
+export async function screenshot(page, name, { fullPage = true } = {}) {
+  await mkdir(ARTIFACTS, { recursive: true });
+  const file = path.join(ARTIFACTS, `${name.replace(/[^\w.-]+/g, "_")}.png`);
+  await page.screenshot({ path: file, fullPage });
+  return file;
+}
+
+/**
+ * Browser + server + watched page on `pathname` (default "/"), waiting for `waitUntil` (default "load").
+ * close() asserts the page is clean (unless { check: false }), then shuts everything down.
+ */
+export async function openDemo({ pathname = "/", waitUntil = "load", ...launchOptions } = {}) {
+  const server = await serveDist();
+  let context;
+  try {
+    context = await launch(launchOptions);
+    const page = await newPage(context);
+    await page.goto(new URL(pathname, server.url).href, { waitUntil });
+    return {
+      page,
+      context,
+      url: server.url,
+      close: async ({ check = true } = {}) => {
+        try {
+          if (check) assertClean(page);
+        } finally {
+          await context.close();
+          await server.close();
+        }
+      },
+    };
+  } catch (e) {
+    await context?.close();
+    await server.close();
+    throw e;
+  }
+}

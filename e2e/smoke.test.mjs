@@ -1,0 +1,148 @@
+// The page loads, draws every apartment, keeps the episode in the URL, and stays
+// self-contained (harness: no console errors, no third-party requests).
+//
+//   node --test e2e/
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { openDemo, screenshot } from "./harness.mjs";
+
+const WAIT = 120_000;
+
+async function ready(page) {
+  await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
+}
+
+/** Pairs of label boxes (furniture headers, object chips, room names) on the plan that overlap. */
+async function labelOverlaps(page) {
+  return page.evaluate(() => {
+    const els = [...document.querySelectorAll("#plan .ent")];
+    const boxes = els.map((e) => {
+      const r = e.querySelector(".bg").getBoundingClientRect();
+      return { name: `${e.getAttribute("data-kind")} ${e.getAttribute("data-label")}`, r };
+    });
+    const out = [];
+    for (let i = 0; i < boxes.length; i++)
+      for (let j = i + 1; j < boxes.length; j++) {
+        const a = boxes[i].r;
+        const b = boxes[j].r;
+        const w = Math.min(a.right, b.right) - Math.max(a.left, b.left);
+        const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
+        if (w > 1 && h > 1) out.push(`${boxes[i].name} / ${boxes[j].name}`);
+      }
+    return out;
+  });
+}
+
+test("the page loads with the defaults and puts them in the URL", { timeout: 5 * 60_000 }, async () => {
+  const { page, close } = await openDemo();
+  try {
+    await ready(page);
+    const u = new URL(page.url());
+    assert.equal(u.searchParams.get("apartment"), "0");
+    assert.equal(u.searchParams.get("task"), "setup_table");
+    assert.equal(u.searchParams.get("seed"), "1");
+    assert.equal(await page.textContent("#step"), "Step 0");
+    assert.match(await page.textContent("#goal-text"), /^Put .+ on the kitchen table|^Put /);
+    assert.ok((await page.locator("#goal li").count()) > 0);
+    assert.match(await page.textContent("#status"), /Your turn/);
+    assert.equal(await page.locator("#plan [data-kind=room]").count(), 4);
+    assert.ok((await page.locator("#plan [data-kind=furniture]").count()) >= 10);
+    assert.ok((await page.locator("#plan [data-kind=object]").count()) >= 10);
+    // Everything on the plan is focusable and named.
+    const bad = await page.$$eval("#plan .ent", (els) =>
+      els.filter((e) => e.getAttribute("tabindex") !== "0" || !e.getAttribute("aria-label")).length,
+    );
+    assert.equal(bad, 0);
+    // Openables say whether they are open, in the label and in the accessible name.
+    const fridge = page.locator('#plan [data-kind=furniture][data-class="fridge"]');
+    assert.match(await fridge.textContent(), /\((closed|open)\)$/);
+    assert.match(await fridge.getAttribute("aria-label"), /fridge, (closed|open), in the kitchen/);
+    assert.equal(await page.locator("#helper option").count(), 1);
+    assert.match(await page.textContent("#helper"), /None \(stands still\)/);
+  } finally {
+    await close();
+  }
+});
+
+test("every apartment draws, selectors update the URL, a link reproduces the episode", { timeout: 10 * 60_000 }, async () => {
+  const { page, url, close } = await openDemo({ pathname: "/?apartment=0&task=put_fridge&seed=3" });
+  try {
+    await ready(page);
+    assert.equal(await page.inputValue("#task"), "put_fridge");
+    assert.equal(await page.inputValue("#seed"), "3");
+    const labels = await page.$$eval("#apartment option", (os) => os.map((o) => o.textContent));
+    assert.equal(labels.length, 7);
+    assert.ok(labels.every((l) => /^\d \((train|test)\)$/.test(l)), labels.join(", "));
+    assert.equal(await page.locator("#task option").count(), 5);
+
+    const overlaps = {};
+    for (let a = 0; a < 7; a++) {
+      await page.selectOption("#apartment", String(a));
+      await page.waitForFunction((want) => new URL(location.href).searchParams.get("apartment") === want, String(a), { timeout: WAIT });
+      assert.equal(await page.textContent("#step"), "Step 0");
+      assert.ok((await page.locator("#plan [data-kind=room]").count()) >= 4);
+      const o = await labelOverlaps(page);
+      if (o.length) overlaps[a] = o;
+    }
+    if (Object.keys(overlaps).length) console.log(`label overlaps (not an error): ${JSON.stringify(overlaps, null, 1)}`);
+    await screenshot(page, "smoke-apartment6", { fullPage: false });
+
+    // Task and seed go into the URL too; the "New episode" button restarts with them.
+    await page.selectOption("#task", "prepare_food");
+    await page.fill("#seed", "17");
+    await page.click("#new-episode");
+    await page.waitForFunction(() => new URL(location.href).searchParams.get("seed") === "17", null, { timeout: WAIT });
+    const link = page.url();
+    assert.match(link, /apartment=6&task=prepare_food&seed=17/);
+    const goal = await page.textContent("#goal-text");
+    const hash = await page.textContent("#hash");
+
+    // Same link, fresh load: same episode.
+    await page.goto(new URL(new URL(link).search, url).href);
+    await ready(page);
+    assert.equal(await page.textContent("#goal-text"), goal);
+    assert.equal(await page.textContent("#hash"), hash);
+    assert.equal(await page.inputValue("#apartment"), "6");
+
+    // Nonsense in the URL falls back to the defaults instead of breaking.
+    await page.goto(new URL("/?apartment=99&task=nope&seed=-4", url).href);
+    await ready(page);
+    assert.match(page.url(), /apartment=0&task=setup_table&seed=1/);
+  } finally {
+    await close();
+  }
+});
+
+test("walking until the step limit shows the failure note", { timeout: 15 * 60_000 }, async () => {
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1" });
+  try {
+    await ready(page);
+    await page.focus("#speed");
+    await page.keyboard.press("End");
+    const rooms = await page.$$eval("#plan [data-kind=room]", (els) => els.map((e) => e.getAttribute("data-id")));
+    for (let i = 0; i < 200 && !(await page.isVisible("#failure")); i++) {
+      await page.click(`#plan [data-kind=room][data-id="${rooms[i % 2 === 0 ? 0 : 3]}"]`);
+      const item = page.locator("#menu button.menu-item", { hasText: /^Walk to / });
+      if ((await item.count()) === 0) {
+        await page.keyboard.press("Escape");
+        continue;
+      }
+      await item.first().click();
+      await page.waitForFunction(() => document.querySelector("#stop")?.disabled === true, null, { timeout: WAIT });
+    }
+    assert.ok(await page.isVisible("#failure"), "no failure note");
+    assert.equal(await page.textContent("#step"), "Step 250");
+    assert.equal(await page.isVisible("#success"), false);
+    await screenshot(page, "step-limit", { fullPage: false });
+    // The world is over: menus offer nothing, and "Try again" restarts.
+    await page.click(`#plan [data-kind=room][data-id="${rooms[1]}"]`);
+    assert.equal(await page.locator("#menu button.menu-item", { hasText: /^Walk to / }).count(), 0);
+    assert.match(await page.textContent("#menu"), /over/);
+    await page.keyboard.press("Escape");
+    await page.click("#failure button");
+    await page.waitForFunction(() => document.querySelector("#step")?.textContent === "Step 0", null, { timeout: WAIT });
+    assert.equal(await page.isVisible("#failure"), false);
+  } finally {
+    await close();
+  }
+});

@@ -1,0 +1,208 @@
+#!/usr/bin/env node
+// Build nopa for the browser:
+//   1. cargo build --lib --release --target wasm32-unknown-unknown
+//      wasm-bindgen --target web --out-dir pkg      (root pkg/, never committed)
+//      wasm-opt -Oz (npm binaryen) in place
+//   2. esbuild www/main.ts (+ www/worker.ts if present) -> dist/ (ESM, bundled, minified, sourcemaps)
+//      copy www/index.html, www/*.css and other static top-level www files, pkg/nopa_bg.wasm -> dist/
+//   3. print + write dist/sizes.json (wasm bytes/gzip, dist total gzip)
+// Each step is skipped when its inputs (src/, data/, Cargo.*; www/, pkg/) are older than its outputs
+// (use --force to rebuild).
+import { existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, copyFileSync, writeFileSync } from "node:fs";
+import path from "node:path";
+import { gzipSync } from "node:zlib";
+import { ROOT, WASM_TARGET, run, isMain } from "./setup.mjs";
+
+const PKG = path.join(ROOT, "pkg");
+const DIST = path.join(ROOT, "dist");
+const WWW = path.join(ROOT, "www");
+const WASM_OUT = path.join(PKG, "nopa_bg.wasm");
+const GLUE = path.join(PKG, "nopa.js");
+const SIZES = path.join(DIST, "sizes.json");
+const CARGO_WASM = path.join(ROOT, "target", WASM_TARGET, "release", "nopa.wasm");
+const BIN = path.join(ROOT, "node_modules", ".bin");
+const SELF = path.join(ROOT, "scripts", "build.mjs");
+
+export const WASM_OPT_FEATURES = [
+  "--enable-bulk-memory",
+  "--enable-nontrapping-float-to-int",
+  "--enable-sign-ext",
+  "--enable-mutable-globals",
+  "--enable-reference-types",
+  "--enable-multivalue",
+  "--enable-simd",
+];
+
+const TS_RE = /\.(ts|tsx|mts|cts)$/;
+
+function log(msg) {
+  console.log(`build: ${msg}`);
+}
+
+function mtime(p) {
+  try {
+    return statSync(p).mtimeMs;
+  } catch {
+    return -Infinity;
+  }
+}
+
+/** Newest mtime under the given files/dirs (directories count too, so deletions are noticed). */
+function newest(paths) {
+  let max = -Infinity;
+  const visit = (p) => {
+    let st;
+    try {
+      st = statSync(p);
+    } catch {
+      return;
+    }
+    max = Math.max(max, st.mtimeMs);
+    if (st.isDirectory()) for (const e of readdirSync(p)) visit(path.join(p, e));
+  };
+  paths.forEach(visit);
+  return max;
+}
+
+function rustInputs() {
+  // data/ is include_str!'d by the crate.
+  const inputs = ["src", "data", "Cargo.toml", "Cargo.lock", "build.rs", ".cargo/config.toml", "rust-toolchain.toml", "rust-toolchain"];
+  return [...inputs.map((p) => path.join(ROOT, p)), SELF];
+}
+
+function buildWasm(force) {
+  const outTime = Math.min(mtime(WASM_OUT), mtime(GLUE));
+  if (!force && outTime >= newest(rustInputs())) {
+    log("pkg/ up to date (src/, Cargo.* unchanged)");
+    return false;
+  }
+  let t = Date.now();
+  run("cargo", ["build", "--lib", "--release", "--target", WASM_TARGET]);
+  log(`cargo build ${secs(t)}`);
+
+  t = Date.now();
+  run("wasm-bindgen", ["--target", "web", "--out-dir", "pkg", path.relative(ROOT, CARGO_WASM)]);
+  log(`wasm-bindgen ${secs(t)}`);
+
+  const wasmOpt = path.join(BIN, "wasm-opt");
+  if (!existsSync(wasmOpt)) throw new Error("node_modules/.bin/wasm-opt missing: run `node scripts/setup.mjs`");
+  t = Date.now();
+  const before = statSync(WASM_OUT).size;
+  const tmp = WASM_OUT + ".opt.tmp";
+  try {
+    run(wasmOpt, ["-Oz", ...WASM_OPT_FEATURES, path.relative(ROOT, WASM_OUT), "-o", path.relative(ROOT, tmp)]);
+  } catch (e) {
+    // Never leave an un-optimised wasm that a later run would consider up to date.
+    rmSync(WASM_OUT, { force: true });
+    rmSync(tmp, { force: true });
+    throw e;
+  }
+  renameSync(tmp, WASM_OUT);
+  log(`wasm-opt -Oz ${fmt(before)} -> ${fmt(statSync(WASM_OUT).size)} ${secs(t)}`);
+  return true;
+}
+
+function staticFiles() {
+  if (!existsSync(WWW)) return [];
+  return readdirSync(WWW, { withFileTypes: true })
+    .filter((e) => e.isFile() && !e.name.startsWith(".") && !TS_RE.test(e.name))
+    .map((e) => e.name);
+}
+
+async function buildFrontEnd(force) {
+  const entries = ["main.ts", "worker.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
+  const inputs = [WWW, WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF];
+  if (!force && existsSync(SIZES) && mtime(SIZES) >= newest(inputs)) {
+    log("dist/ up to date (www/, pkg/ unchanged)");
+    return false;
+  }
+  const t = Date.now();
+  rmSync(DIST, { recursive: true, force: true });
+  mkdirSync(DIST, { recursive: true });
+
+  if (entries.length === 0) {
+    log("www/main.ts not found: no bundle, dist/ has only the static files");
+  } else {
+    let esbuild;
+    try {
+      esbuild = await import("esbuild");
+    } catch {
+      throw new Error("esbuild not installed: run `node scripts/setup.mjs`");
+    }
+    await esbuild.build({
+      absWorkingDir: ROOT,
+      entryPoints: entries,
+      outdir: DIST,
+      outbase: WWW,
+      bundle: true,
+      format: "esm",
+      platform: "browser",
+      target: "es2022",
+      minify: true,
+      sourcemap: true,
+      logLevel: "warning",
+    });
+  }
+  for (const f of staticFiles()) copyFileSync(path.join(WWW, f), path.join(DIST, f));
+  if (!existsSync(path.join(WWW, "index.html"))) log("warning: www/index.html not found");
+  copyFileSync(WASM_OUT, path.join(DIST, "nopa_bg.wasm"));
+  log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e)).join(", ") || "no entries"}) ${secs(t)}`);
+  return true;
+}
+
+function gz(buf) {
+  return gzipSync(buf, { level: 9 }).length;
+}
+
+function sizes() {
+  const wasm = readFileSync(WASM_OUT);
+  const files = {};
+  let totalBytes = 0;
+  let totalGzip = 0;
+  const walk = (dir) => {
+    for (const e of readdirSync(dir, { withFileTypes: true })) {
+      const p = path.join(dir, e.name);
+      if (e.isDirectory()) walk(p);
+      else if (!e.name.endsWith(".map") && p !== SIZES) {
+        const buf = readFileSync(p);
+        const rel = path.relative(DIST, p).split(path.sep).join("/");
+        files[rel] = { bytes: buf.length, gzip: gz(buf) };
+        totalBytes += buf.length;
+        totalGzip += files[rel].gzip;
+      }
+    }
+  };
+  walk(DIST);
+  return {
+    wasm: { file: "pkg/nopa_bg.wasm", bytes: wasm.length, gzip: gz(wasm) },
+    dist: { totalBytes, totalGzip, note: "gzip -9 per file, summed; *.map and sizes.json excluded", files },
+  };
+}
+
+function fmt(n) {
+  return n >= 1024 ? `${(n / 1024).toFixed(1)} KiB` : `${n} B`;
+}
+
+function secs(t) {
+  return `(${((Date.now() - t) / 1000).toFixed(1)} s)`;
+}
+
+/** Build pkg/ and dist/. Returns the sizes object (also written to dist/sizes.json). */
+export async function build({ force = false } = {}) {
+  const t = Date.now();
+  const wasmChanged = buildWasm(force);
+  const distChanged = await buildFrontEnd(force || wasmChanged);
+  const s = sizes();
+  if (distChanged || !existsSync(SIZES)) writeFileSync(SIZES, JSON.stringify(s, null, 2) + "\n");
+  log(`wasm ${s.wasm.bytes} bytes, gzip ${s.wasm.gzip} bytes (pkg/nopa_bg.wasm)`);
+  log(`dist ${s.dist.totalBytes} bytes, gzip ${s.dist.totalGzip} bytes total (${Object.keys(s.dist.files).length} files)`);
+  log(`done ${secs(t)}`);
+  return s;
+}
+
+if (isMain(import.meta.url)) {
+  build({ force: process.argv.includes("--force") }).catch((e) => {
+    console.error(`build: FAILED: ${e.message}`);
+    process.exit(1);
+  });
+}

@@ -1,0 +1,128 @@
+#!/usr/bin/env node
+// npm test: setup (with browser) -> build -> cargo test -> wasm tests -> tsc -> e2e.
+// Stops at the first failing stage (exit 1). Every child's output streams to the terminal.
+import { spawn } from "node:child_process";
+import { existsSync, readdirSync } from "node:fs";
+import path from "node:path";
+import { ROOT, WASM_TARGET, setup } from "./setup.mjs";
+import { build } from "./build.mjs";
+
+const results = []; // { name, status: "ok"|"FAILED"|"skipped", secs, note }
+const totals = { passed: 0, failed: 0 };
+
+/** Spawn with stdout tee'd (streamed and scanned for test counts), stderr inherited. */
+function runStage(cmd, args, env = {}) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(cmd, args, {
+      cwd: ROOT,
+      env: { ...process.env, ...env },
+      stdio: ["inherit", "pipe", "inherit"],
+    });
+    let tail = "";
+    const counts = { passed: 0, failed: 0 };
+    const scan = (line) => {
+      // cargo test / wasm-bindgen-test-runner: "test result: ok. 12 passed; 0 failed; ..."
+      let m = /test result: \w+\. (\d+) passed; (\d+) failed/.exec(line);
+      if (m) {
+        counts.passed += Number(m[1]);
+        counts.failed += Number(m[2]);
+        return;
+      }
+      // node --test (TAP "# pass 3" or spec "ℹ pass 3")
+      m = /^(?:#|ℹ) (pass|fail) (\d+)\s*$/.exec(line);
+      if (m) counts[m[1] === "pass" ? "passed" : "failed"] += Number(m[2]);
+    };
+    child.stdout.on("data", (chunk) => {
+      process.stdout.write(chunk);
+      const lines = (tail + chunk.toString("utf8")).split("\n");
+      tail = lines.pop();
+      lines.forEach(scan);
+    });
+    child.on("error", (e) => reject(new Error(`${cmd}: ${e.message}`)));
+    child.on("close", (code, signal) => {
+      if (tail) scan(tail);
+      totals.passed += counts.passed;
+      totals.failed += counts.failed;
+      if (code === 0) resolve(counts);
+      else reject(new Error(`${[cmd, ...args].join(" ")} failed (${signal ? "signal " + signal : "exit " + code})`));
+    });
+  });
+}
+
+async function stage(name, fn) {
+  const t = Date.now();
+  console.log(`\n=== test: ${name} ===`);
+  try {
+    const note = await fn();
+    const skipped = typeof note === "string" && note.startsWith("skipped");
+    if (skipped) console.log(`test: ${name} ${note}`);
+    results.push({ name, status: skipped ? "skipped" : "ok", secs: (Date.now() - t) / 1000, note });
+  } catch (e) {
+    results.push({ name, status: "FAILED", secs: (Date.now() - t) / 1000, note: e.message });
+    summary();
+    process.exit(1);
+  }
+}
+
+function countNote(c) {
+  return `${c.passed} passed, ${c.failed} failed`;
+}
+
+function summary() {
+  console.log("\n=== test summary ===");
+  for (const r of results) {
+    const note = r.note ? `  ${r.note}` : "";
+    console.log(`test: ${r.name.padEnd(12)} ${r.status.padEnd(7)} ${r.secs.toFixed(1).padStart(6)} s${note}`);
+  }
+  const all = (results.reduce((s, r) => s + r.secs, 0)).toFixed(1);
+  console.log(`test: total ${all} s`);
+  console.log(`tests: ${totals.passed} passed, ${totals.failed} failed`);
+}
+
+function findFiles(dir, re) {
+  if (!existsSync(dir)) return [];
+  const out = [];
+  for (const e of readdirSync(dir, { withFileTypes: true })) {
+    const p = path.join(dir, e.name);
+    if (e.isDirectory()) out.push(...findFiles(p, re));
+    else if (re.test(e.name)) out.push(p);
+  }
+  return out.sort();
+}
+
+await stage("setup", async () => {
+  await setup({ browser: true });
+});
+
+await stage("build", async () => {
+  const s = await build();
+  return `wasm ${s.wasm.bytes} B (gzip ${s.wasm.gzip} B), dist gzip ${s.dist.totalGzip} B`;
+});
+
+await stage("cargo test", async () => countNote(await runStage("cargo", ["test"])));
+
+await stage("wasm test", async () => {
+  if (!existsSync(path.join(ROOT, "tests", "wasm.rs"))) return "skipped (no tests/wasm.rs)";
+  const env = {
+    WASM_BINDGEN_TEST_WEBDRIVER_JSON: path.join(ROOT, "webdriver.json"),
+    WASM_BINDGEN_TEST_TIMEOUT: process.env.WASM_BINDGEN_TEST_TIMEOUT || "120",
+  };
+  if (!process.env.CHROMEDRIVER && existsSync("/usr/bin/chromedriver")) env.CHROMEDRIVER = "/usr/bin/chromedriver";
+  return countNote(await runStage("cargo", ["test", "--target", WASM_TARGET, "--test", "wasm"], env));
+});
+
+await stage("tsc", async () => {
+  if (findFiles(path.join(ROOT, "www"), /\.(ts|tsx|mts|cts)$/).length === 0) return "skipped (no www/**/*.ts)";
+  const tsc = path.join(ROOT, "node_modules", ".bin", "tsc");
+  await runStage(tsc, ["--noEmit", "-p", "."]);
+  return "no type errors";
+});
+
+await stage("e2e", async () => {
+  const files = findFiles(path.join(ROOT, "e2e"), /\.test\.mjs$/).map((f) => path.relative(ROOT, f));
+  if (files.length === 0) return "skipped (no e2e/*.test.mjs)";
+  // One browser at a time: the machine has 2 cores.
+  return countNote(await runStage(process.execPath, ["--test", "--test-concurrency=1", ...files]));
+});
+
+summary();

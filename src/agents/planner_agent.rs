@@ -1,0 +1,143 @@
+//! An agent that acts by the hierarchical planner towards a goal it knows: the main
+//! agent of every episode, and the HP helpers (HP_GT with the true goal, HP_RG with a
+//! random one). The plan is kept and followed, a walk over several world steps until
+//! the target is close, and replanned by the rule of spec §4.5.
+
+use super::{Observation, Policy};
+use crate::planner::{plan, PlannerConfig, Problem};
+use crate::task::Goal;
+use crate::world::{check, Action, AgentId, Effect, ObjId, Placement, Scene, State, Target};
+use rand::SeedableRng;
+use rand_pcg::Pcg32;
+use std::collections::VecDeque;
+
+pub struct PlannerAgent {
+    name: &'static str,
+    goal: Goal,
+    pub cfg: PlannerConfig,
+    rng: Pcg32,
+    plan: VecDeque<Action>,
+    /// Leave alone the object the other agent is heading for (helpers do; the main
+    /// agent, standing for a person, does not model its helper).
+    avoid_other_target: bool,
+    /// Replan at every step (the helper copies in the original).
+    pub must_replan: bool,
+    /// Planner calls so far (for benchmarks and tests).
+    pub calls: u32,
+}
+
+impl PlannerAgent {
+    pub fn main(goal: Goal, seed: u64) -> Self {
+        PlannerAgent::new("main", goal, PlannerConfig::main(), seed, false)
+    }
+    pub fn helper(goal: Goal, seed: u64) -> Self {
+        PlannerAgent::new("helper", goal, PlannerConfig::helper(), seed, true)
+    }
+    pub fn new(name: &'static str, goal: Goal, cfg: PlannerConfig, seed: u64, avoid_other_target: bool) -> Self {
+        PlannerAgent {
+            name,
+            goal,
+            cfg,
+            rng: Pcg32::seed_from_u64(seed),
+            plan: VecDeque::new(),
+            avoid_other_target,
+            must_replan: false,
+            calls: 0,
+        }
+    }
+    pub fn named(mut self, name: &'static str) -> Self {
+        self.name = name;
+        self
+    }
+    pub fn goal(&self) -> &Goal {
+        &self.goal
+    }
+    pub fn current_plan(&self) -> impl Iterator<Item = &Action> {
+        self.plan.iter()
+    }
+
+    fn replan(&mut self, scene: &Scene, state: &State, me: AgentId, exclude: &[ObjId]) {
+        let p = Problem { scene, goal: &self.goal, agent: me, exclude };
+        self.calls += 1;
+        self.plan = plan(&p, state, &self.cfg, &mut self.rng).actions.into();
+    }
+}
+
+/// Whether a walk's target is reached (the agent is close to it).
+fn arrived(state: &State, me: AgentId, t: Target) -> bool {
+    let a = state.agent(me);
+    match t {
+        Target::Room(r) => a.room == r && a.near.is_none(),
+        Target::Furniture(f) => a.near == Some(f),
+        Target::Object(o) => state.objects.get(o.index()).and_then(|p| p.furniture()).is_some_and(|f| a.near == Some(f)),
+    }
+}
+
+/// The object the other agent is walking to or handling, if any.
+fn other_target(o: &Observation<'_>) -> Option<ObjId> {
+    match o.other_last?.0 {
+        Action::Walktowards { target: Target::Object(x) } | Action::Grab { obj: x } => Some(x),
+        _ => None,
+    }
+}
+
+impl Policy for PlannerAgent {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn act(&mut self, o: &Observation<'_>) -> Action {
+        let (sc, st, me) = (o.scene, o.state, o.me);
+        if self.goal.is_satisfied(sc, st) {
+            self.plan.clear();
+            return Action::Noop;
+        }
+        let exclude: Vec<ObjId> = if self.avoid_other_target {
+            other_target(o).into_iter().filter(|x| st.objects.get(x.index()).map(|p| p.holder()) != Some(Some(me))).collect()
+        } else {
+            Vec::new()
+        };
+        // Replanning rule (spec §4.5): own action failed, the other agent changed
+        // objects or containers, or replanning is forced.
+        let own_failed = matches!(o.own_last, Some((_, Err(_))));
+        let other_changed = matches!(o.other_last, Some((a, Ok(e))) if !a.is_walk() && e != Effect::Nothing);
+        let mut fresh = false;
+        if self.plan.is_empty() || own_failed || other_changed || self.must_replan {
+            self.replan(sc, st, me, &exclude);
+            fresh = true;
+        }
+        loop {
+            match self.plan.front().copied() {
+                None if !fresh => {
+                    self.replan(sc, st, me, &exclude);
+                    fresh = true;
+                }
+                None => return Action::Noop,
+                Some(Action::Walktowards { target }) if arrived(st, me, target) => {
+                    self.plan.pop_front();
+                }
+                Some(a) => {
+                    // A next action that became impossible (the object moved, a container
+                    // was opened or closed by someone else) calls for a new plan.
+                    let ok = check(sc, st, me, &a).is_ok() && !exclude.iter().any(|x| grabs(&a, *x, st));
+                    if ok {
+                        if !a.is_walk() {
+                            self.plan.pop_front();
+                        }
+                        return a;
+                    }
+                    if fresh {
+                        self.plan.clear();
+                        return Action::Noop;
+                    }
+                    self.replan(sc, st, me, &exclude);
+                    fresh = true;
+                }
+            }
+        }
+    }
+}
+
+fn grabs(a: &Action, x: ObjId, st: &State) -> bool {
+    matches!(*a, Action::Grab { obj } if obj == x) && !matches!(st.objects.get(x.index()), Some(Placement::Held(..)))
+}

@@ -1,0 +1,9 @@
+//! Episode runner, metrics and the fixed test set.
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod evaluate;
+pub mod metrics;
+pub mod runner;
+pub mod testset;
+
+pub use runner::{run_episode, RunConfig, StepRecord, Trajectory, MAX_STEPS, WARMUP};

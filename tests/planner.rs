@@ -1,0 +1,99 @@
+//! The built-in planner: solves the test set alone, its predictions re-simulate in the
+//! world, HP_GT never undoes a satisfied goal edge, trajectories are deterministic.
+#![cfg(not(target_arch = "wasm32"))]
+
+use nopa::agents::HelperKind;
+use nopa::eval::{run_episode, testset, RunConfig};
+use nopa::planner::{predict, PlannerConfig, Problem};
+use nopa::world::*;
+use rand::SeedableRng;
+
+#[test]
+fn planner_alone_solves_the_test_set() {
+    let set = testset::load().expect("test set regenerates");
+    assert_eq!(set.len(), 100);
+    let ok = set.iter().filter(|(_, ep)| run_episode(ep, HelperKind::None, 0, &RunConfig::default()).success).count();
+    let rate = ok as f64 / set.len() as f64;
+    println!("planner alone: success rate {rate:.2}");
+    assert!(rate >= 0.98, "success rate {rate}");
+}
+
+/// Walks (over as many world steps as it takes) or does `a` in the real world.
+fn execute(sc: &Scene, s: &mut State, a: Action) {
+    for _ in 0..200 {
+        let out = step_mut(sc, s, [a, Action::Noop]);
+        match out[0] {
+            Ok(Effect::Walking) => continue,
+            Ok(_) => return,
+            Err(e) => panic!("predicted action {a:?} failed in the world: {e}"),
+        }
+    }
+    panic!("walk {a:?} never arrived");
+}
+
+#[test]
+fn predicted_states_equal_resimulating_in_the_world() {
+    let set = testset::load().unwrap();
+    let cfg = PlannerConfig { plan_length: 15, ..PlannerConfig::main() };
+    let mut checked = 0;
+    for (_, ep) in set.iter().step_by(7) {
+        let p = Problem { scene: &ep.scene, goal: &ep.goal, agent: AgentId::Main, exclude: &[] };
+        let mut rng = rand_pcg::Pcg32::seed_from_u64(5);
+        let pred = predict(&p, &ep.init, 15, &cfg, &mut rng);
+        assert!(!pred.actions.is_empty());
+        assert_eq!(pred.actions.len(), pred.states.len());
+        let mut s = ep.init.clone();
+        for (a, want) in pred.actions.iter().zip(&pred.states) {
+            execute(&ep.scene, &mut s, *a);
+            assert_eq!(s.objects, want.objects, "objects after {a:?}");
+            assert_eq!(s.open, want.open, "containers after {a:?}");
+            assert_eq!(s.agents[0].near, want.agents[0].near);
+            assert_eq!(s.agents[0].room, want.agents[0].room);
+            assert!(s.agents[0].pos.dist(want.agents[0].pos) < 1e-9);
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "only {checked} actions checked");
+}
+
+#[test]
+fn hp_gt_never_undoes_a_satisfied_goal_edge() {
+    let set = testset::load().unwrap();
+    let cfg = RunConfig { record: true, ..RunConfig::default() };
+    for (t, ep) in set.iter().step_by(3) {
+        let traj = run_episode(ep, HelperKind::HpGt, 1, &cfg);
+        let mut s = ep.init.clone();
+        for rec in &traj.steps {
+            if let (Action::Grab { obj }, Ok(_)) = (rec.actions[1], rec.outcomes[1]) {
+                let p = s.objects[obj.index()];
+                let undoes = ep.goal.preds.iter().any(|g| Some(g.obj) == ep.scene.goal_class(obj) && g.rel.holds(p, g.container));
+                assert!(!undoes, "episode {}: HP_GT took {obj} out of its goal place at step {}", t.id, rec.step);
+            }
+            s = step(&ep.scene, &s, rec.actions).0;
+        }
+    }
+}
+
+#[test]
+fn same_seed_same_trajectory() {
+    let set = testset::load().unwrap();
+    let cfg = RunConfig { record: true, ..RunConfig::default() };
+    for (_, ep) in set.iter().step_by(10) {
+        for h in HelperKind::ALL {
+            let a = run_episode(ep, h, 3, &cfg);
+            let b = run_episode(ep, h, 3, &cfg);
+            assert_eq!(a.steps, b.steps);
+        }
+    }
+}
+
+#[test]
+fn helpers_make_the_main_agent_faster_on_average() {
+    let set = testset::load().unwrap();
+    let cfg = RunConfig::default();
+    let mean = |h| set.iter().map(|(_, ep)| run_episode(ep, h, 0, &cfg).length as f64).sum::<f64>() / set.len() as f64;
+    let alone = mean(HelperKind::None);
+    let gt = mean(HelperKind::HpGt);
+    println!("mean length alone {alone:.1}, with HP_GT {gt:.1}");
+    assert!(gt < alone * 0.9, "HP_GT {gt} vs alone {alone}");
+}

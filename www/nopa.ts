@@ -1,0 +1,344 @@
+/**
+ * A typed facade over nopa's raw wasm-bindgen exports (`pkg/nopa.js`), in the style of
+ * rapier.js: the raw layer passes plain JSON-compatible values, this module gives them
+ * TypeScript types that mirror the Rust serde shapes and turns errors into `Error`s.
+ *
+ * The page talks only to this module:
+ *
+ * ```ts
+ * await initNopa();
+ * const game = Game.create(0, "setup_table", 1);
+ * const v = game.view();
+ * const choices = game.options({ kind: "furniture", id: 3 });
+ * game.choose(choices[0].action);
+ * while (game.busy) game.tick();
+ * game.free();
+ * ```
+ *
+ * Coordinates are metres; a rect is `[x0, y0, x1, y1]` and y grows downwards on screen.
+ *
+ * @module
+ */
+import init, * as raw from "../pkg/nopa.js";
+
+/** Index of a room in {@link ApartmentView.rooms}. */
+export type RoomId = number;
+/** Index of a piece of furniture in {@link ApartmentView.furniture}. */
+export type FurnId = number;
+/** Index of an object in {@link View.objects}. */
+export type ObjId = number;
+
+/** The two agents: `"main"` has the goal (the visitor plays it), `"helper"` assists. */
+export type AgentId = "main" | "helper";
+/** A hand; grabs fill the right hand first, as in VirtualHome. */
+export type Hand = "right" | "left";
+
+/** What a walk heads for (walking to an object means walking to its furniture). */
+export type Target = { room: RoomId } | { furniture: FurnId } | { object: ObjId };
+
+/**
+ * One agent's action for one step, as the Rust `Action` enum serialises
+ * (`#[serde(tag = "type", rename_all = "lowercase")]`).
+ */
+export type Action =
+  | { type: "noop" }
+  | { type: "walktowards"; target: Target }
+  | { type: "grab"; obj: ObjId }
+  | { type: "open"; furniture: FurnId }
+  | { type: "close"; furniture: FurnId }
+  /** Put ON a surface. */
+  | { type: "putback"; obj: ObjId; furniture: FurnId }
+  /** Put INSIDE a container. */
+  | { type: "putin"; obj: ObjId; furniture: FurnId };
+
+/** Where an object is: ON a surface, INSIDE a container, or in one hand of one agent. */
+export type Placement = { on: FurnId } | { in: FurnId } | { held: [AgentId, Hand] };
+
+/** What a successful action did. */
+export type Effect = "nothing" | "walking" | "arrived" | "grabbed" | "opened" | "closed" | "put";
+
+/** Why an action failed (the `reason` tag of the Rust `Failure` enum). A failed action changes nothing. */
+export type FailureReason =
+  | "unknown_room"
+  | "unknown_furniture"
+  | "unknown_object"
+  | "held_by"
+  | "already_holding"
+  | "not_holding"
+  | "not_close"
+  | "inside_closed"
+  | "hands_full"
+  | "not_openable"
+  | "already_open"
+  | "already_closed"
+  | "not_surface"
+  | "not_container"
+  | "container_closed"
+  | "conflict";
+
+/** A failure with its extra fields (`room`, `furniture`, `obj`, `holder` or `container`, depending on the reason). */
+export interface Failure {
+  reason: FailureReason;
+  room?: RoomId;
+  furniture?: FurnId;
+  obj?: ObjId;
+  holder?: AgentId;
+  container?: FurnId;
+}
+
+/** The result of one action in one step: `{Ok: effect}` or `{Err: failure}` (serde's `Result`). */
+export type Outcome = { Ok: Effect } | { Err: Failure };
+
+/** Something on the floor plan a visitor can click. */
+export type Entity = { kind: "room"; id: RoomId } | { kind: "furniture"; id: FurnId } | { kind: "object"; id: ObjId };
+
+/** One action offered for an entity, with its label ("Walk to the fridge"). */
+export interface Choice {
+  label: string;
+  action: Action;
+}
+
+/** One played step: the joint action `[main, helper]` and what came of it. */
+export interface StepRecord {
+  /** The step count after this step. */
+  step: number;
+  actions: [Action, Action];
+  outcomes: [Outcome, Outcome];
+  /** Hex hash of the world state after the step. */
+  hash: string;
+}
+
+/** Progress on one goal predicate, e.g. `{text: "plates on kitchen table", have: 1, need: 2}`. */
+export interface GoalView {
+  text: string;
+  have: number;
+  need: number;
+}
+
+/** A room: its label ("living room") and rect in metres. */
+export interface RoomView {
+  id: RoomId;
+  label: string;
+  rect: [number, number, number, number];
+}
+
+/** A piece of furniture. `stand` is where an agent stands to use it. */
+export interface FurnitureView {
+  id: FurnId;
+  /** VirtualHome class name, e.g. "kitchencabinet". */
+  class: string;
+  /** Label for people, e.g. "kitchen cabinet 2". */
+  label: string;
+  rect: [number, number, number, number];
+  stand: [number, number];
+  openable: boolean;
+  open: boolean;
+}
+
+/** The apartment's static layout. */
+export interface ApartmentView {
+  name: string;
+  /** `[x0, y0, x1, y1]` of the whole apartment. */
+  bounds: [number, number, number, number];
+  rooms: RoomView[];
+  /** Door points, each on the wall between two rooms. */
+  doors: [number, number][];
+  furniture: FurnitureView[];
+}
+
+/** An object and where it is now. */
+export interface ObjectView {
+  id: ObjId;
+  class: string;
+  label: string;
+  place: Placement;
+}
+
+/** What an agent did last step, in words, and why it failed if it did. */
+export interface LastView {
+  text: string;
+  ok: boolean;
+  why: string | null;
+}
+
+/** One agent's position, room, the furniture it stands at, and what it holds (right, left). */
+export interface AgentView {
+  id: AgentId;
+  pos: [number, number];
+  room: RoomId;
+  near: FurnId | null;
+  hands: [ObjId | null, ObjId | null];
+  last: LastView | null;
+}
+
+/** Everything the page draws, as the Rust `View` serialises. */
+export interface View {
+  step: number;
+  max_steps: number;
+  success: boolean;
+  /** Success, or the step limit was reached. */
+  finished: boolean;
+  /** Whether a chosen action (e.g. a walk) is still being carried out. */
+  busy: boolean;
+  hash: string;
+  task: TaskId;
+  task_title: string;
+  /** The task in words: "Put 1 bag of chips … on the coffee table". */
+  goal_text: string;
+  goal: GoalView[];
+  apartment: ApartmentView;
+  objects: ObjectView[];
+  /** `[main, helper]`. */
+  agents: AgentView[];
+}
+
+/** The task types. */
+export type TaskId = "setup_table" | "put_dishwasher" | "put_fridge" | "prepare_food" | "watch_tv";
+
+/** A canonical apartment; `split` says whether it is in the training or the test set. */
+export interface ApartmentInfo {
+  id: number;
+  name: string;
+  split: "train" | "test";
+}
+
+/** A task type and its title ("Set table"). */
+export interface TaskInfo {
+  id: TaskId;
+  title: string;
+}
+
+let ready: Promise<void> | null = null;
+
+/**
+ * Loads and instantiates the wasm module; call (and await) once before anything else.
+ * Later calls return the same promise.
+ *
+ * @param wasmUrl where `nopa_bg.wasm` is; defaults to next to the bundled script.
+ */
+export function initNopa(wasmUrl?: string | URL): Promise<void> {
+  if (!ready) {
+    const url = wasmUrl ?? new URL("./nopa_bg.wasm", import.meta.url);
+    ready = init({ module_or_path: url }).then(
+      () => undefined,
+      (e: unknown) => {
+        ready = null;
+        throw asError(e);
+      },
+    );
+  }
+  return ready;
+}
+
+/** The canonical apartments (ids 0–6), with their train/test split. */
+export function apartments(): ApartmentInfo[] {
+  return call(() => raw.rawApartments() as ApartmentInfo[]);
+}
+
+/** The five task types, in the order of the original benchmark. */
+export function tasks(): TaskInfo[] {
+  return call(() => raw.rawTasks() as TaskInfo[]);
+}
+
+/** Turns anything thrown by the raw layer into an `Error` with a readable message. */
+function asError(e: unknown): Error {
+  if (e instanceof Error) return e;
+  return new Error(typeof e === "string" ? e : String(e));
+}
+
+function call<T>(f: () => T): T {
+  try {
+    return f();
+  } catch (e) {
+    throw asError(e);
+  }
+}
+
+/**
+ * One interactive episode. The visitor chooses the main agent's actions; a walk goes on
+ * by itself, one step per {@link Game.tick}, until it arrives; the world waits (no steps)
+ * while nothing is queued. Call {@link Game.free} when done with it.
+ */
+export class Game {
+  private g: raw.RawGame | null;
+
+  private constructor(g: raw.RawGame) {
+    this.g = g;
+  }
+
+  private get raw(): raw.RawGame {
+    if (!this.g) throw new Error("this game was freed");
+    return this.g;
+  }
+
+  /**
+   * Samples an episode and starts it.
+   *
+   * @param apartment canonical apartment id (0–6)
+   * @param task task type
+   * @param seed episode seed (u32): same apartment, task and seed give the same episode
+   * @throws Error if the apartment or task is unknown or no episode could be sampled
+   */
+  static create(apartment: number, task: TaskId | string, seed: number): Game {
+    return call(() => new Game(new raw.RawGame(apartment, task, seed >>> 0)));
+  }
+
+  /**
+   * Starts an episode from its JSON, as {@link Game.episodeJson} writes it.
+   *
+   * @throws Error if the JSON is not an episode
+   */
+  static fromEpisodeJson(json: string): Game {
+    return call(() => new Game(raw.RawGame.fromEpisodeJson(json)));
+  }
+
+  /** Everything to draw, now. */
+  view(): View {
+    return call(() => this.raw.view() as View);
+  }
+
+  /** The actions that make sense for the main agent at `entity` right now (may be empty). */
+  options(entity: Entity): Choice[] {
+    return call(() => this.raw.options(entity.kind, entity.id) as Choice[]);
+  }
+
+  /**
+   * Queues an action for the main agent (replacing a walk in progress).
+   *
+   * @throws Error whose message says why it cannot be done now ("the agent is not close enough; walk there first")
+   */
+  choose(a: Action): void {
+    call(() => this.raw.choose(a));
+  }
+
+  /** Cancels the queued action (e.g. stops a walk). */
+  cancel(): void {
+    this.raw.cancel();
+  }
+
+  /** Plays one step if an action is queued; returns its record, or `null` if the world waited. */
+  tick(): StepRecord | null {
+    return call(() => (this.raw.tick() as StepRecord | null) ?? null);
+  }
+
+  /** Whether a chosen action is still being carried out (ticking would play a step). */
+  get busy(): boolean {
+    return this.raw.busy();
+  }
+
+  /** Hex hash of the current world state (identical natively and in wasm). */
+  hash(): string {
+    return this.raw.hash();
+  }
+
+  /** The episode (scene, initial state, goal) as JSON, to replay it with {@link Game.fromEpisodeJson}. */
+  episodeJson(): string {
+    return this.raw.episodeJson();
+  }
+
+  /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */
+  free(): void {
+    this.g?.free();
+    this.g = null;
+  }
+}
