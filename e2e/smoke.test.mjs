@@ -12,6 +12,19 @@ async function ready(page) {
   await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
 }
 
+async function stepNow(page) {
+  const t = await page.textContent("#step");
+  const m = /Step (\d+)/.exec(t ?? "");
+  assert.ok(m, `#step reads "${t}"`);
+  return Number(m[1]);
+}
+
+/** Clicks a room's name on the plan and waits for its menu (it opens after a round trip to the worker). */
+async function openRoomMenu(page, id) {
+  await page.click(`#plan [data-kind=room][data-id="${id}"]`);
+  await page.waitForSelector("#menu:not([hidden]) button.menu-item", { timeout: WAIT });
+}
+
 /** Pairs of label boxes (furniture headers, object chips, room names) on the plan that overlap. */
 async function labelOverlaps(page) {
   return page.evaluate(() => {
@@ -57,7 +70,9 @@ test("the page loads with the defaults and puts them in the URL", { timeout: 5 *
     const fridge = page.locator('#plan [data-kind=furniture][data-class="fridge"]');
     assert.match(await fridge.textContent(), /\((closed|open)\)$/);
     assert.match(await fridge.getAttribute("aria-label"), /fridge, (closed|open), in the kitchen/);
-    assert.equal(await page.locator("#helper option").count(), 1);
+    // The helper selector: none (the default) / HP_GT / HP_RG.
+    assert.equal(await page.locator("#helper option").count(), 3);
+    assert.equal(await page.inputValue("#helper"), "none");
     assert.match(await page.textContent("#helper"), /None \(stands still\)/);
   } finally {
     await close();
@@ -120,25 +135,39 @@ test("walking until the step limit shows the failure note", { timeout: 15 * 60_0
     await page.focus("#speed");
     await page.keyboard.press("End");
     const rooms = await page.$$eval("#plan [data-kind=room]", (els) => els.map((e) => e.getAttribute("data-id")));
+    // Walk back and forth between two rooms, as a person would: click the room's name, wait
+    // for its menu (it opens once the worker has said what can be done there), choose the
+    // walk, and wait until it has played out (the step counter moved and the world is idle).
     for (let i = 0; i < 200 && !(await page.isVisible("#failure")); i++) {
-      await page.click(`#plan [data-kind=room][data-id="${rooms[i % 2 === 0 ? 0 : 3]}"]`);
+      await openRoomMenu(page, rooms[i % 2 === 0 ? 0 : 3]);
       const item = page.locator("#menu button.menu-item", { hasText: /^Walk to / });
       if ((await item.count()) === 0) {
         await page.keyboard.press("Escape");
+        await page.waitForSelector("#menu", { state: "hidden", timeout: WAIT });
         continue;
       }
+      const s0 = await stepNow(page);
       await item.first().click();
-      await page.waitForFunction(() => document.querySelector("#stop")?.disabled === true, null, { timeout: WAIT });
+      await page.waitForFunction(
+        (s0) => {
+          if (document.querySelector("#failure")?.hidden === false) return true;
+          const n = Number(/Step (\d+)/.exec(document.querySelector("#step")?.textContent ?? "")?.[1]);
+          return n > s0 && document.querySelector("#plan")?.getAttribute("data-busy") === "false";
+        },
+        s0,
+        { timeout: WAIT, polling: 50 },
+      );
     }
-    assert.ok(await page.isVisible("#failure"), "no failure note");
+    assert.ok(await page.isVisible("#failure"), `no failure note (${await page.textContent("#step")})`);
     assert.equal(await page.textContent("#step"), "Step 250");
     assert.equal(await page.isVisible("#success"), false);
     await screenshot(page, "step-limit", { fullPage: false });
     // The world is over: menus offer nothing, and "Try again" restarts.
-    await page.click(`#plan [data-kind=room][data-id="${rooms[1]}"]`);
+    await openRoomMenu(page, rooms[1]);
     assert.equal(await page.locator("#menu button.menu-item", { hasText: /^Walk to / }).count(), 0);
     assert.match(await page.textContent("#menu"), /over/);
     await page.keyboard.press("Escape");
+    await page.waitForSelector("#menu", { state: "hidden", timeout: WAIT });
     await page.click("#failure button");
     await page.waitForFunction(() => document.querySelector("#step")?.textContent === "Step 0", null, { timeout: WAIT });
     assert.equal(await page.isVisible("#failure"), false);

@@ -35,40 +35,17 @@ fn time_batches(reps: usize, batch: usize, mut f: impl FnMut(usize)) -> Vec<f64>
         .collect()
 }
 
-/// Planner latency per call (main: 100 simulations; helper: 50), over states met
-/// while the main agent plays the first 30 test episodes.
+/// Planner latency per call (main: 100 simulations; helper: 50).
 pub fn planner() -> Vec<Figure> {
-    use crate::agents::HelperKind;
-    use crate::eval::{run_episode, testset, RunConfig};
-    use crate::planner::{plan, PlannerConfig, Problem};
-    let Ok(set) = testset::load() else { return Vec::new() };
-    let mut cases: Vec<(usize, State)> = Vec::new();
-    for (i, (_, ep)) in set.iter().take(30).enumerate() {
-        let t = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() });
-        let mut s = ep.init.clone();
-        for (k, rec) in t.steps.iter().enumerate() {
-            if k % 5 == 0 {
-                cases.push((i, s.clone()));
-            }
-            s = crate::world::step(&ep.scene, &s, rec.actions).0;
-        }
+    let t0 = Instant::now();
+    let now = || t0.elapsed().as_nanos() as f64 / 1000.0;
+    let p = crate::bench_common::planner_samples(30, &now);
+    let g = crate::bench_common::gpn_samples(10, 20, &now);
+    let mut v = vec![summarise("planner_main_100sims", "us", p.main_us), summarise("planner_helper_50sims", "us", p.helper_us)];
+    if !g.is_empty() {
+        v.push(summarise("gpn_propose_k20", "us", g));
     }
-    let mut figs = Vec::new();
-    for (name, cfg) in [("planner_main_100sims", PlannerConfig::main()), ("planner_helper_50sims", PlannerConfig::helper())] {
-        let mut rng = rand_pcg::Pcg32::seed_from_u64(9);
-        let us: Vec<f64> = cases
-            .iter()
-            .map(|(i, s)| {
-                let ep = &set[*i].1;
-                let p = Problem { scene: &ep.scene, goal: &ep.goal, agent: AgentId::Main, exclude: &[] };
-                let t = Instant::now();
-                std::hint::black_box(plan(&p, s, &cfg, &mut rng));
-                t.elapsed().as_nanos() as f64 / 1000.0
-            })
-            .collect();
-        figs.push(summarise(name, "us", us));
-    }
-    figs
+    v
 }
 
 /// World figures: a joint step on recorded random play, the state hash, episode sampling.

@@ -7,7 +7,10 @@
 pub mod agents;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
+pub mod bench_common;
 pub mod eval;
+pub mod gpn;
+pub mod nopa;
 pub mod planner;
 pub mod session;
 pub mod task;

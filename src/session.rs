@@ -1,9 +1,11 @@
-//! An interactive episode, as the page plays it: a visitor chooses the main agent's
-//! actions, a helper policy fills the other slot, and a walk goes on by itself, one
-//! step per tick, until it arrives. All rules stay in Rust; the UI only renders a
-//! [`View`] and sends back one of the [`Choice`]s it was offered.
+//! An interactive episode, as the page plays it: a visitor (or, in watch mode, the
+//! built-in planner) chooses the main agent's actions, a helper policy fills the other
+//! slot, and a walk goes on by itself, one step per tick, until it arrives. All rules
+//! stay in Rust; the UI only renders a [`View`] and sends back one of the [`Choice`]s
+//! it was offered.
 
-use crate::agents::{Idle, Observation, Policy};
+use crate::agents::{make_helper, HelperKind, Observation, OracleGoal, PlannerAgent, Policy};
+use crate::eval::WARMUP;
 use crate::task::{describe, Episode, Goal};
 use crate::world::{
     check, step_mut, Action, AgentId, ContainerClass, Effect, FurnId, ObjId, Outcome, Placement, RoomId,
@@ -32,6 +34,9 @@ pub struct Session {
     episode: Episode,
     state: State,
     helper: Box<dyn Policy>,
+    helper_kind: HelperKind,
+    /// Watch mode: the built-in planner plays the main agent.
+    autopilot: Option<PlannerAgent>,
     /// The main agent's chosen action; a walk stays here until it arrives or fails.
     pending: Option<Action>,
     last: [Option<(Action, Outcome)>; 2],
@@ -44,11 +49,35 @@ pub use crate::eval::MAX_STEPS;
 
 impl Session {
     pub fn new(episode: Episode) -> Self {
-        Session::with_helper(episode, Box::new(Idle))
+        Session::with_helper(episode, HelperKind::None, 0)
     }
-    pub fn with_helper(episode: Episode, helper: Box<dyn Policy>) -> Self {
+    /// An episode with a helper; `seed` seeds the helper's (and autopilot's) planner.
+    pub fn with_helper(episode: Episode, kind: HelperKind, seed: u64) -> Self {
         let state = episode.init.clone();
-        Session { episode, state, helper, pending: None, last: [None, None], history: Vec::new(), max_steps: MAX_STEPS }
+        // Only the HP_GT oracle reads the goal; `make_helper` hands it to no one else.
+        let helper = make_helper(kind, &episode.scene, &episode.init, &OracleGoal(episode.goal.clone()), seed);
+        Session {
+            episode,
+            state,
+            helper,
+            helper_kind: kind,
+            autopilot: None,
+            pending: None,
+            last: [None, None],
+            history: Vec::new(),
+            max_steps: MAX_STEPS,
+        }
+    }
+    /// Watch mode on or off: the built-in planner plays the main agent.
+    pub fn set_autopilot(&mut self, on: bool, seed: u64) {
+        self.pending = None;
+        self.autopilot = on.then(|| PlannerAgent::main(self.episode.goal.clone(), seed));
+    }
+    pub fn autopilot(&self) -> bool {
+        self.autopilot.is_some()
+    }
+    pub fn helper_kind(&self) -> HelperKind {
+        self.helper_kind
     }
     pub fn episode(&self) -> &Episode {
         &self.episode
@@ -71,9 +100,9 @@ impl Session {
     pub fn finished(&self) -> bool {
         self.success() || self.state.step >= self.max_steps
     }
-    /// Whether a chosen action is still being carried out.
+    /// Whether a chosen action is still being carried out (always, in watch mode).
     pub fn busy(&self) -> bool {
-        self.pending.is_some()
+        !self.finished() && (self.pending.is_some() || self.autopilot.is_some())
     }
 
     /// The actions that make sense for the main agent at `e` right now.
@@ -137,14 +166,19 @@ impl Session {
             self.pending = None;
             return None;
         }
-        let main = self.pending?;
-        let helper = self.helper.act(&Observation {
+        let obs = |me: AgentId| Observation {
             scene: &self.episode.scene,
             state: &self.state,
-            me: AgentId::Helper,
-            own_last: self.last[1],
-            other_last: self.last[0],
-        });
+            me,
+            own_last: self.last[me.index()],
+            other_last: self.last[me.other().index()],
+        };
+        let main = match self.autopilot.as_mut() {
+            Some(p) => p.act(&obs(AgentId::Main)),
+            None => self.pending?,
+        };
+        // The original's two warm-up steps: only the main agent acts.
+        let helper = if self.state.step < WARMUP { Action::Noop } else { self.helper.act(&obs(AgentId::Helper)) };
         let actions = [main, helper];
         let outcomes = step_mut(&self.episode.scene, &mut self.state, actions);
         self.last = [Some((main, outcomes[0])), Some((helper, outcomes[1]))];
@@ -177,6 +211,8 @@ impl Session {
             success: self.success(),
             finished: self.finished(),
             busy: self.busy(),
+            helper: self.helper_kind,
+            autopilot: self.autopilot(),
             hash: s.hash_hex(),
             task: self.episode.task.name().into(),
             task_title: self.episode.task.title().into(),
@@ -296,6 +332,8 @@ pub struct View {
     pub success: bool,
     pub finished: bool,
     pub busy: bool,
+    pub helper: HelperKind,
+    pub autopilot: bool,
     pub hash: String,
     pub task: String,
     pub task_title: String,

@@ -2,6 +2,7 @@
 //! compatible objects; errors as JS `Error`s whose message names what is wrong. The
 //! typed, documented TypeScript facade over this lives in `www/nopa.ts`.
 
+use crate::agents::HelperKind;
 use crate::session::{Entity, Session};
 use crate::task::{Episode, TaskType};
 use crate::world::{canonical, Action};
@@ -19,6 +20,43 @@ pub fn raw_apartments() -> Result<JsValue, JsError> {
         .map(|id| serde_json::json!({"id": id, "split": canonical::split(id), "name": format!("Apartment {id}")}))
         .collect();
     to_js(&v)
+}
+
+/// The helpers: `[{id, title}]`.
+#[wasm_bindgen(js_name = rawHelpers)]
+pub fn raw_helpers() -> Result<JsValue, JsError> {
+    let v = serde_json::json!([
+        {"id": "none", "title": "None (stands still)"},
+        {"id": "hp_gt", "title": "HP_GT (oracle: knows the goal)"},
+        {"id": "hp_rg", "title": "HP_RG (random goal)"},
+    ]);
+    to_js(&v)
+}
+
+/// Planner latency in this wasm instance: `{main_us: [...], helper_us: [...]}` per call
+/// over states of the first test episodes (for the benchmark page; never asserted).
+#[wasm_bindgen(js_name = rawBenchPlanner)]
+pub fn raw_bench_planner(episodes: u32) -> Result<JsValue, JsError> {
+    to_js(&crate::bench_common::planner_samples(episodes as usize, &now_us))
+}
+
+/// GPN latency in this wasm instance: microseconds per forward pass + K-goal sampling.
+#[wasm_bindgen(js_name = rawBenchGpn)]
+pub fn raw_bench_gpn(episodes: u32, k: u32) -> Result<JsValue, JsError> {
+    to_js(&crate::bench_common::gpn_samples(episodes as usize, k as usize, &now_us))
+}
+
+/// `performance.now()` in microseconds (window or worker); 0 if unavailable.
+fn now_us() -> f64 {
+    use wasm_bindgen::JsCast;
+    let g = js_sys::global();
+    js_sys::Reflect::get(&g, &"performance".into())
+        .ok()
+        .and_then(|p| {
+            let f: js_sys::Function = js_sys::Reflect::get(&p, &"now".into()).ok()?.dyn_into().ok()?;
+            f.call0(&p).ok()?.as_f64()
+        })
+        .map_or(0.0, |ms| ms * 1000.0)
 }
 
 /// The task types: `[{id, title}]`.
@@ -39,12 +77,27 @@ impl RawGame {
     /// Samples the episode (apartment id, task name, seed) and starts it.
     #[wasm_bindgen(constructor)]
     pub fn new(apartment: u32, task: &str, seed: u32) -> Result<RawGame, JsError> {
+        RawGame::with_helper(apartment, task, seed, "none")
+    }
+
+    /// As `new`, with a helper: "none", "hp_gt" or "hp_rg".
+    #[wasm_bindgen(js_name = withHelper)]
+    pub fn with_helper(apartment: u32, task: &str, seed: u32, helper: &str) -> Result<RawGame, JsError> {
+        let kind = HelperKind::parse(helper)
+            .ok_or_else(|| JsError::new(&format!("unknown helper '{helper}': use none, hp_gt or hp_rg")))?;
         let t = TaskType::parse(task).ok_or_else(|| {
             JsError::new(&format!("unknown task '{task}': use setup_table, put_dishwasher, put_fridge, prepare_food or watch_tv"))
         })?;
         let apt = canonical::canonical(apartment).map_err(|e| JsError::new(&e))?;
         let ep = Episode::sample(&apt, Some(apartment), t, seed as u64).map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(RawGame { s: Session::new(ep) })
+        Ok(RawGame { s: Session::with_helper(ep, kind, seed as u64) })
+    }
+
+    /// Watch mode: the built-in planner plays the main agent (on) or the visitor does (off).
+    #[wasm_bindgen(js_name = setAutopilot)]
+    pub fn set_autopilot(&mut self, on: bool) {
+        let seed = self.s.state().step as u64 ^ 0xa070;
+        self.s.set_autopilot(on, seed);
     }
 
     /// Starts an episode from its JSON (as `episodeJson` writes it).

@@ -37,3 +37,14 @@ fn planner_trajectory_matches_the_native_golden_hash() {
     let (got, want) = rollout::run_trajectory();
     assert_eq!(got, want);
 }
+
+#[path = "golden/gpn_forward.rs"]
+mod gpn_forward;
+
+#[wasm_bindgen_test]
+fn gpn_forward_matches_native_within_1e5() {
+    let (got, want) = gpn_forward::run();
+    for (g, w) in got.iter().zip(&want) {
+        assert!((g - w).abs() < 1e-5, "{g} vs {w}");
+    }
+}

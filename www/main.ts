@@ -1,24 +1,36 @@
-// The nopa page: pick an episode (apartment, task, seed — kept in the URL so a link
-// reproduces it), click things on the floor plan to choose what "You" do, and watch the
-// steps play. The page talks to the Rust core only through the facade in ./nopa.
+// The nopa page: pick an episode (apartment, task, seed, helper — kept in the URL so a
+// link reproduces it), click things on the floor plan to choose what "You" do, or switch
+// to Watch mode and let the built-in planner play, and watch the steps play. The game
+// lives in a Web Worker (worker.ts, through worker-client.ts): the main thread only draws
+// the View that comes back with every reply, and never plans.
 import { ActionMenu } from "./controls";
-import { Game, apartments, initNopa, tasks, type Choice, type Entity, type StepRecord, type TaskId, type View } from "./nopa";
+import type { Choice, Entity, HelperId, HelperInfo, StepRecord, TaskId, View } from "./nopa";
+import type { Input, Meta, TickResult } from "./protocol";
 import { Plan, entityKey, entityOf, openWord, placeWords, roomOfFurniture } from "./render";
+import { NopaWorker, WorkerGame } from "./worker-client";
 
 declare global {
   interface Window {
     /** True once the first episode is drawn (for tests). */
     nopaReady?: boolean;
+    /** True once the worker answered from inside a WorkerGlobalScope (for tests). */
+    nopaWorker?: boolean;
+    /** The worker connection (for tests and `npm run bench:wasm`). */
+    nopaClient?: NopaWorker;
   }
 }
+
+/** "play": the visitor chooses the main agent's actions; "watch": the built-in planner does. */
+type Mode = "play" | "watch";
 
 interface Params {
   apartment: number;
   task: TaskId;
   seed: number;
+  helper: HelperId;
 }
 
-const DEFAULTS: Params = { apartment: 0, task: "setup_table", seed: 1 };
+const DEFAULTS: Params = { apartment: 0, task: "setup_table", seed: 1, helper: "none" };
 
 function byId<T extends HTMLElement>(id: string): T {
   const e = document.getElementById(id);
@@ -43,6 +55,14 @@ const ui = {
   youLast: byId<HTMLElement>("you-last"),
   helperHolds: byId<HTMLElement>("helper-holds"),
   helperLast: byId<HTMLElement>("helper-last"),
+  modePlay: byId<HTMLButtonElement>("mode-play"),
+  modeWatch: byId<HTMLButtonElement>("mode-watch"),
+  transport: byId<HTMLElement>("transport"),
+  watchPlay: byId<HTMLButtonElement>("watch-play"),
+  watchPause: byId<HTMLButtonElement>("watch-pause"),
+  watchStep: byId<HTMLButtonElement>("watch-step"),
+  youWho: byId<HTMLElement>("you-who"),
+  engine: byId<HTMLElement>("engine"),
   speed: byId<HTMLInputElement>("speed"),
   speedOut: byId<HTMLOutputElement>("speed-out"),
   stop: byId<HTMLButtonElement>("stop"),
@@ -60,15 +80,131 @@ const svg = document.getElementById("plan") as unknown as SVGSVGElement;
 const plan = new Plan(svg);
 const menu = new ActionMenu(byId<HTMLElement>("menu"), (c) => choose(c));
 
-let game: Game | null = null;
+let nw: NopaWorker | null = null;
+let game: WorkerGame | null = null;
 let view: View | null = null;
 let params: Params = { ...DEFAULTS };
+let mode: Mode = "play";
+/** Watch mode: the planner plays on by itself (Play pressed, not paused). */
+let running = false;
 let timer: ReturnType<typeof setTimeout> | null = null;
 let speed = 4;
 let successShown = false;
 let drawnWidth = 0;
 let taskIds: TaskId[] = [];
+let helperIds: HelperId[] = ["none"];
 let apartmentCount = 7;
+/** Bumped by every start(), so replies for an older episode are dropped. */
+let startToken = 0;
+/** Bumped by every click that opens a menu, so a slow options reply cannot open a stale menu. */
+let menuToken = 0;
+let episodeJson: Promise<string> | null = null;
+
+// ---- input queue ---------------------------------------------------------------------
+// At most one tick is in flight to the worker. What the visitor does meanwhile (choices,
+// Stop, mode switches, Step presses) waits here and goes with the next tick, in order:
+// nothing is lost, and the page redraws from the view that comes back.
+
+interface Queued {
+  input: Input;
+  /** The menu label of a choice, for "Can't …" messages. */
+  label?: string;
+}
+
+let queue: Queued[] = [];
+/** Steps asked for (a choice in Play mode, a Step press, the timer) and not yet sent. */
+let stepsWanted = 0;
+let inFlight = false;
+let sentAt = 0;
+
+/** Whether a choice waits in the queue and no Stop came after it. */
+function choicePending(): boolean {
+  for (let i = queue.length - 1; i >= 0; i--) {
+    const k = queue[i].input.kind;
+    if (k === "choose") return true;
+    if (k === "cancel") return false;
+  }
+  return false;
+}
+
+function submit(q: Queued | null, step: boolean): void {
+  if (q) queue.push(q);
+  if (step) stepsWanted += 1;
+  stopTimer();
+  pump();
+}
+
+/** Sends what is queued, or (if the world should play on) schedules the next step. */
+function pump(): void {
+  if (!game || inFlight) return;
+  if (queue.length || stepsWanted > 0) {
+    void exchange(game);
+    return;
+  }
+  if (playsOn()) schedule();
+}
+
+/** Whether steps should follow each other by themselves: a walk in Play mode, or Play pressed in Watch mode. */
+function playsOn(): boolean {
+  if (!view || view.finished || !view.busy) return false;
+  return mode === "play" ? !view.autopilot : running;
+}
+
+function schedule(): void {
+  if (timer !== null) return;
+  const delay = Math.max(0, 1000 / speed - (performance.now() - sentAt));
+  timer = setTimeout(() => {
+    timer = null;
+    if (playsOn() && stepsWanted === 0) stepsWanted = 1;
+    pump();
+  }, delay);
+}
+
+function stopTimer(): void {
+  if (timer !== null) clearTimeout(timer);
+  timer = null;
+}
+
+async function exchange(g: WorkerGame): Promise<void> {
+  const sent = queue.splice(0);
+  const step = stepsWanted > 0;
+  if (step) stepsWanted -= 1;
+  inFlight = true;
+  sentAt = performance.now();
+  let r: TickResult;
+  try {
+    r = await g.exchange(
+      sent.map((q) => q.input),
+      step,
+    );
+  } catch (e) {
+    if (g === game) {
+      setStatus(`Error: ${message(e)}`);
+      console.error(e);
+    }
+    return;
+  } finally {
+    inFlight = false;
+  }
+  if (g !== game) return pump();
+  let refused: string | null = null;
+  r.applied.forEach((res, i) => {
+    const q = sent[i];
+    if (!res.ok && q?.input.kind === "choose") refused = `Can't ${(q.label ?? "do that").toLowerCase()}: ${res.error}.`;
+  });
+  refresh(r.view);
+  if (refused) setStatus(refused);
+  else if (r.record) describeStep(r.record, r.view);
+  else if (sent.some((q) => q.input.kind === "cancel") && mode === "play") setStatus("Stopped. What next?");
+  if (r.view.finished) {
+    running = false;
+    stepsWanted = 0;
+  }
+  renderTransport();
+  pump();
+}
+
+// ---- helpers -------------------------------------------------------------------------
 
 function setStatus(text: string): void {
   if (ui.status.textContent !== text) ui.status.textContent = text;
@@ -92,18 +228,27 @@ function readParams(): Params {
     return Number.isSafeInteger(n) && n >= lo && n <= hi ? n : dflt;
   };
   const t = q.get("task");
+  const h = q.get("helper");
   return {
     apartment: int(q.get("apartment"), 0, apartmentCount - 1, DEFAULTS.apartment),
     task: t && (taskIds as string[]).includes(t) ? (t as TaskId) : DEFAULTS.task,
     seed: int(q.get("seed"), 0, 0xffffffff, DEFAULTS.seed),
+    helper: h && (helperIds as string[]).includes(h) ? (h as HelperId) : DEFAULTS.helper,
   };
 }
 
-function writeParams(p: Params): void {
+function readMode(): Mode {
+  return new URLSearchParams(location.search).get("mode") === "watch" ? "watch" : "play";
+}
+
+function writeUrl(): void {
+  const p = params;
   const u = new URL(location.href);
   u.searchParams.set("apartment", String(p.apartment));
   u.searchParams.set("task", p.task);
   u.searchParams.set("seed", String(p.seed));
+  u.searchParams.set("helper", p.helper);
+  u.searchParams.set("mode", mode);
   history.replaceState(null, "", u);
 }
 
@@ -113,6 +258,7 @@ function paramsFromForm(): Params {
     apartment: Number(ui.apartment.value),
     task: ui.task.value as TaskId,
     seed: Number.isFinite(seed) && seed >= 0 ? Math.min(seed, 0xffffffff) : DEFAULTS.seed,
+    helper: (helperIds as string[]).includes(ui.helper.value) ? (ui.helper.value as HelperId) : DEFAULTS.helper,
   };
 }
 
@@ -120,6 +266,7 @@ function showParams(p: Params): void {
   ui.apartment.value = String(p.apartment);
   ui.task.value = p.task;
   ui.seed.value = String(p.seed);
+  ui.helper.value = p.helper;
 }
 
 // ---- episode -----------------------------------------------------------------------
@@ -149,69 +296,60 @@ function chooseLayout(v: View): void {
   document.body.classList.toggle("wide", full >= 700 && sWide > sSide * 1.15);
 }
 
-function start(p: Params): void {
+/**
+ * Starts an episode in the worker (replacing the current one) and draws it. In Watch mode
+ * it starts paused, unless `run`.
+ */
+async function start(p: Params, { run = false } = {}): Promise<void> {
+  const token = ++startToken;
   stopTimer();
   menu.close(false);
   if (ui.success.open) ui.success.close();
   successShown = false;
   params = p;
   showParams(p);
-  writeParams(p);
-  let g: Game;
+  writeUrl();
+  // Anything queued was meant for the old episode; replies for it are dropped (game !== g).
+  queue = [];
+  stepsWanted = 0;
+  running = false;
+  game = null;
+  episodeJson = null;
+  renderTransport();
+  if (!nw) return;
+  let g: WorkerGame;
+  let v: View;
   try {
-    g = Game.create(p.apartment, p.task, p.seed);
+    g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper);
+    v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
   } catch (e) {
-    setStatus(`Could not start this episode: ${message(e)}`);
+    if (token === startToken) setStatus(`Could not start this episode: ${message(e)}`);
     return;
   }
-  game?.free();
+  if (token !== startToken) return;
   game = g;
-  view = g.view();
-  chooseLayout(view);
+  view = v;
+  episodeJson = g.episodeJson();
+  episodeJson.catch(() => undefined);
+  chooseLayout(v);
   const size = planSize();
   drawnWidth = size.width;
-  plan.draw(view, size);
-  renderPanel(view);
-  setStatus("Your turn: click a room, a piece of furniture or an object.");
+  plan.draw(v, size);
+  renderPanel(v);
+  renderTransport();
+  if (mode === "watch") {
+    setStatus("Watch mode: press Play to let the planner play, or Step for one step.");
+    if (run) play();
+  } else {
+    setStatus("Your turn: click a room, a piece of furniture or an object.");
+  }
 }
 
-function stopTimer(): void {
-  if (timer !== null) clearTimeout(timer);
-  timer = null;
-}
-
-function schedule(): void {
-  if (timer === null && game?.busy) timer = setTimeout(tickOnce, 1000 / speed);
-}
-
-/** Plays one step (if anything is queued) and redraws. */
-function tickOnce(): void {
-  timer = null;
-  if (!game) return;
+function refresh(v: View): void {
+  view = v;
   const focusKey = focusedKey();
-  let rec: StepRecord | null;
-  try {
-    rec = game.tick();
-  } catch (e) {
-    setStatus(`Error: ${message(e)}`);
-    console.error(e);
-    return;
-  }
-  refresh(focusKey);
-  if (rec && view) describeStep(rec, view);
-  if (game.busy && !view?.finished) schedule();
-}
-
-function refresh(focusKey: string | null): void {
-  if (!game) return;
-  view = game.view();
-  if (view.finished && view.busy) {
-    // Out of steps (or done) in the middle of a walk: nothing more will play.
-    game.cancel();
-    view = game.view();
-  }
-  plan.update(view);
-  renderPanel(view);
+  plan.update(v);
+  renderPanel(v);
   restoreFocus(focusKey);
 }
 
@@ -222,6 +360,9 @@ function describeStep(rec: StepRecord, v: View): void {
     setStatus(`Task complete in ${v.step} steps.`);
   } else if (v.finished) {
     setStatus(`Out of steps: ${v.max_steps} steps are up.`);
+  } else if (v.autopilot) {
+    const what = capital(last?.text ?? "wait");
+    setStatus("Err" in out ? `Planner: ${what} — failed: ${last?.why ?? out.Err.reason}.` : `Planner: ${what}.`);
   } else if ("Err" in out) {
     setStatus(`Could not ${last?.text ?? "do that"}: ${last?.why ?? out.Err.reason}.`);
   } else if (out.Ok === "arrived") {
@@ -233,15 +374,86 @@ function describeStep(rec: StepRecord, v: View): void {
 
 function choose(c: Choice): void {
   if (!game) return;
-  try {
-    game.choose(c.action);
-  } catch (e) {
-    setStatus(`Can't ${c.label.toLowerCase()}: ${message(e)}.`);
+  if (mode === "watch") {
+    setStatus("Watch mode is on: switch to Play to choose what you do.");
     return;
   }
-  setStatus(`${c.label}…`);
+  setStatus(inFlight ? `${c.label} (queued)…` : `${c.label}…`);
+  submit({ input: { kind: "choose", action: c.action }, label: c.label }, true);
+  // A walk can be stopped before its first step has come back (the Stop goes with the next tick).
+  ui.stop.disabled = false;
+}
+
+/** Play mode: cancels the walk in progress (or the choice still on its way to the worker). */
+function stop(): void {
+  if (!game || mode === "watch") return;
+  submit({ input: { kind: "cancel" } }, false);
+}
+
+// ---- modes ---------------------------------------------------------------------------
+
+/** Switches between Play (the visitor) and Watch (the planner plays the main agent); the episode goes on. */
+function setMode(m: Mode): void {
+  if (m === mode) return;
+  mode = m;
+  running = false;
+  stepsWanted = 0;
   stopTimer();
-  tickOnce();
+  writeUrl();
+  menu.close(false);
+  renderMode();
+  if (!game) return;
+  submit({ input: { kind: "autopilot", on: m === "watch" } }, false);
+  if (view?.finished) return;
+  setStatus(
+    m === "watch"
+      ? "Watch mode: press Play to let the planner play, or Step for one step."
+      : "Your turn: click a room, a piece of furniture or an object.",
+  );
+}
+
+/** Watch mode: the planner plays on, one step per tick at the chosen speed. */
+function play(): void {
+  if (mode !== "watch" || !game || view?.finished) return;
+  running = true;
+  renderTransport();
+  setStatus("The planner is playing…");
+  submit(null, true);
+}
+
+function pause(): void {
+  if (!running) return;
+  running = false;
+  stopTimer();
+  renderTransport();
+  if (!view?.finished) setStatus("Paused. Play goes on, Step plays one step.");
+}
+
+function stepOnce(): void {
+  if (mode !== "watch" || !game || view?.finished) return;
+  running = false;
+  renderTransport();
+  submit(null, true);
+}
+
+function renderMode(): void {
+  const watch = mode === "watch";
+  ui.modePlay.setAttribute("aria-pressed", String(!watch));
+  ui.modeWatch.setAttribute("aria-pressed", String(watch));
+  ui.transport.hidden = !watch;
+  ui.stop.hidden = watch;
+  document.body.classList.toggle("watching", watch);
+  ui.youWho.textContent = watch ? "the main agent: the planner plays it (watch mode)" : "the main agent: you choose its actions";
+  ui.playAgain.textContent = watch ? "Watch again" : "Play again";
+  renderTransport();
+}
+
+function renderTransport(): void {
+  const over = !game || !!view?.finished;
+  ui.watchPlay.disabled = over || running;
+  ui.watchPause.disabled = !running;
+  ui.watchStep.disabled = over;
+  ui.transport.dataset.running = String(running);
 }
 
 // ---- focus -------------------------------------------------------------------------
@@ -269,8 +481,10 @@ function restoreFocus(key: string | null): void {
 
 // ---- menu --------------------------------------------------------------------------
 
-function openMenu(entity: Entity, anchor: DOMRect): void {
-  if (!game || !view) return;
+async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
+  const g = game;
+  if (!g || !view) return;
+  const token = ++menuToken;
   const v = view;
   const key = entityKey(entity);
   let title = "";
@@ -303,17 +517,27 @@ function openMenu(entity: Entity, anchor: DOMRect): void {
     }
   }
   let choices: Choice[] = [];
-  if (v.finished) {
+  let extra: { label: string; run: () => void }[] = [];
+  if (mode === "watch") {
+    empty = "Watch mode is on: the planner plays You. Switch to Play mode to take over.";
+    extra = [{ label: "Switch to Play mode", run: () => setMode("play") }];
+  } else if (v.finished) {
     empty = v.success ? "The task is done." : "The episode is over (out of steps).";
   } else {
     try {
-      choices = game.options(entity);
+      choices = await g.options(entity);
     } catch (e) {
-      setStatus(`Error: ${message(e)}`);
+      if (g === game) setStatus(`Error: ${message(e)}`);
       return;
     }
+    // Another click, a new episode or a mode switch came first: this menu is stale.
+    if (token !== menuToken || g !== game || mode !== "play") return;
+    if (view?.finished) {
+      choices = [];
+      empty = view.success ? "The task is done." : "The episode is over (out of steps).";
+    }
+    if (!ui.stop.disabled) extra = [{ label: "Stop walking", run: () => stop() }];
   }
-  const extra = game.busy ? [{ label: "Stop walking", run: () => stop() }] : [];
   menu.open({
     title,
     detail,
@@ -323,14 +547,6 @@ function openMenu(entity: Entity, anchor: DOMRect): void {
     anchor,
     restoreFocus: () => findEntity(key)?.focus({ preventScroll: true }),
   });
-}
-
-function stop(): void {
-  if (!game?.busy) return;
-  game.cancel();
-  stopTimer();
-  refresh(focusedKey());
-  setStatus("Stopped. What next?");
 }
 
 // ---- side panel --------------------------------------------------------------------
@@ -374,15 +590,17 @@ function renderPanel(v: View): void {
   renderHands(ui.helperHolds, v, helper?.hands ?? [null, null], false);
   renderLast(ui.youLast, me?.last ?? null);
   renderLast(ui.helperLast, helper?.last ?? null);
-  ui.stop.disabled = !v.busy;
+  // A choice still waiting in the queue (sent with the next tick) can be stopped too: an
+  // older reply that comes back meanwhile must not disable Stop under it.
+  ui.stop.disabled = v.autopilot || !(v.busy || choicePending());
   ui.hash.textContent = v.hash;
-  if (v.finished && !v.success) {
-    ui.failure.hidden = false;
-  } else {
-    ui.failure.hidden = true;
-  }
+  svg.dataset.helper = v.helper;
+  svg.dataset.autopilot = String(v.autopilot);
+  svg.dataset.busy = String(v.busy);
+  ui.failure.hidden = !(v.finished && !v.success);
   if (v.success && !successShown) {
     successShown = true;
+    running = false;
     ui.successSteps.textContent = `${v.step} step${v.step === 1 ? "" : "s"}`;
     menu.close(false);
     ui.success.showModal();
@@ -438,14 +656,14 @@ function wire(): void {
     if (!hit) return;
     const isEnt = hit.el.classList.contains("ent");
     const anchor = isEnt ? hit.el.getBoundingClientRect() : new DOMRect(e.clientX, e.clientY, 0, 0);
-    openMenu(hit.entity, anchor);
+    void openMenu(hit.entity, anchor);
   });
   svg.addEventListener("keydown", (e) => {
     if (e.key !== "Enter" && e.key !== " ") return;
     const hit = entityOf(e.target as Element);
     if (!hit) return;
     e.preventDefault();
-    openMenu(hit.entity, hit.el.getBoundingClientRect());
+    void openMenu(hit.entity, hit.el.getBoundingClientRect());
   });
   // Hovering or focusing a label (or chip) highlights its piece of furniture on the plan.
   const highlight = (e: Event) => {
@@ -464,15 +682,17 @@ function wire(): void {
   svg.addEventListener("focusout", () => plan.highlight(null));
   ui.youHolds.addEventListener("click", (e) => {
     const hit = entityOf(e.target as Element);
-    if (hit) openMenu(hit.entity, hit.el.getBoundingClientRect());
+    if (hit) void openMenu(hit.entity, hit.el.getBoundingClientRect());
   });
+  const restart = () => void start(paramsFromForm());
   ui.form.addEventListener("submit", (e) => {
     e.preventDefault();
-    start(paramsFromForm());
+    restart();
   });
-  ui.apartment.addEventListener("change", () => start(paramsFromForm()));
-  ui.task.addEventListener("change", () => start(paramsFromForm()));
-  ui.seed.addEventListener("change", () => start(paramsFromForm()));
+  ui.apartment.addEventListener("change", restart);
+  ui.task.addEventListener("change", restart);
+  ui.seed.addEventListener("change", restart);
+  ui.helper.addEventListener("change", restart);
   const setSpeed = () => {
     speed = Math.max(1, Math.min(20, Number(ui.speed.value) || 4));
     ui.speedOut.textContent = `${speed} step${speed === 1 ? "" : "s"}/s`;
@@ -481,13 +701,27 @@ function wire(): void {
   ui.speed.addEventListener("input", setSpeed);
   setSpeed();
   ui.stop.addEventListener("click", () => stop());
-  ui.playAgain.addEventListener("click", () => start(params));
-  ui.nextSeed.addEventListener("click", () => start({ ...params, seed: (params.seed + 1) >>> 0 }));
+  ui.modePlay.addEventListener("click", () => setMode("play"));
+  ui.modeWatch.addEventListener("click", () => setMode("watch"));
+  ui.watchPlay.addEventListener("click", () => play());
+  ui.watchPause.addEventListener("click", () => pause());
+  ui.watchStep.addEventListener("click", () => stepOnce());
+  ui.playAgain.addEventListener("click", () => void start(params, { run: mode === "watch" }));
+  ui.nextSeed.addEventListener("click", () => void start({ ...params, seed: (params.seed + 1) >>> 0 }, { run: mode === "watch" }));
   ui.successClose.addEventListener("click", () => ui.success.close());
-  document.querySelectorAll<HTMLButtonElement>("[data-action=restart]").forEach((b) => b.addEventListener("click", () => start(params)));
-  ui.download.addEventListener("click", () => {
-    if (!game) return;
-    const blob = new Blob([game.episodeJson()], { type: "application/json" });
+  document
+    .querySelectorAll<HTMLButtonElement>("[data-action=restart]")
+    .forEach((b) => b.addEventListener("click", () => void start(params)));
+  ui.download.addEventListener("click", async () => {
+    if (!episodeJson) return;
+    let json: string;
+    try {
+      json = await episodeJson;
+    } catch (e) {
+      setStatus(`Could not download the episode: ${message(e)}`);
+      return;
+    }
+    const blob = new Blob([json], { type: "application/json" });
     const a = document.createElement("a");
     a.href = URL.createObjectURL(blob);
     a.download = `nopa-apartment${params.apartment}-${params.task}-seed${params.seed}.json`;
@@ -512,23 +746,32 @@ function wire(): void {
   });
 }
 
-function fillSelectors(): void {
-  const apts = apartments();
+function fillSelectors(meta: Meta): void {
+  const apts = meta.apartments;
   apartmentCount = apts.length;
   ui.apartment.replaceChildren(
     ...apts.map((a) => new Option(`${a.id} (${a.split === "test" ? "test" : "train"})`, String(a.id))),
   );
-  const ts = tasks();
-  taskIds = ts.map((t) => t.id);
-  ui.task.replaceChildren(...ts.map((t) => new Option(t.title, t.id)));
+  taskIds = meta.tasks.map((t) => t.id);
+  ui.task.replaceChildren(...meta.tasks.map((t) => new Option(t.title, t.id)));
+  const hs: HelperInfo[] = meta.helpers;
+  helperIds = hs.map((h) => h.id);
+  ui.helper.replaceChildren(...hs.map((h) => new Option(h.title, h.id)));
 }
 
 async function main(): Promise<void> {
   setStatus("Loading…");
-  await initNopa();
-  fillSelectors();
+  nw = NopaWorker.start();
+  window.nopaClient = nw;
+  const info = await nw.ready;
+  window.nopaWorker = info.inWorker;
+  document.body.dataset.engine = info.inWorker ? "worker" : "other";
+  ui.engine.textContent = info.inWorker ? "the game runs in a Web Worker" : "the game runs off the page";
+  fillSelectors(await nw.meta());
   wire();
-  start(readParams());
+  mode = readMode();
+  renderMode();
+  await start(readParams());
   window.nopaReady = true;
   document.body.classList.add("ready");
 }

@@ -7,13 +7,17 @@
  *
  * ```ts
  * await initNopa();
- * const game = Game.create(0, "setup_table", 1);
+ * const game = Game.create(0, "setup_table", 1, "hp_gt");
  * const v = game.view();
  * const choices = game.options({ kind: "furniture", id: 3 });
  * game.choose(choices[0].action);
  * while (game.busy) game.tick();
  * game.free();
  * ```
+ *
+ * Planning (the helper's, and the main agent's in watch mode) can take tens of
+ * milliseconds a step, so the page runs this module in a Web Worker (`worker.ts`) and
+ * talks to it through `worker-client.ts`; nothing here depends on the DOM.
  *
  * Coordinates are metres; a rect is `[x0, y0, x1, y1]` and y grows downwards on screen.
  *
@@ -178,8 +182,15 @@ export interface View {
   success: boolean;
   /** Success, or the step limit was reached. */
   finished: boolean;
-  /** Whether a chosen action (e.g. a walk) is still being carried out. */
+  /**
+   * Whether ticking would play a step: a chosen action (e.g. a walk) is still being
+   * carried out, or (in watch mode) the episode is not over yet.
+   */
   busy: boolean;
+  /** The helper policy of this episode. */
+  helper: HelperId;
+  /** Watch mode: the built-in planner plays the main agent (see {@link Game.setAutopilot}). */
+  autopilot: boolean;
   hash: string;
   task: TaskId;
   task_title: string;
@@ -206,6 +217,28 @@ export interface ApartmentInfo {
 export interface TaskInfo {
   id: TaskId;
   title: string;
+}
+
+/**
+ * The helper policies: `"none"` stands still; `"hp_gt"` plans with the true goal (the
+ * oracle of the paper); `"hp_rg"` plans for a random goal. During the first 2 steps of
+ * an episode the helper waits (the original's warm-up).
+ */
+export type HelperId = "none" | "hp_gt" | "hp_rg";
+
+/** A helper policy and its title ("HP_GT (oracle: knows the goal)"). */
+export interface HelperInfo {
+  id: HelperId;
+  title: string;
+}
+
+/**
+ * Planner latency samples, microseconds per planner call, one per sampled state
+ * (`main_us`: the main agent's planner; `helper_us`: the helper's, with fewer simulations).
+ */
+export interface PlannerSamples {
+  main_us: number[];
+  helper_us: number[];
 }
 
 let ready: Promise<void> | null = null;
@@ -240,6 +273,20 @@ export function tasks(): TaskInfo[] {
   return call(() => raw.rawTasks() as TaskInfo[]);
 }
 
+/** The helper policies, in menu order (none first). */
+export function helpers(): HelperInfo[] {
+  return call(() => raw.rawHelpers() as HelperInfo[]);
+}
+
+/**
+ * Times the planners in this wasm instance over states of the first `episodes` test
+ * episodes (each sample averages a few calls). Slow (seconds to minutes): run it in a
+ * worker. For benchmarks only; never assert on the figures.
+ */
+export function benchPlanner(episodes: number): PlannerSamples {
+  return call(() => raw.rawBenchPlanner(Math.max(0, Math.trunc(episodes)) >>> 0) as PlannerSamples);
+}
+
 /** Turns anything thrown by the raw layer into an `Error` with a readable message. */
 function asError(e: unknown): Error {
   if (e instanceof Error) return e;
@@ -257,7 +304,9 @@ function call<T>(f: () => T): T {
 /**
  * One interactive episode. The visitor chooses the main agent's actions; a walk goes on
  * by itself, one step per {@link Game.tick}, until it arrives; the world waits (no steps)
- * while nothing is queued. Call {@link Game.free} when done with it.
+ * while nothing is queued. The helper (if any) acts in every step that is played. In watch
+ * mode ({@link Game.setAutopilot}) the built-in planner plays the main agent instead, and
+ * every tick plays a step until the episode ends. Call {@link Game.free} when done with it.
  */
 export class Game {
   private g: raw.RawGame | null;
@@ -277,10 +326,12 @@ export class Game {
    * @param apartment canonical apartment id (0–6)
    * @param task task type
    * @param seed episode seed (u32): same apartment, task and seed give the same episode
-   * @throws Error if the apartment or task is unknown or no episode could be sampled
+   *   (and, with the same helper, the same helper behaviour)
+   * @param helper helper policy, see {@link HelperId}; default `"none"`
+   * @throws Error if the apartment, task or helper is unknown or no episode could be sampled
    */
-  static create(apartment: number, task: TaskId | string, seed: number): Game {
-    return call(() => new Game(new raw.RawGame(apartment, task, seed >>> 0)));
+  static create(apartment: number, task: TaskId | string, seed: number, helper: HelperId | string = "none"): Game {
+    return call(() => new Game(raw.RawGame.withHelper(apartment, task, seed >>> 0, helper)));
   }
 
   /**
@@ -309,6 +360,15 @@ export class Game {
    */
   choose(a: Action): void {
     call(() => this.raw.choose(a));
+  }
+
+  /**
+   * Watch mode on or off. On: the built-in planner plays the main agent, {@link Game.busy}
+   * stays true until the episode ends and each {@link Game.tick} plays one step. Off: the
+   * visitor has control again (nothing queued). Either way a queued action is dropped.
+   */
+  setAutopilot(on: boolean): void {
+    this.raw.setAutopilot(on);
   }
 
   /** Cancels the queued action (e.g. stops a walk). */

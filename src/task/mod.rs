@@ -7,5 +7,5 @@ pub mod tasks;
 
 pub use episode::{check_achievable, Episode, EpisodeError, EpisodeSpec};
 pub use goal::{describe, ClassGoal, Goal, GoalPred, Rel};
-pub use predicates::{counts, pred_index, pred_name, Counts, N_PRED};
+pub use predicates::{counts, pred_index, pred_name, pred_pair, room_pred_index, Counts, N_PRED};
 pub use tasks::{enumerate, sample, TaskType};

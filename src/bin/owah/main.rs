@@ -9,6 +9,9 @@ fn main() -> std::process::ExitCode {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
+mod gpncli;
+
+#[cfg(not(target_arch = "wasm32"))]
 mod cli {
     use clap::{Parser, Subcommand};
     use nopa::task::{enumerate, Episode, TaskType};
@@ -75,6 +78,51 @@ mod cli {
             helper_speed: f64,
             /// Directory for results.md and results.json.
             #[arg(long)]
+            out: std::path::PathBuf,
+        },
+        /// Generate GPN training data: main-agent-alone episodes on training apartments.
+        GenData {
+            #[arg(long, default_value_t = 6000)]
+            episodes: u64,
+            #[arg(long)]
+            out: std::path::PathBuf,
+        },
+        /// Train the GPN (large on all episodes, small GPN-S on the first 300).
+        TrainGpn {
+            #[arg(long)]
+            data: std::path::PathBuf,
+            /// Output weights; GPN-S goes next to it with `-s` before the extension.
+            #[arg(long)]
+            out: std::path::PathBuf,
+            /// paper (d 100, h 128) or compact (d 16, h 16).
+            #[arg(long, default_value = "paper")]
+            arch: String,
+            #[arg(long, default_value_t = 10)]
+            epochs: usize,
+            #[arg(long, default_value_t = 0)]
+            seed: u64,
+            /// Time budget per model, seconds.
+            #[arg(long, default_value_t = 420.0)]
+            max_seconds: f64,
+            /// Training samples per epoch (random, without replacement).
+            #[arg(long, default_value_t = 30_000)]
+            samples_per_epoch: usize,
+            /// Save f32 instead of f16.
+            #[arg(long)]
+            f32: bool,
+            /// Train only the large model.
+            #[arg(long)]
+            no_small: bool,
+        },
+        /// Goal-inference precision/recall/F1 over normalized time on the test set.
+        GpnEval {
+            /// name=weights.safetensors pairs, comma-separated (e.g. gpn=a.st,gpn_s=b.st).
+            #[arg(long, default_value = "gpn=assets/gpn.safetensors,gpn_s=assets/gpn-s.safetensors")]
+            models: String,
+            #[arg(long, default_value_t = 20)]
+            k: usize,
+            /// Where to write the SVG plot and the JSON table.
+            #[arg(long, default_value = "docs")]
             out: std::path::PathBuf,
         },
         /// Rebuild the test-set list (data/test_set.json) and print it.
@@ -208,6 +256,11 @@ mod cli {
                 println!("{md}");
                 ExitCode::SUCCESS
             }
+            Cmd::GenData { episodes, out } => super::gpncli::gen_data(episodes, &out),
+            Cmd::TrainGpn { data, out, arch, epochs, seed, max_seconds, samples_per_epoch, f32, no_small } => {
+                super::gpncli::train_gpn(&data, &out, &arch, epochs, seed, max_seconds, samples_per_epoch, !f32, !no_small)
+            }
+            Cmd::GpnEval { models, k, out } => super::gpncli::gpn_eval(&models, k, &out),
             Cmd::TestSet => {
                 println!("{}", serde_json::to_string_pretty(&nopa::eval::testset::build()).unwrap_or_default());
                 ExitCode::SUCCESS

@@ -1,0 +1,112 @@
+/**
+ * The message protocol between the page (`worker-client.ts`) and the Web Worker that owns
+ * the wasm game (`worker.ts`): types, and one guard ({@link isHello}).
+ *
+ * - Once its wasm module is instantiated the worker posts one {@link Hello}
+ *   (`{ready: true, inWorker}`), or `{ready: false, error}` if loading failed.
+ * - Then the page sends {@link Request}s `{id, op, game?, args}`; the worker answers each
+ *   with exactly one {@link Response} `{id, ok: true, result}` or `{id, ok: false, error}`,
+ *   in the order the requests came (the worker handles one message at a time).
+ * - The worker holds one game at a time. `create` replaces (and frees) the previous one
+ *   and returns a new game number; every game request carries the number of the game it
+ *   is meant for (`game`), so requests for a replaced game fail instead of acting on the
+ *   new one.
+ * - Every state-changing request (`create`, `choose`, `cancel`, `autopilot`, `tick`)
+ *   answers with the fresh {@link View}, so the page redraws from the reply alone.
+ *
+ * @module
+ */
+import type { Action, ApartmentInfo, Choice, Entity, HelperId, HelperInfo, PlannerSamples, StepRecord, TaskInfo, View } from "./nopa";
+
+/** Static lists for the selectors. */
+export interface Meta {
+  apartments: ApartmentInfo[];
+  tasks: TaskInfo[];
+  helpers: HelperInfo[];
+}
+
+/** The reply to `create`: the new game's number and its first view. */
+export interface Created {
+  game: number;
+  view: View;
+}
+
+/**
+ * One input of the visitor's, applied by `tick` in order before the step: choose an action
+ * for the main agent, cancel the queued one (stop walking), or switch watch mode.
+ */
+export type Input = { kind: "choose"; action: Action } | { kind: "cancel" } | { kind: "autopilot"; on: boolean };
+
+/** How one {@link Input} went: `choose` fails with the reason when the action cannot be done now. */
+export type InputResult = { ok: true } | { ok: false; error: string };
+
+/** Arguments of `tick`: inputs to apply first, then whether to play a step (if anything is queued). */
+export interface TickArgs {
+  inputs: Input[];
+  /** Play one step after applying the inputs (it is played only if the game is busy). */
+  step: boolean;
+}
+
+/** The reply to `tick`. */
+export interface TickResult {
+  /** One per input, in order. */
+  applied: InputResult[];
+  /** The step played, or `null` if none was (not asked, or nothing queued, or the episode is over). */
+  record: StepRecord | null;
+  view: View;
+}
+
+/** What the worker can tell about where it runs (for tests and the status line). */
+export interface Diag {
+  /** `self instanceof WorkerGlobalScope`. */
+  inWorker: boolean;
+  /** URLs the worker fetched (its own `performance` resource timeline): includes `nopa_bg.wasm`. */
+  resources: { name: string; initiatorType: string }[];
+}
+
+/**
+ * Every operation: its arguments (a tuple) and its result. Game operations need the game
+ * number from {@link Created}; `meta`, `bench` and `diag` need none.
+ */
+export interface Ops {
+  meta: { args: []; result: Meta };
+  create: { args: [apartment: number, task: string, seed: number, helper: HelperId]; result: Created };
+  view: { args: []; result: View };
+  options: { args: [entity: Entity]; result: Choice[] };
+  choose: { args: [action: Action]; result: View };
+  cancel: { args: []; result: View };
+  autopilot: { args: [on: boolean]; result: View };
+  tick: { args: [tick: TickArgs]; result: TickResult };
+  episode: { args: []; result: string };
+  free: { args: []; result: null };
+  bench: { args: [episodes: number]; result: PlannerSamples };
+  diag: { args: []; result: Diag };
+}
+
+/** An operation name. */
+export type Op = keyof Ops;
+
+/** A request from the page. `id` is unique per page and echoed in the response. */
+export interface Request<K extends Op = Op> {
+  id: number;
+  op: K;
+  /** The game number, for the operations on a game (all but `meta`, `create`, `bench`, `diag`). */
+  game?: number;
+  args: Ops[K]["args"];
+}
+
+/** The worker's answer to the request with the same `id`. */
+export type Response<K extends Op = Op> =
+  | { id: number; ok: true; result: Ops[K]["result"] }
+  | { id: number; ok: false; error: string };
+
+/** The worker's first message, once the wasm module is loaded (or failed to load). */
+export type Hello = { ready: true; inWorker: boolean } | { ready: false; error: string };
+
+/** Anything the worker posts. */
+export type WorkerMessage = Hello | Response;
+
+/** True for the worker's {@link Hello} (it has `ready` and no `id`). */
+export function isHello(m: WorkerMessage): m is Hello {
+  return "ready" in m && !("id" in m);
+}

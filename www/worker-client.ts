@@ -1,0 +1,239 @@
+/**
+ * The page's side of the worker protocol (`protocol.ts`): {@link NopaWorker} starts the
+ * module worker and matches responses to requests; {@link WorkerGame} is an async proxy
+ * with the methods of the facade's `Game`, each returning a Promise. The wasm module is
+ * loaded only in the worker: this file imports nothing but types from `./nopa`.
+ *
+ * ```ts
+ * const nw = NopaWorker.start();
+ * const { inWorker } = await nw.ready;
+ * const game = await WorkerGame.create(nw, 0, "setup_table", 1, "hp_gt");
+ * await game.choose(choices[0].action);
+ * const { record, view } = await game.exchange([], true); // or: await game.tick()
+ * ```
+ *
+ * @module
+ */
+import type { Action, Choice, Entity, HelperId, PlannerSamples, StepRecord, TaskId, View } from "./nopa";
+import {
+  isHello,
+  type Diag,
+  type Input,
+  type Meta,
+  type Op,
+  type Ops,
+  type Request,
+  type TickResult,
+  type WorkerMessage,
+} from "./protocol";
+
+interface Pending {
+  resolve: (v: unknown) => void;
+  reject: (e: Error) => void;
+}
+
+/** A running nopa worker: one wasm instance, one game at a time. */
+export class NopaWorker {
+  private readonly w: Worker;
+  private nextId = 1;
+  private readonly pending = new Map<number, Pending>();
+  private dead: Error | null = null;
+  /** Resolves with what the worker reported once its wasm module is loaded; rejects if it failed to load. */
+  readonly ready: Promise<{ inWorker: boolean }>;
+
+  private constructor(w: Worker) {
+    this.w = w;
+    let ok!: (v: { inWorker: boolean }) => void;
+    let fail!: (e: Error) => void;
+    this.ready = new Promise((res, rej) => {
+      ok = res;
+      fail = rej;
+    });
+    // Callers that only await requests should not see an unhandled rejection of `ready`.
+    this.ready.catch(() => undefined);
+    w.addEventListener("message", (e: MessageEvent<WorkerMessage>) => {
+      const m = e.data;
+      if (isHello(m)) {
+        if (m.ready) ok({ inWorker: m.inWorker });
+        else fail(new Error(`nopa did not load in the worker: ${m.error}`));
+        return;
+      }
+      const p = this.pending.get(m.id);
+      if (!p) return;
+      this.pending.delete(m.id);
+      if (m.ok) p.resolve(m.result);
+      else p.reject(new Error(m.error));
+    });
+    const die = (why: string) => {
+      this.dead = new Error(why);
+      fail(this.dead);
+      for (const p of this.pending.values()) p.reject(this.dead);
+      this.pending.clear();
+    };
+    w.addEventListener("error", (e: ErrorEvent) => {
+      e.preventDefault();
+      die(`the nopa worker failed: ${e.message || "could not start it"}`);
+    });
+    w.addEventListener("messageerror", () => die("the nopa worker sent a message that could not be read"));
+  }
+
+  /**
+   * Starts the module worker.
+   *
+   * @param url where the bundled worker is; defaults to `worker.js` next to this script
+   */
+  static start(url?: string | URL): NopaWorker {
+    const u = url ?? new URL("./worker.js", import.meta.url);
+    return new NopaWorker(new Worker(u, { type: "module", name: "nopa" }));
+  }
+
+  /**
+   * Sends one request; resolves with its result or rejects with the worker's error.
+   * Requests are answered in the order they were sent.
+   *
+   * @param game the game number, for operations on a game
+   */
+  call<K extends Op>(op: K, args: Ops[K]["args"], game?: number): Promise<Ops[K]["result"]> {
+    if (this.dead) return Promise.reject(this.dead);
+    const id = this.nextId++;
+    const req: Request<K> = game === undefined ? { id, op, args } : { id, op, game, args };
+    return new Promise<Ops[K]["result"]>((resolve, reject) => {
+      this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject });
+      this.w.postMessage(req);
+    });
+  }
+
+  /** The apartments, tasks and helpers, for the selectors. */
+  meta(): Promise<Meta> {
+    return this.call("meta", []);
+  }
+
+  /** Planner latency samples measured in the worker (slow; for `npm run bench:wasm`). */
+  benchPlanner(episodes: number): Promise<PlannerSamples> {
+    return this.call("bench", [episodes]);
+  }
+
+  /** Where the worker runs and what it fetched (for tests). */
+  diag(): Promise<Diag> {
+    return this.call("diag", []);
+  }
+
+  /** Stops the worker; pending and later requests reject. */
+  terminate(): void {
+    this.w.terminate();
+    const err = new Error("the nopa worker was stopped");
+    this.dead = err;
+    for (const p of this.pending.values()) p.reject(err);
+    this.pending.clear();
+  }
+}
+
+/**
+ * One episode living in the worker: the methods of the facade's `Game`, returning
+ * Promises. The worker holds one game at a time, so creating another one makes this one
+ * unusable (its calls reject). State-changing calls resolve with the fresh {@link View},
+ * which is also kept in {@link WorkerGame.lastView}.
+ */
+export class WorkerGame {
+  private readonly nw: NopaWorker;
+  /** The game number in the worker. */
+  readonly game: number;
+  private v: View;
+
+  private constructor(nw: NopaWorker, game: number, view: View) {
+    this.nw = nw;
+    this.game = game;
+    this.v = view;
+  }
+
+  /**
+   * Samples an episode in the worker and starts it (replacing the worker's previous game).
+   *
+   * @param helper helper policy; default `"none"`
+   * @throws Error (rejects) if the apartment, task or helper is unknown or no episode could be sampled
+   */
+  static async create(
+    nw: NopaWorker,
+    apartment: number,
+    task: TaskId | string,
+    seed: number,
+    helper: HelperId = "none",
+  ): Promise<WorkerGame> {
+    const r = await nw.call("create", [apartment, task, seed >>> 0, helper]);
+    return new WorkerGame(nw, r.game, r.view);
+  }
+
+  private call<K extends Op>(op: K, args: Ops[K]["args"]): Promise<Ops[K]["result"]> {
+    return this.nw.call(op, args, this.game);
+  }
+
+  private keep<T extends View>(v: T): T {
+    this.v = v;
+    return v;
+  }
+
+  /** The view of the last reply (no round trip). */
+  get lastView(): View {
+    return this.v;
+  }
+
+  /** Whether ticking would play a step, as of the last reply (no round trip). */
+  get busy(): boolean {
+    return this.v.busy;
+  }
+
+  /** Everything to draw, now. */
+  async view(): Promise<View> {
+    return this.keep(await this.call("view", []));
+  }
+
+  /** The actions that make sense for the main agent at `entity` right now. */
+  options(entity: Entity): Promise<Choice[]> {
+    return this.call("options", [entity]);
+  }
+
+  /** Queues an action for the main agent; rejects with the reason if it cannot be done now. */
+  async choose(a: Action): Promise<View> {
+    return this.keep(await this.call("choose", [a]));
+  }
+
+  /** Cancels the queued action (e.g. stops a walk). */
+  async cancel(): Promise<View> {
+    return this.keep(await this.call("cancel", []));
+  }
+
+  /** Watch mode on or off (the built-in planner plays the main agent). */
+  async setAutopilot(on: boolean): Promise<View> {
+    return this.keep(await this.call("autopilot", [on]));
+  }
+
+  /** Plays one step if anything is queued; resolves with its record, or `null` if the world waited. */
+  async tick(): Promise<StepRecord | null> {
+    return (await this.exchange([], true)).record;
+  }
+
+  /**
+   * Applies `inputs` in order, then (if `step`) plays one step, in one round trip: how the
+   * page sends what the visitor did while the previous step was being computed.
+   */
+  async exchange(inputs: Input[], step: boolean): Promise<TickResult> {
+    const r = await this.call("tick", [{ inputs, step }]);
+    this.keep(r.view);
+    return r;
+  }
+
+  /** Hex hash of the current world state. */
+  async hash(): Promise<string> {
+    return (await this.view()).hash;
+  }
+
+  /** The episode as JSON, to replay it. */
+  episodeJson(): Promise<string> {
+    return this.call("episode", []);
+  }
+
+  /** Releases the game in the worker (a no-op if it was already replaced). */
+  async free(): Promise<void> {
+    await this.call("free", []);
+  }
+}

@@ -1,0 +1,146 @@
+/**
+ * The module Web Worker that owns the wasm game: the page's main thread never plans. It
+ * loads the wasm module, posts a {@link Hello} (`{ready: true, inWorker}`), then answers
+ * each {@link Request} with one {@link Response}, one message at a time, in order (see
+ * `protocol.ts`). Started by `worker-client.ts` with
+ * `new Worker(new URL("./worker.js", import.meta.url), { type: "module" })`.
+ *
+ * @module
+ */
+import { Game, apartments, benchPlanner, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
+import type { Hello, InputResult, Op, Ops, Request, Response, TickArgs, TickResult } from "./protocol";
+
+const scope = self as unknown as DedicatedWorkerGlobalScope;
+
+/** The one game this worker holds, and its number (0: none yet). */
+let game: Game | null = null;
+let gameNo = 0;
+
+function message(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
+
+function current(req: Request): Game {
+  if (!game || req.game !== gameNo) throw new Error("this game was freed or replaced by a newer one");
+  return game;
+}
+
+/** The view, with a walk left over at the end of an episode dropped (nothing more will play). */
+function freshView(g: Game): View {
+  const v = g.view();
+  if (v.finished && v.busy) {
+    g.cancel();
+    return g.view();
+  }
+  return v;
+}
+
+function tick(g: Game, { inputs, step }: TickArgs): TickResult {
+  const applied: InputResult[] = inputs.map((inp) => {
+    try {
+      if (inp.kind === "choose") g.choose(inp.action);
+      else if (inp.kind === "cancel") g.cancel();
+      else g.setAutopilot(inp.on);
+      return { ok: true };
+    } catch (e) {
+      return { ok: false, error: message(e) };
+    }
+  });
+  const record = step && g.busy ? g.tick() : null;
+  return { applied, record, view: freshView(g) };
+}
+
+type Handlers = { [K in Op]: (req: Request<K>) => Ops[K]["result"] };
+
+const handlers: Handlers = {
+  meta: () => ({ apartments: apartments(), tasks: tasks(), helpers: helpers() }),
+  create: (req) => {
+    const [apartment, task, seed, helper] = req.args;
+    const g = Game.create(apartment, task, seed, helper as HelperId);
+    game?.free();
+    game = g;
+    gameNo += 1;
+    return { game: gameNo, view: freshView(g) };
+  },
+  view: (req) => freshView(current(req)),
+  options: (req) => current(req).options(req.args[0]),
+  choose: (req) => {
+    const g = current(req);
+    g.choose(req.args[0]);
+    return freshView(g);
+  },
+  cancel: (req) => {
+    const g = current(req);
+    g.cancel();
+    return freshView(g);
+  },
+  autopilot: (req) => {
+    const g = current(req);
+    g.setAutopilot(req.args[0]);
+    return freshView(g);
+  },
+  tick: (req) => tick(current(req), req.args[0]),
+  episode: (req) => current(req).episodeJson(),
+  free: (req) => {
+    if (game && req.game === gameNo) {
+      game.free();
+      game = null;
+    }
+    return null;
+  },
+  bench: (req) => benchPlanner(req.args[0]),
+  diag: () => ({
+    inWorker: inWorker(),
+    resources: performance
+      .getEntriesByType("resource")
+      .map((e) => ({ name: e.name, initiatorType: (e as PerformanceResourceTiming).initiatorType })),
+  }),
+};
+
+function inWorker(): boolean {
+  return typeof WorkerGlobalScope !== "undefined" && self instanceof WorkerGlobalScope;
+}
+
+function handle(req: Request): Response {
+  const h = handlers[req.op] as ((r: Request) => unknown) | undefined;
+  if (!h) return { id: req.id, ok: false, error: `unknown op '${String(req.op)}'` };
+  try {
+    return { id: req.id, ok: true, result: h(req) } as Response;
+  } catch (e) {
+    return { id: req.id, ok: false, error: message(e) };
+  }
+}
+
+// Requests that arrive while the wasm module loads wait here, in order.
+const early: Request[] = [];
+let loaded = false;
+
+scope.addEventListener("message", (e: MessageEvent<Request>) => {
+  if (!loaded) early.push(e.data);
+  else scope.postMessage(handle(e.data));
+});
+
+initNopa().then(
+  () => {
+    loaded = true;
+    const hello: Hello = { ready: true, inWorker: inWorker() };
+    scope.postMessage(hello);
+    for (const r of early.splice(0)) scope.postMessage(handle(r));
+  },
+  (e: unknown) => {
+    const hello: Hello = { ready: false, error: message(e) };
+    scope.postMessage(hello);
+    // Nothing can be answered properly: fail whatever is waiting and whatever comes.
+    loaded = true;
+    for (const r of early.splice(0)) scope.postMessage({ id: r.id, ok: false, error: `nopa did not load: ${hello.error}` });
+    handlersFailed(hello.error);
+  },
+);
+
+function handlersFailed(why: string): void {
+  for (const k of Object.keys(handlers) as Op[]) {
+    (handlers as Record<Op, () => never>)[k] = () => {
+      throw new Error(`nopa did not load: ${why}`);
+    };
+  }
+}
