@@ -70,8 +70,8 @@ test("the page loads with the defaults and puts them in the URL", { timeout: 5 *
     const fridge = page.locator('#plan [data-kind=furniture][data-class="fridge"]');
     assert.match(await fridge.textContent(), /\((closed|open)\)$/);
     assert.match(await fridge.getAttribute("aria-label"), /fridge, (closed|open), in the kitchen/);
-    // The helper selector: none (the default) / HP_GT / HP_RG.
-    assert.equal(await page.locator("#helper option").count(), 3);
+    // The helper selector: none (the default) / HP_GT / HP_RG / NOPA.
+    assert.equal(await page.locator("#helper option").count(), 4);
     assert.equal(await page.inputValue("#helper"), "none");
     assert.match(await page.textContent("#helper"), /None \(stands still\)/);
   } finally {

@@ -229,13 +229,13 @@ test("watch mode: plan clicks do not act, Play mode hands control back, helper a
   const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&mode=watch" });
   try {
     await ready(page);
-    // The mode comes from the URL; the helper selector offers none / HP_GT / HP_RG.
+    // The mode comes from the URL; the helper selector offers none / HP_GT / HP_RG / NOPA.
     assert.equal(await page.getAttribute("#mode-watch", "aria-pressed"), "true");
     assert.equal(await page.isVisible("#transport"), true);
     const helpers = await page.$$eval("#helper option", (os) => os.map((o) => [o.value, o.textContent]));
     assert.deepEqual(
       helpers.map((h) => h[0]),
-      ["none", "hp_gt", "hp_rg"],
+      ["none", "hp_gt", "hp_rg", "nopa"],
     );
     assert.match(helpers[1][1], /HP_GT/);
     assert.match(helpers[2][1], /HP_RG/);

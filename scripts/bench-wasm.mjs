@@ -2,7 +2,7 @@
 // Planner latency in the browser's wasm: serves dist/ (build it first: npm run build),
 // opens the page in headless Chromium (e2e/harness.mjs launch()), asks the page's nopa
 // worker to run the facade's benchPlanner(EPISODES) (the same worker that plays the game),
-// and prints one JSON line:
+// and prints one JSON line (plus the time to interactive of 5 fresh page loads):
 //   {main_p50_us, main_p99_us, helper_p50_us, helper_p99_us, samples, episodes, where}
 // Microseconds per planner call; `samples` is the number of timed states per planner.
 // A benchmark: figures vary with the machine and its load; nothing asserts on them.
@@ -36,6 +36,17 @@ async function main() {
   let context;
   try {
     context = await launch();
+    // Time to interactive: navigation start until the first view is drawn (fresh page each time).
+    const loads = [];
+    for (let i = 0; i < 5; i++) {
+      const p = await newPage(context);
+      const t0 = Date.now();
+      await p.goto(`${server.url}?apartment=3&task=setup_table&seed=${i + 1}`, { waitUntil: "load" });
+      await p.waitForFunction(() => window.nopaReady === true, null, { timeout: 120_000 });
+      loads.push(Date.now() - t0);
+      await p.close();
+    }
+    loads.sort((a, b) => a - b);
     const page = await newPage(context);
     // The default page, so the worker is the one the game uses; wait until it answered.
     await page.goto(server.url, { waitUntil: "load" });
@@ -45,6 +56,7 @@ async function main() {
     console.error(`bench-wasm: benchPlanner(${episodes}) in the ${where} ...`);
     const r = await page.evaluate((n) => window.nopaClient.benchPlanner(n), episodes);
     console.error(`bench-wasm: done in ${((Date.now() - t) / 1000).toFixed(1)} s`);
+    const gpn = [...(await page.evaluate((n) => window.nopaClient.benchGpn(n, 20), Math.min(episodes, 10)))].sort((a, b) => a - b);
     const main = [...r.main_us].sort((a, b) => a - b);
     const helper = [...r.helper_us].sort((a, b) => a - b);
     if (!main.length) throw new Error("no samples (did the test set load?)");
@@ -53,6 +65,9 @@ async function main() {
       main_p99_us: percentile(main, 99),
       helper_p50_us: percentile(helper, 50),
       helper_p99_us: percentile(helper, 99),
+      interactive_p50_ms: percentile(loads, 50),
+      gpn_k20_p50_us: percentile(gpn, 50),
+      gpn_k20_p99_us: percentile(gpn, 99),
       samples: main.length,
       episodes,
       where,

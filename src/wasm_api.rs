@@ -29,6 +29,7 @@ pub fn raw_helpers() -> Result<JsValue, JsError> {
         {"id": "none", "title": "None (stands still)"},
         {"id": "hp_gt", "title": "HP_GT (oracle: knows the goal)"},
         {"id": "hp_rg", "title": "HP_RG (random goal)"},
+        {"id": "nopa", "title": "NOPA (infers the goal)"},
     ]);
     to_js(&v)
 }
@@ -80,11 +81,11 @@ impl RawGame {
         RawGame::with_helper(apartment, task, seed, "none")
     }
 
-    /// As `new`, with a helper: "none", "hp_gt" or "hp_rg".
+    /// As `new`, with a helper: "none", "hp_gt", "hp_rg" or "nopa".
     #[wasm_bindgen(js_name = withHelper)]
     pub fn with_helper(apartment: u32, task: &str, seed: u32, helper: &str) -> Result<RawGame, JsError> {
         let kind = HelperKind::parse(helper)
-            .ok_or_else(|| JsError::new(&format!("unknown helper '{helper}': use none, hp_gt or hp_rg")))?;
+            .ok_or_else(|| JsError::new(&format!("unknown helper '{helper}': use none, hp_gt, hp_rg or nopa")))?;
         let t = TaskType::parse(task).ok_or_else(|| {
             JsError::new(&format!("unknown task '{task}': use setup_table, put_dishwasher, put_fridge, prepare_food or watch_tv"))
         })?;

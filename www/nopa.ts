@@ -221,10 +221,11 @@ export interface TaskInfo {
 
 /**
  * The helper policies: `"none"` stands still; `"hp_gt"` plans with the true goal (the
- * oracle of the paper); `"hp_rg"` plans for a random goal. During the first 2 steps of
+ * oracle of the paper); `"hp_rg"` plans for a random goal; `"nopa"` infers the goal from the main agent's
+ * actions (GPN proposals + inverse planning) and helps by the helping planner. During the first 2 steps of
  * an episode the helper waits (the original's warm-up).
  */
-export type HelperId = "none" | "hp_gt" | "hp_rg";
+export type HelperId = "none" | "hp_gt" | "hp_rg" | "nopa";
 
 /** A helper policy and its title ("HP_GT (oracle: knows the goal)"). */
 export interface HelperInfo {
@@ -283,6 +284,14 @@ export function helpers(): HelperInfo[] {
  * episodes (each sample averages a few calls). Slow (seconds to minutes): run it in a
  * worker. For benchmarks only; never assert on the figures.
  */
+/**
+ * GPN latency in this wasm instance: microseconds per forward pass plus sampling of
+ * `k` goals, over the states of the first `episodes` test episodes. Slow; benchmarks only.
+ */
+export function benchGpn(episodes: number, k = 20): number[] {
+  return call(() => raw.rawBenchGpn(Math.max(0, Math.trunc(episodes)) >>> 0, Math.max(1, Math.trunc(k)) >>> 0) as number[]);
+}
+
 export function benchPlanner(episodes: number): PlannerSamples {
   return call(() => raw.rawBenchPlanner(Math.max(0, Math.trunc(episodes)) >>> 0) as PlannerSamples);
 }

@@ -80,6 +80,7 @@ export interface Ops {
   episode: { args: []; result: string };
   free: { args: []; result: null };
   bench: { args: [episodes: number]; result: PlannerSamples };
+  benchGpn: { args: [episodes: number, k: number]; result: number[] };
   diag: { args: []; result: Diag };
 }
 
@@ -90,7 +91,7 @@ export type Op = keyof Ops;
 export interface Request<K extends Op = Op> {
   id: number;
   op: K;
-  /** The game number, for the operations on a game (all but `meta`, `create`, `bench`, `diag`). */
+  /** The game number, for the operations on a game (all but `meta`, `create`, `bench`, `benchGpn`, `diag`). */
   game?: number;
   args: Ops[K]["args"];
 }

@@ -108,6 +108,11 @@ export class NopaWorker {
     return this.call("meta", []);
   }
 
+  /** GPN forward + K-goal sampling latency (µs) measured in the worker (slow; benchmarks only). */
+  benchGpn(episodes: number, k = 20): Promise<number[]> {
+    return this.call("benchGpn", [episodes, k]);
+  }
+
   /** Planner latency samples measured in the worker (slow; for `npm run bench:wasm`). */
   benchPlanner(episodes: number): Promise<PlannerSamples> {
     return this.call("bench", [episodes]);

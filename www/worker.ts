@@ -7,7 +7,7 @@
  *
  * @module
  */
-import { Game, apartments, benchPlanner, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
+import { Game, apartments, benchGpn, benchPlanner, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
 import type { Hello, InputResult, Op, Ops, Request, Response, TickArgs, TickResult } from "./protocol";
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
@@ -89,6 +89,7 @@ const handlers: Handlers = {
     return null;
   },
   bench: (req) => benchPlanner(req.args[0]),
+  benchGpn: (req) => benchGpn(req.args[0], req.args[1]),
   diag: () => ({
     inWorker: inWorker(),
     resources: performance

@@ -2,6 +2,7 @@
 //! never the goal. Only the oracle HP_GT gets it, wrapped in [`OracleGoal`] so the
 //! type says so.
 
+pub mod nopa_helper;
 pub mod planner_agent;
 pub mod random_goal;
 
@@ -52,15 +53,17 @@ pub enum HelperKind {
     None,
     HpGt,
     HpRg,
+    Nopa,
 }
 
 impl HelperKind {
-    pub const ALL: [HelperKind; 3] = [HelperKind::None, HelperKind::HpGt, HelperKind::HpRg];
+    pub const ALL: [HelperKind; 4] = [HelperKind::None, HelperKind::HpGt, HelperKind::HpRg, HelperKind::Nopa];
     pub fn key(self) -> &'static str {
         match self {
             HelperKind::None => "none",
             HelperKind::HpGt => "hp_gt",
             HelperKind::HpRg => "hp_rg",
+            HelperKind::Nopa => "nopa",
         }
     }
     pub fn parse(s: &str) -> Option<HelperKind> {
@@ -75,5 +78,16 @@ pub fn make_helper(kind: HelperKind, scene: &Scene, init: &State, oracle: &Oracl
         HelperKind::None => Box::new(Idle),
         HelperKind::HpGt => Box::new(PlannerAgent::helper(oracle.0.clone(), seed).named("hp_gt")),
         HelperKind::HpRg => Box::new(PlannerAgent::helper(random_goal(scene, init, seed), seed).named("hp_rg")),
+        HelperKind::Nopa => match crate::gpn::shipped(false) {
+            Ok(m) => Box::new(nopa_helper::NopaHelper::new(
+                Box::new(m),
+                init,
+                crate::nopa::GoalInfConfig::default(),
+                crate::nopa::HelpConfig::default(),
+                seed,
+            )),
+            // The shipped weights are part of the binary; this cannot fail short of a corrupt build.
+            Err(_) => Box::new(Idle),
+        },
     }
 }

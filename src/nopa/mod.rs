@@ -3,5 +3,7 @@
 
 pub mod contains;
 pub mod goalinf;
+pub mod help;
 
 pub use goalinf::{GoalInf, GoalInfConfig, Particle};
+pub use help::{HelpConfig, Candidate, Edge};

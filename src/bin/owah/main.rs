@@ -52,7 +52,7 @@ mod cli {
             /// Test-set episode id (0–99).
             #[arg(long)]
             episode: u32,
-            /// none, hp_gt or hp_rg.
+            /// none, hp_gt, hp_rg or nopa.
             #[arg(long, default_value = "none")]
             helper: String,
             #[arg(long, default_value_t = 0)]
@@ -66,7 +66,7 @@ mod cli {
         },
         /// Evaluate helpers on the test set: speedup ± SE, success rate, mean length.
         Eval {
-            /// Comma-separated method keys: none, hp_gt, hp_rg.
+            /// Comma-separated method keys: none, hp_gt, hp_rg, nopa.
             #[arg(long, default_value = "none,hp_gt,hp_rg")]
             helpers: String,
             #[arg(long, default_value_t = 100)]
@@ -226,7 +226,7 @@ mod cli {
                 for h in helpers.split(',').filter(|h| !h.trim().is_empty()) {
                     match nopa::agents::HelperKind::parse(h) {
                         Some(k) => kinds.push(k),
-                        None => return fail(format!("unknown helper '{h}': use none, hp_gt, hp_rg")),
+                        None => return fail(format!("unknown helper '{h}': use none, hp_gt, hp_rg, nopa")),
                     }
                 }
                 if !(helper_speed.is_finite() && helper_speed > 0.0) {
@@ -267,7 +267,7 @@ mod cli {
             }
             Cmd::Run { episode, helper, seed, json, helper_speed } => {
                 let Some(h) = nopa::agents::HelperKind::parse(&helper) else {
-                    return fail(format!("unknown helper '{helper}': use none, hp_gt or hp_rg"));
+                    return fail(format!("unknown helper '{helper}': use none, hp_gt, hp_rg or nopa"));
                 };
                 let set = match nopa::eval::testset::load() {
                     Ok(s) => s,
