@@ -165,3 +165,19 @@ export async function openDemo({ pathname = "/", waitUntil = "load", ...launchOp
     throw e;
   }
 }
+
+/** Generous: the machine is slow and shared. These are waits, not timing assertions. */
+export const WAIT = 120_000;
+
+/** Waits until the page has drawn its first view. */
+export async function ready(page) {
+  await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
+}
+
+/** The step counter as a number. */
+export async function stepNow(page) {
+  const t = await page.textContent("#step");
+  const m = /Step (\d+)/.exec(t ?? "");
+  if (!m) throw new Error(`#step reads "${t}"`);
+  return Number(m[1]);
+}

@@ -6,23 +6,10 @@
 //   node --test e2e/
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { openDemo, screenshot } from "./harness.mjs";
+import { openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
 
 /** A short episode (about 60 steps) that also needs one closed container opened. */
 const EPISODE = "/?apartment=0&task=watch_tv&seed=2";
-/** Generous: the machine is slow and shared. These are waits, not timing assertions. */
-const WAIT = 120_000;
-
-async function ready(page) {
-  await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
-}
-
-async function stepNow(page) {
-  const t = await page.textContent("#step");
-  const m = /Step (\d+)/.exec(t ?? "");
-  assert.ok(m, `#step reads "${t}"`);
-  return Number(m[1]);
-}
 
 /** Waits until the last choice has played: the step counter moved and nothing is in progress. */
 async function waitSettled(page, before) {

@@ -4,20 +4,8 @@
 //   node --test e2e/
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { openDemo, screenshot } from "./harness.mjs";
+import { openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
 
-const WAIT = 120_000;
-
-async function ready(page) {
-  await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
-}
-
-async function stepNow(page) {
-  const t = await page.textContent("#step");
-  const m = /Step (\d+)/.exec(t ?? "");
-  assert.ok(m, `#step reads "${t}"`);
-  return Number(m[1]);
-}
 
 /** Clicks a room's name on the plan and waits for its menu (it opens after a round trip to the worker). */
 async function openRoomMenu(page, id) {

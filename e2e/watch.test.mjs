@@ -8,22 +8,9 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import path from "node:path";
-import { DIST, assertClean, launch, newPage, openDemo, screenshot, serveDist } from "./harness.mjs";
+import { DIST, assertClean, launch, newPage, openDemo, screenshot, serveDist, WAIT, ready, stepNow } from "./harness.mjs";
 
-/** Generous: the machine is slow and shared. These are waits, not timing assertions. */
-const WAIT = 120_000;
 const HP_GT_EPISODE = "/?apartment=3&task=setup_table&seed=1&helper=hp_gt";
-
-async function ready(page) {
-  await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
-}
-
-async function stepNow(page) {
-  const t = await page.textContent("#step");
-  const m = /Step (\d+)/.exec(t ?? "");
-  assert.ok(m, `#step reads "${t}"`);
-  return Number(m[1]);
-}
 
 async function waitStep(page, n) {
   await page.waitForFunction(

@@ -31,6 +31,12 @@ struct Node {
     depth: u32,
 }
 
+impl Node {
+    fn new(sg: Option<Subgoal>, state: Option<State>, depth: u32) -> Node {
+        Node { sg, state, delta: 0.0, script: Vec::new(), children: Vec::new(), expanded: false, visits: 0, value: 0.0, depth }
+    }
+}
+
 /// One planning problem: who plans, towards what, from where.
 pub struct Problem<'a> {
     pub scene: &'a Scene,
@@ -53,17 +59,7 @@ struct Search<'a, 'b, R: Rng> {
 /// plan, at most `cfg.plan_length` actions long.
 pub fn plan(p: &Problem<'_>, root: &State, cfg: &PlannerConfig, rng: &mut impl Rng) -> Plan {
     let mut s = Search { p, cfg, rng, nodes: Vec::with_capacity(256), sgbuf: Vec::new(), actbuf: Vec::new() };
-    s.nodes.push(Node {
-        sg: None,
-        state: Some(root.clone()),
-        delta: 0.0,
-        script: Vec::new(),
-        children: Vec::new(),
-        expanded: false,
-        visits: 0,
-        value: 0.0,
-        depth: 0,
-    });
+    s.nodes.push(Node::new(None, Some(root.clone()), 0));
     for _ in 0..cfg.simulations {
         s.simulate();
     }
@@ -101,17 +97,7 @@ impl<R: Rng> Search<'_, '_, R> {
         let kids: Vec<Subgoal> = std::mem::take(&mut self.sgbuf);
         for sg in &kids {
             let id = self.nodes.len();
-            self.nodes.push(Node {
-                sg: Some(*sg),
-                state: None,
-                delta: 0.0,
-                script: Vec::new(),
-                children: Vec::new(),
-                expanded: false,
-                visits: 0,
-                value: 0.0,
-                depth,
-            });
+            self.nodes.push(Node::new(Some(*sg), None, depth));
             self.nodes[n].children.push(id);
         }
         self.sgbuf = kids;
