@@ -54,16 +54,39 @@ pub enum HelperKind {
     HpGt,
     HpRg,
     Nopa,
+    HpGpn,
+    OursRg,
+    OursNoinvplan,
+    OursNoreturn,
+    NopaGpns,
+    HpGpnGpns,
 }
 
 impl HelperKind {
-    pub const ALL: [HelperKind; 4] = [HelperKind::None, HelperKind::HpGt, HelperKind::HpRg, HelperKind::Nopa];
+    pub const ALL: [HelperKind; 10] = [
+        HelperKind::None,
+        HelperKind::HpGt,
+        HelperKind::HpRg,
+        HelperKind::Nopa,
+        HelperKind::HpGpn,
+        HelperKind::OursRg,
+        HelperKind::OursNoinvplan,
+        HelperKind::OursNoreturn,
+        HelperKind::NopaGpns,
+        HelperKind::HpGpnGpns,
+    ];
     pub fn key(self) -> &'static str {
         match self {
             HelperKind::None => "none",
             HelperKind::HpGt => "hp_gt",
             HelperKind::HpRg => "hp_rg",
             HelperKind::Nopa => "nopa",
+            HelperKind::HpGpn => "hp_gpn",
+            HelperKind::OursRg => "ours_rg",
+            HelperKind::OursNoinvplan => "ours_noinvplan",
+            HelperKind::OursNoreturn => "ours_noreturn",
+            HelperKind::NopaGpns => "nopa_gpns",
+            HelperKind::HpGpnGpns => "hp_gpn_gpns",
         }
     }
     pub fn parse(s: &str) -> Option<HelperKind> {
@@ -78,16 +101,37 @@ pub fn make_helper(kind: HelperKind, scene: &Scene, init: &State, oracle: &Oracl
         HelperKind::None => Box::new(Idle),
         HelperKind::HpGt => Box::new(PlannerAgent::helper(oracle.0.clone(), seed).named("hp_gt")),
         HelperKind::HpRg => Box::new(PlannerAgent::helper(random_goal(scene, init, seed), seed).named("hp_rg")),
-        HelperKind::Nopa => match crate::gpn::shipped(false) {
-            Ok(m) => Box::new(nopa_helper::NopaHelper::new(
-                Box::new(m),
-                init,
-                crate::nopa::GoalInfConfig::default(),
-                crate::nopa::HelpConfig::default(),
-                seed,
-            )),
-            // The shipped weights are part of the binary; this cannot fail short of a corrupt build.
-            Err(_) => Box::new(Idle),
-        },
+        k => nopa_variant(k, init, seed),
     }
+}
+
+/// NOPA and its ablations and GPN baselines (paper §V): one helper, different settings.
+fn nopa_variant(kind: HelperKind, init: &State, seed: u64) -> Box<dyn Policy> {
+    use crate::gpn::propose::ProposalModel;
+    use crate::nopa::{GoalInfConfig, HelpConfig};
+    let small = matches!(kind, HelperKind::NopaGpns | HelperKind::HpGpnGpns);
+    let model: Box<dyn ProposalModel + Send> = match kind {
+        HelperKind::OursRg => Box::new(crate::gpn::Uniform),
+        // The shipped weights are part of the binary; failing to load them is a corrupt build.
+        _ => match crate::gpn::shipped(small) {
+            Ok(m) => Box::new(m),
+            Err(_) => return Box::new(Idle),
+        },
+    };
+    let mut gi = GoalInfConfig::default();
+    let mut help = HelpConfig::default();
+    match kind {
+        // HP_GPN: the argmax goal at every step, no filtering, the same helping planner.
+        HelperKind::HpGpn | HelperKind::HpGpnGpns => {
+            gi.argmax = true;
+            gi.inverse_planning = false;
+        }
+        HelperKind::OursNoinvplan => gi.inverse_planning = false,
+        HelperKind::OursNoreturn => {
+            help.w_m = 0.0;
+            help.return_edges = false;
+        }
+        _ => {}
+    }
+    Box::new(nopa_helper::NopaHelper::new(model, init, gi, help, seed))
 }

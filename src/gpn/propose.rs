@@ -163,3 +163,18 @@ pub fn propose(
         .filter(|g| !g.preds.is_empty() && covers(g, grabbed))
         .collect()
 }
+
+/// The most probable goal under `model` (HP_GPN's, paper §V): the argmax count of every
+/// predicate. `None` if it is empty or misses a grabbed class.
+pub fn propose_argmax(
+    model: &dyn ProposalModel,
+    scene: &Scene,
+    s0: &State,
+    st: &State,
+    grabbed: &[GoalClass],
+    rng: &mut impl Rng,
+) -> Option<Goal> {
+    let delta = increase(&counts(scene, st), &counts(scene, s0));
+    let g = to_goal(scene, s0, st, &argmax_counts(&model.probs(&delta)), rng);
+    (!g.preds.is_empty() && covers(&g, grabbed)).then_some(g)
+}

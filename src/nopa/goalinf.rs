@@ -25,11 +25,13 @@ pub struct GoalInfConfig {
     pub inverse_planning: bool,
     /// The main agent's model: the built-in planner with the main agent's settings.
     pub main_planner: PlannerConfig,
+    /// One particle, the GPN's most probable goal, instead of K samples (HP_GPN).
+    pub argmax: bool,
 }
 
 impl Default for GoalInfConfig {
     fn default() -> Self {
-        GoalInfConfig { k: 20, t_prop: 15, inverse_planning: true, main_planner: PlannerConfig::main() }
+        GoalInfConfig { k: 20, t_prop: 15, inverse_planning: true, main_planner: PlannerConfig::main(), argmax: false }
     }
 }
 
@@ -109,7 +111,11 @@ impl GoalInf {
     fn repropose(&mut self, model: &dyn ProposalModel, scene: &Scene, s0: &State, now: &State) {
         self.steps_since = 0;
         self.rounds += 1;
-        let goals = propose(model, scene, s0, now, &self.grabbed, self.cfg.k, &mut self.rng);
+        let goals = if self.cfg.argmax {
+            crate::gpn::propose::propose_argmax(model, scene, s0, now, &self.grabbed, &mut self.rng).into_iter().collect()
+        } else {
+            propose(model, scene, s0, now, &self.grabbed, self.cfg.k, &mut self.rng)
+        };
         self.particles = goals
             .into_iter()
             .map(|goal| Particle { goal, plan: Prediction::default(), rejected_by: None })
