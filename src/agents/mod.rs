@@ -2,6 +2,7 @@
 //! never the goal. Only the oracle HP_GT gets it, wrapped in [`OracleGoal`] so the
 //! type says so.
 
+pub mod baselines;
 pub mod nopa_helper;
 pub mod planner_agent;
 pub mod random_goal;
@@ -60,10 +61,12 @@ pub enum HelperKind {
     OursNoreturn,
     NopaGpns,
     HpGpnGpns,
+    AfGpn,
+    Empowerment,
 }
 
 impl HelperKind {
-    pub const ALL: [HelperKind; 10] = [
+    pub const ALL: [HelperKind; 12] = [
         HelperKind::None,
         HelperKind::HpGt,
         HelperKind::HpRg,
@@ -74,6 +77,8 @@ impl HelperKind {
         HelperKind::OursNoreturn,
         HelperKind::NopaGpns,
         HelperKind::HpGpnGpns,
+        HelperKind::AfGpn,
+        HelperKind::Empowerment,
     ];
     pub fn key(self) -> &'static str {
         match self {
@@ -87,6 +92,8 @@ impl HelperKind {
             HelperKind::OursNoreturn => "ours_noreturn",
             HelperKind::NopaGpns => "nopa_gpns",
             HelperKind::HpGpnGpns => "hp_gpn_gpns",
+            HelperKind::AfGpn => "af_gpn",
+            HelperKind::Empowerment => "empowerment",
         }
     }
     pub fn parse(s: &str) -> Option<HelperKind> {
@@ -101,6 +108,11 @@ pub fn make_helper(kind: HelperKind, scene: &Scene, init: &State, oracle: &Oracl
         HelperKind::None => Box::new(Idle),
         HelperKind::HpGt => Box::new(PlannerAgent::helper(oracle.0.clone(), seed).named("hp_gt")),
         HelperKind::HpRg => Box::new(PlannerAgent::helper(random_goal(scene, init, seed), seed).named("hp_rg")),
+        HelperKind::Empowerment => Box::new(baselines::Empowerment::new(init, seed)),
+        HelperKind::AfGpn => match crate::gpn::shipped(false) {
+            Ok(m) => Box::new(baselines::AfGpn::new(Box::new(m), init, seed)),
+            Err(_) => Box::new(Idle),
+        },
         k => nopa_variant(k, init, seed),
     }
 }

@@ -148,7 +148,7 @@ pub fn disturbance(scene: &Scene, s0: &State, st: &State, e: &Edge) -> f64 {
 /// The helper's plan for one edge: the subgoal's script, repeated (grab, then put),
 /// simulated; returns (first action, estimated steps, steps after the first walk into
 /// place) or None if it cannot be done.
-fn helper_plan(scene: &Scene, st: &State, me: AgentId, e: &Edge, cfg: &PlannerConfig) -> Option<(Action, f64, f64)> {
+pub fn helper_plan(scene: &Scene, st: &State, me: AgentId, e: &Edge, cfg: &PlannerConfig) -> Option<(Action, f64, f64)> {
     let sg = Subgoal::Put { obj: e.obj, furniture: e.furniture, rel: e.rel };
     let mut s = st.clone();
     let mut buf = Vec::new();

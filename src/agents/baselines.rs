@@ -1,0 +1,112 @@
+//! Two baselines of the paper that are not NOPA settings (§V):
+//! - AF_GPN: GPN particles with the inverse-planning filter; the helper plans towards each
+//!   particle's whole goal and takes the most frequent first action (no edges, no values,
+//!   no return edges; spec §6 table).
+//! - Empowerment: K uniform goals at every step; their predicted plans' intermediate
+//!   states vote for edges, and the most frequent edge not yet true is the subgoal.
+
+use super::{Observation, Policy};
+use crate::gpn::propose::ProposalModel;
+use crate::nopa::help::{edges, helper_plan, Edge};
+use crate::nopa::{GoalInf, GoalInfConfig};
+use crate::planner::{plan, PlannerConfig, Problem};
+use crate::world::{Action, ObjId, State, Target};
+use rand::SeedableRng;
+use rand_pcg::Pcg32;
+use std::collections::BTreeMap;
+
+pub struct AfGpn {
+    goalinf: GoalInf,
+    model: Box<dyn ProposalModel + Send>,
+    planner: PlannerConfig,
+    s0: State,
+    prev: Option<State>,
+    rng: Pcg32,
+}
+
+impl AfGpn {
+    pub fn new(model: Box<dyn ProposalModel + Send>, init: &State, seed: u64) -> Self {
+        AfGpn {
+            goalinf: GoalInf::new(GoalInfConfig::default(), seed),
+            model,
+            planner: PlannerConfig::helper(),
+            s0: init.clone(),
+            prev: None,
+            rng: Pcg32::seed_from_u64(seed ^ 0xaf),
+        }
+    }
+}
+
+/// The object the main agent is heading for or handling (left alone by helpers).
+fn main_target(o: &Observation<'_>) -> Vec<ObjId> {
+    match o.other_last.map(|l| l.0) {
+        Some(Action::Walktowards { target: Target::Object(x) }) | Some(Action::Grab { obj: x }) => vec![x],
+        _ => Vec::new(),
+    }
+}
+
+impl Policy for AfGpn {
+    fn name(&self) -> &'static str {
+        "af_gpn"
+    }
+    fn act(&mut self, o: &Observation<'_>) -> Action {
+        let before = self.prev.replace(o.state.clone()).unwrap_or_else(|| o.state.clone());
+        self.goalinf.observe(self.model.as_ref(), o.scene, &self.s0, &before, o.state, o.other_last);
+        let exclude = main_target(o);
+        let mut votes: Vec<(Action, usize)> = Vec::new();
+        for p in self.goalinf.alive() {
+            let prob = Problem { scene: o.scene, goal: &p.goal, agent: o.me, exclude: &exclude };
+            if let Some(a) = plan(&prob, o.state, &self.planner, &mut self.rng).actions.first() {
+                match votes.iter_mut().find(|v| v.0 == *a) {
+                    Some(v) => v.1 += 1,
+                    None => votes.push((*a, 1)),
+                }
+            }
+        }
+        // Most frequent first action; the earliest among equals.
+        let best = votes.iter().map(|v| v.1).max().unwrap_or(0);
+        votes.into_iter().find(|v| v.1 == best && best > 0).map_or(Action::Noop, |v| v.0)
+    }
+}
+
+pub struct Empowerment {
+    goalinf: GoalInf,
+    planner: PlannerConfig,
+    s0: State,
+    prev: Option<State>,
+}
+
+impl Empowerment {
+    pub fn new(init: &State, seed: u64) -> Self {
+        let cfg = GoalInfConfig { inverse_planning: false, ..GoalInfConfig::default() };
+        Empowerment { goalinf: GoalInf::new(cfg, seed), planner: PlannerConfig::helper(), s0: init.clone(), prev: None }
+    }
+}
+
+impl Policy for Empowerment {
+    fn name(&self) -> &'static str {
+        "empowerment"
+    }
+    fn act(&mut self, o: &Observation<'_>) -> Action {
+        let before = self.prev.replace(o.state.clone()).unwrap_or_else(|| o.state.clone());
+        self.goalinf.observe(&crate::gpn::Uniform, o.scene, &self.s0, &before, o.state, o.other_last);
+        let now = edges(o.scene, o.state);
+        let mut freq: BTreeMap<Edge, usize> = BTreeMap::new();
+        for p in self.goalinf.alive() {
+            let mut seen: Vec<Edge> = p.plan.states.iter().flat_map(|s| edges(o.scene, s)).filter(|e| !now.contains(e)).collect();
+            seen.sort();
+            seen.dedup();
+            for e in seen {
+                *freq.entry(e).or_insert(0) += 1;
+            }
+        }
+        let mut ranked: Vec<(Edge, usize)> = freq.into_iter().collect();
+        ranked.sort_by(|a, b| b.1.cmp(&a.1));
+        for (e, _) in ranked {
+            if let Some((first, _, _)) = helper_plan(o.scene, o.state, o.me, &e, &self.planner) {
+                return first;
+            }
+        }
+        Action::Noop
+    }
+}
