@@ -39,10 +39,7 @@ pub struct Trajectory {
 }
 
 fn sub_seed(seed: u64, k: u64) -> u64 {
-    let mut z = seed.wrapping_add(k.wrapping_mul(0x9e37_79b9_7f4a_7c15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+    crate::world::state::mix64(seed.wrapping_add(k.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
 }
 
 /// How episodes are played.

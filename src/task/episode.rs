@@ -140,11 +140,7 @@ fn place(apt: &Apartment, class: &str, exclude: &[FurnId], rng: &mut Pcg32) -> O
 }
 
 fn mix(seed: u64, apt: u32, task: TaskType) -> u64 {
-    // SplitMix64 finaliser over the inputs: nearby seeds give unrelated episodes.
-    let mut z = seed ^ ((apt as u64) << 40) ^ ((task as u64) << 56) ^ 0x9e37_79b9_7f4a_7c15;
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+    crate::world::state::mix64(seed ^ ((apt as u64) << 40) ^ ((task as u64) << 56) ^ 0x9e37_79b9_7f4a_7c15)
 }
 
 impl Episode {
