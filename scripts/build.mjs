@@ -11,7 +11,7 @@
 import { existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, copyFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { gzipSync } from "node:zlib";
-import { ROOT, WASM_TARGET, run, isMain } from "./setup.mjs";
+import { ROOT, WASM_TARGET, run, isMain, mtime } from "./setup.mjs";
 
 const PKG = path.join(ROOT, "pkg");
 const DIST = path.join(ROOT, "dist");
@@ -39,13 +39,6 @@ function log(msg) {
   console.log(`build: ${msg}`);
 }
 
-function mtime(p) {
-  try {
-    return statSync(p).mtimeMs;
-  } catch {
-    return -Infinity;
-  }
-}
 
 /** Newest mtime under the given files/dirs (directories count too, so deletions are noticed). */
 function newest(paths) {

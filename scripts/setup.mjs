@@ -43,7 +43,8 @@ function log(msg) {
   console.log(`setup: ${msg}`);
 }
 
-function mtime(p) {
+/** Modification time in ms, or -Infinity when the file is missing. */
+export function mtime(p) {
   try {
     return statSync(p).mtimeMs;
   } catch {
