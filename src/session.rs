@@ -4,7 +4,7 @@
 //! stay in Rust; the UI only renders a [`View`] and sends back one of the [`Choice`]s
 //! it was offered.
 
-use crate::agents::{make_helper, HelperKind, Observation, OracleGoal, PlannerAgent, Policy};
+use crate::agents::{make_helper_with, Belief, HelperKind, HelperOptions, Observation, OracleGoal, PlannerAgent, Policy};
 use crate::eval::WARMUP;
 use crate::task::{describe, Episode, Goal};
 use crate::world::{
@@ -35,6 +35,14 @@ pub struct Session {
     state: State,
     helper: Box<dyn Policy>,
     helper_kind: HelperKind,
+    helper_seed: u64,
+    options: HelperOptions,
+    /// The helper's events in words, newest last.
+    log: Vec<LogEntry>,
+    /// F1 of the helper's belief against the true goal after each step (teacher view).
+    f1: Vec<f64>,
+    /// The helper's belief summary at each step (for exported recordings).
+    beliefs: Vec<Option<BeliefSummary>>,
     /// Watch mode: the built-in planner plays the main agent.
     autopilot: Option<PlannerAgent>,
     /// The main agent's chosen action; a walk stays here until it arrives or fails.
@@ -53,14 +61,23 @@ impl Session {
     }
     /// An episode with a helper; `seed` seeds the helper's (and autopilot's) planner.
     pub fn with_helper(episode: Episode, kind: HelperKind, seed: u64) -> Self {
+        Session::with_options(episode, kind, seed, HelperOptions::default())
+    }
+    /// As `with_helper`, with NOPA-family settings overridden (the page's sliders).
+    pub fn with_options(episode: Episode, kind: HelperKind, seed: u64, options: HelperOptions) -> Self {
         let state = episode.init.clone();
-        // Only the HP_GT oracle reads the goal; `make_helper` hands it to no one else.
-        let helper = make_helper(kind, &episode.scene, &episode.init, &OracleGoal(episode.goal.clone()), seed);
+        // Only the HP_GT oracle reads the goal; `make_helper_with` hands it to no one else.
+        let helper = make_helper_with(kind, &options, &episode.scene, &episode.init, &OracleGoal(episode.goal.clone()), seed);
         Session {
             episode,
             state,
             helper,
             helper_kind: kind,
+            helper_seed: seed,
+            options,
+            log: Vec::new(),
+            f1: Vec::new(),
+            beliefs: Vec::new(),
             autopilot: None,
             pending: None,
             last: [None, None],
@@ -187,7 +204,112 @@ impl Session {
             self.pending = None;
         }
         self.history.push(StepRecord { step: self.state.step, actions, outcomes, hash: self.state.hash_hex() });
+        self.note_helper(helper, outcomes[1]);
         self.history.last()
+    }
+
+    /// Plays one step with the main agent's action given (replaying a recording).
+    fn tick_forced(&mut self, main: Action) -> Option<&StepRecord> {
+        let auto = self.autopilot.take();
+        self.pending = Some(main);
+        let r = self.tick().is_some();
+        self.autopilot = auto;
+        if r {
+            self.history.last()
+        } else {
+            None
+        }
+    }
+
+    /// The helper's belief after its last decision (NOPA-family helpers).
+    pub fn belief(&self) -> Option<Belief> {
+        self.helper.belief(self.scene())
+    }
+
+    /// Logs what the helper did, in words, with the share of hypotheses behind it, and
+    /// the belief's F1 against the true goal.
+    fn note_helper(&mut self, a: Action, out: Outcome) {
+        let belief = self.belief();
+        self.beliefs.push(belief.as_ref().map(|b| self.summary(b)));
+        if let Some(b) = &belief {
+            let live: Vec<crate::task::Counts> =
+                b.particles.iter().filter(|p| p.alive).map(|p| p.goal.counts(self.scene())).collect();
+            let gt = self.goal().counts(self.scene());
+            self.f1.push(crate::gpn::metrics::mean_prf(&live, &gt).f1);
+        }
+        if a == Action::Noop || out.is_err() || a.is_walk() && out != Ok(Effect::Arrived) {
+            return;
+        }
+        let what = match (a, out) {
+            (Action::Walktowards { .. }, _) => format!("Helper arrived: {}", self.action_text(&a)),
+            (_, Ok(Effect::Grabbed)) => format!("Helper grabbed the {}", self.object_label(a_obj(&a))),
+            (_, Ok(Effect::Put)) => format!("Helper: {}", self.action_text(&a)),
+            (_, Ok(Effect::Given)) => format!("Helper handed over the {}", self.object_label(a_obj(&a))),
+            _ => format!("Helper: {}", self.action_text(&a)),
+        };
+        let why = belief.as_ref().and_then(|b| b.chosen.as_ref()).map(|c| {
+            let pct = (c.p * 100.0).round();
+            let class = self.object_label(c.edge.obj());
+            match c.edge {
+                _ if c.back => format!("putting the {class} back: no hypothesis needs it there"),
+                crate::nopa::HelpEdge::Offer(_) => format!("{pct} % of its hypotheses need a {class}, but not where"),
+                crate::nopa::HelpEdge::Place(e) => {
+                    format!("{pct} % of its hypotheses need a {class} {} the {}", rel_word(e.rel), self.furniture_label(e.furniture))
+                }
+            }
+        });
+        let text = match why {
+            Some(w) => format!("{what}: {w}."),
+            None => format!("{what}."),
+        };
+        self.log.push(LogEntry { step: self.state.step, text });
+    }
+
+    pub fn options_used(&self) -> &HelperOptions {
+        &self.options
+    }
+
+    /// The episode so far as a replayable recording.
+    pub fn recording(&self) -> Recording {
+        Recording {
+            format: RECORDING_FORMAT.into(),
+            helper: self.helper_kind,
+            helper_seed: self.helper_seed,
+            options: self.options.clone(),
+            episode: self.episode.clone(),
+            steps: self
+                .history
+                .iter()
+                .zip(self.beliefs.iter().chain(std::iter::repeat(&None)))
+                .map(|(r, b)| RecordedStep { main: r.actions[0], helper: r.actions[1], hash: r.hash.clone(), belief: b.clone() })
+                .collect(),
+        }
+    }
+
+    /// Replays a recording: the main agent's actions are taken from it, the helper
+    /// decides again, and every state hash must match (the error names the first step
+    /// that differs). `upto` stops early (stepping back).
+    pub fn replay(rec: &Recording, upto: Option<usize>) -> Result<Session, String> {
+        if rec.format != RECORDING_FORMAT {
+            return Err(format!("recording: format '{}' is not '{RECORDING_FORMAT}'", rec.format));
+        }
+        rec.options.validate()?;
+        let mut s = Session::with_options(rec.episode.clone(), rec.helper, rec.helper_seed, rec.options.clone());
+        let n = upto.unwrap_or(rec.steps.len()).min(rec.steps.len());
+        for (i, st) in rec.steps.iter().take(n).enumerate() {
+            crate::world::check(s.scene(), &s.state, AgentId::Main, &st.main)
+                .map_err(|e| format!("recording: step {}: the main agent's action cannot be done: {e}", i + 1))?;
+            let Some(r) = s.tick_forced(st.main) else {
+                return Err(format!("recording: step {}: the episode had already ended", i + 1));
+            };
+            if r.actions[1] != st.helper {
+                return Err(format!("recording: step {}: the helper chose {:?}, the recording says {:?}", i + 1, r.actions[1], st.helper));
+            }
+            if r.hash != st.hash {
+                return Err(format!("recording: step {}: state hash {} differs from the recording's {}", i + 1, r.hash, st.hash));
+            }
+        }
+        Ok(s)
     }
 
     pub fn room_label(&self, r: RoomId) -> String {
@@ -286,12 +408,181 @@ impl Session {
             Action::Walktowards { target: Target::Room(r) } => format!("walk to the {}", self.room_label(r)),
             Action::Walktowards { target: Target::Furniture(f) } => format!("walk to the {}", self.furniture_label(f)),
             Action::Walktowards { target: Target::Object(o) } => format!("walk to the {}", self.object_label(o)),
+            Action::Walktowards { target: Target::Agent(AgentId::Main) } => "walk to the main agent".into(),
+            Action::Walktowards { target: Target::Agent(AgentId::Helper) } => "walk to the helper".into(),
+            Action::Give { obj } => format!("hand over the {}", self.object_label(obj)),
             Action::Grab { obj } => format!("grab the {}", self.object_label(obj)),
             Action::Open { furniture } => format!("open the {}", self.furniture_label(furniture)),
             Action::Close { furniture } => format!("close the {}", self.furniture_label(furniture)),
             Action::Putback { obj, furniture } => format!("put the {} on the {}", self.object_label(obj), self.furniture_label(furniture)),
             Action::Putin { obj, furniture } => format!("put the {} in the {}", self.object_label(obj), self.furniture_label(furniture)),
         }
+    }
+}
+
+fn a_obj(a: &Action) -> ObjId {
+    match *a {
+        Action::Grab { obj } | Action::Putback { obj, .. } | Action::Putin { obj, .. } | Action::Give { obj } => obj,
+        _ => ObjId(u16::MAX),
+    }
+}
+
+fn rel_word(r: crate::task::Rel) -> &'static str {
+    if r == crate::task::Rel::On {
+        "on"
+    } else {
+        "in"
+    }
+}
+
+/// The format tag of exported recordings.
+pub const RECORDING_FORMAT: &str = "nopa-recording/1";
+
+/// An exported episode: everything needed to replay it exactly.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Recording {
+    /// Always [`RECORDING_FORMAT`].
+    pub format: String,
+    pub helper: HelperKind,
+    pub helper_seed: u64,
+    #[serde(default)]
+    pub options: HelperOptions,
+    pub episode: Episode,
+    pub steps: Vec<RecordedStep>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordedStep {
+    pub main: Action,
+    pub helper: Action,
+    /// State hash after the step.
+    pub hash: String,
+    /// What the helper believed when it chose (not needed to replay).
+    #[serde(default)]
+    pub belief: Option<BeliefSummary>,
+}
+
+/// The belief in a few numbers and words, per step of a recording.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BeliefSummary {
+    pub alive: usize,
+    pub particles: usize,
+    /// The most supported predicates: (text, share of live particles).
+    pub top: Vec<(String, f64)>,
+    pub chosen: Option<String>,
+}
+
+/// The belief panel's data, in words.
+#[derive(Clone, Debug, Serialize)]
+pub struct BeliefView {
+    pub rounds: u32,
+    pub alive: usize,
+    pub particles: Vec<ParticleView>,
+    /// The posterior's most supported predicate counts, best first.
+    pub posterior: Vec<PosteriorRow>,
+    pub chosen: Option<CandidateView>,
+    pub candidates: Vec<CandidateView>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct ParticleView {
+    pub goal: String,
+    pub alive: bool,
+    /// The observed main-agent action that rejected it, in words.
+    pub rejected_by: Option<String>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct PosteriorRow {
+    /// Index into the 136 predicates.
+    pub pred: usize,
+    pub count: u8,
+    pub text: String,
+    pub p: f64,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct CandidateView {
+    pub text: String,
+    pub offer: bool,
+    pub back: bool,
+    pub p: f64,
+    pub l_m: f64,
+    pub l_h: f64,
+    pub value: f64,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct LogEntry {
+    pub step: u32,
+    pub text: String,
+}
+
+impl Session {
+    fn candidate_view(&self, c: &crate::nopa::Candidate) -> CandidateView {
+        let text = match c.edge {
+            crate::nopa::HelpEdge::Offer(o) => format!("hand the {} to the main agent", self.object_label(o)),
+            crate::nopa::HelpEdge::Place(e) => format!(
+                "{} the {} {} the {}",
+                if c.back { "put back" } else { "put" },
+                self.object_label(e.obj),
+                rel_word(e.rel),
+                self.furniture_label(e.furniture)
+            ),
+        };
+        CandidateView { text, offer: matches!(c.edge, crate::nopa::HelpEdge::Offer(_)), back: c.back, p: c.p, l_m: c.l_m, l_h: c.l_h, value: c.value }
+    }
+
+    fn posterior_rows(&self, b: &Belief, n: usize) -> Vec<PosteriorRow> {
+        b.posterior
+            .iter()
+            .filter_map(|&(pred, count, p)| {
+                let (g, c) = crate::task::pred_pair(pred)?;
+                let (one, many) = g.words();
+                let rel = rel_word(crate::task::Rel::for_container(c));
+                let text = format!("{count} {} {rel} the {}", if count == 1 { one } else { many }, c.words());
+                Some(PosteriorRow { pred, count, text, p })
+            })
+            .take(n)
+            .collect()
+    }
+
+    fn summary(&self, b: &Belief) -> BeliefSummary {
+        BeliefSummary {
+            alive: b.particles.iter().filter(|p| p.alive).count(),
+            particles: b.particles.len(),
+            top: self.posterior_rows(b, 5).into_iter().map(|r| (r.text, r.p)).collect(),
+            chosen: b.chosen.as_ref().map(|c| self.candidate_view(c).text),
+        }
+    }
+
+    /// The belief panel (None for helpers without a belief).
+    pub fn belief_view(&self) -> Option<BeliefView> {
+        let b = self.belief()?;
+        Some(BeliefView {
+            rounds: b.rounds,
+            alive: b.particles.iter().filter(|p| p.alive).count(),
+            particles: b
+                .particles
+                .iter()
+                .map(|p| ParticleView {
+                    goal: describe(self.scene(), &p.goal),
+                    alive: p.alive,
+                    rejected_by: p.rejected_by.map(|a| self.action_text(&a)),
+                })
+                .collect(),
+            posterior: self.posterior_rows(&b, 10),
+            chosen: b.chosen.as_ref().map(|c| self.candidate_view(c)),
+            candidates: b.candidates.iter().take(5).map(|c| self.candidate_view(c)).collect(),
+        })
+    }
+
+    /// The helper's event log, newest last.
+    pub fn log(&self) -> &[LogEntry] {
+        &self.log
+    }
+
+    /// The belief's F1 against the true goal after each step (teacher view).
+    pub fn f1_series(&self) -> &[f64] {
+        &self.f1
     }
 }
 

@@ -3,7 +3,7 @@
 
 mod common;
 use common::*;
-use nopa::nopa::help::{candidates, choose, disturbance, Edge, HelpConfig};
+use nopa::nopa::help::{candidates, choose, disturbance, Edge, HelpConfig, HelpEdge, HelpInput};
 use nopa::nopa::Particle;
 use nopa::planner::{PlannerConfig, Prediction};
 use nopa::task::{Goal, GoalPred, Rel};
@@ -29,7 +29,7 @@ fn disturbance_counts_class_edges_moved_from_the_start() {
 }
 
 #[test]
-fn a_certain_goal_edge_is_chosen_and_an_uncertain_one_is_not() {
+fn a_certain_goal_edge_is_chosen_and_an_uncertain_target_is_not_guessed() {
     let sc = scene();
     let s0 = state(&sc);
     let cfg = HelpConfig::default();
@@ -37,22 +37,24 @@ fn a_certain_goal_edge_is_chosen_and_an_uncertain_one_is_not() {
     // All 4 particles want the plate in the dishwasher.
     let ps: Vec<Particle> = (0..4).map(|_| particle(GoalClass::Plate, DISHWASHER, Rel::Inside)).collect();
     let refs: Vec<&Particle> = ps.iter().collect();
-    let c = candidates(&cfg, &pc, &sc, &s0, &s0, AgentId::Helper, &refs);
+    let c = candidates(&cfg, &pc, &HelpInput { scene: &sc, s0: &s0, st: &s0, me: AgentId::Helper, particles: &refs, moved: &[] });
     let best = &c[0];
-    assert_eq!(best.edge, Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside });
+    assert_eq!(best.edge, HelpEdge::Place(Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside }));
     assert_eq!((best.p, best.l_m, best.disturbance), (1.0, 100.0, 2.0));
-    assert_eq!(best.value, cfg.w_r * (best.l_m - best.l_h).min(cfg.benefit_cap) - cfg.w_m * 2.0);
-    let chosen = choose(&c, &cfg, None).expect("value 10 beats the threshold 3");
+    // p = 1: no cost and no disturbance (both are scaled by 1 − p).
+    assert_eq!(best.value, cfg.w_r * (best.l_m - best.l_h).min(cfg.benefit_cap));
+    let chosen = choose(&c, &cfg, None).expect("a certain far edge beats the threshold 3");
     assert_eq!(chosen.first, Action::Walktowards { target: Target::Object(PLATE) });
-    // Split evenly over 4 containers, no edge is worth acting on.
-    let ps: Vec<Particle> = [DISHWASHER, FRIDGE, SOFA, TABLE]
+    let ps: Vec<Particle> = [DISHWASHER, SOFA, TABLE]
         .into_iter()
         .map(|f| particle(GoalClass::Apple, f, if f == SOFA || f == TABLE { Rel::On } else { Rel::Inside }))
         .collect();
     let refs: Vec<&Particle> = ps.iter().collect();
-    let c = candidates(&cfg, &pc, &sc, &s0, &s0, AgentId::Helper, &refs);
-    assert!(c.iter().all(|x| x.p <= 0.25 + 1e-9 || x.back));
-    assert!(choose(&c, &cfg, None).is_none(), "{:?}", c.first());
+    let c = candidates(&cfg, &pc, &HelpInput { scene: &sc, s0: &s0, st: &s0, me: AgentId::Helper, particles: &refs, moved: &[] });
+    assert!(c.iter().all(|x| x.p <= 1.0 / 3.0 + 1e-9 || matches!(x.edge, HelpEdge::Offer(APPLE))));
+    // Split evenly over 3 containers, the helper does not guess one: it hands the apple over.
+    let chosen = choose(&c, &cfg, None).expect("the apple is certainly needed");
+    assert_eq!(chosen.edge, HelpEdge::Offer(APPLE), "{c:?}");
 }
 
 #[test]
@@ -63,8 +65,122 @@ fn a_moved_object_no_longer_needed_is_put_back() {
     let mut st = at(&sc, s0.clone(), AgentId::Helper, TABLE);
     st.objects[PLATE.index()] = Placement::Held(AgentId::Helper, Hand::Right);
     let cfg = HelpConfig::default();
-    let c = candidates(&cfg, &PlannerConfig::helper(), &sc, &s0, &st, AgentId::Helper, &[]);
+    let inp = HelpInput { scene: &sc, s0: &s0, st: &st, me: AgentId::Helper, particles: &[], moved: &[PLATE] };
+    let c = candidates(&cfg, &PlannerConfig::helper(), &inp);
     let chosen = choose(&c, &cfg, None).expect("putting back is worth it");
     assert!(chosen.back);
     assert_eq!(chosen.first, Action::Putback { obj: PLATE, furniture: TABLE });
+}
+
+/// A long house for the paper's Fig. 1: the fridge (with the apple) at the west end of
+/// the kitchen, the kitchen table and the coffee table at the east end of the living
+/// room, 20 m away; the helper stands at the fridge, the main agent between the tables.
+fn long_house() -> (Scene, State) {
+    let f = |class: &str, room: u16, rect: Rect, s: bool, c: bool, o: bool| Furniture {
+        class: class.into(),
+        room: RoomId(room),
+        rect,
+        surface: s,
+        container: c,
+        openable: o,
+        stand: None,
+    };
+    let spec = ApartmentSpec {
+        name: "long".into(),
+        rooms: vec![
+            Room { kind: RoomKind::Kitchen, rect: Rect::new(0.0, 0.0, 12.0, 4.0) },
+            Room { kind: RoomKind::Livingroom, rect: Rect::new(12.0, 0.0, 24.0, 4.0) },
+        ],
+        doors: vec![Door { rooms: [RoomId(0), RoomId(1)], at: Vec2::new(12.0, 2.0) }],
+        furniture: vec![
+            f("fridge", 0, Rect::new(0.1, 0.1, 0.9, 0.8), false, true, true),
+            f("kitchentable", 1, Rect::new(20.0, 0.2, 21.5, 1.0), true, false, false),
+            f("coffeetable", 1, Rect::new(20.0, 3.0, 21.5, 3.8), true, false, false),
+        ],
+    };
+    let sc = Scene::new(
+        Apartment::new(spec).expect("long apartment is valid"),
+        vec![ObjectSpec { class: "apple".into() }],
+        [AgentSpec::default(); 2],
+    )
+    .expect("long scene is valid");
+    let (fridge, kt) = (FurnId(0), FurnId(1));
+    let mut s = State::new(
+        vec![Placement::In(fridge)],
+        3,
+        [
+            AgentState { pos: Vec2::new(21.0, 2.0), room: RoomId(1), near: None },
+            AgentState { pos: Vec2::new(1.0, 1.5), room: RoomId(0), near: None },
+        ],
+        3,
+    );
+    s = at(&sc, s, AgentId::Helper, fridge);
+    let _ = kt;
+    (sc, s)
+}
+
+#[test]
+fn fig1_certain_object_ambiguous_target_is_handed_over() {
+    use nopa::planner::{predict, Problem};
+    use rand::SeedableRng;
+    let (sc, s0) = long_house();
+    let apple = ObjId(0);
+    let (kt, ct) = (FurnId(1), FurnId(2));
+    let mut rng = rand_pcg::Pcg32::seed_from_u64(1);
+    // Half the particles put the apple on the kitchen table, half on the coffee table;
+    // every predicted plan fetches the apple first.
+    let ps: Vec<Particle> = [kt, kt, ct, ct]
+        .into_iter()
+        .map(|f| {
+            let goal = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Apple, container: f, count: 1 }] };
+            let prob = Problem { scene: &sc, goal: &goal, agent: AgentId::Main, exclude: &[] };
+            let plan = predict(&prob, &s0, 15, &PlannerConfig::main(), &mut rng);
+            Particle { goal, plan, rejected_by: None }
+        })
+        .collect();
+    assert!(ps.iter().all(|p| p.plan.actions.contains(&Action::Grab { obj: apple })), "each plan fetches the apple");
+    let refs: Vec<&Particle> = ps.iter().collect();
+    let cfg = HelpConfig::default();
+    let pc = PlannerConfig::helper();
+    let inp = HelpInput { scene: &sc, s0: &s0, st: &s0, me: AgentId::Helper, particles: &refs, moved: &[] };
+    let c = candidates(&cfg, &pc, &inp);
+    let chosen = choose(&c, &cfg, None).expect("handing the apple over is worth it");
+    assert_eq!(chosen.edge, HelpEdge::Offer(apple), "{c:#?}");
+    assert_eq!(chosen.p, 1.0, "every particle needs the apple");
+    assert_eq!(chosen.first, Action::Open { furniture: FurnId(0) });
+    let put = c.iter().find(|x| matches!(x.edge, HelpEdge::Place(e) if e.furniture == kt)).expect("the guess is a candidate");
+    assert!((put.p - 0.5).abs() < 1e-9 && put.value < chosen.value, "guessing a table is worth less: {put:?}");
+    // With a certain target the helper puts the apple there itself.
+    let certain: Vec<&Particle> = vec![&ps[0], &ps[1]];
+    let inp = HelpInput { particles: &certain, ..inp };
+    let c = candidates(&cfg, &pc, &inp);
+    let chosen = choose(&c, &cfg, None).expect("a certain edge is worth acting on");
+    assert_eq!(chosen.edge, HelpEdge::Place(Edge { obj: apple, furniture: kt, rel: Rel::On }), "{c:#?}");
+}
+
+#[test]
+fn handover_moves_the_object_into_the_free_hand() {
+    let sc = scene();
+    let mut s = state(&sc);
+    s.objects[PLATE.index()] = Placement::Held(AgentId::Helper, Hand::Right);
+    let give = Action::Give { obj: PLATE };
+    assert_eq!(step(&sc, &s, [Action::Noop, give]).1[1], Err(Failure::TooFar), "rooms apart");
+    // Walking to the other agent closes the gap; then the handover works.
+    let mut t = s.clone();
+    for _ in 0..12 {
+        t = step(&sc, &t, [Action::Noop, Action::Walktowards { target: Target::Agent(AgentId::Main) }]).0;
+    }
+    assert!(t.agent(AgentId::Helper).pos.dist(t.agent(AgentId::Main).pos) <= REACH);
+    let (u, out) = step(&sc, &t, [Action::Noop, give]);
+    assert_eq!(out[1], Ok(Effect::Given));
+    assert_eq!(u.objects[PLATE.index()].holder(), Some(AgentId::Main));
+    assert_eq!(step(&sc, &t, [Action::Noop, Action::Give { obj: FORK }]).1[1], Err(Failure::NotHolding));
+    let mut full = t.clone();
+    full.objects[APPLE.index()] = Placement::Held(AgentId::Main, Hand::Right);
+    full.objects[FORK.index()] = Placement::Held(AgentId::Main, Hand::Left);
+    assert_eq!(step(&sc, &full, [Action::Noop, give]).1[1], Err(Failure::OtherHandsFull));
+    assert_eq!(
+        step(&sc, &t, [Action::Walktowards { target: Target::Agent(AgentId::Main) }, Action::Noop]).1[0],
+        Err(Failure::WalkToSelf)
+    );
 }

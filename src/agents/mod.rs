@@ -28,6 +28,33 @@ pub struct Observation<'a> {
 pub trait Policy: Send {
     fn name(&self) -> &'static str;
     fn act(&mut self, obs: &Observation<'_>) -> Action;
+    /// What the helper believes after its last decision (NOPA-family helpers only).
+    fn belief(&self, _scene: &Scene) -> Option<Belief> {
+        None
+    }
+}
+
+/// A helper's belief after one decision, as plain data (the page's belief panel).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Belief {
+    /// Proposal rounds so far.
+    pub rounds: u32,
+    /// Every particle of the current round: goal, alive, and the observed action that
+    /// rejected it.
+    pub particles: Vec<ParticleInfo>,
+    /// (predicate index, count, fraction of live particles), most supported first.
+    pub posterior: Vec<(usize, u8, f64)>,
+    /// The scored candidates, best first (at most 8).
+    pub candidates: Vec<crate::nopa::Candidate>,
+    /// The candidate acted on, if any.
+    pub chosen: Option<crate::nopa::Candidate>,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ParticleInfo {
+    pub goal: Goal,
+    pub alive: bool,
+    pub rejected_by: Option<Action>,
 }
 
 /// The true goal, handed only to the oracle helper (HP_GT) and the main agent.
@@ -101,9 +128,102 @@ impl HelperKind {
     }
 }
 
+/// Overrides of a NOPA-family helper's settings (the page's sliders, `owah eval
+/// --options`); unset fields keep the method's own values. Other helpers ignore them.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HelperOptions {
+    /// K: particles per proposal round.
+    pub k: Option<usize>,
+    /// T_prop: steps between proposal rounds.
+    pub t_prop: Option<usize>,
+    /// w_r, w_c, w_m of Eq. 1.
+    pub w_r: Option<f64>,
+    pub w_c: Option<f64>,
+    pub w_m: Option<f64>,
+    /// MCTS simulations of the main-agent model used by inverse planning.
+    pub sims: Option<u32>,
+    /// Act only above this value.
+    pub threshold: Option<f64>,
+    /// Ablation toggles.
+    pub inverse_planning: Option<bool>,
+    pub return_edges: Option<bool>,
+    pub offer_edges: Option<bool>,
+    /// Uniform proposals instead of the GPN (Ours_RG).
+    pub uniform: Option<bool>,
+}
+
+impl HelperOptions {
+    /// Parses and range-checks options; the error names the bad field.
+    pub fn from_json(s: &str) -> Result<Self, String> {
+        let o: HelperOptions = serde_json::from_str(s).map_err(|e| format!("helper options: {e}"))?;
+        o.validate()?;
+        Ok(o)
+    }
+    pub fn validate(&self) -> Result<(), String> {
+        let bad = |name: &str, why: &str| Err(format!("helper options: {name} {why}"));
+        if matches!(self.k, Some(k) if !(1..=200).contains(&k)) {
+            return bad("k", "must be 1–200");
+        }
+        if matches!(self.t_prop, Some(t) if !(1..=100).contains(&t)) {
+            return bad("t_prop", "must be 1–100");
+        }
+        if matches!(self.sims, Some(n) if !(1..=2000).contains(&n)) {
+            return bad("sims", "must be 1–2000");
+        }
+        for (name, v) in [("w_r", self.w_r), ("w_c", self.w_c), ("w_m", self.w_m), ("threshold", self.threshold)] {
+            if matches!(v, Some(x) if !x.is_finite() || x.abs() > 1000.0) {
+                return bad(name, "must be a finite number within ±1000");
+            }
+        }
+        Ok(())
+    }
+    fn apply(&self, gi: &mut crate::nopa::GoalInfConfig, help: &mut crate::nopa::HelpConfig) {
+        if let Some(k) = self.k {
+            gi.k = k;
+        }
+        if let Some(t) = self.t_prop {
+            gi.t_prop = t;
+        }
+        if let Some(n) = self.sims {
+            gi.main_planner.simulations = n;
+        }
+        if let Some(b) = self.inverse_planning {
+            gi.inverse_planning = b;
+        }
+        let set = |dst: &mut f64, v: Option<f64>| {
+            if let Some(x) = v {
+                *dst = x;
+            }
+        };
+        set(&mut help.w_r, self.w_r);
+        set(&mut help.w_c, self.w_c);
+        set(&mut help.w_m, self.w_m);
+        set(&mut help.threshold, self.threshold);
+        if let Some(b) = self.return_edges {
+            help.return_edges = b;
+        }
+        if let Some(b) = self.offer_edges {
+            help.offer_edges = b;
+        }
+    }
+}
+
 /// Builds a helper. Only `HpGt` reads the oracle goal; the others get the scene and
 /// the initial state, which is all the paper allows.
 pub fn make_helper(kind: HelperKind, scene: &Scene, init: &State, oracle: &OracleGoal, seed: u64) -> Box<dyn Policy> {
+    make_helper_with(kind, &HelperOptions::default(), scene, init, oracle, seed)
+}
+
+/// As [`make_helper`], with NOPA-family settings overridden by `opts`.
+pub fn make_helper_with(
+    kind: HelperKind,
+    opts: &HelperOptions,
+    scene: &Scene,
+    init: &State,
+    oracle: &OracleGoal,
+    seed: u64,
+) -> Box<dyn Policy> {
     match kind {
         HelperKind::None => Box::new(Idle),
         HelperKind::HpGt => Box::new(PlannerAgent::helper(oracle.0.clone(), seed).named("hp_gt")),
@@ -113,17 +233,18 @@ pub fn make_helper(kind: HelperKind, scene: &Scene, init: &State, oracle: &Oracl
             Ok(m) => Box::new(baselines::AfGpn::new(Box::new(m), init, seed)),
             Err(_) => Box::new(Idle),
         },
-        k => nopa_variant(k, init, seed),
+        k => nopa_variant(k, opts, init, seed),
     }
 }
 
 /// NOPA and its ablations and GPN baselines (paper §V): one helper, different settings.
-fn nopa_variant(kind: HelperKind, init: &State, seed: u64) -> Box<dyn Policy> {
+fn nopa_variant(kind: HelperKind, opts: &HelperOptions, init: &State, seed: u64) -> Box<dyn Policy> {
     use crate::gpn::propose::ProposalModel;
     use crate::nopa::{GoalInfConfig, HelpConfig};
     let small = matches!(kind, HelperKind::NopaGpns | HelperKind::HpGpnGpns);
+    let uniform = opts.uniform.unwrap_or(kind == HelperKind::OursRg);
     let model: Box<dyn ProposalModel + Send> = match kind {
-        HelperKind::OursRg => Box::new(crate::gpn::Uniform),
+        _ if uniform => Box::new(crate::gpn::Uniform),
         // The shipped weights are part of the binary; failing to load them is a corrupt build.
         _ => match crate::gpn::shipped(small) {
             Ok(m) => Box::new(m),
@@ -145,5 +266,6 @@ fn nopa_variant(kind: HelperKind, init: &State, seed: u64) -> Box<dyn Policy> {
         }
         _ => {}
     }
+    opts.apply(&mut gi, &mut help);
     Box::new(nopa_helper::NopaHelper::new(model, init, gi, help, seed))
 }

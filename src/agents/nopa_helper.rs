@@ -4,10 +4,10 @@
 
 use super::{Observation, Policy};
 use crate::gpn::propose::ProposalModel;
-use crate::nopa::help::{candidates, choose, Candidate, Edge, HelpConfig};
+use crate::nopa::help::{candidates, choose, Candidate, HelpConfig, HelpEdge, HelpInput};
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::PlannerConfig;
-use crate::world::{Action, State};
+use crate::world::{Action, Effect, ObjId, State};
 
 pub struct NopaHelper {
     pub goalinf: GoalInf,
@@ -18,8 +18,13 @@ pub struct NopaHelper {
     prev: Option<State>,
     /// The last decision's candidates, best first (for the belief panel).
     pub last_candidates: Vec<Candidate>,
+    /// The candidate acted on at the last decision.
+    pub last_chosen: Option<Candidate>,
+
     /// The edge the helper is working on.
-    pub committed: Option<Edge>,
+    pub committed: Option<HelpEdge>,
+    /// Objects this helper has grabbed (the only ones it may put back).
+    pub moved: Vec<ObjId>,
 }
 
 impl NopaHelper {
@@ -32,7 +37,10 @@ impl NopaHelper {
             s0: init.clone(),
             prev: None,
             last_candidates: Vec::new(),
+            last_chosen: None,
+
             committed: None,
+            moved: Vec::new(),
         }
     }
 }
@@ -45,11 +53,34 @@ impl Policy for NopaHelper {
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.take().unwrap_or_else(|| o.state.clone());
         self.goalinf.observe(self.model.as_ref(), o.scene, &self.s0, &before, o.state, o.other_last);
+        if let Some((Action::Grab { obj }, Ok(Effect::Grabbed))) = o.own_last {
+            if !self.moved.contains(&obj) {
+                self.moved.push(obj);
+            }
+        }
         let alive: Vec<_> = self.goalinf.alive().collect();
-        self.last_candidates = candidates(&self.help, &self.planner, o.scene, &self.s0, o.state, o.me, &alive);
+        let inp = HelpInput { scene: o.scene, s0: &self.s0, st: o.state, me: o.me, particles: &alive, moved: &self.moved };
+        self.last_candidates = candidates(&self.help, &self.planner, &inp);
         self.prev = Some(o.state.clone());
-        let c = choose(&self.last_candidates, &self.help, self.committed);
-        self.committed = c.map(|c| c.edge);
-        c.map_or(Action::Noop, |c| c.first)
+        let c = choose(&self.last_candidates, &self.help, self.committed).cloned();
+        self.committed = c.as_ref().map(|c| c.edge);
+        let a = c.as_ref().map_or(Action::Noop, |c| c.first);
+        self.last_chosen = c;
+        a
+    }
+
+    fn belief(&self, scene: &crate::world::Scene) -> Option<super::Belief> {
+        let gi = &self.goalinf;
+        Some(super::Belief {
+            rounds: gi.rounds,
+            particles: gi
+                .particles
+                .iter()
+                .map(|p| super::ParticleInfo { goal: p.goal.clone(), alive: p.alive(), rejected_by: p.rejected_by })
+                .collect(),
+            posterior: gi.posterior(scene),
+            candidates: self.last_candidates.iter().take(8).cloned().collect(),
+            chosen: self.last_chosen.clone(),
+        })
     }
 }

@@ -70,6 +70,26 @@ fn arrived(state: &State, me: AgentId, t: Target) -> bool {
         Target::Room(r) => a.room == r && a.near.is_none(),
         Target::Furniture(f) => a.near == Some(f),
         Target::Object(o) => state.objects.get(o.index()).and_then(|p| p.furniture()).is_some_and(|f| a.near == Some(f)),
+        Target::Agent(x) => within_reach(state, me, x),
+    }
+}
+
+fn within_reach(state: &State, a: AgentId, b: AgentId) -> bool {
+    let (x, y) = (state.agent(a), state.agent(b));
+    x.room == y.room && x.pos.dist(y.pos) <= crate::world::REACH
+}
+
+/// With nothing left to plan while the other agent holds an object the goal still
+/// needs, go and take it: walk to the other agent, then wait for the handover.
+fn fetch_from_other(goal: &Goal, sc: &Scene, st: &State, me: AgentId) -> Action {
+    let other = me.other();
+    let needed = st.hands(other).into_iter().flatten().any(|o| {
+        goal.preds.iter().enumerate().any(|(k, p)| sc.goal_class(o) == Some(p.obj) && goal.satisfied_count(sc, st, k) < p.count)
+    });
+    if needed && st.free_hand(me).is_some() && !within_reach(st, me, other) {
+        Action::Walktowards { target: Target::Agent(other) }
+    } else {
+        Action::Noop
     }
 }
 
@@ -112,7 +132,7 @@ impl Policy for PlannerAgent {
                     self.replan(sc, st, me, &exclude);
                     fresh = true;
                 }
-                None => return Action::Noop,
+                None => return fetch_from_other(&self.goal, sc, st, me),
                 Some(Action::Walktowards { target }) if arrived(st, me, target) => {
                     self.plan.pop_front();
                 }

@@ -16,6 +16,12 @@ pub struct Summary {
     pub speedup_se: f64,
     pub success_rate: f64,
     pub mean_length: f64,
+    /// Mean objects left moved but serving no goal predicate, per run.
+    pub unnecessary: f64,
+    /// Mean helper grabs of objects already in a goal place, per run.
+    pub undone: f64,
+    /// Mean helper actions other than waiting, per run.
+    pub helper_actions: f64,
     /// Episodes with a speedup (the main agent succeeded alone at least once).
     pub episodes: usize,
 }
@@ -37,19 +43,34 @@ pub struct Results {
     pub seconds: f64,
 }
 
-/// (length, success) per run, indexed [episode][run].
-type Runs = Vec<Vec<(u32, bool)>>;
+/// What the summary needs of one run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunStats {
+    pub length: u32,
+    pub success: bool,
+    pub unnecessary: u32,
+    pub undone: u32,
+    pub helper_actions: u32,
+}
+
+/// Indexed [episode][run].
+type Runs = Vec<Vec<RunStats>>;
 
 fn summarise(idx: &[usize], alone: &Runs, helped: &Runs) -> Summary {
-    let sp: Vec<f64> = idx.iter().filter_map(|&i| speedup(&alone[i], &helped[i])).collect();
-    let runs: Vec<&(u32, bool)> = idx.iter().flat_map(|&i| helped[i].iter()).collect();
+    let pairs = |r: &Vec<RunStats>| r.iter().map(|x| (x.length, x.success)).collect::<Vec<_>>();
+    let sp: Vec<f64> = idx.iter().filter_map(|&i| speedup(&pairs(&alone[i]), &pairs(&helped[i]))).collect();
+    let runs: Vec<&RunStats> = idx.iter().flat_map(|&i| helped[i].iter()).collect();
     let n = runs.len().max(1) as f64;
     let s = mean_se(&sp);
+    let avg = |f: fn(&RunStats) -> f64| runs.iter().map(|r| f(r)).sum::<f64>() / n;
     Summary {
         speedup_mean: s.mean,
         speedup_se: s.se,
-        success_rate: runs.iter().filter(|r| r.1).count() as f64 / n,
-        mean_length: runs.iter().map(|r| r.0 as f64).sum::<f64>() / n,
+        success_rate: avg(|r| r.success as u8 as f64),
+        mean_length: avg(|r| r.length as f64),
+        unnecessary: avg(|r| r.unnecessary as f64),
+        undone: avg(|r| r.undone as f64),
+        helper_actions: avg(|r| r.helper_actions as f64),
         episodes: sp.len(),
     }
 }
@@ -67,15 +88,22 @@ pub fn evaluate(
     kinds.extend(methods.iter().copied().filter(|m| *m != HelperKind::None));
     let jobs: Vec<(usize, usize, u32)> =
         (0..kinds.len()).flat_map(|k| (0..set.len()).flat_map(move |e| (0..runs).map(move |r| (k, e, r)))).collect();
-    let out: Vec<((usize, usize, u32), (u32, bool))> = jobs
+    let out: Vec<((usize, usize, u32), RunStats)> = jobs
         .par_iter()
         .map(|&(k, e, r)| {
             let t = run_episode(&set[e].1, kinds[k], r as u64, cfg);
             tick();
-            ((k, e, r), (t.length, t.success))
+            let st = RunStats {
+                length: t.length,
+                success: t.success,
+                unnecessary: t.unnecessary,
+                undone: t.undone,
+                helper_actions: t.helper_actions,
+            };
+            ((k, e, r), st)
         })
         .collect();
-    let mut table: Vec<Runs> = vec![vec![vec![(0, false); runs as usize]; set.len()]; kinds.len()];
+    let mut table: Vec<Runs> = vec![vec![vec![RunStats::default(); runs as usize]; set.len()]; kinds.len()];
     for ((k, e, r), v) in out {
         table[k][e][r as usize] = v;
     }
@@ -100,13 +128,13 @@ pub fn evaluate(
 /// The results as Markdown tables (overall, then speedup per task type).
 pub fn markdown(r: &Results) -> String {
     let mut s = format!(
-        "{} test episodes × {} runs, helper speed {} m/step ({:.0} s).\n\n| method | speedup ± SE | success rate | mean length |\n|---|---|---|---|\n",
+        "{} test episodes × {} runs, helper speed {} m/step ({:.0} s).\n\n| method | speedup ± SE | success rate | mean length | unnecessary changes | goal objects undone | helper actions |\n|---|---|---|---|---|---|---|\n",
         r.episodes, r.runs, r.helper_speed, r.seconds
     );
     for (k, m) in &r.methods {
         s += &format!(
-            "| {k} | {:.3} ± {:.3} | {:.3} | {:.1} |\n",
-            m.all.speedup_mean, m.all.speedup_se, m.all.success_rate, m.all.mean_length
+            "| {k} | {:.3} ± {:.3} | {:.3} | {:.1} | {:.2} | {:.2} | {:.1} |\n",
+            m.all.speedup_mean, m.all.speedup_se, m.all.success_rate, m.all.mean_length, m.all.unnecessary, m.all.undone, m.all.helper_actions
         );
     }
     s += "\nSpeedup per task type:\n\n| method |";

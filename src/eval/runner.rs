@@ -2,7 +2,7 @@
 //! two warm-up steps in which only the main agent acts (as in the original NOPA loop),
 //! the joint trajectory recorded as serde data.
 
-use crate::agents::{make_helper, HelperKind, Idle, Observation, OracleGoal, PlannerAgent, Policy};
+use crate::agents::{make_helper_with, HelperKind, Idle, Observation, OracleGoal, PlannerAgent, Policy};
 use crate::task::Episode;
 use crate::world::{step_mut, Action, AgentId, Outcome};
 use rand::SeedableRng;
@@ -34,6 +34,16 @@ pub struct Trajectory {
     pub length: u32,
     /// Main-agent planner calls.
     pub main_planner_calls: u32,
+    /// Helper actions other than waiting, after the warm-up.
+    #[serde(default)]
+    pub helper_actions: u32,
+    /// Objects away from their initial place at the end that serve no goal predicate
+    /// (the paper's "unnecessary state changes").
+    #[serde(default)]
+    pub unnecessary: u32,
+    /// Helper grabs of an object that was already in a goal place.
+    #[serde(default)]
+    pub undone: u32,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub steps: Vec<StepRecord>,
 }
@@ -50,11 +60,14 @@ pub struct RunConfig {
     pub helper_speed: f64,
     /// Record every step (actions, outcomes, hashes).
     pub record: bool,
+    /// Overrides of the NOPA-family helpers' settings.
+    #[serde(default)]
+    pub options: crate::agents::HelperOptions,
 }
 
 impl Default for RunConfig {
     fn default() -> Self {
-        RunConfig { helper_speed: 1.0, record: false }
+        RunConfig { helper_speed: 1.0, record: false, options: Default::default() }
     }
 }
 
@@ -79,11 +92,12 @@ pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig)
     let mut main = PlannerAgent::main(ep.goal.clone(), sub_seed(seed, 1));
     let mut help: Box<dyn Policy> = match helper {
         HelperKind::None => Box::new(Idle),
-        k => make_helper(k, scene, &ep.init, &OracleGoal(ep.goal.clone()), sub_seed(seed, 2)),
+        k => make_helper_with(k, &cfg.options, scene, &ep.init, &OracleGoal(ep.goal.clone()), sub_seed(seed, 2)),
     };
     let mut last: [Option<(Action, Outcome)>; 2] = [None, None];
     let mut steps = Vec::new();
     let mut repeats = 0;
+    let (mut helper_actions, mut undone) = (0, 0);
     let mut success = ep.goal.is_satisfied(scene, &state);
     while !success && state.step < MAX_STEPS {
         let obs = |me: AgentId| Observation {
@@ -96,6 +110,12 @@ pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig)
         let a_main = main.act(&obs(AgentId::Main));
         let a_help = if state.step < WARMUP { Action::Noop } else { help.act(&obs(AgentId::Helper)) };
         let actions = [a_main, a_help];
+        if a_help != Action::Noop {
+            helper_actions += 1;
+        }
+        if let Action::Grab { obj } = a_help {
+            undone += in_goal_place(ep, &state, obj) as u32;
+        }
         let outcomes = step_mut(scene, &mut state, actions);
         let same = matches!(a_main, Action::Grab { .. } | Action::Putback { .. } | Action::Putin { .. })
             && last[0].map(|l| l.0) == Some(a_main);
@@ -115,8 +135,25 @@ pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig)
         success,
         length: if success { state.step } else { MAX_STEPS },
         main_planner_calls: main.calls,
+        helper_actions,
+        unnecessary: unnecessary_changes(ep, &state),
+        undone,
         steps,
     }
+}
+
+/// `o` is where some goal predicate wants an object of its class.
+fn in_goal_place(ep: &Episode, s: &crate::world::State, o: crate::world::ObjId) -> bool {
+    let class = ep.scene.goal_class(o);
+    ep.goal.preds.iter().any(|p| Some(p.obj) == class && p.rel.holds(s.objects[o.index()], p.container))
+}
+
+/// Objects moved from their initial place that are not in a goal place (held ones count).
+pub fn unnecessary_changes(ep: &Episode, s: &crate::world::State) -> u32 {
+    ep.scene
+        .object_ids()
+        .filter(|&o| s.objects[o.index()] != ep.init.objects[o.index()] && !in_goal_place(ep, s, o))
+        .count() as u32
 }
 
 /// The final state hash of a recorded trajectory.

@@ -20,7 +20,7 @@ use crate::world::{Action, FurnId, Scene, State, Target};
 /// Where a walk to `t` ends, in `s`, and the class of its object target if any.
 fn destination<'a>(scene: &'a Scene, s: &State, t: Target) -> (Option<FurnId>, Option<&'a str>) {
     match t {
-        Target::Room(_) => (None, None),
+        Target::Room(_) | Target::Agent(_) => (None, None),
         Target::Furniture(f) => (Some(f), None),
         Target::Object(o) => {
             let f = s.objects.get(o.index()).and_then(|p| p.furniture());
@@ -35,7 +35,8 @@ fn destination<'a>(scene: &'a Scene, s: &State, t: Target) -> (Option<FurnId>, O
 pub fn contains(scene: &Scene, now: &State, observed: &Action, plan: &[Action], before: &[&State]) -> bool {
     let class = |o: crate::world::ObjId| (o.index() < scene.num_objects()).then(|| scene.class(o));
     match *observed {
-        Action::Noop | Action::Walktowards { target: Target::Room(_) } => true,
+        // A handover or a walk to the other agent says nothing about the main agent's goal.
+        Action::Noop | Action::Give { .. } | Action::Walktowards { target: Target::Room(_) | Target::Agent(_) } => true,
         Action::Walktowards { target } => {
             let (f, c) = destination(scene, now, target);
             plan.iter().zip(before).any(|(a, s)| match *a {

@@ -6,4 +6,4 @@ pub mod goalinf;
 pub mod help;
 
 pub use goalinf::{GoalInf, GoalInfConfig, Particle};
-pub use help::{HelpConfig, Candidate, Edge};
+pub use help::{Candidate, Edge, HelpConfig, HelpEdge};

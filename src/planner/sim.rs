@@ -18,7 +18,7 @@ pub fn action_cost(scene: &Scene, s: &State, agent: AgentId, a: &Action, cfg: &P
     match *a {
         Action::Walktowards { target } => cfg.walk_cost * walk_distance(scene, s, agent, target).max(1.0),
         Action::Grab { .. } => cfg.grab_cost,
-        Action::Putback { .. } | Action::Putin { .. } => cfg.put_cost,
+        Action::Putback { .. } | Action::Putin { .. } | Action::Give { .. } => cfg.put_cost,
         Action::Open { .. } | Action::Close { .. } => cfg.open_cost,
         Action::Noop => 0.0,
     }

@@ -11,6 +11,8 @@ pub enum Target {
     Furniture(FurnId),
     /// Walking to an object means walking to the furniture it is on or in.
     Object(ObjId),
+    /// Walking to the other agent: to where it stands at the start of the step.
+    Agent(AgentId),
 }
 
 /// One agent's action for one step. Names follow the original scripts.
@@ -27,7 +29,13 @@ pub enum Action {
     Putback { obj: ObjId, furniture: FurnId },
     /// Put INSIDE a container.
     Putin { obj: ObjId, furniture: FurnId },
+    /// Hand a held object to the other agent (the original's `offer`, made a real
+    /// handover): both in the same room within [`REACH`] metres, the other with a free hand.
+    Give { obj: ObjId },
 }
+
+/// How close two agents must stand to hand an object over, in metres.
+pub const REACH: f64 = 1.5;
 
 /// The thing an action is first about; two agents acting on the same one conflict.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -44,7 +52,10 @@ impl Action {
             Action::Walktowards { target: Target::Room(r) } => Some(Subject::Room(r)),
             Action::Walktowards { target: Target::Furniture(f) } => Some(Subject::Furniture(f)),
             Action::Walktowards { target: Target::Object(o) } => Some(Subject::Object(o)),
-            Action::Grab { obj } | Action::Putback { obj, .. } | Action::Putin { obj, .. } => Some(Subject::Object(obj)),
+            Action::Walktowards { target: Target::Agent(_) } => None,
+            Action::Grab { obj } | Action::Putback { obj, .. } | Action::Putin { obj, .. } | Action::Give { obj } => {
+                Some(Subject::Object(obj))
+            }
             Action::Open { furniture } | Action::Close { furniture } => Some(Subject::Furniture(furniture)),
         }
     }
@@ -66,6 +77,8 @@ pub enum Effect {
     Opened,
     Closed,
     Put,
+    /// Handed the object over.
+    Given,
 }
 
 /// Why an action failed. A failed action changes nothing.
@@ -104,6 +117,12 @@ pub enum Failure {
     ContainerClosed,
     #[error("the other agent acted on the same thing this step and went first")]
     Conflict,
+    #[error("the other agent's hands are full")]
+    OtherHandsFull,
+    #[error("the other agent is too far away to hand it over; walk to it first")]
+    TooFar,
+    #[error("an agent cannot walk to itself")]
+    WalkToSelf,
 }
 
 pub type Outcome = Result<Effect, Failure>;

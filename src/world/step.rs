@@ -2,7 +2,7 @@
 //! the step, conflicts on the same subject are settled by the state's RNG (spec §2.4),
 //! then the valid actions are applied. A failed action changes nothing.
 
-use super::action::{Action, Effect, Failure, Outcome, Target};
+use super::action::{Action, Effect, Failure, Outcome, Target, REACH};
 use super::geom::Vec2;
 use super::ids::{AgentId, FurnId, ObjId, RoomId};
 use super::scene::Scene;
@@ -55,7 +55,19 @@ pub fn check(scene: &Scene, s: &State, agent: AgentId, action: &Action) -> Resul
                 Placement::Held(h, _) => Err(if h == agent { Failure::AlreadyHolding } else { Failure::HeldBy { holder: h } }),
                 _ => Ok(()),
             },
+            Target::Agent(a) if a == agent => Err(Failure::WalkToSelf),
+            Target::Agent(_) => Ok(()),
         },
+        Action::Give { obj: o } => {
+            if obj(o)?.holder() != Some(agent) {
+                return Err(Failure::NotHolding);
+            }
+            let (me, other) = (s.agent(agent), s.agent(agent.other()));
+            if me.room != other.room || me.pos.dist(other.pos) > REACH {
+                return Err(Failure::TooFar);
+            }
+            s.free_hand(agent.other()).map(|_| ()).ok_or(Failure::OtherHandsFull)
+        }
         Action::Grab { obj: o } => {
             let p = obj(o)?;
             if let Placement::Held(h, _) = p {
@@ -129,6 +141,10 @@ pub fn walk_goal(scene: &Scene, s: &State, target: Target) -> (Vec2, RoomId, Opt
         Target::Room(r) => return (apt.rooms()[r.index()].rect.center(), r, None),
         Target::Furniture(f) => f,
         Target::Object(o) => s.objects[o.index()].furniture().unwrap_or(FurnId(0)),
+        Target::Agent(a) => {
+            let x = s.agent(a);
+            return (x.pos, x.room, x.near);
+        }
     };
     (apt.stand(f), apt.furniture()[f.index()].room, Some(f))
 }
@@ -190,6 +206,15 @@ fn apply(scene: &Scene, s: &mut State, agent: AgentId, plan: Plan) -> Effect {
             s.objects[obj.index()] = Placement::In(furniture);
             Effect::Put
         }
+        // Checked before the step; if the other agent filled its last hand in the same
+        // step (it acts first), the object stays with the giver.
+        Plan::Act(Action::Give { obj }) => match s.free_hand(agent.other()) {
+            Some(hand) => {
+                s.objects[obj.index()] = Placement::Held(agent.other(), hand);
+                Effect::Given
+            }
+            None => Effect::Nothing,
+        },
         Plan::Act(_) => Effect::Nothing,
     }
 }

@@ -79,6 +79,9 @@ mod cli {
             /// Directory for results.md and results.json.
             #[arg(long)]
             out: std::path::PathBuf,
+            /// JSON overrides of the NOPA-family settings, e.g. '{"w_c":0.5,"k":10}'.
+            #[arg(long, default_value = "{}")]
+            options: String,
         },
         /// Generate GPN training data: main-agent-alone episodes on training apartments.
         GenData {
@@ -221,7 +224,11 @@ mod cli {
                     Err(e) => fail(e),
                 }
             }
-            Cmd::Eval { helpers, episodes, runs, helper_speed, out } => {
+            Cmd::Eval { helpers, episodes, runs, helper_speed, out, options } => {
+                let options = match nopa::agents::HelperOptions::from_json(&options) {
+                    Ok(o) => o,
+                    Err(e) => return fail(e),
+                };
                 let mut kinds = Vec::new();
                 for h in helpers.split(',').filter(|h| !h.trim().is_empty()) {
                     match nopa::agents::HelperKind::parse(h) {
@@ -243,7 +250,7 @@ mod cli {
                     indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}")
                         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
                 );
-                let cfg = nopa::eval::RunConfig { helper_speed, record: false };
+                let cfg = nopa::eval::RunConfig { helper_speed, record: false, options };
                 let res = nopa::eval::evaluate::evaluate(set, &kinds, runs, &cfg, &|| bar.inc(1));
                 bar.finish_and_clear();
                 let md = nopa::eval::evaluate::markdown(&res);
@@ -277,7 +284,7 @@ mod cli {
                     return fail(format!("no test episode {episode}: ids are 0–{}", set.len().saturating_sub(1)));
                 };
                 let t0 = std::time::Instant::now();
-                let cfg = nopa::eval::RunConfig { helper_speed, record: json };
+                let cfg = nopa::eval::RunConfig { helper_speed, record: json, ..Default::default() };
                 let traj = nopa::eval::run_episode(ep, h, seed, &cfg);
                 let secs = t0.elapsed().as_secs_f64();
                 if json {
