@@ -45,6 +45,10 @@ pub fn planner() -> Vec<Figure> {
     if !g.is_empty() {
         v.push(summarise("gpn_propose_k20", "us", g));
     }
+    let n = crate::bench_common::nopa_samples(10, &now);
+    if !n.is_empty() {
+        v.push(summarise("nopa_decision", "us", n));
+    }
     v
 }
 

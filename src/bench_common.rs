@@ -79,3 +79,28 @@ pub fn gpn_samples(episodes: usize, k: usize, now_us: &dyn Fn() -> f64) -> Vec<f
     }
     out
 }
+
+/// Microseconds per NOPA helper decision (GoalInf update + HelpPlanner), one sample
+/// per step of the first `episodes` test episodes played with the main planner agent.
+pub fn nopa_samples(episodes: usize, now_us: &dyn Fn() -> f64) -> Vec<f64> {
+    use crate::agents::{make_helper, Observation, OracleGoal, PlannerAgent, Policy};
+    let Ok(set) = testset::load() else { return Vec::new() };
+    let mut out = Vec::new();
+    for (i, (_, ep)) in set.iter().take(episodes).enumerate() {
+        let sc = &ep.scene;
+        let mut s = ep.init.clone();
+        let mut main = PlannerAgent::main(ep.goal.clone(), i as u64);
+        let mut help = make_helper(HelperKind::Nopa, sc, &ep.init, &OracleGoal(crate::task::Goal::default()), i as u64);
+        let mut last = [None, None];
+        while !ep.goal.is_satisfied(sc, &s) && s.step < crate::eval::MAX_STEPS {
+            let a = main.act(&Observation { scene: sc, state: &s, me: AgentId::Main, own_last: last[0], other_last: last[1] });
+            let t0 = now_us();
+            let h = help.act(&Observation { scene: sc, state: &s, me: AgentId::Helper, own_last: last[1], other_last: last[0] });
+            out.push(now_us() - t0);
+            let (n, o) = step(sc, &s, [a, h]);
+            last = [Some((a, o[0])), Some((h, o[1]))];
+            s = n;
+        }
+    }
+    out
+}

@@ -39,18 +39,22 @@ pub struct Results {
     pub runs: u32,
     pub helper_speed: f64,
     pub methods: BTreeMap<String, MethodResult>,
+    /// Per method with a belief: mean F1 in 20 bins of time normalized by the main
+    /// agent's length alone (paper Fig. 4b).
+    pub f1_curves: BTreeMap<String, Vec<f64>>,
     /// Seconds of wall time for the whole evaluation.
     pub seconds: f64,
 }
 
 /// What the summary needs of one run.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct RunStats {
     pub length: u32,
     pub success: bool,
     pub unnecessary: u32,
     pub undone: u32,
     pub helper_actions: u32,
+    pub f1: Vec<(u32, f64)>,
 }
 
 /// Indexed [episode][run].
@@ -62,7 +66,7 @@ fn summarise(idx: &[usize], alone: &Runs, helped: &Runs) -> Summary {
     let runs: Vec<&RunStats> = idx.iter().flat_map(|&i| helped[i].iter()).collect();
     let n = runs.len().max(1) as f64;
     let s = mean_se(&sp);
-    let avg = |f: fn(&RunStats) -> f64| runs.iter().map(|r| f(r)).sum::<f64>() / n;
+    let avg = |f: fn(&RunStats) -> f64| runs.iter().map(|r| f(r)).sum::<f64>() / n + 0.0;
     Summary {
         speedup_mean: s.mean,
         speedup_se: s.se,
@@ -99,6 +103,7 @@ pub fn evaluate(
                 unnecessary: t.unnecessary,
                 undone: t.undone,
                 helper_actions: t.helper_actions,
+                f1: t.f1,
             };
             ((k, e, r), st)
         })
@@ -109,6 +114,12 @@ pub fn evaluate(
     }
     let all: Vec<usize> = (0..set.len()).collect();
     let mut methods_out = BTreeMap::new();
+    let mut f1_curves = BTreeMap::new();
+    for (k, kind) in kinds.iter().enumerate() {
+        if let Some(c) = f1_curve(&table[0], &table[k]) {
+            f1_curves.insert(kind.key().to_string(), c);
+        }
+    }
     for (k, kind) in kinds.iter().enumerate() {
         if *kind == HelperKind::None && !methods.contains(&HelperKind::None) {
             continue;
@@ -122,7 +133,40 @@ pub fn evaluate(
             .collect();
         methods_out.insert(kind.key().to_string(), MethodResult { all: summarise(&all, &table[0], &table[k]), per_task });
     }
-    Results { episodes: set.len(), runs, helper_speed: cfg.helper_speed, methods: methods_out, seconds: t0.elapsed().as_secs_f64() }
+    Results { episodes: set.len(), runs, helper_speed: cfg.helper_speed, methods: methods_out, f1_curves, seconds: t0.elapsed().as_secs_f64() }
+}
+
+/// Bins of normalized time for the F1 curves.
+pub const F1_BINS: usize = 20;
+
+/// Mean F1 per bin of t / L_alone (the episode's mean successful length alone); bins
+/// past the end of a run keep its last value. None if no run has a belief.
+fn f1_curve(alone: &Runs, helped: &Runs) -> Option<Vec<f64>> {
+    let mut sum = [0.0; F1_BINS];
+    let mut n = [0usize; F1_BINS];
+    for (a, h) in alone.iter().zip(helped) {
+        let ok: Vec<f64> = a.iter().filter(|r| r.success).map(|r| r.length as f64).collect();
+        if ok.is_empty() {
+            continue;
+        }
+        let la = ok.iter().sum::<f64>() / ok.len() as f64;
+        for run in h.iter().filter(|r| !r.f1.is_empty()) {
+            let mut per = [None; F1_BINS];
+            for &(t, f) in &run.f1 {
+                let b = ((t as f64 / la) * F1_BINS as f64) as usize;
+                if b < F1_BINS {
+                    per[b] = Some(f);
+                }
+            }
+            let mut last = run.f1[0].1;
+            for b in 0..F1_BINS {
+                last = per[b].unwrap_or(last);
+                sum[b] += last;
+                n[b] += 1;
+            }
+        }
+    }
+    (n[0] > 0).then(|| (0..F1_BINS).map(|b| sum[b] / n[b].max(1) as f64).collect())
 }
 
 /// The results as Markdown tables (overall, then speedup per task type).
@@ -151,6 +195,32 @@ pub fn markdown(r: &Results) -> String {
             s += &format!(" {:.2} ± {:.2} |", x.speedup_mean, x.speedup_se);
         }
         s += "\n";
+    }
+    let per_task = |title: &str, f: fn(&Summary) -> String| {
+        let mut s = format!("\n{title}:\n\n| method |");
+        for t in TaskType::ALL {
+            s += &format!(" {} |", t.name());
+        }
+        s += "\n|---|";
+        s += &"---|".repeat(TaskType::ALL.len());
+        s += "\n";
+        for (k, m) in &r.methods {
+            s += &format!("| {k} |");
+            for t in TaskType::ALL {
+                s += &format!(" {} |", f(&m.per_task[t.name()]));
+            }
+            s += "\n";
+        }
+        s
+    };
+    s += &per_task("Success rate per task type", |x| format!("{:.2}", x.success_rate));
+    s += &per_task("Unnecessary state changes per run, per task type", |x| format!("{:.2}", x.unnecessary));
+    if !r.f1_curves.is_empty() {
+        s += "\nMean F1 of the helper's live particles against the true goal (20 bins of time normalized by the main agent's length alone):\n\n| method | mean | t=0.1 | t=0.3 | t=0.5 | t=0.7 | t=0.9 |\n|---|---|---|---|---|---|---|\n";
+        for (k, c) in &r.f1_curves {
+            let mean = c.iter().sum::<f64>() / c.len() as f64;
+            s += &format!("| {k} | {mean:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |\n", c[2], c[6], c[10], c[14], c[18]);
+        }
     }
     s
 }

@@ -3,6 +3,8 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub mod evaluate;
 pub mod metrics;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod plots;
 pub mod runner;
 pub mod testset;
 

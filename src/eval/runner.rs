@@ -44,6 +44,10 @@ pub struct Trajectory {
     /// Helper grabs of an object that was already in a goal place.
     #[serde(default)]
     pub undone: u32,
+    /// (step, mean F1 of the helper's live particles against the true goal), for
+    /// helpers with a belief (paper Fig. 4b).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub f1: Vec<(u32, f64)>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub steps: Vec<StepRecord>,
 }
@@ -98,6 +102,8 @@ pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig)
     let mut steps = Vec::new();
     let mut repeats = 0;
     let (mut helper_actions, mut undone) = (0, 0);
+    let mut f1 = Vec::new();
+    let goal_counts = ep.goal.counts(scene);
     let mut success = ep.goal.is_satisfied(scene, &state);
     while !success && state.step < MAX_STEPS {
         let obs = |me: AgentId| Observation {
@@ -109,6 +115,10 @@ pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig)
         };
         let a_main = main.act(&obs(AgentId::Main));
         let a_help = if state.step < WARMUP { Action::Noop } else { help.act(&obs(AgentId::Helper)) };
+        if let Some(b) = (state.step >= WARMUP).then(|| help.belief(scene)).flatten() {
+            let live: Vec<crate::task::Counts> = b.particles.iter().filter(|p| p.alive).map(|p| p.goal.counts(scene)).collect();
+            f1.push((state.step, crate::gpn::metrics::mean_prf(&live, &goal_counts).f1));
+        }
         let actions = [a_main, a_help];
         if a_help != Action::Noop {
             helper_actions += 1;
@@ -138,6 +148,7 @@ pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig)
         helper_actions,
         unnecessary: unnecessary_changes(ep, &state),
         undone,
+        f1,
         steps,
     }
 }

@@ -66,7 +66,8 @@ mod cli {
         },
         /// Evaluate helpers on the test set: speedup ± SE, success rate, mean length.
         Eval {
-            /// Comma-separated method keys: none, hp_gt, hp_rg, nopa.
+            /// Comma-separated method keys (none, hp_gt, hp_rg, nopa, hp_gpn, ours_rg,
+            /// ours_noinvplan, ours_noreturn, nopa_gpns, hp_gpn_gpns, af_gpn, empowerment) or "all".
             #[arg(long, default_value = "none,hp_gt,hp_rg")]
             helpers: String,
             #[arg(long, default_value_t = 100)]
@@ -230,10 +231,18 @@ mod cli {
                     Err(e) => return fail(e),
                 };
                 let mut kinds = Vec::new();
+                let helpers = if helpers.trim() == "all" {
+                    nopa::agents::HelperKind::ALL.iter().map(|k| k.key()).collect::<Vec<_>>().join(",")
+                } else {
+                    helpers
+                };
                 for h in helpers.split(',').filter(|h| !h.trim().is_empty()) {
                     match nopa::agents::HelperKind::parse(h) {
                         Some(k) => kinds.push(k),
-                        None => return fail(format!("unknown helper '{h}': use none, hp_gt, hp_rg, nopa")),
+                        None => {
+                            let keys: Vec<&str> = nopa::agents::HelperKind::ALL.iter().map(|k| k.key()).collect();
+                            return fail(format!("unknown helper '{h}': use {} or all", keys.join(", ")));
+                        }
                     }
                 }
                 if !(helper_speed.is_finite() && helper_speed > 0.0) {
@@ -257,6 +266,8 @@ mod cli {
                 if let Err(e) = std::fs::create_dir_all(&out)
                     .and_then(|_| std::fs::write(out.join("results.md"), &md))
                     .and_then(|_| std::fs::write(out.join("results.json"), serde_json::to_string_pretty(&res).unwrap_or_default()))
+                    .and_then(|_| std::fs::write(out.join("speedup.svg"), nopa::eval::plots::speedup_bars(&res)))
+                    .and_then(|_| if res.f1_curves.is_empty() { Ok(()) } else { std::fs::write(out.join("f1.svg"), nopa::eval::plots::f1_lines(&res)) })
                 {
                     return fail(format!("cannot write to {}: {e}", out.display()));
                 }
