@@ -8,10 +8,11 @@
 //   3. print + write dist/sizes.json (wasm bytes/gzip, dist total gzip)
 // Each step is skipped when its inputs (src/, data/, Cargo.*; www/, pkg/) are older than its outputs
 // (use --force to rebuild).
-import { existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, copyFileSync, writeFileSync } from "node:fs";
+import { cpSync, existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, copyFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { gzipSync } from "node:zlib";
 import { ROOT, WASM_TARGET, run, isMain, mtime } from "./setup.mjs";
+import { NPM, pack } from "./pack.mjs";
 
 const PKG = path.join(ROOT, "pkg");
 const DIST = path.join(ROOT, "dist");
@@ -139,6 +140,10 @@ async function buildFrontEnd(force) {
   for (const f of staticFiles()) copyFileSync(path.join(WWW, f), path.join(DIST, f));
   if (!existsSync(path.join(WWW, "index.html"))) log("warning: www/index.html not found");
   copyFileSync(WASM_OUT, path.join(DIST, "nopa_bg.wasm"));
+  // The npm package, and the example page that loads it with no bundler.
+  await pack();
+  cpSync(NPM, path.join(DIST, "npm"), { recursive: true });
+  if (existsSync(path.join(WWW, "examples"))) cpSync(path.join(WWW, "examples"), path.join(DIST, "examples"), { recursive: true });
   log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e)).join(", ") || "no entries"}) ${secs(t)}`);
   return true;
 }
@@ -155,6 +160,8 @@ function sizes() {
   const walk = (dir) => {
     for (const e of readdirSync(dir, { withFileTypes: true })) {
       const p = path.join(dir, e.name);
+      // The package copy and the example page are not part of the demo's page weight.
+      if (e.isDirectory() && dir === DIST && (e.name === "npm" || e.name === "examples")) continue;
       if (e.isDirectory()) walk(p);
       else if (!e.name.endsWith(".map") && p !== SIZES) {
         const buf = readFileSync(p);

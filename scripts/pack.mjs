@@ -1,0 +1,91 @@
+#!/usr/bin/env node
+// The npm package in npm/ (never committed), from pkg/ (wasm-bindgen output) and the
+// scripting facade www/api.ts:
+//   npm/api.js          www/api.ts as ESM, importing ./pkg/nopa.js (no bundler needed)
+//   npm/pkg/            nopa.js, nopa_bg.wasm, nopa.d.ts
+//   npm/types/          api.d.ts (+ the facade types it uses), by tsc
+//   npm/package.json    "exports" with types; `npm publish npm/` or `npm pack npm/`
+// Vite resolves `new URL("nopa_bg.wasm", import.meta.url)` in the glue, so the same files
+// work bundled or served as they are (www/examples/ loads them with no bundler).
+import { copyFileSync, mkdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import path from "node:path";
+import { ROOT, isMain, run } from "./setup.mjs";
+
+export const NPM = path.join(ROOT, "npm");
+const PKG = path.join(ROOT, "pkg");
+
+export async function pack() {
+  for (const f of ["nopa.js", "nopa_bg.wasm", "nopa.d.ts"]) {
+    try {
+      readFileSync(path.join(PKG, f));
+    } catch {
+      throw new Error(`pkg/${f} missing: run \`npm run build\` first`);
+    }
+  }
+  rmSync(NPM, { recursive: true, force: true });
+  mkdirSync(path.join(NPM, "pkg"), { recursive: true });
+  for (const f of ["nopa.js", "nopa_bg.wasm", "nopa.d.ts"]) copyFileSync(path.join(PKG, f), path.join(NPM, "pkg", f));
+  const esbuild = await import("esbuild");
+  await esbuild.build({
+    absWorkingDir: ROOT,
+    entryPoints: [path.join(ROOT, "www", "api.ts")],
+    outfile: path.join(NPM, "api.js"),
+    bundle: true,
+    format: "esm",
+    platform: "browser",
+    target: "es2022",
+    logLevel: "warning",
+    plugins: [
+      {
+        name: "glue-next-door",
+        setup(b) {
+          b.onResolve({ filter: /pkg\/nopa\.js$/ }, () => ({ path: "./pkg/nopa.js", external: true }));
+        },
+      },
+    ],
+  });
+  run(path.join(ROOT, "node_modules", ".bin", "tsc"), [
+    "www/api.ts",
+    "--ignoreConfig",
+    "--declaration",
+    "--emitDeclarationOnly",
+    "--outDir",
+    "npm/types",
+    "--target",
+    "ES2022",
+    "--module",
+    "ESNext",
+    "--moduleResolution",
+    "bundler",
+    "--skipLibCheck",
+    "--strict",
+    "--lib",
+    "ES2022,DOM",
+    "--types",
+    "",
+  ]);
+  const root = JSON.parse(readFileSync(path.join(ROOT, "package.json"), "utf8"));
+  const manifest = {
+    name: "nopa-owah",
+    version: root.version,
+    description: "NOPA online goal inference and helping (Puig et al., ICRA 2023) in WebAssembly: the O-WAH world, the helpers, the built-in planner",
+    license: "MIT",
+    type: "module",
+    main: "./api.js",
+    types: "./types/api.d.ts",
+    exports: { ".": { types: "./types/api.d.ts", import: "./api.js" }, "./pkg/nopa_bg.wasm": "./pkg/nopa_bg.wasm" },
+    files: ["api.js", "pkg/", "types/"],
+    sideEffects: false,
+  };
+  writeFileSync(path.join(NPM, "package.json"), JSON.stringify(manifest, null, 2) + "\n");
+  return NPM;
+}
+
+if (isMain(import.meta.url)) {
+  pack()
+    .then((d) => console.log(`pack: ${path.relative(ROOT, d)}/ ready (npm pack ${path.relative(ROOT, d)})`))
+    .catch((e) => {
+      console.error(`pack: FAILED: ${e.message}`);
+      process.exit(1);
+    });
+}
