@@ -13,7 +13,14 @@ pub use random_goal::random_goal;
 use crate::task::Goal;
 use crate::world::{Action, AgentId, Outcome, Scene, State};
 
-/// What a policy observes each step.
+/// What a policy observes each step: the world and the last actions, never the goal.
+/// A helper cannot get at the goal through it:
+///
+/// ```compile_fail
+/// fn peek<'a>(o: &'a nopa::agents::Observation<'a>) -> &'a nopa::task::Goal {
+///     &o.goal // no such field
+/// }
+/// ```
 pub struct Observation<'a> {
     pub scene: &'a Scene,
     pub state: &'a State,
