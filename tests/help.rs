@@ -184,3 +184,36 @@ fn handover_moves_the_object_into_the_free_hand() {
         Err(Failure::WalkToSelf)
     );
 }
+
+#[test]
+fn carrying_one_object_the_helper_fetches_a_second_for_the_same_trip() {
+    use nopa::nopa::help::second_object;
+    let sc = scene();
+    let s0 = state(&sc);
+    // The helper holds the plate at the table, where the fork also lies; every particle
+    // wants both on the sofa (a closed dishwasher could not be opened with both hands full).
+    let mut st = at(&sc, s0.clone(), AgentId::Helper, TABLE);
+    st.objects[PLATE.index()] = Placement::Held(AgentId::Helper, Hand::Right);
+    let goal = Goal {
+        preds: vec![
+            GoalPred { rel: Rel::On, obj: GoalClass::Plate, container: SOFA, count: 1 },
+            GoalPred { rel: Rel::On, obj: GoalClass::Cutleryfork, container: SOFA, count: 1 },
+        ],
+    };
+    let ps: Vec<Particle> = (0..3).map(|_| Particle { goal: goal.clone(), plan: Prediction::default(), rejected_by: None }).collect();
+    let refs: Vec<&Particle> = ps.iter().collect();
+    let cfg = HelpConfig::default();
+    let inp = HelpInput { scene: &sc, s0: &s0, st: &st, me: AgentId::Helper, particles: &refs, moved: &[PLATE] };
+    let c = candidates(&cfg, &PlannerConfig::helper(), &inp);
+    let chosen = choose(&c, &cfg, None).expect("carrying the plate is worth it");
+    assert_eq!(chosen.edge, HelpEdge::Place(Edge { obj: PLATE, furniture: SOFA, rel: Rel::On }), "{c:?}");
+    assert!(chosen.first.is_walk());
+    assert_eq!(second_object(&sc, &st, AgentId::Helper, &c, chosen, cfg.threshold), Some(FORK), "{c:?}");
+    // With both hands full there is nothing to add.
+    let mut full = st.clone();
+    full.objects[APPLE.index()] = Placement::Held(AgentId::Helper, Hand::Left);
+    let inp = HelpInput { st: &full, ..inp };
+    let c = candidates(&cfg, &PlannerConfig::helper(), &inp);
+    let chosen = choose(&c, &cfg, None).expect("still worth carrying");
+    assert_eq!(second_object(&sc, &full, AgentId::Helper, &c, chosen, cfg.threshold), None);
+}

@@ -4,7 +4,7 @@
 
 use super::{Observation, Policy};
 use crate::gpn::propose::ProposalModel;
-use crate::nopa::help::{candidates, choose, Candidate, HelpConfig, HelpEdge, HelpInput};
+use crate::nopa::help::{candidates, choose, second_object, Candidate, HelpConfig, HelpEdge, HelpInput};
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::PlannerConfig;
 use crate::world::{Action, Effect, ObjId, State};
@@ -25,6 +25,8 @@ pub struct NopaHelper {
     pub committed: Option<HelpEdge>,
     /// Objects this helper has grabbed (the only ones it may put back).
     pub moved: Vec<ObjId>,
+    /// A second object to fetch before carrying the first one to its container.
+    pub detour: Option<ObjId>,
 }
 
 impl NopaHelper {
@@ -41,6 +43,7 @@ impl NopaHelper {
 
             committed: None,
             moved: Vec::new(),
+            detour: None,
         }
     }
 }
@@ -64,7 +67,22 @@ impl Policy for NopaHelper {
         self.prev = Some(o.state.clone());
         let c = choose(&self.last_candidates, &self.help, self.committed).cloned();
         self.committed = c.as_ref().map(|c| c.edge);
-        let a = c.as_ref().map_or(Action::Noop, |c| c.first);
+        let mut a = c.as_ref().map_or(Action::Noop, |c| c.first);
+        let fetch = c.as_ref().and_then(|c| {
+            // Keep going for the second object chosen before while it is still free.
+            let keep = self.detour.filter(|d| self.last_candidates.iter().any(|x| x.edge.obj() == *d && !x.back && x.value > self.help.threshold));
+            keep.or_else(|| second_object(o.scene, o.state, o.me, &self.last_candidates, c, self.help.threshold))
+        });
+        self.detour = fetch.filter(|d| o.state.objects[d.index()].holder().is_none() && o.state.free_hand(o.me).is_some());
+        if let Some(d) = self.detour {
+            let grab = Action::Grab { obj: d };
+            a = if crate::world::check(o.scene, o.state, o.me, &grab).is_ok() {
+                self.detour = None;
+                grab
+            } else {
+                Action::Walktowards { target: crate::world::Target::Object(d) }
+            };
+        }
         self.last_chosen = c;
         a
     }

@@ -397,6 +397,40 @@ pub fn candidates(cfg: &HelpConfig, planner: &PlannerConfig, inp: &HelpInput<'_>
     out
 }
 
+/// Both hands, as the planner uses them: when the helper is about to carry an object
+/// to its container, it first fetches a second worthwhile candidate's object if the
+/// detour costs less than half of fetching it on its own later. The single-edge
+/// HelpPlanner of the paper carried one object per trip, half of what HP_GT carries.
+/// Returns the object to fetch.
+pub fn second_object(scene: &Scene, st: &State, me: AgentId, cands: &[Candidate], chosen: &Candidate, threshold: f64) -> Option<ObjId> {
+    let HelpEdge::Place(e) = chosen.edge else { return None };
+    let carrying = st.objects[e.obj.index()].holder() == Some(me);
+    if chosen.back || !carrying || !chosen.first.is_walk() || st.free_hand(me).is_none() {
+        return None;
+    }
+    let to = crate::world::Target::Furniture(e.furniture);
+    let direct = walk_distance(scene, st, me, to);
+    cands
+        .iter()
+        .filter(|c| !c.back && c.value > threshold && c.edge.obj() != e.obj)
+        .filter_map(|c| {
+            let HelpEdge::Place(e2) = c.edge else { return None };
+            let pl = st.objects[e2.obj.index()];
+            let at = pl.furniture()?;
+            if pl.holder().is_some() || matches!(pl, Placement::In(f) if scene.apartment.furniture()[f.index()].openable && !st.is_open(f)) {
+                return None;
+            }
+            let mut there = st.clone();
+            crate::world::apply_instant(scene, &mut there, me, &Action::Walktowards { target: crate::world::Target::Furniture(at) });
+            let detour = walk_distance(scene, st, me, crate::world::Target::Furniture(at))
+                + walk_distance(scene, &there, me, crate::world::Target::Furniture(e2.furniture))
+                - direct;
+            (detour < 0.5 * c.l_h).then_some((detour, e2.obj))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|x| x.1)
+}
+
 /// The chosen candidate: the best above the threshold, or the previous step's edge while
 /// it is still above the threshold and within `commit_margin` of the best.
 pub fn choose<'a>(cands: &'a [Candidate], cfg: &HelpConfig, last: Option<HelpEdge>) -> Option<&'a Candidate> {
