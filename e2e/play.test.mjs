@@ -9,7 +9,7 @@ import assert from "node:assert/strict";
 import { openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
 
 /** A short episode (about 60 steps) that also needs one closed container opened. */
-const EPISODE = "/?apartment=0&task=watch_tv&seed=2";
+const EPISODE = "/?apartment=0&task=watch_tv&seed=2&helper=none";
 
 /** Waits until the last choice has played: the step counter moved and nothing is in progress. */
 async function waitSettled(page, before) {
@@ -150,7 +150,7 @@ test("play an episode to success with the mouse", { timeout: 15 * 60_000 }, asyn
     await page.click("#play-again");
     await dialog.waitFor({ state: "hidden", timeout: WAIT });
     assert.equal(await stepNow(page), 0);
-    assert.match(page.url(), /apartment=0&task=watch_tv&seed=2/);
+    assert.match(page.url(), /apartment=0&task=watch_tv&seed=2&helper=none/);
   } catch (e) {
     await screenshot(page, "play-failure").catch(() => undefined);
     console.log(`log:\n  ${log.join("\n  ")}`);
@@ -161,7 +161,7 @@ test("play an episode to success with the mouse", { timeout: 15 * 60_000 }, asyn
 });
 
 test("keyboard only: Tab to a room, Enter, Enter on Walk to", { timeout: 5 * 60_000 }, async () => {
-  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1" });
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&helper=none" });
   try {
     await ready(page);
     assert.equal(await stepNow(page), 0);

@@ -58,9 +58,11 @@ test("the page loads with the defaults and puts them in the URL", { timeout: 5 *
     const fridge = page.locator('#plan [data-kind=furniture][data-class="fridge"]');
     assert.match(await fridge.textContent(), /\((closed|open)\)$/);
     assert.match(await fridge.getAttribute("aria-label"), /fridge, (closed|open), in the kitchen/);
-    // The helper selector: none (the default) / HP_GT / HP_RG / NOPA.
-    assert.equal(await page.locator("#helper option").count(), 4);
-    assert.equal(await page.inputValue("#helper"), "none");
+    // The helper selector: NOPA (the default) first, then none, HP_GT, HP_RG, the baselines and ablations.
+    assert.equal(u.searchParams.get("helper"), "nopa");
+    assert.equal(await page.locator("#helper option").count(), 12);
+    assert.equal(await page.inputValue("#helper"), "nopa");
+    assert.match(await page.textContent("#helper"), /NOPA \(infers the goal\)/);
     assert.match(await page.textContent("#helper"), /None \(stands still\)/);
   } finally {
     await close();
@@ -68,7 +70,7 @@ test("the page loads with the defaults and puts them in the URL", { timeout: 5 *
 });
 
 test("every apartment draws, selectors update the URL, a link reproduces the episode", { timeout: 10 * 60_000 }, async () => {
-  const { page, url, close } = await openDemo({ pathname: "/?apartment=0&task=put_fridge&seed=3" });
+  const { page, url, close } = await openDemo({ pathname: "/?apartment=0&task=put_fridge&seed=3&helper=none" });
   try {
     await ready(page);
     assert.equal(await page.inputValue("#task"), "put_fridge");
@@ -117,7 +119,7 @@ test("every apartment draws, selectors update the URL, a link reproduces the epi
 });
 
 test("walking until the step limit shows the failure note", { timeout: 15 * 60_000 }, async () => {
-  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1" });
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&helper=none" });
   try {
     await ready(page);
     await page.focus("#speed");

@@ -213,19 +213,34 @@ test("with HP_GT in play mode the helper moves while the visitor walks", { timeo
 });
 
 test("watch mode: plan clicks do not act, Play mode hands control back, helper and mode are in the URL", { timeout: 5 * 60_000 }, async () => {
-  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&mode=watch" });
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&helper=none&mode=watch" });
   try {
     await ready(page);
-    // The mode comes from the URL; the helper selector offers none / HP_GT / HP_RG / NOPA.
+    // The mode comes from the URL; the helper selector offers NOPA first, then none / HP_GT / HP_RG and the rest.
     assert.equal(await page.getAttribute("#mode-watch", "aria-pressed"), "true");
     assert.equal(await page.isVisible("#transport"), true);
     const helpers = await page.$$eval("#helper option", (os) => os.map((o) => [o.value, o.textContent]));
     assert.deepEqual(
       helpers.map((h) => h[0]),
-      ["none", "hp_gt", "hp_rg", "nopa"],
+      [
+        "nopa",
+        "none",
+        "hp_gt",
+        "hp_rg",
+        "hp_gpn",
+        "af_gpn",
+        "empowerment",
+        "ours_rg",
+        "ours_noinvplan",
+        "ours_noreturn",
+        "nopa_gpns",
+        "hp_gpn_gpns",
+      ],
     );
-    assert.match(helpers[1][1], /HP_GT/);
-    assert.match(helpers[2][1], /HP_RG/);
+    assert.equal(await page.inputValue("#helper"), "none", "the URL's helper=none wins over the default");
+    assert.match(helpers[0][1], /NOPA/);
+    assert.match(helpers[2][1], /HP_GT/);
+    assert.match(helpers[3][1], /HP_RG/);
 
     // A click on the plan opens a menu that offers nothing but leaving watch mode.
     const ids = await rooms(page);
@@ -274,11 +289,11 @@ test("watch mode: plan clicks do not act, Play mode hands control back, helper a
     await page.waitForFunction(() => new URL(location.href).searchParams.get("helper") === "hp_rg", null, { timeout: WAIT });
     await page.waitForFunction(() => document.querySelector("#step")?.textContent === "Step 0", null, { timeout: WAIT });
     assert.equal(await page.getAttribute("#plan", "data-helper"), "hp_rg");
-    // A link with ?helper= reproduces it; nonsense falls back to none.
+    // A link with ?helper= reproduces it; nonsense falls back to the default, NOPA.
     await page.goto(new URL("/?apartment=0&task=setup_table&seed=1&helper=bogus&mode=nope", page.url()).href);
     await ready(page);
-    assert.equal(await page.inputValue("#helper"), "none");
-    assert.match(page.url(), /helper=none&mode=play/);
+    assert.equal(await page.inputValue("#helper"), "nopa");
+    assert.match(page.url(), /helper=nopa&mode=play/);
   } finally {
     await close();
   }

@@ -2,8 +2,10 @@
 // Planner latency in the browser's wasm: serves dist/ (build it first: npm run build),
 // opens the page in headless Chromium (e2e/harness.mjs launch()), asks the page's nopa
 // worker to run the facade's benchPlanner(EPISODES) (the same worker that plays the game),
-// and prints one JSON line (plus the time to interactive of 5 fresh page loads):
-//   {main_p50_us, main_p99_us, helper_p50_us, helper_p99_us, samples, episodes, where}
+// and prints one JSON line (plus the time to interactive of 5 fresh page loads, the GPN's
+// latency and NOPA's per decision, the facade's benchNopa(5) through the same worker):
+//   {main_p50_us, main_p99_us, helper_p50_us, helper_p99_us, ..., nopa_p50_us, nopa_p99_us,
+//    nopa_samples, samples, episodes, where}
 // Microseconds per planner call; `samples` is the number of timed states per planner.
 // A benchmark: figures vary with the machine and its load; nothing asserts on them.
 //
@@ -16,6 +18,8 @@ import { launch, newPage } from "../e2e/harness.mjs";
 import { DIST, startServer } from "./serve.mjs";
 
 const episodes = Number(process.argv[2] ?? 30);
+/** Test episodes for the NOPA decision benchmark (each decision is slow: a few is enough). */
+const NOPA_EPISODES = 5;
 if (!Number.isInteger(episodes) || episodes < 1) {
   console.error(`bench-wasm: episodes must be a positive integer, not ${process.argv[2]}`);
   process.exit(2);
@@ -57,6 +61,10 @@ async function main() {
     const r = await page.evaluate((n) => window.nopaClient.benchPlanner(n), episodes);
     console.error(`bench-wasm: done in ${((Date.now() - t) / 1000).toFixed(1)} s`);
     const gpn = [...(await page.evaluate((n) => window.nopaClient.benchGpn(n, 20), Math.min(episodes, 10)))].sort((a, b) => a - b);
+    const tn = Date.now();
+    console.error(`bench-wasm: benchNopa(${NOPA_EPISODES}) in the ${where} ...`);
+    const nopa = [...(await page.evaluate((n) => window.nopaClient.benchNopa(n), NOPA_EPISODES))].sort((a, b) => a - b);
+    console.error(`bench-wasm: done in ${((Date.now() - tn) / 1000).toFixed(1)} s`);
     const main = [...r.main_us].sort((a, b) => a - b);
     const helper = [...r.helper_us].sort((a, b) => a - b);
     if (!main.length) throw new Error("no samples (did the test set load?)");
@@ -68,6 +76,10 @@ async function main() {
       interactive_p50_ms: percentile(loads, 50),
       gpn_k20_p50_us: percentile(gpn, 50),
       gpn_k20_p99_us: percentile(gpn, 99),
+      nopa_p50_us: percentile(nopa, 50),
+      nopa_p99_us: percentile(nopa, 99),
+      nopa_samples: nopa.length,
+      nopa_episodes: NOPA_EPISODES,
       samples: main.length,
       episodes,
       where,

@@ -276,7 +276,10 @@ impl Session {
             helper: self.helper_kind,
             helper_seed: self.helper_seed,
             options: self.options.clone(),
-            episode: self.episode.clone(),
+            apartment: self.episode.apartment_id,
+            task: self.episode.task,
+            seed: self.episode.seed,
+            episode_json: serde_json::to_string(&self.episode).unwrap_or_default(),
             steps: self
                 .history
                 .iter()
@@ -294,7 +297,8 @@ impl Session {
             return Err(format!("recording: format '{}' is not '{RECORDING_FORMAT}'", rec.format));
         }
         rec.options.validate()?;
-        let mut s = Session::with_options(rec.episode.clone(), rec.helper, rec.helper_seed, rec.options.clone());
+        let ep: Episode = serde_json::from_str(&rec.episode_json).map_err(|e| format!("recording: episode_json: {e}"))?;
+        let mut s = Session::with_options(ep, rec.helper, rec.helper_seed, rec.options.clone());
         let n = upto.unwrap_or(rec.steps.len()).min(rec.steps.len());
         for (i, st) in rec.steps.iter().take(n).enumerate() {
             crate::world::check(s.scene(), &s.state, AgentId::Main, &st.main)
@@ -448,7 +452,13 @@ pub struct Recording {
     pub helper_seed: u64,
     #[serde(default)]
     pub options: HelperOptions,
-    pub episode: Episode,
+    /// The canonical apartment, task and seed the episode was sampled from, for UIs.
+    pub apartment: Option<u32>,
+    pub task: crate::task::TaskType,
+    pub seed: u64,
+    /// The episode file as text: its state holds 64-bit RNG words that JavaScript
+    /// numbers cannot carry, and a string survives any JSON tool that re-saves the file.
+    pub episode_json: String,
     pub steps: Vec<RecordedStep>,
 }
 

@@ -2,7 +2,9 @@
 // link reproduces it), click things on the floor plan to choose what "You" do, or switch
 // to Watch mode and let the built-in planner play, and watch the steps play. The game
 // lives in a Web Worker (worker.ts, through worker-client.ts): the main thread only draws
-// the View that comes back with every reply, and never plans.
+// the View that comes back with every reply, and never plans. The belief panel (belief.ts)
+// shows what the helper infers, from the belief and log that come with the same replies.
+import { BeliefPanel } from "./belief";
 import { ActionMenu } from "./controls";
 import type { Choice, Entity, HelperId, HelperInfo, StepRecord, TaskId, View } from "./nopa";
 import type { Input, Meta, TickResult } from "./protocol";
@@ -30,7 +32,7 @@ interface Params {
   helper: HelperId;
 }
 
-const DEFAULTS: Params = { apartment: 0, task: "setup_table", seed: 1, helper: "none" };
+const DEFAULTS: Params = { apartment: 0, task: "setup_table", seed: 1, helper: "nopa" };
 
 function byId<T extends HTMLElement>(id: string): T {
   const e = document.getElementById(id);
@@ -69,6 +71,10 @@ const ui = {
   status: byId<HTMLElement>("status"),
   hash: byId<HTMLElement>("hash"),
   download: byId<HTMLButtonElement>("download"),
+  stepBack: byId<HTMLButtonElement>("step-back"),
+  exportRec: byId<HTMLButtonElement>("export"),
+  importRec: byId<HTMLInputElement>("import"),
+  importError: byId<HTMLElement>("import-error"),
   success: byId<HTMLDialogElement>("success"),
   successSteps: byId<HTMLElement>("success-steps"),
   playAgain: byId<HTMLButtonElement>("play-again"),
@@ -79,6 +85,7 @@ const ui = {
 const svg = document.getElementById("plan") as unknown as SVGSVGElement;
 const plan = new Plan(svg);
 const menu = new ActionMenu(byId<HTMLElement>("menu"), (c) => choose(c));
+const beliefPanel = new BeliefPanel();
 
 let nw: NopaWorker | null = null;
 let game: WorkerGame | null = null;
@@ -92,7 +99,7 @@ let speed = 4;
 let successShown = false;
 let drawnWidth = 0;
 let taskIds: TaskId[] = [];
-let helperIds: HelperId[] = ["none"];
+let helperIds: HelperId[] = ["nopa"];
 let apartmentCount = 7;
 /** Bumped by every start(), so replies for an older episode are dropped. */
 let startToken = 0;
@@ -114,6 +121,8 @@ interface Queued {
 let queue: Queued[] = [];
 /** Steps asked for (a choice in Play mode, a Step press, the timer) and not yet sent. */
 let stepsWanted = 0;
+/** Step back presses not yet sent (each goes alone, before any queued input). */
+let backsWanted = 0;
 let inFlight = false;
 let sentAt = 0;
 
@@ -137,6 +146,10 @@ function submit(q: Queued | null, step: boolean): void {
 /** Sends what is queued, or (if the world should play on) schedules the next step. */
 function pump(): void {
   if (!game || inFlight) return;
+  if (backsWanted > 0) {
+    void back(game);
+    return;
+  }
   if (queue.length || stepsWanted > 0) {
     void exchange(game);
     return;
@@ -193,6 +206,7 @@ async function exchange(g: WorkerGame): Promise<void> {
     if (!res.ok && q?.input.kind === "choose") refused = `Can't ${(q.label ?? "do that").toLowerCase()}: ${res.error}.`;
   });
   refresh(r.view);
+  beliefPanel.render(g.lastBelief, g.lastLog);
   if (refused) setStatus(refused);
   else if (r.record) describeStep(r.record, r.view);
   else if (sent.some((q) => q.input.kind === "cancel") && mode === "play") setStatus("Stopped. What next?");
@@ -200,6 +214,45 @@ async function exchange(g: WorkerGame): Promise<void> {
     running = false;
     stepsWanted = 0;
   }
+  renderTransport();
+  pump();
+}
+
+/** Goes back one step in the worker (it replays the episode from its seed). */
+async function back(g: WorkerGame): Promise<void> {
+  backsWanted -= 1;
+  inFlight = true;
+  let step: number;
+  try {
+    step = (await g.stepBack()).step;
+  } catch (e) {
+    inFlight = false;
+    if (g === game) setStatus(`Could not step back: ${message(e)}`);
+    pump();
+    return;
+  }
+  inFlight = false;
+  if (g !== game) return pump();
+  const v = g.lastView;
+  if (!v.success) {
+    successShown = false;
+    if (ui.success.open) ui.success.close();
+  }
+  refresh(v);
+  beliefPanel.render(g.lastBelief, g.lastLog);
+  setStatus(`Stepped back to step ${step}.`);
+  renderTransport();
+  pump();
+}
+
+/** Step back: pauses watch mode and undoes the last step. */
+function stepBack(): void {
+  if (!game || !view || view.step === 0) return;
+  running = false;
+  stopTimer();
+  // Steps still waiting are dropped; choices already queued go with the next tick.
+  stepsWanted = 0;
+  backsWanted += 1;
   renderTransport();
   pump();
 }
@@ -310,12 +363,7 @@ async function start(p: Params, { run = false } = {}): Promise<void> {
   showParams(p);
   writeUrl();
   // Anything queued was meant for the old episode; replies for it are dropped (game !== g).
-  queue = [];
-  stepsWanted = 0;
-  running = false;
-  game = null;
-  episodeJson = null;
-  renderTransport();
+  forget();
   if (!nw) return;
   let g: WorkerGame;
   let v: View;
@@ -327,6 +375,29 @@ async function start(p: Params, { run = false } = {}): Promise<void> {
     return;
   }
   if (token !== startToken) return;
+  show(g, v);
+  if (mode === "watch") {
+    setStatus("Watch mode: press Play to let the planner play, or Step for one step.");
+    if (run) play();
+  } else {
+    setStatus("Your turn: click a room, a piece of furniture or an object.");
+  }
+}
+
+/** Drops the current game on the page's side (queued input, timers, the belief panel). */
+function forget(): void {
+  queue = [];
+  stepsWanted = 0;
+  backsWanted = 0;
+  running = false;
+  game = null;
+  episodeJson = null;
+  beliefPanel.reset();
+  renderTransport();
+}
+
+/** Makes `g` (with its view `v`) the page's game and draws it. */
+function show(g: WorkerGame, v: View): void {
   game = g;
   view = v;
   episodeJson = g.episodeJson();
@@ -336,12 +407,62 @@ async function start(p: Params, { run = false } = {}): Promise<void> {
   drawnWidth = size.width;
   plan.draw(v, size);
   renderPanel(v);
+  beliefPanel.render(g.lastBelief, g.lastLog);
   renderTransport();
-  if (mode === "watch") {
-    setStatus("Watch mode: press Play to let the planner play, or Step for one step.");
-    if (run) play();
-  } else {
-    setStatus("Your turn: click a room, a piece of furniture or an object.");
+}
+
+/**
+ * Replays an exported recording in the worker (every state hash is checked there) and
+ * makes it the current episode; shows the worker's message in the page if it fails.
+ */
+async function importRecording(json: string, name: string): Promise<void> {
+  if (!nw) return;
+  const token = ++startToken;
+  stopTimer();
+  menu.close(false);
+  if (ui.success.open) ui.success.close();
+  ui.importError.hidden = true;
+  setStatus(`Replaying ${name}…`);
+  let g: WorkerGame;
+  let v: View;
+  try {
+    g = await WorkerGame.fromRecording(nw, json);
+    v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
+  } catch (e) {
+    if (token !== startToken) return;
+    ui.importError.textContent = `Could not import ${name}: ${message(e)}`;
+    ui.importError.hidden = false;
+    setStatus(`Could not import ${name}.`);
+    // The current episode goes on as before.
+    pump();
+    return;
+  }
+  if (token !== startToken) return;
+  forget();
+  // The episode's apartment, task and seed go into the selectors and the URL (read from
+  // the file as data; the worker has checked it replays).
+  const p = recordingParams(json, v);
+  if (p) {
+    params = p;
+    showParams(p);
+    writeUrl();
+  }
+  successShown = v.success;
+  show(g, v);
+  setStatus(`Imported ${name}: ${v.step} step${v.step === 1 ? "" : "s"} replayed, every state hash matches.`);
+}
+
+/** The selector values of a recording, if it names a canonical apartment. */
+function recordingParams(json: string, v: View): Params | null {
+  try {
+    const r = JSON.parse(json) as { apartment?: unknown; seed?: unknown };
+    const a = r.apartment;
+    const seed = r.seed;
+    if (typeof a !== "number" || typeof seed !== "number" || !Number.isSafeInteger(seed) || seed < 0 || seed > 0xffffffff) return null;
+    if (!(taskIds as string[]).includes(v.task) || !(helperIds as string[]).includes(v.helper)) return null;
+    return { apartment: a, task: v.task, seed, helper: v.helper };
+  } catch {
+    return null;
   }
 }
 
@@ -454,6 +575,8 @@ function renderTransport(): void {
   ui.watchPause.disabled = !running;
   ui.watchStep.disabled = over;
   ui.transport.dataset.running = String(running);
+  ui.stepBack.disabled = !game || !view || view.step === 0;
+  ui.exportRec.disabled = !game;
 }
 
 // ---- focus -------------------------------------------------------------------------
@@ -712,6 +835,36 @@ function wire(): void {
   document
     .querySelectorAll<HTMLButtonElement>("[data-action=restart]")
     .forEach((b) => b.addEventListener("click", () => void start(params)));
+  ui.stepBack.addEventListener("click", () => stepBack());
+  ui.exportRec.addEventListener("click", async () => {
+    const g = game;
+    if (!g) return;
+    let json: string;
+    try {
+      json = await g.recordingJson();
+    } catch (e) {
+      setStatus(`Could not export the episode: ${message(e)}`);
+      return;
+    }
+    const step = g.lastView.step;
+    saveFile(json, `nopa-apartment${params.apartment}-${params.task}-seed${params.seed}-${params.helper}-step${step}.json`);
+    setStatus(`Exported the episode (${step} step${step === 1 ? "" : "s"}).`);
+  });
+  ui.importRec.addEventListener("change", async () => {
+    const f = ui.importRec.files?.[0];
+    if (!f) return;
+    let text: string;
+    try {
+      text = await f.text();
+    } catch (e) {
+      ui.importError.textContent = `Could not read ${f.name}: ${message(e)}`;
+      ui.importError.hidden = false;
+      return;
+    } finally {
+      ui.importRec.value = "";
+    }
+    await importRecording(text, f.name);
+  });
   ui.download.addEventListener("click", async () => {
     if (!episodeJson) return;
     let json: string;
@@ -721,14 +874,7 @@ function wire(): void {
       setStatus(`Could not download the episode: ${message(e)}`);
       return;
     }
-    const blob = new Blob([json], { type: "application/json" });
-    const a = document.createElement("a");
-    a.href = URL.createObjectURL(blob);
-    a.download = `nopa-apartment${params.apartment}-${params.task}-seed${params.seed}.json`;
-    document.body.appendChild(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+    saveFile(json, `nopa-apartment${params.apartment}-${params.task}-seed${params.seed}.json`);
   });
   let resizeTimer: ReturnType<typeof setTimeout> | null = null;
   window.addEventListener("resize", () => {
@@ -744,6 +890,18 @@ function wire(): void {
       restoreFocus(key);
     }, 200);
   });
+}
+
+/** Offers `json` as a download named `name`. */
+function saveFile(json: string, name: string): void {
+  const blob = new Blob([json], { type: "application/json" });
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
 }
 
 function fillSelectors(meta: Meta): void {

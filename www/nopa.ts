@@ -220,12 +220,120 @@ export interface TaskInfo {
 }
 
 /**
- * The helper policies: `"none"` stands still; `"hp_gt"` plans with the true goal (the
- * oracle of the paper); `"hp_rg"` plans for a random goal; `"nopa"` infers the goal from the main agent's
- * actions (GPN proposals + inverse planning) and helps by the helping planner. During the first 2 steps of
- * an episode the helper waits (the original's warm-up).
+ * The helper policies (method keys of `owah eval`), in the menu order of {@link helpers}:
+ *
+ * - `"nopa"`: infers the goal from the main agent's actions (GPN proposals + inverse
+ *   planning, a particle filter) and helps by the helping planner; the page's default.
+ * - `"none"`: stands still.
+ * - `"hp_gt"`: plans with the true goal (the oracle of the paper).
+ * - `"hp_rg"`: plans for a random goal.
+ * - `"hp_gpn"`: plans for the GPN's most likely goal.
+ * - `"af_gpn"`: does the most frequent first action of the GPN's goals.
+ * - `"empowerment"`: uniform goals, frequent edges.
+ * - `"ours_rg"`: NOPA with uniform proposals instead of the GPN.
+ * - `"ours_noinvplan"`: NOPA without inverse planning.
+ * - `"ours_noreturn"`: NOPA without putting things back (w_m = 0).
+ * - `"nopa_gpns"`, `"hp_gpn_gpns"`: NOPA and HP_GPN with the small GPN (GPN-S).
+ *
+ * During the first 2 steps of an episode the helper waits (the original's warm-up).
  */
-export type HelperId = "none" | "hp_gt" | "hp_rg" | "nopa";
+export type HelperId =
+  | "nopa"
+  | "none"
+  | "hp_gt"
+  | "hp_rg"
+  | "hp_gpn"
+  | "af_gpn"
+  | "empowerment"
+  | "ours_rg"
+  | "ours_noinvplan"
+  | "ours_noreturn"
+  | "nopa_gpns"
+  | "hp_gpn_gpns";
+
+/**
+ * Overrides of a NOPA-family helper's settings (the Rust `HelperOptions`); a field left
+ * out keeps the method's own value. Other helpers ignore them. `{}` means the defaults.
+ */
+export interface HelperOptions {
+  /** K: particles per proposal round. */
+  k?: number;
+  /** T_prop: steps between proposal rounds. */
+  t_prop?: number;
+  /** w_r (reward), w_c (cost) and w_m (disturbance) of the helping objective (Eq. 1). */
+  w_r?: number;
+  w_c?: number;
+  w_m?: number;
+  /** MCTS simulations of the main-agent model used by inverse planning. */
+  sims?: number;
+  /** The helper acts only above this value. */
+  threshold?: number;
+  /** Ablation toggles. */
+  inverse_planning?: boolean;
+  return_edges?: boolean;
+  offer_edges?: boolean;
+  /** Uniform proposals instead of the GPN (Ours_RG). */
+  uniform?: boolean;
+}
+
+/** One particle (a goal hypothesis) of the helper's belief, in words. */
+export interface ParticleView {
+  /** The hypothesised goal, e.g. "2 plates on the kitchen table, …". */
+  goal: string;
+  alive: boolean;
+  /** The observed main-agent action that rejected it, in words, or `null` if it is alive. */
+  rejected_by: string | null;
+}
+
+/** One row of the posterior: a goal predicate with a count and its share of live particles. */
+export interface PosteriorRow {
+  /** Index into the 136 predicates. */
+  pred: number;
+  count: number;
+  /** "2 plates on the kitchen table". */
+  text: string;
+  /** Share of live particles, 0–1. */
+  p: number;
+}
+
+/** A helping move the helper considered, with the terms of its value. */
+export interface CandidateView {
+  /** "put the plate on the kitchen table", "hand the cup to the main agent". */
+  text: string;
+  /** A handover to the main agent. */
+  offer: boolean;
+  /** Putting something back where it was. */
+  back: boolean;
+  /** p(e): the belief's probability that the move is part of the goal. */
+  p: number;
+  /** L_M: the main agent's cost saved. */
+  l_m: number;
+  /** L_H: the helper's cost. */
+  l_h: number;
+  /** V: the move's value. */
+  value: number;
+}
+
+/** The helper's belief (the Rust `BeliefView`), for the belief panel. */
+export interface BeliefView {
+  /** Proposal rounds so far. */
+  rounds: number;
+  /** Live particles. */
+  alive: number;
+  particles: ParticleView[];
+  /** The posterior's most supported predicates, best first. */
+  posterior: PosteriorRow[];
+  /** The move the helper chose, or `null` if it is waiting. */
+  chosen: CandidateView | null;
+  /** The best moves considered, best first. */
+  candidates: CandidateView[];
+}
+
+/** One entry of the helper's event log, in words. */
+export interface LogEntry {
+  step: number;
+  text: string;
+}
 
 /** A helper policy and its title ("HP_GT (oracle: knows the goal)"). */
 export interface HelperInfo {
@@ -274,16 +382,11 @@ export function tasks(): TaskInfo[] {
   return call(() => raw.rawTasks() as TaskInfo[]);
 }
 
-/** The helper policies, in menu order (none first). */
+/** The helper policies, in menu order (NOPA, the page's default, first). */
 export function helpers(): HelperInfo[] {
   return call(() => raw.rawHelpers() as HelperInfo[]);
 }
 
-/**
- * Times the planners in this wasm instance over states of the first `episodes` test
- * episodes (each sample averages a few calls). Slow (seconds to minutes): run it in a
- * worker. For benchmarks only; never assert on the figures.
- */
 /**
  * GPN latency in this wasm instance: microseconds per forward pass plus sampling of
  * `k` goals, over the states of the first `episodes` test episodes. Slow; benchmarks only.
@@ -292,8 +395,21 @@ export function benchGpn(episodes: number, k = 20): number[] {
   return call(() => raw.rawBenchGpn(Math.max(0, Math.trunc(episodes)) >>> 0, Math.max(1, Math.trunc(k)) >>> 0) as number[]);
 }
 
+/**
+ * Times the planners in this wasm instance over states of the first `episodes` test
+ * episodes (each sample averages a few calls). Slow (seconds to minutes): run it in a
+ * worker. For benchmarks only; never assert on the figures.
+ */
 export function benchPlanner(episodes: number): PlannerSamples {
   return call(() => raw.rawBenchPlanner(Math.max(0, Math.trunc(episodes)) >>> 0) as PlannerSamples);
+}
+
+/**
+ * NOPA decision latency in this wasm instance: microseconds per helper decision over the
+ * first `episodes` test episodes. Slow; benchmarks only, never assert on the figures.
+ */
+export function benchNopa(episodes: number): number[] {
+  return call(() => Array.from(raw.rawBenchNopa(Math.max(0, Math.trunc(episodes)) >>> 0) as ArrayLike<number>));
 }
 
 /** Turns anything thrown by the raw layer into an `Error` with a readable message. */
@@ -336,11 +452,41 @@ export class Game {
    * @param task task type
    * @param seed episode seed (u32): same apartment, task and seed give the same episode
    *   (and, with the same helper, the same helper behaviour)
-   * @param helper helper policy, see {@link HelperId}; default `"none"`
+   * @param helper helper policy, see {@link HelperId}; default `"none"` (use
+   *   {@link Game.withOptions} for NOPA settings)
    * @throws Error if the apartment, task or helper is unknown or no episode could be sampled
    */
   static create(apartment: number, task: TaskId | string, seed: number, helper: HelperId | string = "none"): Game {
     return call(() => new Game(raw.RawGame.withHelper(apartment, task, seed >>> 0, helper)));
+  }
+
+  /**
+   * As {@link Game.create}, with settings for a NOPA-family helper.
+   *
+   * @param options overrides of the helper's settings; `{}` keeps the method's own
+   * @throws Error if the apartment, task or helper is unknown, an option is out of range
+   *   (the message names it) or no episode could be sampled
+   */
+  static withOptions(
+    apartment: number,
+    task: TaskId | string,
+    seed: number,
+    helper: HelperId | string = "nopa",
+    options: HelperOptions = {},
+  ): Game {
+    return call(() => new Game(raw.RawGame.withOptions(apartment, task, seed >>> 0, helper, JSON.stringify(options))));
+  }
+
+  /**
+   * Replays an exported recording ({@link Game.recordingJson}): the main agent's actions
+   * come from it, the helper decides again, and every state hash must match.
+   *
+   * @param upto stop after this many steps (default: all of them)
+   * @throws Error naming the first step that differs, or saying why the JSON is not a recording
+   */
+  static fromRecording(json: string, upto?: number): Game {
+    const n = upto === undefined ? undefined : Math.max(0, Math.trunc(upto)) >>> 0;
+    return call(() => new Game(raw.RawGame.fromRecording(json, n)));
   }
 
   /**
@@ -403,6 +549,38 @@ export class Game {
   /** The episode (scene, initial state, goal) as JSON, to replay it with {@link Game.fromEpisodeJson}. */
   episodeJson(): string {
     return this.raw.episodeJson();
+  }
+
+  /** The helper's belief (posterior, particles, chosen move), or `null` for helpers that infer no goal. */
+  belief(): BeliefView | null {
+    return call(() => (this.raw.belief() as BeliefView | null) ?? null);
+  }
+
+  /** The helper's event log from entry `from` on (oldest first); `log(0)` is all of it. */
+  log(from = 0): LogEntry[] {
+    return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
+  }
+
+  /** The belief's F1 against the true goal after each step (a teacher's view; empty without a belief). */
+  f1(): Float64Array {
+    return call(() => this.raw.f1());
+  }
+
+  /**
+   * The episode so far as a replayable recording (episode, helper, seed, options, the joint
+   * actions, state hashes and belief summaries per step), for {@link Game.fromRecording}.
+   */
+  recordingJson(): string {
+    return call(() => this.raw.recordingJson());
+  }
+
+  /**
+   * Goes back one step (by replaying the episode from its seed); watch mode stays as it was.
+   *
+   * @returns the step count now
+   */
+  stepBack(): number {
+    return call(() => this.raw.stepBack());
   }
 
   /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */

@@ -13,10 +13,26 @@
  *   new one.
  * - Every state-changing request (`create`, `choose`, `cancel`, `autopilot`, `tick`)
  *   answers with the fresh {@link View}, so the page redraws from the reply alone.
+ *   `create`, `replay`, `tick` and `stepBack` also carry the helper's belief and the new
+ *   entries of its event log (a {@link Snapshot}), so a step needs one round trip.
  *
  * @module
  */
-import type { Action, ApartmentInfo, Choice, Entity, HelperId, HelperInfo, PlannerSamples, StepRecord, TaskInfo, View } from "./nopa";
+import type {
+  Action,
+  ApartmentInfo,
+  BeliefView,
+  Choice,
+  Entity,
+  HelperId,
+  HelperInfo,
+  HelperOptions,
+  LogEntry,
+  PlannerSamples,
+  StepRecord,
+  TaskInfo,
+  View,
+} from "./nopa";
 
 /** Static lists for the selectors. */
 export interface Meta {
@@ -25,10 +41,22 @@ export interface Meta {
   helpers: HelperInfo[];
 }
 
-/** The reply to `create`: the new game's number and its first view. */
-export interface Created {
-  game: number;
+/**
+ * What the helper thinks, as of a reply: its belief and the entries of its event log the
+ * page has not had yet. `logFrom` is the index of `log[0]` in the whole log: 0 means
+ * "this is the whole log" (replace), anything else "append these".
+ */
+export interface Snapshot {
   view: View;
+  /** `null` for helpers that infer no goal. */
+  belief: BeliefView | null;
+  log: LogEntry[];
+  logFrom: number;
+}
+
+/** The reply to `create` and `replay`: the new game's number, its first view and belief. */
+export interface Created extends Snapshot {
+  game: number;
 }
 
 /**
@@ -47,13 +75,17 @@ export interface TickArgs {
   step: boolean;
 }
 
-/** The reply to `tick`. */
-export interface TickResult {
+/** The reply to `tick`: with the view, the belief after the step and the new log entries. */
+export interface TickResult extends Snapshot {
   /** One per input, in order. */
   applied: InputResult[];
   /** The step played, or `null` if none was (not asked, or nothing queued, or the episode is over). */
   record: StepRecord | null;
-  view: View;
+}
+
+/** The reply to `stepBack`: the step count now, and the whole (replayed) log. */
+export interface SteppedBack extends Snapshot {
+  step: number;
 }
 
 /** What the worker can tell about where it runs (for tests and the status line). */
@@ -66,11 +98,13 @@ export interface Diag {
 
 /**
  * Every operation: its arguments (a tuple) and its result. Game operations need the game
- * number from {@link Created}; `meta`, `bench` and `diag` need none.
+ * number from {@link Created}; `meta`, `create`, `replay`, `bench*` and `diag` need none.
  */
 export interface Ops {
   meta: { args: []; result: Meta };
-  create: { args: [apartment: number, task: string, seed: number, helper: HelperId]; result: Created };
+  create: { args: [apartment: number, task: string, seed: number, helper: HelperId, options?: HelperOptions]; result: Created };
+  /** Replays a recording (replacing the current game); fails with the message naming the step that differs. */
+  replay: { args: [json: string, upto?: number]; result: Created };
   view: { args: []; result: View };
   options: { args: [entity: Entity]; result: Choice[] };
   choose: { args: [action: Action]; result: View };
@@ -78,6 +112,12 @@ export interface Ops {
   autopilot: { args: [on: boolean]; result: View };
   tick: { args: [tick: TickArgs]; result: TickResult };
   episode: { args: []; result: string };
+  recording: { args: []; result: string };
+  stepBack: { args: []; result: SteppedBack };
+  belief: { args: []; result: BeliefView | null };
+  log: { args: [from: number]; result: LogEntry[] };
+  f1: { args: []; result: number[] };
+  benchNopa: { args: [episodes: number]; result: number[] };
   free: { args: []; result: null };
   bench: { args: [episodes: number]; result: PlannerSamples };
   benchGpn: { args: [episodes: number, k: number]; result: number[] };
@@ -91,7 +131,7 @@ export type Op = keyof Ops;
 export interface Request<K extends Op = Op> {
   id: number;
   op: K;
-  /** The game number, for the operations on a game (all but `meta`, `create`, `bench`, `benchGpn`, `diag`). */
+  /** The game number, for the operations on a game (all but `meta`, `create`, `replay`, `bench`, `benchGpn`, `benchNopa`, `diag`). */
   game?: number;
   args: Ops[K]["args"];
 }

@@ -9,20 +9,35 @@
  * const { inWorker } = await nw.ready;
  * const game = await WorkerGame.create(nw, 0, "setup_table", 1, "hp_gt");
  * await game.choose(choices[0].action);
- * const { record, view } = await game.exchange([], true); // or: await game.tick()
+ * const { record, view, belief, log } = await game.exchange([], true); // or: await game.tick()
  * ```
  *
  * @module
  */
-import type { Action, Choice, Entity, HelperId, PlannerSamples, StepRecord, TaskId, View } from "./nopa";
+import type {
+  Action,
+  BeliefView,
+  Choice,
+  Entity,
+  HelperId,
+  HelperOptions,
+  LogEntry,
+  PlannerSamples,
+  StepRecord,
+  TaskId,
+  View,
+} from "./nopa";
 import {
   isHello,
+  type Created,
   type Diag,
   type Input,
   type Meta,
   type Op,
   type Ops,
   type Request,
+  type Snapshot,
+  type SteppedBack,
   type TickResult,
   type WorkerMessage,
 } from "./protocol";
@@ -113,6 +128,11 @@ export class NopaWorker {
     return this.call("benchGpn", [episodes, k]);
   }
 
+  /** NOPA decision latency (µs per helper decision) measured in the worker (slow; benchmarks only). */
+  benchNopa(episodes: number): Promise<number[]> {
+    return this.call("benchNopa", [episodes]);
+  }
+
   /** Planner latency samples measured in the worker (slow; for `npm run bench:wasm`). */
   benchPlanner(episodes: number): Promise<PlannerSamples> {
     return this.call("bench", [episodes]);
@@ -144,11 +164,15 @@ export class WorkerGame {
   /** The game number in the worker. */
   readonly game: number;
   private v: View;
+  private b: BeliefView | null;
+  private readonly entries: LogEntry[] = [];
 
-  private constructor(nw: NopaWorker, game: number, view: View) {
+  private constructor(nw: NopaWorker, c: Created) {
     this.nw = nw;
-    this.game = game;
-    this.v = view;
+    this.game = c.game;
+    this.v = c.view;
+    this.b = c.belief;
+    this.note(c);
   }
 
   /**
@@ -163,9 +187,29 @@ export class WorkerGame {
     task: TaskId | string,
     seed: number,
     helper: HelperId = "none",
+    options: HelperOptions = {},
   ): Promise<WorkerGame> {
-    const r = await nw.call("create", [apartment, task, seed >>> 0, helper]);
-    return new WorkerGame(nw, r.game, r.view);
+    return new WorkerGame(nw, await nw.call("create", [apartment, task, seed >>> 0, helper, options]));
+  }
+
+  /**
+   * Replays an exported recording ({@link WorkerGame.recordingJson}) in the worker,
+   * replacing the worker's previous game; every state hash is checked.
+   *
+   * @param upto stop after this many steps (default: all)
+   * @throws Error (rejects) naming the first step that differs, or why the JSON is not a recording
+   */
+  static async fromRecording(nw: NopaWorker, json: string, upto?: number): Promise<WorkerGame> {
+    return new WorkerGame(nw, await nw.call("replay", upto === undefined ? [json] : [json, upto]));
+  }
+
+  /** Keeps the view, belief and log of a reply. */
+  private note(s: Snapshot): void {
+    this.v = s.view;
+    this.b = s.belief;
+    if (s.logFrom === 0) this.entries.length = 0;
+    else if (s.logFrom !== this.entries.length) this.entries.length = Math.min(this.entries.length, s.logFrom);
+    this.entries.push(...s.log);
   }
 
   private call<K extends Op>(op: K, args: Ops[K]["args"]): Promise<Ops[K]["result"]> {
@@ -180,6 +224,16 @@ export class WorkerGame {
   /** The view of the last reply (no round trip). */
   get lastView(): View {
     return this.v;
+  }
+
+  /** The helper's belief as of the last reply (no round trip); `null` for helpers without one. */
+  get lastBelief(): BeliefView | null {
+    return this.b;
+  }
+
+  /** The helper's event log as of the last reply, oldest first (no round trip). */
+  get lastLog(): readonly LogEntry[] {
+    return this.entries;
   }
 
   /** Whether ticking would play a step, as of the last reply (no round trip). */
@@ -223,8 +277,36 @@ export class WorkerGame {
    */
   async exchange(inputs: Input[], step: boolean): Promise<TickResult> {
     const r = await this.call("tick", [{ inputs, step }]);
-    this.keep(r.view);
+    this.note(r);
     return r;
+  }
+
+  /** Goes back one step (the worker replays the episode from its seed); resolves with the view, belief and whole log. */
+  async stepBack(): Promise<SteppedBack> {
+    const r = await this.call("stepBack", []);
+    this.note(r);
+    return r;
+  }
+
+  /** The helper's belief now, or `null` for helpers that infer no goal. */
+  async belief(): Promise<BeliefView | null> {
+    this.b = await this.call("belief", []);
+    return this.b;
+  }
+
+  /** The helper's event log from entry `from` on (oldest first). */
+  log(from = 0): Promise<LogEntry[]> {
+    return this.call("log", [from]);
+  }
+
+  /** The belief's F1 against the true goal after each step. */
+  f1(): Promise<number[]> {
+    return this.call("f1", []);
+  }
+
+  /** The episode so far as a replayable recording ({@link WorkerGame.fromRecording}). */
+  recordingJson(): Promise<string> {
+    return this.call("recording", []);
   }
 
   /** Hex hash of the current world state. */

@@ -7,14 +7,16 @@
  *
  * @module
  */
-import { Game, apartments, benchGpn, benchPlanner, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
-import type { Hello, InputResult, Op, Ops, Request, Response, TickArgs, TickResult } from "./protocol";
+import { Game, apartments, benchGpn, benchNopa, benchPlanner, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
+import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./protocol";
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 
 /** The one game this worker holds, and its number (0: none yet). */
 let game: Game | null = null;
 let gameNo = 0;
+/** How many entries of the game's event log the page has had. */
+let logSent = 0;
 
 function message(e: unknown): string {
   return e instanceof Error ? e.message : String(e);
@@ -35,6 +37,27 @@ function freshView(g: Game): View {
   return v;
 }
 
+/**
+ * View, belief and the log entries not sent yet (all of them if `whole`: a new game, or a
+ * step back that replayed the log).
+ */
+function snapshot(g: Game, whole = false): Snapshot {
+  const view = freshView(g);
+  const from = whole ? 0 : logSent;
+  const log = g.log(from);
+  logSent = from + log.length;
+  return { view, belief: g.belief(), log, logFrom: from };
+}
+
+/** Makes `g` the worker's game (freeing the previous one). */
+function adopt(g: Game): Created {
+  game?.free();
+  game = g;
+  gameNo += 1;
+  logSent = 0;
+  return { game: gameNo, ...snapshot(g, true) };
+}
+
 function tick(g: Game, { inputs, step }: TickArgs): TickResult {
   const applied: InputResult[] = inputs.map((inp) => {
     try {
@@ -47,7 +70,7 @@ function tick(g: Game, { inputs, step }: TickArgs): TickResult {
     }
   });
   const record = step && g.busy ? g.tick() : null;
-  return { applied, record, view: freshView(g) };
+  return { applied, record, ...snapshot(g) };
 }
 
 type Handlers = { [K in Op]: (req: Request<K>) => Ops[K]["result"] };
@@ -55,13 +78,10 @@ type Handlers = { [K in Op]: (req: Request<K>) => Ops[K]["result"] };
 const handlers: Handlers = {
   meta: () => ({ apartments: apartments(), tasks: tasks(), helpers: helpers() }),
   create: (req) => {
-    const [apartment, task, seed, helper] = req.args;
-    const g = Game.create(apartment, task, seed, helper as HelperId);
-    game?.free();
-    game = g;
-    gameNo += 1;
-    return { game: gameNo, view: freshView(g) };
+    const [apartment, task, seed, helper, options] = req.args;
+    return adopt(Game.withOptions(apartment, task, seed, helper as HelperId, options ?? {}));
   },
+  replay: (req) => adopt(Game.fromRecording(req.args[0], req.args[1])),
   view: (req) => freshView(current(req)),
   options: (req) => current(req).options(req.args[0]),
   choose: (req) => {
@@ -81,6 +101,16 @@ const handlers: Handlers = {
   },
   tick: (req) => tick(current(req), req.args[0]),
   episode: (req) => current(req).episodeJson(),
+  recording: (req) => current(req).recordingJson(),
+  stepBack: (req) => {
+    const g = current(req);
+    const step = g.stepBack();
+    return { step, ...snapshot(g, true) };
+  },
+  belief: (req) => current(req).belief(),
+  log: (req) => current(req).log(req.args[0]),
+  f1: (req) => Array.from(current(req).f1()),
+  benchNopa: (req) => benchNopa(req.args[0]),
   free: (req) => {
     if (game && req.game === gameNo) {
       game.free();

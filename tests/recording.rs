@@ -1,0 +1,65 @@
+//! Exported recordings replay exactly, survive a JavaScript JSON round trip, and say
+//! which step differs when they do not.
+#![cfg(not(target_arch = "wasm32"))]
+
+use nopa::agents::HelperKind;
+use nopa::session::{Recording, Session};
+use nopa::task::{Episode, TaskType};
+use nopa::world::canonical;
+
+fn played(steps: usize) -> Session {
+    let apt = canonical::canonical(0).expect("apartment 0");
+    let ep = Episode::sample(&apt, Some(0), TaskType::SetupTable, 1).expect("episode");
+    let mut s = Session::with_helper(ep, HelperKind::Nopa, 3);
+    s.set_autopilot(true, 7);
+    for _ in 0..steps {
+        s.tick();
+    }
+    s
+}
+
+/// What `JSON.parse` then `JSON.stringify` does to a file: every number becomes an f64.
+fn through_javascript(json: &str) -> String {
+    fn f64ify(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Number(n) => {
+                let x = n.as_f64().expect("a number");
+                *v = serde_json::Number::from_f64(x).map(|n| if x.fract() == 0.0 && x.abs() < 9.0e15 { serde_json::json!(x as i64) } else { serde_json::Value::Number(n) }).unwrap_or_default();
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(f64ify),
+            serde_json::Value::Object(o) => o.values_mut().for_each(f64ify),
+            _ => {}
+        }
+    }
+    let mut v: serde_json::Value = serde_json::from_str(json).expect("valid JSON");
+    f64ify(&mut v);
+    v.to_string()
+}
+
+#[test]
+fn a_recording_replays_to_the_same_hashes_even_after_javascript_resaves_it() {
+    let s = played(25);
+    let rec = s.recording();
+    assert_eq!(rec.steps.len(), 25);
+    assert!(rec.steps.iter().skip(3).any(|st| st.belief.is_some()), "NOPA's belief is summarised per step");
+    let json = through_javascript(&serde_json::to_string(&rec).expect("serialises"));
+    let back: Recording = serde_json::from_str(&json).expect("parses");
+    let r = Session::replay(&back, None).expect("replays");
+    assert_eq!(r.state().hash_hex(), s.state().hash_hex());
+    assert_eq!(r.history().len(), 25);
+    // Stepping back: replaying all but the last step lands on the step before.
+    let b = Session::replay(&back, Some(24)).expect("replays part");
+    assert_eq!(b.state().hash_hex(), s.history()[23].hash);
+}
+
+#[test]
+fn a_tampered_recording_names_the_step_that_differs() {
+    let mut rec = played(12).recording();
+    rec.steps[6].hash = "0000000000000000".into();
+    let err = Session::replay(&rec, None).err().expect("must fail");
+    assert!(err.contains("step 7") && err.contains("hash"), "{err}");
+    let mut rec = played(5).recording();
+    rec.format = "something else".into();
+    assert!(Session::replay(&rec, None).err().expect("must fail").contains("format"));
+    assert!(serde_json::from_str::<Recording>("{\"format\": \"nopa-recording/1\"}").is_err(), "missing fields are an error");
+}

@@ -1,0 +1,161 @@
+// The belief panel: what the helper thinks the main agent wants (the posterior's top goal
+// predicates as bars, the particles and what rejected them), the move it chose with the
+// terms of its value, and its event log (newest first) with an ARIA live region that
+// announces the newest event. It only displays what Rust returns (BeliefView, LogEntry):
+// no world rule is computed here.
+import type { BeliefView, CandidateView, LogEntry } from "./nopa";
+
+function byId<T extends HTMLElement>(id: string): T {
+  const e = document.getElementById(id);
+  if (!e) throw new Error(`page is missing #${id}`);
+  return e as T;
+}
+
+function pct(p: number): string {
+  return `${Math.round(Math.max(0, Math.min(1, p)) * 100)}%`;
+}
+
+function num(x: number): string {
+  return Number.isFinite(x) ? (Math.abs(x) >= 100 ? x.toFixed(0) : x.toFixed(2)) : String(x);
+}
+
+function capital(s: string): string {
+  return s ? s[0]!.toUpperCase() + s.slice(1) : s;
+}
+
+function el<K extends keyof HTMLElementTagNameMap>(tag: K, cls?: string, text?: string): HTMLElementTagNameMap[K] {
+  const e = document.createElement(tag);
+  if (cls) e.className = cls;
+  if (text !== undefined) e.textContent = text;
+  return e;
+}
+
+/** At most this many log entries are drawn (the newest). */
+const LOG_SHOWN = 60;
+
+export class BeliefPanel {
+  private readonly root = byId<HTMLElement>("belief");
+  private readonly none = byId<HTMLElement>("belief-none");
+  private readonly body = byId<HTMLElement>("belief-body");
+  private readonly summary = byId<HTMLElement>("belief-summary");
+  private readonly posterior = byId<HTMLOListElement>("posterior");
+  private readonly chosen = byId<HTMLElement>("chosen");
+  private readonly particlesCount = byId<HTMLElement>("particles-count");
+  private readonly particles = byId<HTMLUListElement>("particles");
+  private readonly events = byId<HTMLOListElement>("events");
+  private readonly live = byId<HTMLElement>("helper-live");
+  private beliefSig = "";
+  private logShown = -1;
+  private logFirst = "";
+
+  /** Forgets what was drawn (a new episode): the next render redraws everything. */
+  reset(): void {
+    this.beliefSig = "";
+    this.logShown = -1;
+    this.logFirst = "";
+    this.live.textContent = "";
+  }
+
+  /** Draws the belief (or the "no belief" note) and the log; cheap when nothing changed. */
+  render(belief: BeliefView | null, log: readonly LogEntry[]): void {
+    this.renderBelief(belief);
+    this.renderLog(log);
+  }
+
+  private renderBelief(b: BeliefView | null): void {
+    const sig = b === null ? "null" : JSON.stringify(b);
+    if (sig === this.beliefSig) return;
+    this.beliefSig = sig;
+    this.root.dataset.belief = String(b !== null);
+    this.none.hidden = b !== null;
+    this.body.hidden = b === null;
+    if (!b) {
+      this.posterior.replaceChildren();
+      this.particles.replaceChildren();
+      this.chosen.replaceChildren();
+      this.summary.textContent = "";
+      return;
+    }
+    const total = b.particles.length;
+    this.summary.textContent =
+      total === 0
+        ? "No hypotheses yet (the helper waits for the first proposals)."
+        : `${b.alive} of ${total} hypotheses alive · ${b.rounds} proposal round${b.rounds === 1 ? "" : "s"}`;
+
+    this.posterior.replaceChildren(
+      ...b.posterior.map((r) => {
+        const li = el("li", "post-row");
+        li.dataset.text = r.text;
+        li.dataset.p = String(r.p);
+        li.dataset.pred = String(r.pred);
+        const label = el("span", "post-text", r.text);
+        const bar = el("span", "bar");
+        bar.setAttribute("aria-hidden", "true");
+        const fill = el("span", "fill");
+        fill.style.width = pct(r.p);
+        bar.append(fill);
+        const share = el("span", "post-p", pct(r.p));
+        li.append(label, bar, share);
+        li.setAttribute("aria-label", `${r.text}: ${pct(r.p)} of live hypotheses`);
+        return li;
+      }),
+    );
+    if (!b.posterior.length) this.posterior.replaceChildren(el("li", "muted", "Nothing yet."));
+
+    this.chosen.replaceChildren(...this.candidate(b.chosen));
+
+    this.particlesCount.textContent = String(total);
+    this.particles.replaceChildren(
+      ...b.particles.map((p) => {
+        const li = el("li", p.alive ? "particle alive" : "particle rejected");
+        li.dataset.alive = String(p.alive);
+        const state = el("span", "p-state", p.alive ? "alive" : "rejected");
+        const goal = el("span", "p-goal", p.goal);
+        li.append(state, " ", goal);
+        if (!p.alive && p.rejected_by) li.append(el("span", "p-why", ` — rejected when the main agent did: ${p.rejected_by}`));
+        return li;
+      }),
+    );
+  }
+
+  private candidate(c: CandidateView | null): Node[] {
+    if (!c) return [el("span", "muted", "No move worth making: the helper waits.")];
+    const what = el("p", "chosen-text", capital(c.text));
+    const dl = el("dl", "terms");
+    const term = (name: string, title: string, v: string) => {
+      const dt = el("dt", undefined, name);
+      dt.title = title;
+      dl.append(dt, el("dd", undefined, v));
+    };
+    term("p(e)", "probability that the move is part of the goal", pct(c.p));
+    term("L_M", "the main agent's cost saved", num(c.l_m));
+    term("L_H", "the helper's cost", num(c.l_h));
+    term("V", "value of the move", num(c.value));
+    return [what, dl];
+  }
+
+  private renderLog(log: readonly LogEntry[]): void {
+    const first = log[0]?.text ?? "";
+    if (log.length === this.logShown && first === this.logFirst) return;
+    const grew = this.logShown >= 0 && log.length > this.logShown && first === this.logFirst;
+    this.logShown = log.length;
+    this.logFirst = first;
+    const shown = log.slice(-LOG_SHOWN).reverse();
+    if (!shown.length) {
+      this.events.replaceChildren(el("li", "muted", "Nothing yet."));
+    } else {
+      this.events.replaceChildren(
+        ...shown.map((e) => {
+          const li = el("li", "event");
+          li.dataset.step = String(e.step);
+          li.append(el("span", "ev-step", `Step ${e.step}`), " ", el("span", "ev-text", e.text));
+          return li;
+        }),
+      );
+    }
+    // Announce only news (not the whole log of an episode that was just loaded or replayed).
+    const newest = log[log.length - 1];
+    if (grew && newest) this.live.textContent = `Step ${newest.step}: ${newest.text}`;
+    else if (!newest) this.live.textContent = "";
+  }
+}
