@@ -3,12 +3,18 @@
 // to Watch mode and let the built-in planner play, and watch the steps play. The game
 // lives in a Web Worker (worker.ts, through worker-client.ts): the main thread only draws
 // the View that comes back with every reply, and never plans. The belief panel (belief.ts)
-// shows what the helper infers, from the belief and log that come with the same replies.
+// shows what the helper infers, from the belief and log that come with the same replies,
+// and the F1 chart (f1chart.ts) how close that is to the true goal. The Teach card
+// (teach.ts) restarts the episode with other NOPA settings (kept in the URL); "Compare
+// with" (compare.ts) runs a second game with another helper in a second worker.
 import { BeliefPanel } from "./belief";
+import { Compare } from "./compare";
 import { ActionMenu } from "./controls";
+import { F1Chart } from "./f1chart";
 import type { Choice, Entity, HelperId, HelperInfo, StepRecord, TaskId, View } from "./nopa";
 import type { Input, Meta, TickResult } from "./protocol";
 import { Plan, entityKey, entityOf, openWord, placeWords, roomOfFurniture } from "./render";
+import { TeachPanel } from "./teach";
 import { NopaWorker, WorkerGame } from "./worker-client";
 
 declare global {
@@ -80,12 +86,21 @@ const ui = {
   playAgain: byId<HTMLButtonElement>("play-again"),
   nextSeed: byId<HTMLButtonElement>("next-seed"),
   successClose: byId<HTMLButtonElement>("success-close"),
+  compareWith: byId<HTMLSelectElement>("compare-with"),
+  copyLink: byId<HTMLButtonElement>("copy-link"),
+  linkField: byId<HTMLInputElement>("link-field"),
+  linkNote: byId<HTMLElement>("link-note"),
 };
 
 const svg = document.getElementById("plan") as unknown as SVGSVGElement;
 const plan = new Plan(svg);
 const menu = new ActionMenu(byId<HTMLElement>("menu"), (c) => choose(c));
 const beliefPanel = new BeliefPanel();
+const f1Chart = new F1Chart(document.getElementById("f1-chart") as unknown as SVGSVGElement, byId<HTMLElement>("f1-caption"));
+const teach = new TeachPanel(() => void start(params, { run: running }));
+const compare = new Compare(() => speed);
+/** The helper of the side-by-side game ("Compare with"), or null. */
+let compareWith: HelperId | null = null;
 
 let nw: NopaWorker | null = null;
 let game: WorkerGame | null = null;
@@ -206,7 +221,8 @@ async function exchange(g: WorkerGame): Promise<void> {
     if (!res.ok && q?.input.kind === "choose") refused = `Can't ${(q.label ?? "do that").toLowerCase()}: ${res.error}.`;
   });
   refresh(r.view);
-  beliefPanel.render(g.lastBelief, g.lastLog);
+  renderBelief(g);
+  compare.follow(r.view);
   if (refused) setStatus(refused);
   else if (r.record) describeStep(r.record, r.view);
   else if (sent.some((q) => q.input.kind === "cancel") && mode === "play") setStatus("Stopped. What next?");
@@ -239,7 +255,8 @@ async function back(g: WorkerGame): Promise<void> {
     if (ui.success.open) ui.success.close();
   }
   refresh(v);
-  beliefPanel.render(g.lastBelief, g.lastLog);
+  renderBelief(g);
+  compare.follow(v);
   setStatus(`Stepped back to step ${step}.`);
   renderTransport();
   pump();
@@ -258,6 +275,12 @@ function stepBack(): void {
 }
 
 // ---- helpers -------------------------------------------------------------------------
+
+/** The belief panel and the F1 chart, from the game's last reply. */
+function renderBelief(g: WorkerGame): void {
+  beliefPanel.render(g.lastBelief, g.lastLog);
+  f1Chart.render(g.lastF1, g.lastView.step);
+}
 
 function setStatus(text: string): void {
   if (ui.status.textContent !== text) ui.status.textContent = text;
@@ -282,6 +305,9 @@ function readParams(): Params {
   };
   const t = q.get("task");
   const h = q.get("helper");
+  teach.readUrl(q);
+  const c = q.get("compare");
+  compareWith = c && (helperIds as string[]).includes(c) ? (c as HelperId) : null;
   return {
     apartment: int(q.get("apartment"), 0, apartmentCount - 1, DEFAULTS.apartment),
     task: t && (taskIds as string[]).includes(t) ? (t as TaskId) : DEFAULTS.task,
@@ -302,6 +328,9 @@ function writeUrl(): void {
   u.searchParams.set("seed", String(p.seed));
   u.searchParams.set("helper", p.helper);
   u.searchParams.set("mode", mode);
+  teach.writeUrl(u.searchParams);
+  if (compareWith) u.searchParams.set("compare", compareWith);
+  else u.searchParams.delete("compare");
   history.replaceState(null, "", u);
 }
 
@@ -361,6 +390,7 @@ async function start(p: Params, { run = false } = {}): Promise<void> {
   successShown = false;
   params = p;
   showParams(p);
+  teach.setHelper(p.helper);
   writeUrl();
   // Anything queued was meant for the old episode; replies for it are dropped (game !== g).
   forget();
@@ -368,13 +398,15 @@ async function start(p: Params, { run = false } = {}): Promise<void> {
   let g: WorkerGame;
   let v: View;
   try {
-    g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper);
+    g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper, teach.options());
     v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
   } catch (e) {
     if (token === startToken) setStatus(`Could not start this episode: ${message(e)}`);
     return;
   }
   if (token !== startToken) return;
+  // The second game starts again first, so it follows the new game from step 0.
+  void compare.reset(p, compareWith);
   show(g, v);
   if (mode === "watch") {
     setStatus("Watch mode: press Play to let the planner play, or Step for one step.");
@@ -393,6 +425,7 @@ function forget(): void {
   game = null;
   episodeJson = null;
   beliefPanel.reset();
+  f1Chart.reset();
   renderTransport();
 }
 
@@ -407,7 +440,8 @@ function show(g: WorkerGame, v: View): void {
   drawnWidth = size.width;
   plan.draw(v, size);
   renderPanel(v);
-  beliefPanel.render(g.lastBelief, g.lastLog);
+  renderBelief(g);
+  compare.follow(v);
   renderTransport();
 }
 
@@ -445,11 +479,23 @@ async function importRecording(json: string, name: string): Promise<void> {
   if (p) {
     params = p;
     showParams(p);
+    teach.adopt(p.helper, recordingOptions(json));
     writeUrl();
   }
   successShown = v.success;
+  if (p) void compare.reset(p, compareWith);
   show(g, v);
   setStatus(`Imported ${name}: ${v.step} step${v.step === 1 ? "" : "s"} replayed, every state hash matches.`);
+}
+
+/** The helper options a recording ran with (read as data: the worker has checked it replays). */
+function recordingOptions(json: string): Record<string, unknown> {
+  try {
+    const o = (JSON.parse(json) as { options?: unknown }).options;
+    return o && typeof o === "object" ? (o as Record<string, unknown>) : {};
+  } catch {
+    return {};
+  }
 }
 
 /** The selector values of a recording, if it names a canonical apartment. */
@@ -836,6 +882,15 @@ function wire(): void {
     .querySelectorAll<HTMLButtonElement>("[data-action=restart]")
     .forEach((b) => b.addEventListener("click", () => void start(params)));
   ui.stepBack.addEventListener("click", () => stepBack());
+  ui.compareWith.addEventListener("change", () => {
+    const c = ui.compareWith.value;
+    compareWith = (helperIds as string[]).includes(c) ? (c as HelperId) : null;
+    writeUrl();
+    if (!game) return;
+    void compare.reset(params, compareWith);
+    if (view) compare.follow(view);
+  });
+  ui.copyLink.addEventListener("click", () => void copyLink());
   ui.exportRec.addEventListener("click", async () => {
     const g = game;
     if (!g) return;
@@ -892,6 +947,30 @@ function wire(): void {
   });
 }
 
+/** Copies the page's URL (the episode and its settings); without clipboard access, shows it selected. */
+async function copyLink(): Promise<void> {
+  writeUrl();
+  const href = location.href;
+  ui.linkField.value = href;
+  try {
+    if (!navigator.clipboard) throw new Error("no clipboard");
+    await navigator.clipboard.writeText(href);
+    ui.linkField.hidden = true;
+    ui.linkNote.textContent = "Link copied.";
+  } catch {
+    ui.linkField.hidden = false;
+    ui.linkField.focus();
+    ui.linkField.select();
+    let copied = false;
+    try {
+      copied = document.execCommand("copy");
+    } catch {
+      copied = false;
+    }
+    ui.linkNote.textContent = copied ? "Link copied." : "Press Ctrl+C (⌘C) to copy the selected link.";
+  }
+}
+
 /** Offers `json` as a download named `name`. */
 function saveFile(json: string, name: string): void {
   const blob = new Blob([json], { type: "application/json" });
@@ -915,6 +994,8 @@ function fillSelectors(meta: Meta): void {
   const hs: HelperInfo[] = meta.helpers;
   helperIds = hs.map((h) => h.id);
   ui.helper.replaceChildren(...hs.map((h) => new Option(h.title, h.id)));
+  ui.compareWith.replaceChildren(new Option("— (no comparison)", ""), ...hs.map((h) => new Option(h.title, h.id)));
+  compare.setTitles(hs);
 }
 
 async function main(): Promise<void> {
@@ -929,7 +1010,9 @@ async function main(): Promise<void> {
   wire();
   mode = readMode();
   renderMode();
-  await start(readParams());
+  const first = readParams();
+  ui.compareWith.value = compareWith ?? "";
+  await start(first);
   window.nopaReady = true;
   document.body.classList.add("ready");
 }

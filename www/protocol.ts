@@ -13,8 +13,9 @@
  *   new one.
  * - Every state-changing request (`create`, `choose`, `cancel`, `autopilot`, `tick`)
  *   answers with the fresh {@link View}, so the page redraws from the reply alone.
- *   `create`, `replay`, `tick` and `stepBack` also carry the helper's belief and the new
- *   entries of its event log (a {@link Snapshot}), so a step needs one round trip.
+ *   `create`, `replay`, `tick` and `stepBack` also carry the helper's belief, the new
+ *   entries of its event log and its F1 series (a {@link Snapshot}), so a step needs one
+ *   round trip.
  *
  * @module
  */
@@ -52,6 +53,8 @@ export interface Snapshot {
   belief: BeliefView | null;
   log: LogEntry[];
   logFrom: number;
+  /** The belief's F1 against the true goal after each step so far (empty for helpers without a belief). */
+  f1: number[];
 }
 
 /** The reply to `create` and `replay`: the new game's number, its first view and belief. */

@@ -165,6 +165,7 @@ export class WorkerGame {
   readonly game: number;
   private v: View;
   private b: BeliefView | null;
+  private f: number[] = [];
   private readonly entries: LogEntry[] = [];
 
   private constructor(nw: NopaWorker, c: Created) {
@@ -207,6 +208,7 @@ export class WorkerGame {
   private note(s: Snapshot): void {
     this.v = s.view;
     this.b = s.belief;
+    this.f = s.f1;
     if (s.logFrom === 0) this.entries.length = 0;
     else if (s.logFrom !== this.entries.length) this.entries.length = Math.min(this.entries.length, s.logFrom);
     this.entries.push(...s.log);
@@ -229,6 +231,11 @@ export class WorkerGame {
   /** The helper's belief as of the last reply (no round trip); `null` for helpers without one. */
   get lastBelief(): BeliefView | null {
     return this.b;
+  }
+
+  /** The belief's F1 against the true goal after each step, as of the last reply (no round trip). */
+  get lastF1(): readonly number[] {
+    return this.f;
   }
 
   /** The helper's event log as of the last reply, oldest first (no round trip). */

@@ -46,7 +46,7 @@ function snapshot(g: Game, whole = false): Snapshot {
   const from = whole ? 0 : logSent;
   const log = g.log(from);
   logSent = from + log.length;
-  return { view, belief: g.belief(), log, logFrom: from };
+  return { view, belief: g.belief(), log, logFrom: from, f1: Array.from(g.f1()) };
 }
 
 /** Makes `g` the worker's game (freeing the previous one). */
