@@ -4,7 +4,13 @@
 //   node --test e2e/package.test.mjs
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { openDemo, WAIT } from "./harness.mjs";
+import { mkdtemp, rm } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { launch, newPage, assertClean, openDemo, serveDist, WAIT } from "./harness.mjs";
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 
 test("the example page scripts a NOPA helper from plain JavaScript", { timeout: 5 * 60_000 }, async () => {
   const { page, close } = await openDemo({ pathname: "/examples/" });
@@ -28,5 +34,34 @@ test("the example page scripts a NOPA helper from plain JavaScript", { timeout: 
     assert.equal(again, out.steps, "same seed, same trajectory");
   } finally {
     await close();
+  }
+});
+
+test("the package works bundled by Vite, wasm asset included", { timeout: 5 * 60_000 }, async () => {
+  const { build } = await import("vite");
+  const out = await mkdtemp(path.join(tmpdir(), "nopa-vite-"));
+  let server;
+  let browser;
+  try {
+    await build({
+      root: path.join(ROOT, "e2e", "fixtures", "vite-app"),
+      logLevel: "warn",
+      configFile: false,
+      resolve: { alias: { "nopa-owah": path.join(ROOT, "npm", "api.js") } },
+      build: { outDir: out, emptyOutDir: true },
+    });
+    server = await serveDist({ root: out });
+    browser = await launch();
+    const page = await newPage(browser);
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.querySelector("#out")?.textContent !== "loading", null, { timeout: WAIT });
+    const r = JSON.parse(await page.textContent("#out"));
+    assert.equal(r.success, true);
+    assert.match(r.hash, /^[0-9a-f]{16}$/);
+    assertClean(page);
+  } finally {
+    await browser?.close();
+    await server?.close();
+    await rm(out, { recursive: true, force: true });
   }
 });
