@@ -26,8 +26,12 @@ pub struct AfGpn {
 
 impl AfGpn {
     pub fn new(model: Box<dyn ProposalModel + Send>, init: &State, seed: u64) -> Self {
+        AfGpn::with_config(model, init, GoalInfConfig::default(), seed)
+    }
+    /// With GoalInf settings (K, T_prop, …) of its own.
+    pub fn with_config(model: Box<dyn ProposalModel + Send>, init: &State, gi: GoalInfConfig, seed: u64) -> Self {
         AfGpn {
-            goalinf: GoalInf::new(GoalInfConfig::default(), seed),
+            goalinf: GoalInf::new(gi, seed),
             model,
             planner: PlannerConfig::helper(),
             s0: init.clone(),

@@ -136,7 +136,8 @@ impl HelperKind {
 }
 
 /// Overrides of a NOPA-family helper's settings (the page's sliders, `owah eval
-/// --options`); unset fields keep the method's own values. Other helpers ignore them.
+/// --options`); unset fields keep the method's own values. AF_GPN takes the GoalInf
+/// ones (k, t_prop, sims, inverse_planning); other helpers ignore them.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HelperOptions {
@@ -237,7 +238,12 @@ pub fn make_helper_with(
         HelperKind::HpRg => Box::new(PlannerAgent::helper(random_goal(scene, init, seed), seed).named("hp_rg")),
         HelperKind::Empowerment => Box::new(baselines::Empowerment::new(init, seed)),
         HelperKind::AfGpn => match crate::gpn::shipped(false) {
-            Ok(m) => Box::new(baselines::AfGpn::new(Box::new(m), init, seed)),
+            Ok(m) => {
+                // GoalInf settings apply as to NOPA; AF_GPN has no value function.
+                let mut gi = crate::nopa::GoalInfConfig::default();
+                opts.apply(&mut gi, &mut crate::nopa::HelpConfig::default());
+                Box::new(baselines::AfGpn::with_config(Box::new(m), init, gi, seed))
+            }
             Err(_) => Box::new(Idle),
         },
         k => nopa_variant(k, opts, init, seed),
