@@ -241,9 +241,9 @@ impl Session {
             return;
         }
         let what = match (a, out) {
-            (Action::Walktowards { .. }, _) => format!("Helper arrived: {}", self.action_text(&a)),
+            (Action::Walktowards { .. }, _) => format!("Helper {}", self.action_text(&a).replacen("walk", "walked", 1)),
             (_, Ok(Effect::Grabbed)) => format!("Helper grabbed the {}", self.object_label(a_obj(&a))),
-            (_, Ok(Effect::Put)) => format!("Helper: {}", self.action_text(&a)),
+            (_, Ok(Effect::Put)) => format!("Helper {}", self.action_text(&a)),
             (_, Ok(Effect::Given)) => format!("Helper handed over the {}", self.object_label(a_obj(&a))),
             _ => format!("Helper: {}", self.action_text(&a)),
         };

@@ -5,7 +5,6 @@ mod common;
 use common::*;
 use nopa::agents::HelperKind;
 use nopa::eval::{run_episode, testset, RunConfig};
-use nopa::gpn::metrics::mean_prf;
 use nopa::nopa::contains::contains;
 use nopa::nopa::{GoalInf, GoalInfConfig};
 use nopa::world::*;

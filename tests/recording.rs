@@ -63,3 +63,16 @@ fn a_tampered_recording_names_the_step_that_differs() {
     assert!(Session::replay(&rec, None).err().expect("must fail").contains("format"));
     assert!(serde_json::from_str::<Recording>("{\"format\": \"nopa-recording/1\"}").is_err(), "missing fields are an error");
 }
+
+#[test]
+fn the_event_log_says_what_the_helper_did_and_how_many_hypotheses_back_it() {
+    let s = played(40);
+    let log = s.log();
+    let grab = log.iter().find(|e| e.text.starts_with("Helper grabbed the ")).expect("NOPA grabbed something in 40 steps");
+    assert!(grab.text.contains(" % of its hypotheses need"), "{}", grab.text);
+    assert!(log.windows(2).all(|w| w[0].step <= w[1].step), "in step order");
+    assert_eq!(s.f1_series().len(), s.history().len(), "one F1 per step");
+    let b = s.belief_view().expect("NOPA has a belief");
+    assert!(b.posterior.windows(2).all(|w| w[0].p >= w[1].p), "best first");
+    assert!(b.particles.iter().filter(|p| !p.alive).all(|p| p.rejected_by.is_some()), "rejected ones say by what");
+}
