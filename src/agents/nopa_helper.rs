@@ -20,7 +20,6 @@ pub struct NopaHelper {
     pub last_candidates: Vec<Candidate>,
     /// The candidate acted on at the last decision.
     pub last_chosen: Option<Candidate>,
-
     /// The edge the helper is working on.
     pub committed: Option<HelpEdge>,
     /// Objects this helper has grabbed (the only ones it may put back).
@@ -40,10 +39,30 @@ impl NopaHelper {
             prev: None,
             last_candidates: Vec::new(),
             last_chosen: None,
-
             committed: None,
             moved: Vec::new(),
             detour: None,
+        }
+    }
+}
+
+impl NopaHelper {
+    /// The step towards a second object for the trip (see `second_object`), kept until
+    /// it is grabbed or no longer worth it.
+    fn fetch_second(&mut self, o: &Observation<'_>, chosen: &Candidate) -> Option<Action> {
+        let worth = |d: &ObjId| self.last_candidates.iter().any(|x| x.edge.obj() == *d && !x.back && x.value > self.help.threshold);
+        let fetch = self
+            .detour
+            .filter(worth)
+            .or_else(|| second_object(o.scene, o.state, o.me, &self.last_candidates, chosen, self.help.threshold));
+        self.detour = fetch.filter(|d| o.state.objects[d.index()].holder().is_none() && o.state.free_hand(o.me).is_some());
+        let d = self.detour?;
+        let grab = Action::Grab { obj: d };
+        if crate::world::check(o.scene, o.state, o.me, &grab).is_ok() {
+            self.detour = None;
+            Some(grab)
+        } else {
+            Some(Action::Walktowards { target: crate::world::Target::Object(d) })
         }
     }
 }
@@ -67,22 +86,10 @@ impl Policy for NopaHelper {
         self.prev = Some(o.state.clone());
         let c = choose(&self.last_candidates, &self.help, self.committed).cloned();
         self.committed = c.as_ref().map(|c| c.edge);
-        let mut a = c.as_ref().map_or(Action::Noop, |c| c.first);
-        let fetch = c.as_ref().and_then(|c| {
-            // Keep going for the second object chosen before while it is still free.
-            let keep = self.detour.filter(|d| self.last_candidates.iter().any(|x| x.edge.obj() == *d && !x.back && x.value > self.help.threshold));
-            keep.or_else(|| second_object(o.scene, o.state, o.me, &self.last_candidates, c, self.help.threshold))
-        });
-        self.detour = fetch.filter(|d| o.state.objects[d.index()].holder().is_none() && o.state.free_hand(o.me).is_some());
-        if let Some(d) = self.detour {
-            let grab = Action::Grab { obj: d };
-            a = if crate::world::check(o.scene, o.state, o.me, &grab).is_ok() {
-                self.detour = None;
-                grab
-            } else {
-                Action::Walktowards { target: crate::world::Target::Object(d) }
-            };
-        }
+        let a = match c.as_ref() {
+            Some(c) => self.fetch_second(o, c).unwrap_or(c.first),
+            None => Action::Noop,
+        };
         self.last_chosen = c;
         a
     }

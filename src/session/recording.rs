@@ -1,0 +1,96 @@
+//! Exported episodes: a recording replays exactly, checking every state hash, and
+//! stepping back is a replay to the step before.
+
+use super::{BeliefSummary, Session};
+use crate::agents::{HelperKind, HelperOptions};
+use crate::task::Episode;
+use crate::world::{Action, AgentId};
+use serde::{Deserialize, Serialize};
+
+impl Session {
+    pub fn options_used(&self) -> &HelperOptions {
+        &self.options
+    }
+
+    /// The episode so far as a replayable recording.
+    pub fn recording(&self) -> Recording {
+        Recording {
+            format: RECORDING_FORMAT.into(),
+            helper: self.helper_kind,
+            helper_seed: self.helper_seed,
+            options: self.options.clone(),
+            apartment: self.episode.apartment_id,
+            task: self.episode.task,
+            seed: self.episode.seed,
+            episode_json: serde_json::to_string(&self.episode).unwrap_or_default(),
+            steps: self
+                .history
+                .iter()
+                .zip(self.beliefs.iter().chain(std::iter::repeat(&None)))
+                .map(|(r, b)| RecordedStep { main: r.actions[0], helper: r.actions[1], hash: r.hash.clone(), belief: b.clone() })
+                .collect(),
+        }
+    }
+
+    /// Replays a recording: the main agent's actions are taken from it, the helper
+    /// decides again, and every state hash must match (the error names the first step
+    /// that differs). `upto` stops early (stepping back).
+    pub fn replay(rec: &Recording, upto: Option<usize>) -> Result<Session, String> {
+        if rec.format != RECORDING_FORMAT {
+            return Err(format!("recording: format '{}' is not '{RECORDING_FORMAT}'", rec.format));
+        }
+        rec.options.validate()?;
+        let ep: Episode = serde_json::from_str(&rec.episode_json).map_err(|e| format!("recording: episode_json: {e}"))?;
+        let mut s = Session::with_options(ep, rec.helper, rec.helper_seed, rec.options.clone());
+        let n = upto.unwrap_or(rec.steps.len()).min(rec.steps.len());
+        for (i, st) in rec.steps.iter().take(n).enumerate() {
+            crate::world::check(s.scene(), &s.state, AgentId::Main, &st.main)
+                .map_err(|e| format!("recording: step {}: the main agent's action cannot be done: {e}", i + 1))?;
+            let Some(r) = s.tick_forced(st.main) else {
+                return Err(format!("recording: step {}: the episode had already ended", i + 1));
+            };
+            if r.actions[1] != st.helper {
+                return Err(format!("recording: step {}: the helper chose {:?}, the recording says {:?}", i + 1, r.actions[1], st.helper));
+            }
+            if r.hash != st.hash {
+                return Err(format!("recording: step {}: state hash {} differs from the recording's {}", i + 1, r.hash, st.hash));
+            }
+        }
+        Ok(s)
+    }
+}
+
+/// The format tag of exported recordings.
+pub const RECORDING_FORMAT: &str = "nopa-recording/1";
+
+/// An exported episode: everything needed to replay it exactly.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Recording {
+    /// Always [`RECORDING_FORMAT`].
+    pub format: String,
+    pub helper: HelperKind,
+    pub helper_seed: u64,
+    #[serde(default)]
+    pub options: HelperOptions,
+    /// The canonical apartment, task and seed the episode was sampled from, for UIs.
+    pub apartment: Option<u32>,
+    pub task: crate::task::TaskType,
+    pub seed: u64,
+    /// The episode file as text: its state holds 64-bit RNG words that JavaScript
+    /// numbers cannot carry, and a string survives any JSON tool that re-saves the file.
+    pub episode_json: String,
+    pub steps: Vec<RecordedStep>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordedStep {
+    pub main: Action,
+    pub helper: Action,
+    /// State hash after the step.
+    pub hash: String,
+    /// What the helper believed when it chose (not needed to replay).
+    #[serde(default)]
+    pub belief: Option<BeliefSummary>,
+}

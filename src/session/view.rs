@@ -1,0 +1,160 @@
+//! Everything the page draws, as plain data.
+
+use super::Session;
+use crate::task::describe;
+use crate::agents::HelperKind;
+use crate::world::{AgentId, FurnId, Placement, RoomId};
+use serde::Serialize;
+
+impl Session {
+    /// Everything the page draws, as plain data.
+    pub fn view(&self) -> View {
+        let sc = self.scene();
+        let apt = &sc.apartment;
+        let s = &self.state;
+        View {
+            step: s.step,
+            max_steps: self.max_steps,
+            success: self.success(),
+            finished: self.finished(),
+            busy: self.busy(),
+            helper: self.helper_kind,
+            autopilot: self.autopilot(),
+            hash: s.hash_hex(),
+            task: self.episode.task.name().into(),
+            task_title: self.episode.task.title().into(),
+            goal_text: describe(sc, self.goal()),
+            goal: (0..self.goal().preds.len())
+                .map(|k| {
+                    let p = self.goal().preds[k];
+                    GoalView {
+                        text: format!("{} {} {}", p.obj.words().1, if p.rel == crate::task::Rel::On { "on" } else { "in" }, self.furniture_label(p.container)),
+                        have: self.goal().satisfied_count(sc, s, k).min(p.count),
+                        need: p.count,
+                    }
+                })
+                .collect(),
+            apartment: ApartmentView {
+                name: apt.name().into(),
+                bounds: apt.bounds().into(),
+                rooms: apt
+                    .rooms()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| RoomView { id: i as u16, label: self.room_label(RoomId(i as u16)), rect: r.rect.into() })
+                    .collect(),
+                doors: apt.doors().iter().map(|d| d.at.into()).collect(),
+                furniture: apt
+                    .furniture()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, f)| {
+                        let id = FurnId(i as u16);
+                        FurnitureView {
+                            id: i as u16,
+                            class: f.class.clone(),
+                            label: self.furniture_label(id),
+                            rect: f.rect.into(),
+                            stand: apt.stand(id).into(),
+                            openable: f.openable,
+                            open: s.is_open(id),
+                        }
+                    })
+                    .collect(),
+            },
+            objects: sc
+                .object_ids()
+                .map(|o| ObjectView { id: o.0, class: sc.class(o).into(), label: self.object_label(o), place: s.objects[o.index()] })
+                .collect(),
+            agents: AgentId::BOTH
+                .map(|a| {
+                    let st = s.agent(a);
+                    AgentView {
+                        id: a,
+                        pos: st.pos.into(),
+                        room: st.room.0,
+                        near: st.near.map(|f| f.0),
+                        hands: s.hands(a).map(|h| h.map(|o| o.0)),
+                        last: self.last[a.index()].map(|(act, out)| LastView {
+                            text: self.action_text(&act),
+                            ok: out.is_ok(),
+                            why: out.err().map(|e| e.to_string()),
+                        }),
+                    }
+                })
+                .to_vec(),
+        }
+    }
+
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct View {
+    pub step: u32,
+    pub max_steps: u32,
+    pub success: bool,
+    pub finished: bool,
+    pub busy: bool,
+    pub helper: HelperKind,
+    pub autopilot: bool,
+    pub hash: String,
+    pub task: String,
+    pub task_title: String,
+    pub goal_text: String,
+    pub goal: Vec<GoalView>,
+    pub apartment: ApartmentView,
+    pub objects: Vec<ObjectView>,
+    pub agents: Vec<AgentView>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct GoalView {
+    pub text: String,
+    pub have: u8,
+    pub need: u8,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct ApartmentView {
+    pub name: String,
+    pub bounds: [f64; 4],
+    pub rooms: Vec<RoomView>,
+    pub doors: Vec<[f64; 2]>,
+    pub furniture: Vec<FurnitureView>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct RoomView {
+    pub id: u16,
+    pub label: String,
+    pub rect: [f64; 4],
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct FurnitureView {
+    pub id: u16,
+    pub class: String,
+    pub label: String,
+    pub rect: [f64; 4],
+    pub stand: [f64; 2],
+    pub openable: bool,
+    pub open: bool,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectView {
+    pub id: u16,
+    pub class: String,
+    pub label: String,
+    pub place: Placement,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct AgentView {
+    pub id: AgentId,
+    pub pos: [f64; 2],
+    pub room: u16,
+    pub near: Option<u16>,
+    pub hands: [Option<u16>; 2],
+    pub last: Option<LastView>,
+}
+#[derive(Clone, Debug, Serialize)]
+pub struct LastView {
+    pub text: String,
+    pub ok: bool,
+    pub why: Option<String>,
+}
