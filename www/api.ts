@@ -20,45 +20,12 @@
  * @module
  */
 import initWasm, * as raw from "../pkg/nopa.js";
-import type { Action, AgentId, Outcome, TaskId } from "./nopa";
+import type { Action, AgentId, HelperId, HelperOptions, Outcome, TaskId } from "./nopa";
 
-export type { Action, AgentId, Outcome, TaskId };
+export type { Action, AgentId, HelperId, HelperOptions, Outcome, TaskId };
 
 /** The helpers by method key (the evaluation's names). */
-export type HelperKey =
-  | "none"
-  | "hp_gt"
-  | "hp_rg"
-  | "nopa"
-  | "hp_gpn"
-  | "ours_rg"
-  | "ours_noinvplan"
-  | "ours_noreturn"
-  | "nopa_gpns"
-  | "hp_gpn_gpns"
-  | "af_gpn"
-  | "empowerment";
-
-/** Overrides of a NOPA-family helper's settings; unset ones keep the method's values. */
-export interface HelperOptions {
-  /** K: particles per proposal round (paper: 20). */
-  k?: number;
-  /** T_prop: steps between proposal rounds (paper: 15). */
-  t_prop?: number;
-  /** w_r, w_c, w_m of the value function (paper: 1, 1, 5). */
-  w_r?: number;
-  w_c?: number;
-  w_m?: number;
-  /** MCTS simulations of the main-agent model in inverse planning (100). */
-  sims?: number;
-  /** Act only above this value (3). */
-  threshold?: number;
-  inverse_planning?: boolean;
-  return_edges?: boolean;
-  offer_edges?: boolean;
-  /** Uniform goal proposals instead of the GPN. */
-  uniform?: boolean;
-}
+export type HelperKey = HelperId;
 
 /** A helper's belief after its last decision, as the Rust `Belief` serialises. */
 export interface Belief {

@@ -37,8 +37,9 @@ export type AgentId = "main" | "helper";
 /** A hand; grabs fill the right hand first, as in VirtualHome. */
 export type Hand = "right" | "left";
 
-/** What a walk heads for (walking to an object means walking to its furniture). */
-export type Target = { room: RoomId } | { furniture: FurnId } | { object: ObjId };
+/** What a walk heads for (walking to an object means walking to its furniture; to an
+ * agent, to where it stands at the start of the step). */
+export type Target = { room: RoomId } | { furniture: FurnId } | { object: ObjId } | { agent: AgentId };
 
 /**
  * One agent's action for one step, as the Rust `Action` enum serialises
@@ -53,13 +54,15 @@ export type Action =
   /** Put ON a surface. */
   | { type: "putback"; obj: ObjId; furniture: FurnId }
   /** Put INSIDE a container. */
-  | { type: "putin"; obj: ObjId; furniture: FurnId };
+  | { type: "putin"; obj: ObjId; furniture: FurnId }
+  /** Hand a held object to the other agent (same room, within 1.5 m, a free hand). */
+  | { type: "give"; obj: ObjId };
 
 /** Where an object is: ON a surface, INSIDE a container, or in one hand of one agent. */
 export type Placement = { on: FurnId } | { in: FurnId } | { held: [AgentId, Hand] };
 
 /** What a successful action did. */
-export type Effect = "nothing" | "walking" | "arrived" | "grabbed" | "opened" | "closed" | "put";
+export type Effect = "nothing" | "walking" | "arrived" | "grabbed" | "opened" | "closed" | "put" | "given";
 
 /** Why an action failed (the `reason` tag of the Rust `Failure` enum). A failed action changes nothing. */
 export type FailureReason =
@@ -78,7 +81,10 @@ export type FailureReason =
   | "not_surface"
   | "not_container"
   | "container_closed"
-  | "conflict";
+  | "conflict"
+  | "other_hands_full"
+  | "too_far"
+  | "walk_to_self";
 
 /** A failure with its extra fields (`room`, `furniture`, `obj`, `holder` or `container`, depending on the reason). */
 export interface Failure {
