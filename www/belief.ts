@@ -4,12 +4,7 @@
 // announces the newest event. It only displays what Rust returns (BeliefView, LogEntry):
 // no world rule is computed here.
 import type { BeliefView, CandidateView, LogEntry } from "./nopa";
-
-function byId<T extends HTMLElement>(id: string): T {
-  const e = document.getElementById(id);
-  if (!e) throw new Error(`page is missing #${id}`);
-  return e as T;
-}
+import { byId } from "./dom";
 
 function pct(p: number): string {
   return `${Math.round(Math.max(0, Math.min(1, p)) * 100)}%`;

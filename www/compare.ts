@@ -7,12 +7,7 @@
 import type { HelperId, TaskId, View } from "./nopa";
 import { Plan } from "./render";
 import { NopaWorker, WorkerGame } from "./worker-client";
-
-function byId<T extends HTMLElement>(id: string): T {
-  const e = document.getElementById(id);
-  if (!e) throw new Error(`page is missing #${id}`);
-  return e as T;
-}
+import { byId } from "./dom";
 
 function message(e: unknown): string {
   return e instanceof Error ? e.message : String(e);

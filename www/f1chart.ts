@@ -1,14 +1,7 @@
 // The F1-over-time chart of the belief panel: after each step, how well the helper's live
 // hypotheses match the true goal (the mean F1 of their goal predicates against the true
 // goal's, computed in Rust: `Game.f1()`), drawn as an SVG line, x = step, y = 0..1.
-const SVG_NS = "http://www.w3.org/2000/svg";
-
-function el<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Record<string, string | number>, parent?: Element): SVGElementTagNameMap[K] {
-  const e = document.createElementNS(SVG_NS, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
-  parent?.appendChild(e);
-  return e;
-}
+import { svgEl as el } from "./dom";
 
 const W = 300;
 const H = 120;

@@ -16,6 +16,7 @@ import type { Input, Meta, TickResult } from "./protocol";
 import { Plan, entityKey, entityOf, openWord, placeWords, roomOfFurniture } from "./render";
 import { TeachPanel } from "./teach";
 import { NopaWorker, WorkerGame } from "./worker-client";
+import { byId } from "./dom";
 
 declare global {
   interface Window {
@@ -39,12 +40,6 @@ interface Params {
 }
 
 const DEFAULTS: Params = { apartment: 0, task: "setup_table", seed: 1, helper: "nopa" };
-
-function byId<T extends HTMLElement>(id: string): T {
-  const e = document.getElementById(id);
-  if (!e) throw new Error(`page is missing #${id}`);
-  return e as T;
-}
 
 const ui = {
   form: byId<HTMLFormElement>("episode"),

@@ -4,8 +4,8 @@
 // furniture headers and object chips, all focusable) is rebuilt only when objects move or
 // something opens/closes; the agents layer moves every step.
 import type { AgentView, Entity, FurnitureView, ObjectView, Placement, RoomView, View } from "./nopa";
+import { svgEl as el } from "./dom";
 
-const SVG_NS = "http://www.w3.org/2000/svg";
 
 /** Margin around the apartment, px. */
 const MARGIN = 14;
@@ -44,18 +44,6 @@ export function entityOf(el: Element | null): { entity: Entity; el: Element } | 
   return { entity: { kind, id: Number(id) }, el: hit };
 }
 
-function el<K extends keyof SVGElementTagNameMap>(
-  tag: K,
-  attrs: Record<string, string | number>,
-  parent?: Element,
-  text?: string,
-): SVGElementTagNameMap[K] {
-  const e = document.createElementNS(SVG_NS, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
-  if (text !== undefined) e.textContent = text;
-  parent?.appendChild(e);
-  return e;
-}
 
 function overlap(a: Box, b: Box): number {
   const w = Math.min(a.x + a.w, b.x + b.w) - Math.max(a.x, b.x);

@@ -7,6 +7,7 @@
 // `HelperOptions::validate` ranges (narrowed for the sliders); this module computes no
 // world rule, it only says which overrides to send.
 import type { HelperId, HelperOptions } from "./nopa";
+import { byId } from "./dom";
 
 type NumKey = "k" | "t_prop" | "w_r" | "w_c" | "w_m" | "sims";
 type BoolKey = "inverse_planning" | "return_edges" | "offer_edges" | "uniform";
@@ -81,12 +82,6 @@ function isBool(k: Key): k is BoolKey {
 
 function fmt(s: Slider, v: number): string {
   return s.step < 1 ? v.toFixed(1) : String(v);
-}
-
-function byId<T extends HTMLElement>(id: string): T {
-  const e = document.getElementById(id);
-  if (!e) throw new Error(`page is missing #${id}`);
-  return e as T;
 }
 
 export class TeachPanel {
