@@ -76,15 +76,7 @@ fn a_moved_object_no_longer_needed_is_put_back() {
 /// the kitchen, the kitchen table and the coffee table at the east end of the living
 /// room, 20 m away; the helper stands at the fridge, the main agent between the tables.
 fn long_house() -> (Scene, State) {
-    let f = |class: &str, room: u16, rect: Rect, s: bool, c: bool, o: bool| Furniture {
-        class: class.into(),
-        room: RoomId(room),
-        rect,
-        surface: s,
-        container: c,
-        openable: o,
-        stand: None,
-    };
+    let f = furniture;
     let spec = ApartmentSpec {
         name: "long".into(),
         rooms: vec![

@@ -181,21 +181,6 @@ pub fn markdown(r: &Results) -> String {
             m.all.speedup_mean, m.all.speedup_se, m.all.success_rate, m.all.mean_length, m.all.unnecessary, m.all.undone, m.all.helper_actions
         );
     }
-    s += "\nSpeedup per task type:\n\n| method |";
-    for t in TaskType::ALL {
-        s += &format!(" {} |", t.name());
-    }
-    s += "\n|---|";
-    s += &"---|".repeat(TaskType::ALL.len());
-    s += "\n";
-    for (k, m) in &r.methods {
-        s += &format!("| {k} |");
-        for t in TaskType::ALL {
-            let x = &m.per_task[t.name()];
-            s += &format!(" {:.2} ± {:.2} |", x.speedup_mean, x.speedup_se);
-        }
-        s += "\n";
-    }
     let per_task = |title: &str, f: fn(&Summary) -> String| {
         let mut s = format!("\n{title}:\n\n| method |");
         for t in TaskType::ALL {
@@ -213,6 +198,7 @@ pub fn markdown(r: &Results) -> String {
         }
         s
     };
+    s += &per_task("Speedup per task type", |x| format!("{:.2} ± {:.2}", x.speedup_mean, x.speedup_se));
     s += &per_task("Success rate per task type", |x| format!("{:.2}", x.success_rate));
     s += &per_task("Unnecessary state changes per run, per task type", |x| format!("{:.2}", x.unnecessary));
     if !r.f1_curves.is_empty() {

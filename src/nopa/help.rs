@@ -176,6 +176,43 @@ pub fn disturbance(scene: &Scene, s0: &State, st: &State, e: &Edge) -> f64 {
     }
 }
 
+/// Steps of a simulated helper plan, accumulated action by action.
+#[derive(Default)]
+pub(super) struct Tally {
+    pub first: Option<Action>,
+    /// Estimated world steps: a walk's metres rounded (at least 1), 1 for anything else.
+    pub steps: f64,
+    /// Steps of the plan's first walk, when the plan starts with one.
+    pub first_walk: f64,
+    /// Steps of the last walk to the other agent, counted at half its length: the two
+    /// close in on each other (the main agent is on its way to the object, or comes for
+    /// it when it has nothing else to do).
+    pub meet: f64,
+}
+
+impl Tally {
+    /// Simulates `acts` from `s` (changing it); None if one cannot be done.
+    pub fn run(&mut self, scene: &Scene, s: &mut State, me: AgentId, acts: &[Action], cfg: &PlannerConfig) -> Option<()> {
+        for a in acts {
+            let n = match *a {
+                Action::Walktowards { target: t @ crate::world::Target::Agent(_) } => {
+                    self.meet = steps_of(walk_distance(scene, s, me, t) / 2.0);
+                    self.meet
+                }
+                Action::Walktowards { target } => steps_of(walk_distance(scene, s, me, target)),
+                _ => 1.0,
+            };
+            if self.steps == 0.0 && a.is_walk() {
+                self.first_walk = n;
+            }
+            sim(scene, s, me, a, cfg).ok()?;
+            self.first.get_or_insert(*a);
+            self.steps += n;
+        }
+        Some(())
+    }
+}
+
 /// The helper's plan for one edge: the subgoal's script, repeated (grab, then put),
 /// simulated; returns (first action, estimated steps, steps after the first walk into
 /// place) or None if it cannot be done.
@@ -183,31 +220,19 @@ pub fn helper_plan(scene: &Scene, st: &State, me: AgentId, e: &Edge, cfg: &Plann
     let sg = Subgoal::Put { obj: e.obj, furniture: e.furniture, rel: e.rel };
     let mut s = st.clone();
     let mut buf = Vec::new();
-    let mut first = None;
-    let (mut steps, mut first_walk) = (0.0, 0.0);
+    let mut t = Tally::default();
     for _ in 0..2 {
         script(scene, &s, me, &sg, &mut buf);
         if buf.is_empty() {
             break;
         }
-        for a in &buf {
-            let n = match *a {
-                Action::Walktowards { target } => steps_of(walk_distance(scene, &s, me, target)),
-                _ => 1.0,
-            };
-            if steps == 0.0 && a.is_walk() {
-                first_walk = n;
-            }
-            sim(scene, &mut s, me, a, cfg).ok()?;
-            first.get_or_insert(*a);
-            steps += n;
-        }
+        t.run(scene, &mut s, me, &buf, cfg)?;
         let done = match e.rel {
             Rel::On => s.objects[e.obj.index()] == Placement::On(e.furniture),
             Rel::Inside => s.objects[e.obj.index()] == Placement::In(e.furniture),
         };
         if done {
-            return Some((first?, steps, steps - first_walk));
+            return Some((t.first?, t.steps, t.steps - t.first_walk));
         }
     }
     None

@@ -1,8 +1,8 @@
 //! Offer edges (the original's HOLD → `offer`): when the object is certain and its
 //! place is not, the helper hands the object to the main agent (paper Fig. 1).
 
-use super::help::{edges, steps_of, wanted_where_it_is, Candidate, Edge, HelpConfig, HelpEdge, HelpInput};
-use crate::planner::sim::{sim, walk_distance};
+use super::help::{edges, steps_of, wanted_where_it_is, Candidate, Edge, HelpConfig, HelpEdge, HelpInput, Tally};
+use crate::planner::sim::walk_distance;
 use crate::planner::{script, PlannerConfig, Subgoal};
 use crate::task::Rel;
 use crate::world::{Action, AgentId, FurnId, ObjId, Scene, State};
@@ -20,26 +20,9 @@ pub fn offer_plan(scene: &Scene, st: &State, me: AgentId, o: ObjId, cfg: &Planne
     }
     acts.push(Action::Walktowards { target: crate::world::Target::Agent(me.other()) });
     acts.push(Action::Give { obj: o });
-    let (mut first, mut steps, mut first_walk, mut meet) = (None, 0.0, 0.0, 0.0);
-    for a in &acts {
-        let n = match *a {
-            // The two agents close in on each other: the main agent is on its way to
-            // the object, or comes for it when it has nothing else to do.
-            Action::Walktowards { target: t @ crate::world::Target::Agent(_) } => {
-                meet = steps_of(walk_distance(scene, &s, me, t) / 2.0);
-                meet
-            }
-            Action::Walktowards { target } => steps_of(walk_distance(scene, &s, me, target)),
-            _ => 1.0,
-        };
-        if steps == 0.0 && a.is_walk() {
-            first_walk = n;
-        }
-        sim(scene, &mut s, me, a, cfg).ok()?;
-        first.get_or_insert(*a);
-        steps += n;
-    }
-    Some((first?, steps, steps - first_walk, meet))
+    let mut t = Tally::default();
+    t.run(scene, &mut s, me, &acts, cfg)?;
+    Some((t.first?, t.steps, t.steps - t.first_walk, t.meet))
 }
 
 /// Offer candidates, per goal class c (the instance is the planner's arbitrary choice):

@@ -17,16 +17,14 @@ pub const BOOK: ObjId = ObjId(4);
 pub const KITCHEN: RoomId = RoomId(0);
 pub const LIVING: RoomId = RoomId(1);
 
+/// A piece of furniture: class, room, footprint, and whether it is a surface, a
+/// container, openable.
+pub fn furniture(class: &str, room: u16, rect: Rect, surface: bool, container: bool, openable: bool) -> Furniture {
+    Furniture { class: class.into(), room: RoomId(room), rect, surface, container, openable, stand: None }
+}
+
 pub fn scene() -> Scene {
-    let f = |class: &str, room: u16, rect: Rect, s: bool, c: bool, o: bool| Furniture {
-        class: class.into(),
-        room: RoomId(room),
-        rect,
-        surface: s,
-        container: c,
-        openable: o,
-        stand: None,
-    };
+    let f = furniture;
     let spec = ApartmentSpec {
         name: "tiny".into(),
         rooms: vec![
