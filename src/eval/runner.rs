@@ -155,8 +155,7 @@ pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig)
 
 /// `o` is where some goal predicate wants an object of its class.
 fn in_goal_place(ep: &Episode, s: &crate::world::State, o: crate::world::ObjId) -> bool {
-    let class = ep.scene.goal_class(o);
-    ep.goal.preds.iter().any(|p| Some(p.obj) == class && p.rel.holds(s.objects[o.index()], p.container))
+    ep.goal.wants_where_it_is(&ep.scene, s, o)
 }
 
 /// Objects moved from their initial place that are not in a goal place (held ones count).

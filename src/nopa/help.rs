@@ -285,10 +285,7 @@ fn edge_stats(cfg: &HelpConfig, scene: &Scene, particles: &[&Particle]) -> (BTre
 
 /// Whether some particle's goal wants an object of `o`'s class where `o` is now.
 pub(super) fn wanted_where_it_is(scene: &Scene, st: &State, particles: &[&Particle], o: ObjId) -> bool {
-    let class = scene.goal_class(o);
-    particles
-        .iter()
-        .any(|p| p.goal.preds.iter().any(|g| Some(g.obj) == class && g.rel.holds(st.objects[o.index()], g.container)))
+    particles.iter().any(|p| p.goal.wants_where_it_is(scene, st, o))
 }
 
 /// Scores every candidate; sorted best first.

@@ -53,6 +53,11 @@ impl Goal {
             .count();
         n.min(u8::MAX as usize) as u8
     }
+    /// Whether `o` is where some predicate wants an object of its class.
+    pub fn wants_where_it_is(&self, scene: &Scene, state: &State, o: crate::world::ObjId) -> bool {
+        let class = scene.goal_class(o);
+        self.preds.iter().any(|p| Some(p.obj) == class && p.rel.holds(state.objects[o.index()], p.container))
+    }
     /// Number of satisfied goal edges, each predicate counting at most `count` (the
     /// planner's reward in the original).
     pub fn progress(&self, scene: &Scene, state: &State) -> u32 {
