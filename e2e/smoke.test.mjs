@@ -62,8 +62,8 @@ test("the page loads with the defaults and puts them in the URL", { timeout: 5 *
     assert.equal(u.searchParams.get("helper"), "nopa");
     assert.equal(await page.locator("#helper option").count(), 12);
     assert.equal(await page.inputValue("#helper"), "nopa");
-    assert.match(await page.textContent("#helper"), /NOPA \(infers the goal\)/);
-    assert.match(await page.textContent("#helper"), /None \(stands still\)/);
+    assert.match(await page.textContent("#helper"), /NOPA: infers the goal/);
+    assert.match(await page.textContent("#helper"), /None: no helper/);
   } finally {
     await close();
   }

@@ -92,9 +92,14 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
     if (await page.isVisible("#link-field")) assert.equal(await page.inputValue("#link-field"), page.url());
     await screenshot(page, "teach-k5", { fullPage: true });
 
-    // Invalid values in a link are ignored; valid ones are kept.
-    await page.goto(new URL(`${NOPA_EPISODE}&k=0&w_m=abc&uniform=maybe&t_prop=7&sims=15`, page.url()).href);
+    // Invalid values in a link are not used, and the page says which and why; valid ones are kept.
+    // The ranges are the Rust ones: sims 15 is fine, 5000 is not.
+    await page.goto(new URL(`${NOPA_EPISODE}&k=0&w_m=abc&uniform=maybe&t_prop=7&sims=5000`, page.url()).href);
     await ready(page);
+    const status = await page.textContent("#status");
+    for (const bad of ["k=0 must be a whole number from 1 to 200", "w_m=abc", "uniform=maybe", "sims=5000 must be a whole number from 1 to 2000"]) {
+      assert.ok(status.includes(bad), `the notice names ${bad}: ${status}`);
+    }
     assert.equal(await page.inputValue("#teach-k"), "20");
     assert.equal(await page.inputValue("#teach-t_prop"), "7");
     assert.equal(await page.inputValue("#teach-w_m"), "5");
@@ -111,6 +116,12 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
     assert.equal(await page.isDisabled("#teach-uniform"), true);
     assert.match(await page.textContent("#teach-note"), /apply to NOPA/);
     assert.equal(new URL(page.url()).searchParams.get("t_prop"), null);
+    // AF_GPN takes the GoalInf settings only (the Rust registry says which).
+    await page.selectOption("#helper", "af_gpn");
+    await restarted(page, () => new URL(location.href).searchParams.get("helper") === "af_gpn");
+    for (const k of ["k", "t_prop", "sims", "inverse_planning"]) assert.equal(await page.isDisabled(`#teach-${k}`), false, `AF_GPN takes ${k}`);
+    for (const k of ["w_r", "w_m", "uniform", "offer_edges"]) assert.equal(await page.isDisabled(`#teach-${k}`), true, `AF_GPN does not take ${k}`);
+    assert.equal(new URL(page.url()).searchParams.get("t_prop"), "7", "AF_GPN runs with T_prop = 7 too");
     // Back to NOPA: the setting is still there.
     await page.selectOption("#helper", "nopa");
     await restarted(page, () => new URL(location.href).searchParams.get("helper") === "nopa");

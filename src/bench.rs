@@ -18,7 +18,7 @@ pub struct Figure {
 
 fn summarise(name: &'static str, unit: &'static str, mut v: Vec<f64>) -> Figure {
     v.sort_by(|a, b| a.total_cmp(b));
-    let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+    let q = |p: f64| v.get((v.len().saturating_sub(1) as f64 * p).round() as usize).copied().unwrap_or(f64::NAN);
     Figure { name, unit, median: q(0.5), p99: q(0.99), samples: v.len() }
 }
 
@@ -35,21 +35,20 @@ fn time_batches(reps: usize, batch: usize, mut f: impl FnMut(usize)) -> Vec<f64>
         .collect()
 }
 
+/// Microseconds since the first call (a monotonic clock for the samplers).
+pub fn now_us() -> f64 {
+    static T0: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+    T0.get_or_init(Instant::now).elapsed().as_nanos() as f64 / 1000.0
+}
+
 /// Planner latency per call (main: 100 simulations; helper: 50).
-pub fn planner() -> Vec<Figure> {
-    let t0 = Instant::now();
-    let now = || t0.elapsed().as_nanos() as f64 / 1000.0;
-    let p = crate::bench_common::planner_samples(30, &now);
-    let g = crate::bench_common::gpn_samples(10, 20, &now);
+pub fn planner() -> Result<Vec<Figure>, String> {
+    let p = crate::bench_common::planner_samples(30, now_us)?;
+    let g = crate::bench_common::gpn_samples(10, 20, now_us)?;
     let mut v = vec![summarise("planner_main_100sims", "us", p.main_us), summarise("planner_helper_50sims", "us", p.helper_us)];
-    if !g.is_empty() {
-        v.push(summarise("gpn_propose_k20", "us", g));
-    }
-    let n = crate::bench_common::nopa_samples(10, &now);
-    if !n.is_empty() {
-        v.push(summarise("nopa_decision", "us", n));
-    }
-    v
+    v.push(summarise("gpn_propose_k20", "us", g));
+    v.push(summarise("nopa_decision", "us", crate::bench_common::nopa_samples(10, now_us)?));
+    Ok(v)
 }
 
 /// World figures: a joint step on recorded random play, the state hash, episode sampling.

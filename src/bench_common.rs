@@ -2,9 +2,11 @@
 //! natively, `performance.now()` in the browser).
 
 use crate::agents::HelperKind;
-use crate::eval::{run_episode, testset, RunConfig};
+use crate::eval::testset;
 use crate::planner::{plan, PlannerConfig, Problem};
-use crate::world::{step, AgentId, State};
+use crate::rollout::{Clock, MainKind, Rollout, RolloutConfig};
+use crate::task::Episode;
+use crate::world::{AgentId, State};
 use rand::SeedableRng;
 use serde::Serialize;
 
@@ -20,20 +22,24 @@ pub struct PlannerSamples {
 /// that are not cross-origin isolated), so each sample averages a few calls.
 const REPS: usize = 8;
 
+/// The states the main agent meets in an episode played alone (seed 0), before each step.
+fn states_alone(ep: &Episode) -> Result<Vec<State>, String> {
+    let mut r = Rollout::new(ep, MainKind::Planner, RolloutConfig::default()).map_err(|e| e.to_string())?;
+    let mut out = vec![r.state().clone()];
+    while r.step().is_ok() {
+        out.push(r.state().clone());
+    }
+    out.pop();
+    Ok(out)
+}
+
 /// Times the planner on every 5th state the main agent meets in the first `episodes`
-/// test episodes played alone. `now_us` is a monotonic clock in microseconds.
-pub fn planner_samples(episodes: usize, now_us: &dyn Fn() -> f64) -> PlannerSamples {
-    let Ok(set) = testset::load() else { return PlannerSamples::default() };
+/// test episodes played alone.
+pub fn planner_samples(episodes: usize, now_us: Clock) -> Result<PlannerSamples, String> {
+    let set = testset::load()?;
     let mut cases: Vec<(usize, State)> = Vec::new();
     for (i, (_, ep)) in set.iter().take(episodes).enumerate() {
-        let t = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() });
-        let mut s = ep.init.clone();
-        for (k, rec) in t.steps.iter().enumerate() {
-            if k % 5 == 0 {
-                cases.push((i, s.clone()));
-            }
-            s = step(&ep.scene, &s, rec.actions).0;
-        }
+        cases.extend(states_alone(ep)?.into_iter().step_by(5).map(|s| (i, s)));
     }
     let mut out = PlannerSamples::default();
     for (main, cfg) in [(true, PlannerConfig::main()), (false, PlannerConfig::helper())] {
@@ -53,54 +59,41 @@ pub fn planner_samples(episodes: usize, now_us: &dyn Fn() -> f64) -> PlannerSamp
             }
         }
     }
-    out
+    Ok(out)
 }
 
-/// Microseconds per GPN forward pass plus K-goal sampling, over the states the main
-/// agent meets in the first `episodes` test episodes.
-pub fn gpn_samples(episodes: usize, k: usize, now_us: &dyn Fn() -> f64) -> Vec<f64> {
-    let Ok(model) = crate::gpn::shipped(false) else { return Vec::new() };
-    let Ok(set) = testset::load() else { return Vec::new() };
+/// Microseconds per GPN forward pass plus K-goal sampling, over every 3rd state the
+/// main agent meets in the first `episodes` test episodes.
+pub fn gpn_samples(episodes: usize, k: usize, now_us: Clock) -> Result<Vec<f64>, String> {
+    let model = crate::gpn::shipped(false).map_err(|e| format!("the shipped GPN weights do not load: {e}"))?;
+    let set = testset::load()?;
     let mut rng = rand_pcg::Pcg32::seed_from_u64(3);
     let mut out = Vec::new();
     for (_, ep) in set.iter().take(episodes) {
-        let t = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() });
-        let mut s = ep.init.clone();
-        for (i, rec) in t.steps.iter().enumerate() {
-            if i % 3 == 0 {
-                let t0 = now_us();
-                for _ in 0..REPS {
-                    std::hint::black_box(crate::gpn::propose(&model, &ep.scene, &ep.init, &s, &[], k, &mut rng));
-                }
-                out.push((now_us() - t0) / REPS as f64);
+        for s in states_alone(ep)?.iter().step_by(3) {
+            let t0 = now_us();
+            for _ in 0..REPS {
+                std::hint::black_box(crate::gpn::propose(&model, &ep.scene, &ep.init, s, &[], k, &mut rng));
             }
-            s = step(&ep.scene, &s, rec.actions).0;
+            out.push((now_us() - t0) / REPS as f64);
         }
     }
-    out
+    Ok(out)
 }
 
 /// Microseconds per NOPA helper decision (GoalInf update + HelpPlanner), one sample
-/// per step of the first `episodes` test episodes played with the main planner agent.
-pub fn nopa_samples(episodes: usize, now_us: &dyn Fn() -> f64) -> Vec<f64> {
-    use crate::agents::{make_helper, Observation, OracleGoal, PlannerAgent, Policy};
-    let Ok(set) = testset::load() else { return Vec::new() };
+/// per step after the warm-up of the first `episodes` test episodes (seed = index).
+pub fn nopa_samples(episodes: usize, now_us: Clock) -> Result<Vec<f64>, String> {
+    let set = testset::load()?;
     let mut out = Vec::new();
     for (i, (_, ep)) in set.iter().take(episodes).enumerate() {
-        let sc = &ep.scene;
-        let mut s = ep.init.clone();
-        let mut main = PlannerAgent::main(ep.goal.clone(), i as u64);
-        let mut help = make_helper(HelperKind::Nopa, sc, &ep.init, &OracleGoal(crate::task::Goal::default()), i as u64);
-        let mut last = [None, None];
-        while !ep.goal.is_satisfied(sc, &s) && s.step < crate::eval::MAX_STEPS {
-            let a = main.act(&Observation { scene: sc, state: &s, me: AgentId::Main, own_last: last[0], other_last: last[1] });
-            let t0 = now_us();
-            let h = help.act(&Observation { scene: sc, state: &s, me: AgentId::Helper, own_last: last[1], other_last: last[0] });
-            out.push(now_us() - t0);
-            let (n, o) = step(sc, &s, [a, h]);
-            last = [Some((a, o[0])), Some((h, o[1]))];
-            s = n;
+        let cfg = RolloutConfig { helper: HelperKind::Nopa, seed: i as u64, ..Default::default() };
+        let mut r = Rollout::new(ep, MainKind::Planner, cfg).map_err(|e| e.to_string())?.with_clock(now_us);
+        while let Ok(rec) = r.step() {
+            if rec.step > crate::task::WARMUP {
+                out.extend(r.helper_us());
+            }
         }
     }
-    out
+    Ok(out)
 }

@@ -1,8 +1,9 @@
 //! nopa: the Online Watch-And-Help world and the NOPA helper (Puig, Shu, Tenenbaum,
 //! Torralba, ICRA 2023), for native use and WebAssembly.
 //!
-//! Layers, imports pointing one way: [`world`] → [`task`] → planner → gpn → nopa →
-//! [`agents`] → eval; [`session`] and the wasm facade sit on top.
+//! Layers, imports pointing one way (`tests/layers.rs` checks it): [`world`] → [`task`] →
+//! [`planner`] → [`gpn`] → [`nopa`] → [`agents`] → [`rollout`] → [`eval`] → [`session`] →
+//! the wasm facade and the CLI.
 
 pub mod agents;
 #[cfg(not(target_arch = "wasm32"))]
@@ -12,6 +13,7 @@ pub mod eval;
 pub mod gpn;
 pub mod nopa;
 pub mod planner;
+pub mod rollout;
 pub mod session;
 pub mod task;
 pub mod world;

@@ -2,7 +2,7 @@
 //! compatible objects; errors as JS `Error`s whose message names what is wrong. The
 //! typed, documented TypeScript facade over this lives in `www/nopa.ts`.
 
-use crate::agents::HelperKind;
+use crate::agents::{defaults, HelperEntry, HelperKind, OPTIONS, REGISTRY};
 use crate::session::{Entity, Session};
 use crate::task::{Episode, TaskType};
 use crate::world::{canonical, Action};
@@ -16,55 +16,45 @@ fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
 /// The canonical apartments: `[{id, name, split}]`.
 #[wasm_bindgen(js_name = rawApartments)]
 pub fn raw_apartments() -> Result<JsValue, JsError> {
-    let v: Vec<_> = (0..canonical::COUNT)
-        .map(|id| serde_json::json!({"id": id, "split": canonical::split(id), "name": format!("Apartment {id}")}))
-        .collect();
+    to_js(&canonical::list())
+}
+
+/// The helper registry: `[{kind, key, label, description, family, reads_goal, options,
+/// defaults}]`, NOPA first (the page's menu and Teach card read it).
+#[wasm_bindgen(js_name = rawHelpers)]
+pub fn raw_helpers() -> Result<JsValue, JsError> {
+    let v: Vec<_> = REGISTRY.iter().map(|h| HelperEntry { info: *h, defaults: defaults(h.kind) }).collect();
     to_js(&v)
 }
 
-/// The helpers: `[{id, title}]`.
-#[wasm_bindgen(js_name = rawHelpers)]
-pub fn raw_helpers() -> Result<JsValue, JsError> {
-    // NOPA first: it is the page's default.
-    let v = serde_json::json!([
-        {"id": "nopa", "title": "NOPA (infers the goal)"},
-        {"id": "none", "title": "None (stands still)"},
-        {"id": "hp_gt", "title": "HP_GT (oracle: knows the goal)"},
-        {"id": "hp_rg", "title": "HP_RG (random goal)"},
-        {"id": "hp_gpn", "title": "HP_GPN (the GPN's most likely goal)"},
-        {"id": "af_gpn", "title": "AF_GPN (most frequent first action)"},
-        {"id": "empowerment", "title": "Empowerment (uniform goals, frequent edges)"},
-        {"id": "ours_rg", "title": "NOPA with uniform proposals (Ours_RG)"},
-        {"id": "ours_noinvplan", "title": "NOPA without inverse planning"},
-        {"id": "ours_noreturn", "title": "NOPA without putting back (w_m = 0)"},
-        {"id": "nopa_gpns", "title": "NOPA with the small GPN (GPN-S)"},
-        {"id": "hp_gpn_gpns", "title": "HP_GPN with the small GPN (GPN-S)"},
-    ]);
-    to_js(&v)
+/// Every helper option with its label, description and accepted range.
+#[wasm_bindgen(js_name = rawOptions)]
+pub fn raw_options() -> Result<JsValue, JsError> {
+    to_js(&OPTIONS)
 }
 
 /// Planner latency in this wasm instance: `{main_us: [...], helper_us: [...]}` per call
 /// over states of the first test episodes (for the benchmark page; never asserted).
 #[wasm_bindgen(js_name = rawBenchPlanner)]
 pub fn raw_bench_planner(episodes: u32) -> Result<JsValue, JsError> {
-    to_js(&crate::bench_common::planner_samples(episodes as usize, &now_us))
+    to_js(&crate::bench_common::planner_samples(episodes as usize, now_us).map_err(|e| JsError::new(&e))?)
 }
 
 /// GPN latency in this wasm instance: microseconds per forward pass + K-goal sampling.
 #[wasm_bindgen(js_name = rawBenchGpn)]
 pub fn raw_bench_gpn(episodes: u32, k: u32) -> Result<JsValue, JsError> {
-    to_js(&crate::bench_common::gpn_samples(episodes as usize, k as usize, &now_us))
+    to_js(&crate::bench_common::gpn_samples(episodes as usize, k as usize, now_us).map_err(|e| JsError::new(&e))?)
 }
 
 /// NOPA decision latency in this wasm instance: microseconds per helper decision over
 /// the first test episodes (for the benchmark page; never asserted).
 #[wasm_bindgen(js_name = rawBenchNopa)]
 pub fn raw_bench_nopa(episodes: u32) -> Result<JsValue, JsError> {
-    to_js(&crate::bench_common::nopa_samples(episodes as usize, &now_us))
+    to_js(&crate::bench_common::nopa_samples(episodes as usize, now_us).map_err(|e| JsError::new(&e))?)
 }
 
 /// `performance.now()` in microseconds (window or worker); 0 if unavailable.
-fn now_us() -> f64 {
+pub(crate) fn now_us() -> f64 {
     use wasm_bindgen::JsCast;
     let g = js_sys::global();
     js_sys::Reflect::get(&g, &"performance".into())
@@ -79,7 +69,7 @@ fn now_us() -> f64 {
 /// The task types: `[{id, title}]`.
 #[wasm_bindgen(js_name = rawTasks)]
 pub fn raw_tasks() -> Result<JsValue, JsError> {
-    let v: Vec<_> = TaskType::ALL.iter().map(|t| serde_json::json!({"id": t.name(), "title": t.title()})).collect();
+    let v: Vec<_> = TaskType::ALL.iter().map(|t| t.info()).collect();
     to_js(&v)
 }
 
@@ -107,17 +97,11 @@ impl RawGame {
     /// sims, threshold, inverse_planning, return_edges, offer_edges, uniform.
     #[wasm_bindgen(js_name = withOptions)]
     pub fn with_options(apartment: u32, task: &str, seed: u32, helper: &str, options: &str) -> Result<RawGame, JsError> {
-        let kind = HelperKind::parse(helper).ok_or_else(|| {
-            let keys: Vec<&str> = HelperKind::ALL.iter().map(|k| k.key()).collect();
-            JsError::new(&format!("unknown helper '{helper}': use {}", keys.join(", ")))
-        })?;
+        let kind = HelperKind::parse(helper).ok_or_else(|| JsError::new(&HelperKind::unknown(helper)))?;
         let opts = crate::agents::HelperOptions::from_json(options).map_err(|e| JsError::new(&e))?;
-        let t = TaskType::parse(task).ok_or_else(|| {
-            JsError::new(&format!("unknown task '{task}': use setup_table, put_dishwasher, put_fridge, prepare_food or watch_tv"))
-        })?;
-        let apt = canonical::canonical(apartment).map_err(|e| JsError::new(&e))?;
-        let ep = Episode::sample(&apt, Some(apartment), t, seed as u64).map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(RawGame { s: Session::with_options(ep, kind, seed as u64, opts) })
+        let ep = crate::wasm_raw::sample_episode(apartment, task, seed).map_err(|e| JsError::new(&e))?;
+        let s = Session::with_options(ep, kind, seed as u64, opts).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(RawGame { s })
     }
 
     /// Replays an exported recording (as `recordingJson` writes it), checking every
@@ -132,21 +116,17 @@ impl RawGame {
     /// The episode so far as JSON: episode, helper, seed, options, per-step joint
     /// actions, state hashes and belief summaries.
     #[wasm_bindgen(js_name = recordingJson)]
-    pub fn recording_json(&self) -> String {
-        serde_json::to_string(&self.s.recording()).unwrap_or_default()
+    pub fn recording_json(&self) -> Result<String, JsError> {
+        let rec = self.s.recording().map_err(|e| JsError::new(&e))?;
+        serde_json::to_string(&rec).map_err(|e| JsError::new(&format!("recording: {e}")))
     }
 
-    /// Goes back one step by replaying the episode from its seed; returns the new step.
+    /// Undoes the last step exactly (world, both policies, the helper's belief); a walk
+    /// under way stops. Returns the step now.
     #[wasm_bindgen(js_name = stepBack)]
-    pub fn step_back(&mut self) -> Result<u32, JsError> {
-        let rec = self.s.recording();
-        let n = rec.steps.len().saturating_sub(1);
-        let auto = self.s.autopilot();
-        self.s = Session::replay(&rec, Some(n)).map_err(|e| JsError::new(&e))?;
-        if auto {
-            self.set_autopilot(true);
-        }
-        Ok(self.s.state().step)
+    pub fn step_back(&mut self) -> u32 {
+        self.s.step_back();
+        self.s.state().step
     }
 
     /// The helper's belief panel (posterior, particles, chosen edge), or `null`.
@@ -170,15 +150,14 @@ impl RawGame {
     /// Watch mode: the built-in planner plays the main agent (on) or the visitor does (off).
     #[wasm_bindgen(js_name = setAutopilot)]
     pub fn set_autopilot(&mut self, on: bool) {
-        let seed = self.s.state().step as u64 ^ 0xa070;
-        self.s.set_autopilot(on, seed);
+        self.s.set_autopilot(on);
     }
 
     /// Starts an episode from its JSON (as `episodeJson` writes it).
     #[wasm_bindgen(js_name = fromEpisodeJson)]
     pub fn from_episode_json(json: &str) -> Result<RawGame, JsError> {
         let ep: Episode = serde_json::from_str(json).map_err(|e| JsError::new(&format!("episode file: {e}")))?;
-        Ok(RawGame { s: Session::new(ep) })
+        Ok(RawGame { s: Session::new(ep).map_err(|e| JsError::new(&e.to_string()))? })
     }
 
     /// Everything to draw (see `View` in `src/session.rs`).
@@ -220,7 +199,7 @@ impl RawGame {
     }
 
     #[wasm_bindgen(js_name = episodeJson)]
-    pub fn episode_json(&self) -> String {
-        serde_json::to_string(self.s.episode()).unwrap_or_default()
+    pub fn episode_json(&self) -> Result<String, JsError> {
+        serde_json::to_string(self.s.episode()).map_err(|e| JsError::new(&format!("episode: {e}")))
     }
 }

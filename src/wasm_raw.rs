@@ -4,6 +4,7 @@
 //! class owns wasm memory until its `free()`; errors are JS `Error`s naming what is wrong.
 
 use crate::agents::{make_helper_with, HelperKind, HelperOptions, Observation, OracleGoal, PlannerAgent, Policy};
+use crate::rollout::{seeds, MainKind, Rollout, RolloutConfig};
 use crate::task::{describe, Episode, TaskType};
 use crate::world::{canonical, check, step_mut, Action, AgentId, Outcome, State};
 use rand::SeedableRng;
@@ -36,12 +37,7 @@ pub struct RawEpisode {
 impl RawEpisode {
     /// Samples an episode of a canonical apartment (0–6) and task type.
     pub fn sample(apartment: u32, task: &str, seed: u32) -> Result<RawEpisode, JsError> {
-        let t = TaskType::parse(task).ok_or_else(|| {
-            JsError::new(&format!("unknown task '{task}': use setup_table, put_dishwasher, put_fridge, prepare_food or watch_tv"))
-        })?;
-        let apt = canonical::canonical(apartment).map_err(|e| JsError::new(&e))?;
-        let ep = Episode::sample(&apt, Some(apartment), t, seed as u64).map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(RawEpisode { ep })
+        sample_episode(apartment, task, seed).map(|ep| RawEpisode { ep }).map_err(|e| JsError::new(&e))
     }
     /// Reads an episode file (as `toJson` writes it); the error names the bad field.
     #[wasm_bindgen(js_name = fromJson)]
@@ -49,8 +45,8 @@ impl RawEpisode {
         serde_json::from_str(json).map(|ep| RawEpisode { ep }).map_err(|e| JsError::new(&format!("episode file: {e}")))
     }
     #[wasm_bindgen(js_name = toJson)]
-    pub fn to_json(&self) -> String {
-        serde_json::to_string(&self.ep).unwrap_or_default()
+    pub fn to_json(&self) -> Result<String, JsError> {
+        serde_json::to_string(&self.ep).map_err(|e| JsError::new(&format!("episode: {e}")))
     }
     /// The main agent's goal in words ("Put 2 plates on the kitchen table").
     #[wasm_bindgen(js_name = goalText)]
@@ -75,11 +71,12 @@ pub struct RawWorld {
 
 #[wasm_bindgen]
 impl RawWorld {
-    /// The episode's initial state; `seed` seeds the conflict coin of §2.4.
+    /// The episode's initial state; `seed` seeds the conflict coin of §2.4 as a
+    /// `Rollout` with this seed does.
     #[wasm_bindgen(constructor)]
     pub fn new(episode: &RawEpisode, seed: u32) -> RawWorld {
         let mut state = episode.ep.init.clone();
-        state.rng = rand_pcg::Pcg32::seed_from_u64(seed as u64);
+        state.rng = rand_pcg::Pcg32::seed_from_u64(seeds::conflict(seed as u64));
         RawWorld { ep: episode.ep.clone(), now: Snapshot { state, last: [None, None] } }
     }
     /// Plays one joint step; returns both outcomes (`{Ok: effect}` or `{Err: {reason}}`).
@@ -111,8 +108,8 @@ impl RawWorld {
         to_js(&self.now.state)
     }
     /// The state and last actions as bytes, for `restore`.
-    pub fn snapshot(&self) -> Vec<u8> {
-        serde_json::to_vec(&self.now).unwrap_or_default()
+    pub fn snapshot(&self) -> Result<Vec<u8>, JsError> {
+        serde_json::to_vec(&self.now).map_err(|e| JsError::new(&format!("snapshot: {e}")))
     }
     /// Goes back to a `snapshot` of this episode's world.
     pub fn restore(&mut self, bytes: &[u8]) -> Result<(), JsError> {
@@ -146,15 +143,15 @@ pub struct RawHelper {
 
 #[wasm_bindgen]
 impl RawHelper {
+    /// `seed` seeds the helper as a `Rollout` with this seed does.
     #[wasm_bindgen(constructor)]
     pub fn new(episode: &RawEpisode, kind: &str, seed: u32, options: &str) -> Result<RawHelper, JsError> {
-        let k = HelperKind::parse(kind).ok_or_else(|| {
-            let keys: Vec<&str> = HelperKind::ALL.iter().map(|k| k.key()).collect();
-            JsError::new(&format!("unknown helper '{kind}': use {}", keys.join(", ")))
-        })?;
+        let k = HelperKind::parse(kind).ok_or_else(|| JsError::new(&HelperKind::unknown(kind)))?;
         let opts = HelperOptions::from_json(options).map_err(|e| JsError::new(&e))?;
         let ep = &episode.ep;
-        Ok(RawHelper { p: make_helper_with(k, &opts, &ep.scene, &ep.init, &OracleGoal(ep.goal.clone()), seed as u64) })
+        let p = make_helper_with(k, &opts, &ep.scene, &ep.init, &OracleGoal(ep.goal.clone()), seeds::helper(seed as u64))
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(RawHelper { p })
     }
     /// The helper's next action in `world`.
     pub fn act(&mut self, world: &RawWorld) -> Result<JsValue, JsError> {
@@ -177,12 +174,107 @@ pub struct RawPlanner {
 
 #[wasm_bindgen]
 impl RawPlanner {
+    /// `seed` seeds the planner as a `Rollout` with this seed does.
     #[wasm_bindgen(constructor)]
     pub fn new(episode: &RawEpisode, seed: u32) -> RawPlanner {
-        RawPlanner { p: PlannerAgent::main(episode.ep.goal.clone(), seed as u64) }
+        RawPlanner { p: PlannerAgent::main(episode.ep.goal.clone(), seeds::main(seed as u64)) }
     }
     /// The main agent's next action in `world`.
     pub fn act(&mut self, world: &RawWorld) -> Result<JsValue, JsError> {
         to_js(&self.p.act(&world.obs(AgentId::Main)))
+    }
+}
+
+/// A canonical apartment's episode by task name (code or paper name); the error names
+/// the bad value and what is accepted.
+pub(crate) fn sample_episode(apartment: u32, task: &str, seed: u32) -> Result<Episode, String> {
+    let t = TaskType::parse(task).ok_or_else(|| TaskType::unknown(task))?;
+    let apt = canonical::canonical(apartment)?;
+    Episode::sample(&apt, Some(apartment), t, seed as u64).map_err(|e| e.to_string())
+}
+
+/// A whole episode played by the one episode loop (the same as `owah run` and the page
+/// for the same episode, helper and seed): the built-in planner or the script plays the
+/// main agent, the helper the other, with the warm-up, step limit and stuck rule.
+#[wasm_bindgen]
+pub struct RawRollout {
+    r: Rollout,
+    history: Vec<crate::rollout::StepRecord>,
+}
+
+#[wasm_bindgen]
+impl RawRollout {
+    /// `main` is "planner" or "external" (the script chooses with `choose`); `config`
+    /// is JSON `{helper, seed, options, helper_speed, max_steps}`, every field optional.
+    #[wasm_bindgen(constructor)]
+    pub fn new(episode: &RawEpisode, main: &str, config: &str) -> Result<RawRollout, JsError> {
+        let main = match main {
+            "planner" => MainKind::Planner,
+            "external" => MainKind::External,
+            _ => return Err(JsError::new(&format!("unknown main agent '{main}': use planner or external"))),
+        };
+        let cfg: RolloutConfig = serde_json::from_str(config).map_err(|e| JsError::new(&format!("rollout config: {e}")))?;
+        cfg.options.validate().map_err(|e| JsError::new(&e))?;
+        let r = Rollout::new(&episode.ep, main, cfg).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(RawRollout { r, history: Vec::new() })
+    }
+    /// Queues the main agent's next action (external main); throws if it cannot be done.
+    pub fn choose(&mut self, action: JsValue) -> Result<(), JsError> {
+        let a = self::action(action, "main")?;
+        self.r.choose(a).map_err(|e| JsError::new(&e.to_string()))
+    }
+    /// Plays one step: the record `{step, actions, outcomes, hash}`, or `null` if the
+    /// episode has ended or the external main agent has no action queued.
+    pub fn step(&mut self) -> Result<JsValue, JsError> {
+        match self.r.step() {
+            Ok(rec) => {
+                let v = to_js(&rec);
+                self.history.push(rec);
+                v
+            }
+            Err(_) => Ok(JsValue::NULL),
+        }
+    }
+    /// Plays to the end (planner main); returns the number of steps played.
+    pub fn run(&mut self) -> u32 {
+        let recs = self.r.run();
+        let n = recs.len() as u32;
+        self.history.extend(recs);
+        n
+    }
+    /// The state hash now.
+    pub fn hash(&self) -> String {
+        self.r.state().hash_hex()
+    }
+    /// One hash over every step's state hash so far (`owah run --json`'s trajectory hash).
+    #[wasm_bindgen(js_name = trajectoryHash)]
+    pub fn trajectory_hash(&self) -> String {
+        crate::eval::runner::hash_of_records(&self.history)
+    }
+    #[wasm_bindgen(getter)]
+    pub fn steps(&self) -> u32 {
+        self.r.state().step
+    }
+    /// "success", "step_limit", "stuck", or `null` while it goes on.
+    pub fn end(&self) -> Option<String> {
+        self.r.end().map(|e| serde_json::to_value(e).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default())
+    }
+    pub fn success(&self) -> bool {
+        self.r.success()
+    }
+    /// Steps counted for the speedup (the step limit on failure).
+    pub fn length(&self) -> u32 {
+        self.r.length()
+    }
+    /// The helper's belief after its last decision, or `null`.
+    pub fn belief(&self) -> Result<JsValue, JsError> {
+        match self.r.belief() {
+            Some(b) => to_js(&b),
+            None => Ok(JsValue::NULL),
+        }
+    }
+    /// Every step record so far.
+    pub fn history(&self) -> Result<JsValue, JsError> {
+        to_js(&self.history)
     }
 }

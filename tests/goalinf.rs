@@ -51,7 +51,7 @@ fn survivors_explain_the_observed_actions() {
     let set = testset::load().unwrap();
     let (mut checked_puts, mut rejections) = (0, 0);
     for (t, ep) in set.iter().step_by(9) {
-        let traj = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() });
+        let traj = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() }).expect("runs");
         let mut gi = GoalInf::new(GoalInfConfig::default(), t.id as u64);
         let mut s = ep.init.clone();
         for rec in &traj.steps {

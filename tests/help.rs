@@ -3,7 +3,8 @@
 
 mod common;
 use common::*;
-use nopa::nopa::help::{candidates, choose, disturbance, Edge, HelpConfig, HelpEdge, HelpInput};
+use nopa::nopa::candidates::candidates;
+use nopa::nopa::help::{choose, disturbance, Edge, HelpConfig, HelpEdge, HelpInput};
 use nopa::nopa::Particle;
 use nopa::planner::{PlannerConfig, Prediction};
 use nopa::task::{Goal, GoalPred, Rel};

@@ -1,5 +1,5 @@
 //! The built-in planner: solves the test set alone, its predictions re-simulate in the
-//! world, HP_GT never undoes a satisfied goal edge, trajectories are deterministic.
+//! world, HP_GT never undoes a satisfied goal edge. (Determinism: tests/conformance.rs.)
 #![cfg(not(target_arch = "wasm32"))]
 
 use nopa::agents::HelperKind;
@@ -12,7 +12,7 @@ use rand::SeedableRng;
 fn planner_alone_solves_the_test_set() {
     let set = testset::load().expect("test set regenerates");
     assert_eq!(set.len(), 100);
-    let ok = set.iter().filter(|(_, ep)| run_episode(ep, HelperKind::None, 0, &RunConfig::default()).success).count();
+    let ok = set.iter().filter(|(_, ep)| run_episode(ep, HelperKind::None, 0, &RunConfig::default()).expect("runs").success).count();
     let rate = ok as f64 / set.len() as f64;
     println!("planner alone: success rate {rate:.2}");
     assert!(rate >= 0.98, "success rate {rate}");
@@ -61,8 +61,10 @@ fn hp_gt_never_undoes_a_satisfied_goal_edge() {
     let set = testset::load().unwrap();
     let cfg = RunConfig { record: true, ..RunConfig::default() };
     for (t, ep) in set.iter().step_by(3) {
-        let traj = run_episode(ep, HelperKind::HpGt, 1, &cfg);
+        let traj = run_episode(ep, HelperKind::HpGt, 1, &cfg).expect("runs");
         let mut s = ep.init.clone();
+        // The rollout's coin for conflicts, so the replay is the played episode.
+        s.rng = rand_pcg::Pcg32::seed_from_u64(nopa::rollout::seeds::conflict(1));
         for rec in &traj.steps {
             if let (Action::Grab { obj }, Ok(_)) = (rec.actions[1], rec.outcomes[1]) {
                 let p = s.objects[obj.index()];
@@ -75,23 +77,10 @@ fn hp_gt_never_undoes_a_satisfied_goal_edge() {
 }
 
 #[test]
-fn same_seed_same_trajectory() {
-    let set = testset::load().unwrap();
-    let cfg = RunConfig { record: true, ..RunConfig::default() };
-    for (_, ep) in set.iter().step_by(10) {
-        for h in HelperKind::ALL {
-            let a = run_episode(ep, h, 3, &cfg);
-            let b = run_episode(ep, h, 3, &cfg);
-            assert_eq!(a.steps, b.steps);
-        }
-    }
-}
-
-#[test]
 fn helpers_make_the_main_agent_faster_on_average() {
     let set = testset::load().unwrap();
     let cfg = RunConfig::default();
-    let mean = |h| set.iter().map(|(_, ep)| run_episode(ep, h, 0, &cfg).length as f64).sum::<f64>() / set.len() as f64;
+    let mean = |h| set.iter().map(|(_, ep)| run_episode(ep, h, 0, &cfg).expect("runs").length as f64).sum::<f64>() / set.len() as f64;
     let alone = mean(HelperKind::None);
     let gt = mean(HelperKind::HpGt);
     println!("mean length alone {alone:.1}, with HP_GT {gt:.1}");

@@ -10,8 +10,8 @@ use nopa::world::canonical;
 fn played(steps: usize) -> Session {
     let apt = canonical::canonical(0).expect("apartment 0");
     let ep = Episode::sample(&apt, Some(0), TaskType::SetupTable, 1).expect("episode");
-    let mut s = Session::with_helper(ep, HelperKind::Nopa, 3);
-    s.set_autopilot(true, 7);
+    let mut s = Session::with_options(ep, HelperKind::Nopa, 3, Default::default()).expect("session");
+    s.set_autopilot(true);
     for _ in 0..steps {
         s.tick();
     }
@@ -39,7 +39,7 @@ fn through_javascript(json: &str) -> String {
 #[test]
 fn a_recording_replays_to_the_same_hashes_even_after_javascript_resaves_it() {
     let s = played(25);
-    let rec = s.recording();
+    let rec = s.recording().expect("recording");
     assert_eq!(rec.steps.len(), 25);
     assert!(rec.steps.iter().skip(3).any(|st| st.belief.is_some()), "NOPA's belief is summarised per step");
     let json = through_javascript(&serde_json::to_string(&rec).expect("serialises"));
@@ -54,11 +54,11 @@ fn a_recording_replays_to_the_same_hashes_even_after_javascript_resaves_it() {
 
 #[test]
 fn a_tampered_recording_names_the_step_that_differs() {
-    let mut rec = played(12).recording();
+    let mut rec = played(12).recording().expect("recording");
     rec.steps[6].hash = "0000000000000000".into();
     let err = Session::replay(&rec, None).err().expect("must fail");
     assert!(err.contains("step 7") && err.contains("hash"), "{err}");
-    let mut rec = played(5).recording();
+    let mut rec = played(5).recording().expect("recording");
     rec.format = "something else".into();
     assert!(Session::replay(&rec, None).err().expect("must fail").contains("format"));
     assert!(serde_json::from_str::<Recording>("{\"format\": \"nopa-recording/1\"}").is_err(), "missing fields are an error");

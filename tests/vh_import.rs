@@ -352,3 +352,125 @@ fn truncated_inputs_never_panic() {
         let _ = import_vh(g);
     }
 }
+
+/// `SMALL` with extra `(from, relation, to)` edges.
+fn small_with_edges(extra: &[(i64, &str, i64)]) -> String {
+    let mut g: serde_json::Value = serde_json::from_str(SMALL).expect("fixture parses");
+    let edges = g["edges"].as_array_mut().expect("edges");
+    for &(f, r, t) in extra {
+        edges.push(serde_json::json!({"from_id": f, "relation_type": r, "to_id": t}));
+    }
+    g.to_string()
+}
+
+fn cycle_ids(json: &str) -> Vec<i64> {
+    match import_vh(json) {
+        Err(VhError::ContainmentCycle { ids, .. }) => ids,
+        Err(e) => panic!("expected a containment cycle, got: {e}"),
+        Ok(_) => panic!("expected a containment cycle, got an import"),
+    }
+}
+
+/// A kitchen (5) with a kitchentable (7), a kitchencabinet (8), a plate (9) and an apple (10)
+/// and the given ON/INSIDE edges on top of the two furniture being INSIDE the kitchen.
+fn kitchen(edges: &str) -> String {
+    let extra = r#"{"id": 7, "class_name": "kitchentable", "category": "Furniture", "properties": ["SURFACES"], "bounding_box": {"center": [1, 0.4, 1], "size": [1, 0.8, 1]}},
+        {"id": 8, "class_name": "kitchencabinet", "category": "Furniture", "properties": ["CONTAINERS", "CAN_OPEN"], "bounding_box": {"center": [-1, 0.4, 1], "size": [1, 0.8, 1]}},
+        {"id": 9, "class_name": "plate", "category": "Props", "properties": ["GRABBABLE", "SURFACES"]},
+        {"id": 10, "class_name": "apple", "category": "Food", "properties": ["GRABBABLE"]}"#;
+    let base = r#"{"from_id": 7, "relation_type": "INSIDE", "to_id": 5}, {"from_id": 8, "relation_type": "INSIDE", "to_id": 5}"#;
+    let edges = if edges.is_empty() { base.to_string() } else { format!("{base}, {edges}") };
+    graph(&[(5, "kitchen", [0.0, 0.0, 4.0, 4.0])], extra, &edges)
+}
+
+#[test]
+fn error_containment_cycle_of_two() {
+    // Furniture and object: used to import with the table's INSIDE-plate edge silently dropped.
+    let g = kitchen(
+        r#"{"from_id": 9, "relation_type": "ON", "to_id": 7}, {"from_id": 7, "relation_type": "INSIDE", "to_id": 9}"#,
+    );
+    assert_eq!(cycle_ids(&g), [7, 9]);
+    assert_eq!(
+        err(&g),
+        "ON/INSIDE edges form a containment cycle: node 7 (kitchentable) INSIDE node 9 (plate) ON node 7 (kitchentable)"
+    );
+    // Two pieces of furniture.
+    let g = kitchen(
+        r#"{"from_id": 8, "relation_type": "INSIDE", "to_id": 7}, {"from_id": 7, "relation_type": "ON", "to_id": 8}"#,
+    );
+    assert_eq!(cycle_ids(&g), [7, 8]);
+    let m = err(&g);
+    assert!(m.contains("node 7 (kitchentable)") && m.contains("node 8 (kitchencabinet)"), "{m}");
+    // Two objects, and a node inside itself.
+    let g = kitchen(
+        r#"{"from_id": 9, "relation_type": "INSIDE", "to_id": 10}, {"from_id": 10, "relation_type": "ON", "to_id": 9}"#,
+    );
+    assert_eq!(cycle_ids(&g), [9, 10]);
+    let g = kitchen(r#"{"from_id": 10, "relation_type": "INSIDE", "to_id": 10}"#);
+    assert_eq!(cycle_ids(&g), [10]);
+    assert!(err(&g).ends_with("node 10 (apple) INSIDE node 10 (apple)"), "{}", err(&g));
+    // In the fixture: plate (200) ON kitchentable (101), which is put INSIDE the plate.
+    let g = small_with_edges(&[(101, "INSIDE", 200)]);
+    assert_eq!(cycle_ids(&g), [101, 200]);
+    let m = err(&g);
+    assert!(m.contains("node 101 (kitchentable)") && m.contains("node 200 (plate)"), "{m}");
+}
+
+#[test]
+fn error_containment_cycle_of_three() {
+    // plate ON table INSIDE cabinet ON plate; the edges are listed so that the DFS meets the
+    // cycle from the plate, yet the message starts at the first node in node order.
+    let g = kitchen(
+        r#"{"from_id": 9, "relation_type": "ON", "to_id": 7}, {"from_id": 7, "relation_type": "INSIDE", "to_id": 8}, {"from_id": 8, "relation_type": "ON", "to_id": 9}"#,
+    );
+    assert_eq!(cycle_ids(&g), [7, 8, 9]);
+    assert_eq!(
+        err(&g),
+        "ON/INSIDE edges form a containment cycle: node 7 (kitchentable) INSIDE node 8 (kitchencabinet) \
+         ON node 9 (plate) ON node 7 (kitchentable)"
+    );
+    // In the fixture, behind an acyclic prefix: salmon (203) INSIDE fridge (100) INSIDE
+    // pillow (208) ON cupcake (206) INSIDE fridge.
+    let g = small_with_edges(&[(100, "INSIDE", 208), (208, "ON", 206), (206, "INSIDE", 100)]);
+    assert_eq!(cycle_ids(&g), [100, 208, 206]);
+    let m = err(&g);
+    for part in ["node 100 (fridge)", "node 208 (pillow)", "node 206 (cupcake)"] {
+        assert!(m.contains(part), "{part} missing in {m}");
+    }
+    assert!(!m.contains("salmon"), "{m}");
+}
+
+#[test]
+fn acyclic_graphs_import_as_before() {
+    // Shared targets reached along several paths (a DAG, not a cycle).
+    let g = kitchen(
+        r#"{"from_id": 9, "relation_type": "ON", "to_id": 7}, {"from_id": 9, "relation_type": "INSIDE", "to_id": 8},
+           {"from_id": 10, "relation_type": "ON", "to_id": 9}, {"from_id": 10, "relation_type": "ON", "to_id": 7},
+           {"from_id": 7, "relation_type": "ON", "to_id": 8}, {"from_id": 9, "relation_type": "INSIDE", "to_id": 5}"#,
+    );
+    let imp = import_vh(&g).expect("a DAG imports");
+    assert_eq!(imp.state.objects, [Placement::In(FurnId(1)), Placement::On(FurnId(0))]);
+    assert_eq!(imp.report.skipped, ["no character node; agents start in kitchen (5)"]);
+    let imp = small();
+    assert!(imp.report.skipped.iter().all(|l| !l.contains("cycle")), "{:?}", imp.report.skipped);
+}
+
+#[test]
+fn cycle_through_ignored_nodes_is_reported() {
+    // VH TestScene graphs have overlapping curtains INSIDE each other; both are ignored
+    // (Decor), so the import goes on and says so.
+    let curtains = r#"{"id": 23, "class_name": "curtains", "category": "Decor", "properties": ["CAN_OPEN", "COVER_OBJECT"]},
+        {"id": 24, "class_name": "curtains", "category": "Decor", "properties": ["CAN_OPEN", "COVER_OBJECT"]}"#;
+    let edges = r#"{"from_id": 23, "relation_type": "INSIDE", "to_id": 5}, {"from_id": 24, "relation_type": "INSIDE", "to_id": 5},
+        {"from_id": 23, "relation_type": "INSIDE", "to_id": 24}, {"from_id": 24, "relation_type": "INSIDE", "to_id": 23}"#;
+    let imp = import_vh(&graph(&[(5, "kitchen", [0.0, 0.0, 4.0, 4.0])], curtains, edges)).expect("imports");
+    let line = "ON/INSIDE cycles through ignored nodes left as they are \
+                (e.g. node 23 (curtains) INSIDE node 24 (curtains) INSIDE node 23 (curtains))";
+    assert!(has_line(&imp, line), "{:?}", imp.report.skipped);
+    // A cycle through the dropped garbagecan (142) in the fixture: the rest imports as before.
+    let plain = small();
+    let imp = import_vh(&small_with_edges(&[(142, "INSIDE", 215), (215, "INSIDE", 142)])).expect("imports");
+    assert_eq!(imp.scene, plain.scene);
+    assert_eq!(imp.state, plain.state);
+    assert_eq!(imp.report.skipped.len(), plain.report.skipped.len() + 1);
+}

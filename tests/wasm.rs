@@ -48,3 +48,15 @@ fn gpn_forward_matches_native_within_1e5() {
         assert!((g - w).abs() < 1e-5, "{g} vs {w}");
     }
 }
+
+#[path = "golden/helpers.rs"]
+mod helpers;
+
+#[wasm_bindgen_test]
+fn every_helper_gives_its_native_golden_trajectory_in_wasm() {
+    for c in helpers::cases() {
+        for h in nopa::agents::HelperKind::ALL {
+            assert_eq!(helpers::play(&c, h), c.helpers[h.key()], "{h} on {} {}", c.task, c.seed);
+        }
+    }
+}

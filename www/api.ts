@@ -1,41 +1,43 @@
 /**
- * The scripting API of the npm package: the O-WAH world as a step function, any helper
- * (NOPA by default) and the built-in planner as policies — for researchers who drive
- * episodes from JavaScript (see `www/examples/`). Mirrors the raw wasm classes
- * (`RawEpisode`, `RawWorld`, `RawHelper`, `RawPlanner`) as rapier.js does: each class
- * owns wasm memory until you call `free()`; errors are `Error`s naming what is wrong.
+ * The scripting API of the npm package: whole episodes played by the one episode loop
+ * ({@link Rollout}: the same (episode, helper, seed) is the same trajectory as `owah run`
+ * and the demo page), and the O-WAH world as a step function with any helper and the
+ * built-in planner as policies — for researchers who drive episodes from JavaScript (see
+ * `www/examples/`). Mirrors the raw wasm classes (`RawEpisode`, `RawRollout`, `RawWorld`,
+ * `RawHelper`, `RawPlanner`) as rapier.js does: each class owns wasm memory until you call
+ * `free()`; errors are `Error`s naming what is wrong.
  *
  * ```js
- * import { init, Episode, World, Helper, Planner } from "nopa";
+ * import { init, Episode, Rollout } from "nopa-owah";
  * await init();
  * const ep = Episode.sample(3, "setup_table", 1);
- * const world = new World(ep, 0);
- * const main = new Planner(ep, 0);      // the built-in planner plays the main agent
- * const helper = new Helper(ep, "nopa"); // infers the goal from the main agent's actions
- * while (!world.success() && world.steps < 250) world.step(main.act(world), helper.act(world));
- * console.log(world.steps, world.hash(), helper.belief(world)?.posterior.slice(0, 3));
- * [helper, main, world, ep].forEach((x) => x.free());
+ * const r = new Rollout(ep, { helper: "nopa", seed: 1 }); // planner main, warm-up, 250-step limit, stuck rule
+ * while (r.step()) console.log(r.steps, r.belief()?.posterior.slice(0, 3));
+ * console.log(r.end(), r.length(), r.trajectoryHash());    // = owah run --apartment 3 --task setup_table --seed 1 --helper nopa --json
+ * [r, ep].forEach((x) => x.free());
+ * ```
+ *
+ * The pieces, for loops of your own (seeds derived as a `Rollout` derives them):
+ *
+ * ```js
+ * const world = new World(ep, 1), main = new Planner(ep, 1), helper = new Helper(ep, "nopa", 1);
+ * while (!world.success() && world.steps < 250)
+ *   world.step(main.act(world), world.steps < 2 ? { type: "noop" } : helper.act(world));
  * ```
  *
  * @module
  */
 import initWasm, * as raw from "../pkg/nopa.js";
-import type { Action, AgentId, HelperId, HelperOptions, Outcome, TaskId } from "./nopa";
+import type { Action, AgentId, HelperId, HelperOptions, Outcome, StepRecord, TaskId } from "./nopa";
+import type { Belief } from "./gen/Belief";
+import type { End } from "./gen/End";
+import type { RolloutConfig } from "./gen/RolloutConfig";
+import type { State } from "./gen/State";
 
-export type { Action, AgentId, HelperId, HelperOptions, Outcome, TaskId };
+export type { Action, AgentId, Belief, End, HelperId, HelperOptions, Outcome, RolloutConfig, State, StepRecord, TaskId };
 
 /** The helpers by method key (the evaluation's names). */
 export type HelperKey = HelperId;
-
-/** A helper's belief after its last decision, as the Rust `Belief` serialises. */
-export interface Belief {
-  rounds: number;
-  particles: { goal: { preds: { rel: "on" | "inside"; obj: string; container: number; count: number }[] }; alive: boolean; rejected_by: Action | null }[];
-  /** [predicate index (0–135), count, share of live particles], best first. */
-  posterior: [number, number, number][];
-  candidates: unknown[];
-  chosen: unknown | null;
-}
 
 let ready: Promise<unknown> | null = null;
 
@@ -100,9 +102,9 @@ export class World {
   hash(): string {
     return this.raw.hash();
   }
-  /** The state as plain data. */
-  state(): unknown {
-    return this.raw.state();
+  /** The state as plain data (its `rng` is opaque). */
+  state(): State {
+    return this.raw.state() as State;
   }
   /** The state and last actions as bytes, for {@link restore}. */
   snapshot(): Uint8Array {
@@ -144,6 +146,65 @@ export class Planner {
   }
   act(world: World): Action {
     return this.raw.act(world.raw) as Action;
+  }
+  free(): void {
+    this.raw.free();
+  }
+}
+
+/**
+ * A whole episode played by the one episode loop: the built-in planner (or your script,
+ * `main: "external"`, with {@link Rollout.choose}) plays the main agent, the helper the
+ * other; the first 2 steps are the helper's warm-up, the episode ends on success, at
+ * `max_steps` (250) or when the main agent repeats the same grab/put 10 times. The same
+ * episode, helper and seed give the same trajectory as `owah run` and the demo page.
+ */
+export class Rollout {
+  /** @internal */ raw: raw.RawRollout;
+  constructor(episode: Episode, config: Partial<RolloutConfig> = {}, main: "planner" | "external" = "planner") {
+    this.raw = new raw.RawRollout(episode.raw, main, JSON.stringify(config));
+  }
+  /** Queues the main agent's next action (`main: "external"`); throws if it cannot be done now. */
+  choose(a: Action): void {
+    this.raw.choose(a);
+  }
+  /** Plays one step; `null` once the episode has ended (or no action is queued). */
+  step(): StepRecord | null {
+    return (this.raw.step() as StepRecord | null) ?? null;
+  }
+  /** Plays to the end; returns the number of steps played. */
+  run(): number {
+    return this.raw.run();
+  }
+  get steps(): number {
+    return this.raw.steps;
+  }
+  /** How the episode ended, or `null` while it goes on. */
+  end(): End | null {
+    return (this.raw.end() as End | undefined) ?? null;
+  }
+  success(): boolean {
+    return this.raw.success();
+  }
+  /** Steps counted for the speedup: the step of success, else the step limit. */
+  length(): number {
+    return this.raw.length();
+  }
+  /** The state hash now (16 hex digits). */
+  hash(): string {
+    return this.raw.hash();
+  }
+  /** One hash over every step's state hash (`owah run --json`'s `trajectory_hash`). */
+  trajectoryHash(): string {
+    return this.raw.trajectoryHash();
+  }
+  /** Every step record so far. */
+  history(): StepRecord[] {
+    return this.raw.history() as StepRecord[];
+  }
+  /** The helper's belief after its last decision, or `null` for helpers that infer nothing. */
+  belief(): Belief | null {
+    return (this.raw.belief() as Belief | null) ?? null;
   }
   free(): void {
     this.raw.free();

@@ -1,7 +1,10 @@
 // The action menu (#menu): a small pop-up list of buttons for the choices of one entity.
 // Keyboard: the first item is focused on open; ArrowUp/ArrowDown/Home/End move; Enter or
 // Space chooses; Escape (or Tab) closes and gives focus back to where the menu came from.
-import type { Choice } from "./nopa";
+// menuHeading says what the menu of an entity is headed with, from the View alone.
+import type { Choice, Entity, View } from "./nopa";
+import { openWord, placeWords, roomOfFurniture } from "./render";
+import { capital } from "./text";
 
 export interface MenuRequest {
   /** Heading, e.g. "Fridge (closed)". */
@@ -138,4 +141,44 @@ export class ActionMenu {
         return;
     }
   }
+}
+
+/** The heading of an entity's menu, and what it says when nothing can be done there. */
+export interface MenuHeading {
+  title: string;
+  detail: string;
+  empty: string;
+}
+
+/** The heading of the menu of `entity` in `v` (from the main agent's side), or `null` if `v` has no such entity. */
+export function menuHeading(v: View, entity: Entity): MenuHeading | null {
+  const me = v.agents[0];
+  const empty = "Nothing you can do with it right now.";
+  if (entity.kind === "room") {
+    const r = v.apartment.rooms[entity.id];
+    return { title: capital(r?.label ?? "room"), detail: me?.room === entity.id ? "You are in this room." : "", empty };
+  }
+  if (entity.kind === "furniture") {
+    const f = v.apartment.furniture[entity.id];
+    if (!f) return null;
+    const st = openWord(f);
+    const room = roomOfFurniture(v, f);
+    return {
+      title: capital(f.label) + (st ? ` (${st})` : ""),
+      detail: me?.near === f.id ? "You are standing at it." : room ? `In the ${room.label}.` : "",
+      empty,
+    };
+  }
+  const o = v.objects[entity.id];
+  if (!o) return null;
+  const h: MenuHeading = { title: capital(o.label), detail: capital(placeWords(v, o)) + ".", empty };
+  if ("in" in o.place) {
+    const f = v.apartment.furniture[o.place.in];
+    if (f?.openable && !f.open) h.empty = `It is inside the closed ${f.label}: walk there and open it first.`;
+  } else if ("held" in o.place && o.place.held[0] === "main") {
+    h.empty = "Walk to a piece of furniture to put it there.";
+  } else if ("held" in o.place) {
+    h.empty = "The helper is holding it.";
+  }
+  return h;
 }

@@ -25,327 +25,88 @@
  */
 import init, * as raw from "../pkg/nopa.js";
 
-/** Index of a room in {@link ApartmentView.rooms}. */
-export type RoomId = number;
-/** Index of a piece of furniture in {@link ApartmentView.furniture}. */
-export type FurnId = number;
-/** Index of an object in {@link View.objects}. */
-export type ObjId = number;
+import type { Action } from "./gen/Action";
+import type { AgentId } from "./gen/AgentId";
+import type { AgentView } from "./gen/AgentView";
+import type { ApartmentInfo } from "./gen/ApartmentInfo";
+import type { ApartmentView } from "./gen/ApartmentView";
+import type { BeliefView } from "./gen/BeliefView";
+import type { CandidateView } from "./gen/CandidateView";
+import type { Choice } from "./gen/Choice";
+import type { Effect } from "./gen/Effect";
+import type { Entity } from "./gen/Entity";
+import type { Failure } from "./gen/Failure";
+import type { FurnId } from "./gen/FurnId";
+import type { FurnitureView } from "./gen/FurnitureView";
+import type { GoalView } from "./gen/GoalView";
+import type { Hand } from "./gen/Hand";
+import type { HelperEntry } from "./gen/HelperEntry";
+import type { HelperKind } from "./gen/HelperKind";
+import type { HelperOptions } from "./gen/HelperOptions";
+import type { LastView } from "./gen/LastView";
+import type { LogEntry } from "./gen/LogEntry";
+import type { ObjId } from "./gen/ObjId";
+import type { ObjectView } from "./gen/ObjectView";
+import type { OptionSpec } from "./gen/OptionSpec";
+import type { ParticleView } from "./gen/ParticleView";
+import type { Placement } from "./gen/Placement";
+import type { PosteriorRow } from "./gen/PosteriorRow";
+import type { RoomId } from "./gen/RoomId";
+import type { RoomView } from "./gen/RoomView";
+import type { StepRecord } from "./gen/StepRecord";
+import type { Target } from "./gen/Target";
+import type { TaskInfo } from "./gen/TaskInfo";
+import type { TaskType } from "./gen/TaskType";
+import type { View } from "./gen/View";
 
-/** The two agents: `"main"` has the goal (the visitor plays it), `"helper"` assists. */
-export type AgentId = "main" | "helper";
-/** A hand; grabs fill the right hand first, as in VirtualHome. */
-export type Hand = "right" | "left";
-
-/** What a walk heads for (walking to an object means walking to its furniture; to an
- * agent, to where it stands at the start of the step). */
-export type Target = { room: RoomId } | { furniture: FurnId } | { object: ObjId } | { agent: AgentId };
-
-/**
- * One agent's action for one step, as the Rust `Action` enum serialises
- * (`#[serde(tag = "type", rename_all = "lowercase")]`).
- */
-export type Action =
-  | { type: "noop" }
-  | { type: "walktowards"; target: Target }
-  | { type: "grab"; obj: ObjId }
-  | { type: "open"; furniture: FurnId }
-  | { type: "close"; furniture: FurnId }
-  /** Put ON a surface. */
-  | { type: "putback"; obj: ObjId; furniture: FurnId }
-  /** Put INSIDE a container. */
-  | { type: "putin"; obj: ObjId; furniture: FurnId }
-  /** Hand a held object to the other agent (same room, within 1.5 m, a free hand). */
-  | { type: "give"; obj: ObjId };
-
-/** Where an object is: ON a surface, INSIDE a container, or in one hand of one agent. */
-export type Placement = { on: FurnId } | { in: FurnId } | { held: [AgentId, Hand] };
-
-/** What a successful action did. */
-export type Effect = "nothing" | "walking" | "arrived" | "grabbed" | "opened" | "closed" | "put" | "given";
-
-/** Why an action failed (the `reason` tag of the Rust `Failure` enum). A failed action changes nothing. */
-export type FailureReason =
-  | "unknown_room"
-  | "unknown_furniture"
-  | "unknown_object"
-  | "held_by"
-  | "already_holding"
-  | "not_holding"
-  | "not_close"
-  | "inside_closed"
-  | "hands_full"
-  | "not_openable"
-  | "already_open"
-  | "already_closed"
-  | "not_surface"
-  | "not_container"
-  | "container_closed"
-  | "conflict"
-  | "other_hands_full"
-  | "too_far"
-  | "walk_to_self";
-
-/** A failure with its extra fields (`room`, `furniture`, `obj`, `holder` or `container`, depending on the reason). */
-export interface Failure {
-  reason: FailureReason;
-  room?: RoomId;
-  furniture?: FurnId;
-  obj?: ObjId;
-  holder?: AgentId;
-  container?: FurnId;
-}
+// The boundary types are generated from the Rust types by ts-rs (`cargo test --test
+// ts_types` writes www/gen/); none is written again by hand here.
+export type {
+  Action,
+  AgentId,
+  AgentView,
+  ApartmentInfo,
+  ApartmentView,
+  BeliefView,
+  CandidateView,
+  Choice,
+  Effect,
+  Entity,
+  Failure,
+  FurnId,
+  FurnitureView,
+  GoalView,
+  Hand,
+  HelperEntry,
+  HelperKind,
+  HelperOptions,
+  LastView,
+  LogEntry,
+  ObjId,
+  ObjectView,
+  OptionSpec,
+  ParticleView,
+  Placement,
+  PosteriorRow,
+  RoomId,
+  RoomView,
+  StepRecord,
+  Target,
+  TaskInfo,
+  TaskType,
+  View,
+};
 
 /** The result of one action in one step: `{Ok: effect}` or `{Err: failure}` (serde's `Result`). */
-export type Outcome = { Ok: Effect } | { Err: Failure };
-
-/** Something on the floor plan a visitor can click. */
-export type Entity = { kind: "room"; id: RoomId } | { kind: "furniture"; id: FurnId } | { kind: "object"; id: ObjId };
-
-/** One action offered for an entity, with its label ("Walk to the fridge"). */
-export interface Choice {
-  label: string;
-  action: Action;
-}
-
-/** One played step: the joint action `[main, helper]` and what came of it. */
-export interface StepRecord {
-  /** The step count after this step. */
-  step: number;
-  actions: [Action, Action];
-  outcomes: [Outcome, Outcome];
-  /** Hex hash of the world state after the step. */
-  hash: string;
-}
-
-/** Progress on one goal predicate, e.g. `{text: "plates on kitchen table", have: 1, need: 2}`. */
-export interface GoalView {
-  text: string;
-  have: number;
-  need: number;
-}
-
-/** A room: its label ("living room") and rect in metres. */
-export interface RoomView {
-  id: RoomId;
-  label: string;
-  rect: [number, number, number, number];
-}
-
-/** A piece of furniture. `stand` is where an agent stands to use it. */
-export interface FurnitureView {
-  id: FurnId;
-  /** VirtualHome class name, e.g. "kitchencabinet". */
-  class: string;
-  /** Label for people, e.g. "kitchen cabinet 2". */
-  label: string;
-  rect: [number, number, number, number];
-  stand: [number, number];
-  openable: boolean;
-  open: boolean;
-}
-
-/** The apartment's static layout. */
-export interface ApartmentView {
-  name: string;
-  /** `[x0, y0, x1, y1]` of the whole apartment. */
-  bounds: [number, number, number, number];
-  rooms: RoomView[];
-  /** Door points, each on the wall between two rooms. */
-  doors: [number, number][];
-  furniture: FurnitureView[];
-}
-
-/** An object and where it is now. */
-export interface ObjectView {
-  id: ObjId;
-  class: string;
-  label: string;
-  place: Placement;
-}
-
-/** What an agent did last step, in words, and why it failed if it did. */
-export interface LastView {
-  text: string;
-  ok: boolean;
-  why: string | null;
-}
-
-/** One agent's position, room, the furniture it stands at, and what it holds (right, left). */
-export interface AgentView {
-  id: AgentId;
-  pos: [number, number];
-  room: RoomId;
-  near: FurnId | null;
-  hands: [ObjId | null, ObjId | null];
-  last: LastView | null;
-}
-
-/** Everything the page draws, as the Rust `View` serialises. */
-export interface View {
-  step: number;
-  max_steps: number;
-  success: boolean;
-  /** Success, or the step limit was reached. */
-  finished: boolean;
-  /**
-   * Whether ticking would play a step: a chosen action (e.g. a walk) is still being
-   * carried out, or (in watch mode) the episode is not over yet.
-   */
-  busy: boolean;
-  /** The helper policy of this episode. */
-  helper: HelperId;
-  /** Watch mode: the built-in planner plays the main agent (see {@link Game.setAutopilot}). */
-  autopilot: boolean;
-  hash: string;
-  task: TaskId;
-  task_title: string;
-  /** The task in words: "Put 1 bag of chips … on the coffee table". */
-  goal_text: string;
-  goal: GoalView[];
-  apartment: ApartmentView;
-  objects: ObjectView[];
-  /** `[main, helper]`. */
-  agents: AgentView[];
-}
-
-/** The task types. */
-export type TaskId = "setup_table" | "put_dishwasher" | "put_fridge" | "prepare_food" | "watch_tv";
-
-/** A canonical apartment; `split` says whether it is in the training or the test set. */
-export interface ApartmentInfo {
-  id: number;
-  name: string;
-  split: "train" | "test";
-}
-
-/** A task type and its title ("Set table"). */
-export interface TaskInfo {
-  id: TaskId;
-  title: string;
-}
-
-/**
- * The helper policies (method keys of `owah eval`), in the menu order of {@link helpers}:
- *
- * - `"nopa"`: infers the goal from the main agent's actions (GPN proposals + inverse
- *   planning, a particle filter) and helps by the helping planner; the page's default.
- * - `"none"`: stands still.
- * - `"hp_gt"`: plans with the true goal (the oracle of the paper).
- * - `"hp_rg"`: plans for a random goal.
- * - `"hp_gpn"`: plans for the GPN's most likely goal.
- * - `"af_gpn"`: does the most frequent first action of the GPN's goals.
- * - `"empowerment"`: uniform goals, frequent edges.
- * - `"ours_rg"`: NOPA with uniform proposals instead of the GPN.
- * - `"ours_noinvplan"`: NOPA without inverse planning.
- * - `"ours_noreturn"`: NOPA without putting things back (w_m = 0).
- * - `"nopa_gpns"`, `"hp_gpn_gpns"`: NOPA and HP_GPN with the small GPN (GPN-S).
- *
- * During the first 2 steps of an episode the helper waits (the original's warm-up).
- */
-export type HelperId =
-  | "nopa"
-  | "none"
-  | "hp_gt"
-  | "hp_rg"
-  | "hp_gpn"
-  | "af_gpn"
-  | "empowerment"
-  | "ours_rg"
-  | "ours_noinvplan"
-  | "ours_noreturn"
-  | "nopa_gpns"
-  | "hp_gpn_gpns";
-
-/**
- * Overrides of a NOPA-family helper's settings (the Rust `HelperOptions`); a field left
- * out keeps the method's own value. Other helpers ignore them. `{}` means the defaults.
- */
-export interface HelperOptions {
-  /** K: particles per proposal round. */
-  k?: number;
-  /** T_prop: steps between proposal rounds. */
-  t_prop?: number;
-  /** w_r (reward), w_c (cost) and w_m (disturbance) of the helping objective (Eq. 1). */
-  w_r?: number;
-  w_c?: number;
-  w_m?: number;
-  /** MCTS simulations of the main-agent model used by inverse planning. */
-  sims?: number;
-  /** The helper acts only above this value. */
-  threshold?: number;
-  /** Ablation toggles. */
-  inverse_planning?: boolean;
-  return_edges?: boolean;
-  offer_edges?: boolean;
-  /** Uniform proposals instead of the GPN (Ours_RG). */
-  uniform?: boolean;
-}
-
-/** One particle (a goal hypothesis) of the helper's belief, in words. */
-export interface ParticleView {
-  /** The hypothesised goal, e.g. "2 plates on the kitchen table, …". */
-  goal: string;
-  alive: boolean;
-  /** The observed main-agent action that rejected it, in words, or `null` if it is alive. */
-  rejected_by: string | null;
-}
-
-/** One row of the posterior: a goal predicate with a count and its share of live particles. */
-export interface PosteriorRow {
-  /** Index into the 136 predicates. */
-  pred: number;
-  count: number;
-  /** "2 plates on the kitchen table". */
-  text: string;
-  /** Share of live particles, 0–1. */
-  p: number;
-}
-
-/** A helping move the helper considered, with the terms of its value. */
-export interface CandidateView {
-  /** "put the plate on the kitchen table", "hand the cup to the main agent". */
-  text: string;
-  /** A handover to the main agent. */
-  offer: boolean;
-  /** Putting something back where it was. */
-  back: boolean;
-  /** p(e): the belief's probability that the move is part of the goal. */
-  p: number;
-  /** L_M: the main agent's cost saved. */
-  l_m: number;
-  /** L_H: the helper's cost. */
-  l_h: number;
-  /** V: the move's value. */
-  value: number;
-}
-
-/** The helper's belief (the Rust `BeliefView`), for the belief panel. */
-export interface BeliefView {
-  /** Proposal rounds so far. */
-  rounds: number;
-  /** Live particles. */
-  alive: number;
-  particles: ParticleView[];
-  /** The posterior's most supported predicates, best first. */
-  posterior: PosteriorRow[];
-  /** The move the helper chose, or `null` if it is waiting. */
-  chosen: CandidateView | null;
-  /** The best moves considered, best first. */
-  candidates: CandidateView[];
-}
-
-/** One entry of the helper's event log, in words. */
-export interface LogEntry {
-  step: number;
-  text: string;
-}
-
-/** A helper policy and its title ("HP_GT (oracle: knows the goal)"). */
-export interface HelperInfo {
-  id: HelperId;
-  title: string;
-}
+export type Outcome = StepRecord["outcomes"][number];
+/** Why an action failed (the `reason` tag of the Rust `Failure` enum). */
+export type FailureReason = Failure["reason"];
+/** A helper by its method key (the registry's `key`). */
+export type HelperId = HelperKind;
+/** A task type by its code name. */
+export type TaskId = TaskType;
+/** A helper's registry entry: key, label, description, family, options and their defaults. */
+export type HelperInfo = HelperEntry;
 
 /**
  * Planner latency samples, microseconds per planner call, one per sampled state
@@ -388,9 +149,14 @@ export function tasks(): TaskInfo[] {
   return call(() => raw.rawTasks() as TaskInfo[]);
 }
 
-/** The helper policies, in menu order (NOPA, the page's default, first). */
+/** The helper registry, in menu order (NOPA, the page's default, first). */
 export function helpers(): HelperInfo[] {
   return call(() => raw.rawHelpers() as HelperInfo[]);
+}
+
+/** Every helper option with its label, description and accepted range (the Rust `OPTIONS`). */
+export function helperOptions(): OptionSpec[] {
+  return call(() => raw.rawOptions() as OptionSpec[]);
 }
 
 /**
@@ -581,7 +347,9 @@ export class Game {
   }
 
   /**
-   * Goes back one step (by replaying the episode from its seed); watch mode stays as it was.
+   * Undoes the last step exactly (the world, both agents' planners and the helper's
+   * belief are as they were before it, so stepping again repeats it); watch mode stays
+   * as it is; in play mode a walk under way stops.
    *
    * @returns the step count now
    */

@@ -27,6 +27,7 @@ import type {
   Entity,
   HelperId,
   HelperInfo,
+  OptionSpec,
   HelperOptions,
   LogEntry,
   PlannerSamples,
@@ -40,6 +41,8 @@ export interface Meta {
   apartments: ApartmentInfo[];
   tasks: TaskInfo[];
   helpers: HelperInfo[];
+  /** Every helper option with its range (the Rust `OPTIONS`). */
+  options: OptionSpec[];
 }
 
 /**

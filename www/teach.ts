@@ -1,87 +1,49 @@
-// The "Teach" card: sliders and checkboxes for the settings of a NOPA-family helper (K,
-// T_prop, w_r, w_c, w_m, the main-agent model's simulations; inverse planning, putting
-// things back, handing over, uniform proposals). Changing one calls `onChange` (the page
-// restarts the episode with the new options). Only settings that differ from the helper's
-// own values go into the options and the URL, so a shared link reproduces the setup; the
-// URL is parsed back on load, ignoring invalid values. The ranges are the Rust
-// `HelperOptions::validate` ranges (narrowed for the sliders); this module computes no
-// world rule, it only says which overrides to send.
-import type { HelperId, HelperOptions } from "./nopa";
+// The "Teach" card: controls for the settings of a helper that takes options (NOPA and
+// its variants: K, T_prop, w_r, w_c, w_m, sims, threshold and the ablation toggles;
+// AF_GPN: its GoalInf ones). Everything it shows comes from the Rust helper registry
+// (`helpers()`: which options each helper takes and their defaults) and option specs
+// (`helperOptions()`: label, description, range), so the ranges are the Rust ones.
+// Changing a control calls `onChange` (the page restarts the episode with it). Only
+// settings that differ from the helper's own values go into the options and the URL, so
+// a shared link reproduces the setup; a URL value out of range is reported, not used.
+// This module computes no world rule, it only says which overrides to send.
+import type { HelperId, HelperInfo, HelperOptions, OptionSpec } from "./nopa";
 import { byId } from "./dom";
 
-type NumKey = "k" | "t_prop" | "w_r" | "w_c" | "w_m" | "sims";
-type BoolKey = "inverse_planning" | "return_edges" | "offer_edges" | "uniform";
-type Key = NumKey | BoolKey;
-type Values = { [K in NumKey]: number } & { [K in BoolKey]: boolean };
+type Key = keyof HelperOptions;
+type Value = number | boolean;
+type Values = Partial<Record<Key, Value>>;
 
-interface Slider {
-  key: NumKey;
-  label: string;
-  title: string;
-  min: number;
-  max: number;
-  step: number;
+/** The step of a numeric control: whole numbers for integer options, halves for weights. */
+function stepOf(s: OptionSpec): number {
+  return s.range.type === "int" ? 1 : 0.5;
 }
 
-const SLIDERS: Slider[] = [
-  { key: "k", label: "K", title: "hypotheses (particles) per proposal round", min: 1, max: 100, step: 1 },
-  { key: "t_prop", label: "T_prop", title: "steps between proposal rounds", min: 1, max: 100, step: 1 },
-  { key: "w_r", label: "w_r", title: "weight of the reward (the main agent's cost saved)", min: 0, max: 10, step: 0.5 },
-  { key: "w_c", label: "w_c", title: "weight of the helper's own cost", min: 0, max: 10, step: 0.5 },
-  { key: "w_m", label: "w_m", title: "weight of disturbing the main agent (moving what it needs)", min: 0, max: 20, step: 0.5 },
-  { key: "sims", label: "sims", title: "MCTS simulations of the main-agent model in inverse planning", min: 10, max: 1000, step: 10 },
-];
-
-const CHECKS: { key: BoolKey; label: string; title: string }[] = [
-  { key: "inverse_planning", label: "Inverse planning", title: "reject hypotheses the main agent's actions contradict" },
-  { key: "return_edges", label: "Put back", title: "the helper may put things back where they were" },
-  { key: "offer_edges", label: "Hand over", title: "the helper may hand things to the main agent" },
-  { key: "uniform", label: "Uniform proposals", title: "propose goals uniformly at random instead of with the GPN" },
-];
-
-const KEYS: Key[] = [...SLIDERS.map((s) => s.key), ...CHECKS.map((c) => c.key)];
-
-/** The settings of the paper's NOPA (Rust `GoalInfConfig` / `HelpConfig` defaults). */
-const BASE: Values = {
-  k: 20,
-  t_prop: 15,
-  w_r: 1,
-  w_c: 1,
-  w_m: 5,
-  sims: 100,
-  inverse_planning: true,
-  return_edges: true,
-  offer_edges: true,
-  uniform: false,
-};
-
-/** The NOPA-family helpers and what each changes from {@link BASE} (as `nopa_variant` in Rust). */
-const FAMILY: Partial<Record<HelperId, Partial<Values>>> = {
-  nopa: {},
-  nopa_gpns: {},
-  hp_gpn: { inverse_planning: false },
-  hp_gpn_gpns: { inverse_planning: false },
-  ours_rg: { uniform: true },
-  ours_noinvplan: { inverse_planning: false },
-  ours_noreturn: { w_m: 0, return_edges: false },
-};
-
-/** Whether the Teach settings apply to `h`. */
-export function teachable(h: string): boolean {
-  return Object.hasOwn(FAMILY, h);
+function fmt(s: OptionSpec, v: number): string {
+  return s.range.type === "float" && !Number.isInteger(v) ? v.toFixed(1) : String(v);
 }
 
-/** The helper's own settings (what it runs with when nothing is overridden). */
-function defaultsOf(h: HelperId): Values {
-  return { ...BASE, ...(FAMILY[h] ?? {}) };
+/** Why `raw` is not a value of option `s` (`null` if it is one), in the Rust range's words. */
+export function invalid(s: OptionSpec, raw: string): string | null {
+  const t = raw.trim().toLowerCase();
+  switch (s.range.type) {
+    case "bool":
+      return ["1", "0", "true", "false"].includes(t) ? null : "must be 1 or 0";
+    case "int": {
+      const { min, max } = s.range;
+      return /^-?\d+$/.test(t) && Number(t) >= min && Number(t) <= max ? null : `must be a whole number from ${min} to ${max}`;
+    }
+    case "float": {
+      const { min, max } = s.range;
+      const v = Number(t);
+      return t !== "" && Number.isFinite(v) && v >= min && v <= max ? null : `must be a number from ${min} to ${max}`;
+    }
+  }
 }
 
-function isBool(k: Key): k is BoolKey {
-  return CHECKS.some((c) => c.key === k);
-}
-
-function fmt(s: Slider, v: number): string {
-  return s.step < 1 ? v.toFixed(1) : String(v);
+function parse(s: OptionSpec, raw: string): Value {
+  const t = raw.trim().toLowerCase();
+  return s.range.type === "bool" ? t === "1" || t === "true" : Number(t);
 }
 
 export class TeachPanel {
@@ -90,67 +52,19 @@ export class TeachPanel {
   private readonly fields = byId<HTMLFieldSetElement>("teach-fields");
   private readonly resetBtn = byId<HTMLButtonElement>("teach-reset");
   private readonly inputs = new Map<Key, HTMLInputElement>();
-  private readonly outputs = new Map<NumKey, HTMLOutputElement>();
+  private readonly outputs = new Map<Key, HTMLOutputElement>();
+  private specs: OptionSpec[] = [];
+  private registry = new Map<HelperId, HelperInfo>();
   /** What the visitor set (kept across helper changes; values equal to the helper's own are dropped). */
-  private overrides: Partial<Values> = {};
+  private overrides: Values = {};
   private helper: HelperId = "nopa";
   private timer: ReturnType<typeof setTimeout> | null = null;
   private readonly onChange: () => void;
+  /** URL values that were not used, with why (the page shows them). */
+  rejected: string[] = [];
 
   constructor(onChange: () => void) {
     this.onChange = onChange;
-    const grid = byId<HTMLElement>("teach-sliders");
-    for (const s of SLIDERS) {
-      const id = `teach-${s.key}`;
-      const row = document.createElement("div");
-      row.className = "teach-row";
-      const label = document.createElement("label");
-      label.htmlFor = id;
-      label.className = "teach-label";
-      const name = document.createElement("span");
-      name.className = "teach-name";
-      name.textContent = s.label;
-      const what = document.createElement("span");
-      what.className = "teach-what";
-      what.textContent = s.title;
-      label.append(name, " ", what);
-      const input = document.createElement("input");
-      input.type = "range";
-      input.id = id;
-      input.name = s.key;
-      input.min = String(s.min);
-      input.max = String(s.max);
-      input.step = String(s.step);
-      input.dataset.key = s.key;
-      const out = document.createElement("output");
-      out.htmlFor.add(id);
-      out.id = `${id}-out`;
-      out.className = "teach-value";
-      row.append(label, input, out);
-      grid.append(row);
-      this.inputs.set(s.key, input);
-      this.outputs.set(s.key, out);
-      input.addEventListener("input", () => {
-        out.textContent = fmt(s, Number(input.value));
-      });
-      input.addEventListener("change", () => this.set(s.key, Number(input.value)));
-    }
-    const checks = byId<HTMLElement>("teach-checks");
-    for (const c of CHECKS) {
-      const id = `teach-${c.key}`;
-      const label = document.createElement("label");
-      label.className = "teach-check";
-      label.title = c.title;
-      const input = document.createElement("input");
-      input.type = "checkbox";
-      input.id = id;
-      input.name = c.key;
-      input.dataset.key = c.key;
-      label.append(input, ` ${c.label}`);
-      checks.append(label);
-      this.inputs.set(c.key, input);
-      input.addEventListener("change", () => this.set(c.key, input.checked));
-    }
     this.resetBtn.addEventListener("click", () => {
       if (!Object.keys(this.overrides).length) return;
       this.overrides = {};
@@ -159,62 +73,121 @@ export class TeachPanel {
     });
   }
 
-  /** Reads the settings in a URL query (invalid ones are ignored). Call before {@link setHelper}. */
-  readUrl(q: URLSearchParams): void {
-    const o: Partial<Values> = {};
-    for (const s of SLIDERS) {
-      const raw = q.get(s.key);
-      if (raw === null || !/^\d+(\.\d+)?$/.test(raw.trim())) continue;
-      const v = Number(raw);
-      const steps = (v - s.min) / s.step;
-      if (v < s.min || v > s.max || Math.abs(steps - Math.round(steps)) > 1e-9) continue;
-      o[s.key] = v;
+  /** Builds the controls from the Rust registry and option specs (once, after loading). */
+  setRegistry(helpers: HelperInfo[], specs: OptionSpec[]): void {
+    this.registry = new Map(helpers.map((h) => [h.kind, h]));
+    this.specs = specs;
+    const grid = byId<HTMLElement>("teach-sliders");
+    const checks = byId<HTMLElement>("teach-checks");
+    for (const s of specs) {
+      const key = s.key as Key;
+      const id = `teach-${key}`;
+      const input = document.createElement("input");
+      input.id = id;
+      input.name = key;
+      input.dataset.key = key;
+      if (s.range.type === "bool") {
+        const label = document.createElement("label");
+        label.className = "teach-check";
+        label.title = s.description;
+        input.type = "checkbox";
+        label.append(input, ` ${s.label[0].toUpperCase()}${s.label.slice(1)}`);
+        checks.append(label);
+        input.addEventListener("change", () => this.set(key, input.checked));
+      } else {
+        const row = document.createElement("div");
+        row.className = "teach-row";
+        const label = document.createElement("label");
+        label.htmlFor = id;
+        label.className = "teach-label";
+        const name = document.createElement("span");
+        name.className = "teach-name";
+        name.textContent = s.label;
+        const what = document.createElement("span");
+        what.className = "teach-what";
+        what.textContent = s.description;
+        label.append(name, " ", what);
+        // Integer options are sliders over the whole Rust range; weights (±1000) are
+        // number fields with the same range, which a slider could not make usable.
+        input.type = s.range.type === "int" ? "range" : "number";
+        input.min = String(s.range.min);
+        input.max = String(s.range.max);
+        input.step = String(stepOf(s));
+        const out = document.createElement("output");
+        out.htmlFor.add(id);
+        out.id = `${id}-out`;
+        out.className = "teach-value";
+        row.append(label, input, out);
+        grid.append(row);
+        this.outputs.set(key, out);
+        input.addEventListener("input", () => {
+          out.textContent = fmt(s, Number(input.value));
+        });
+        input.addEventListener("change", () => {
+          if (invalid(s, input.value) === null) this.set(key, Number(input.value));
+          else this.show();
+        });
+      }
+      this.inputs.set(key, input);
     }
-    for (const c of CHECKS) {
-      const raw = q.get(c.key)?.trim().toLowerCase();
-      if (raw === "1" || raw === "true") o[c.key] = true;
-      else if (raw === "0" || raw === "false") o[c.key] = false;
+  }
+
+  /** Reads the settings in a URL query; values out of range go to {@link rejected}. Call after {@link setRegistry}. */
+  readUrl(q: URLSearchParams): void {
+    const o: Values = {};
+    this.rejected = [];
+    for (const s of this.specs) {
+      const raw = q.get(s.key);
+      if (raw === null) continue;
+      const why = invalid(s, raw);
+      if (why) this.rejected.push(`${s.key}=${raw} ${why}; the helper's own value is used`);
+      else o[s.key as Key] = parse(s, raw);
     }
     this.overrides = o;
   }
 
-  /** The helper the settings are for: enables or disables the controls and shows its values. */
+  /** The helper the settings are for: enables the controls it takes and shows its values. */
   setHelper(h: HelperId): void {
     this.helper = h;
     this.prune();
     this.show();
   }
 
-  /** The options to create the episode with: only what differs from the helper's own values. */
+  private takes(k: Key): boolean {
+    return this.registry.get(this.helper)?.options.includes(k) ?? false;
+  }
+
+  /** Whether the helper takes any option. */
+  private teachable(): boolean {
+    return (this.registry.get(this.helper)?.options.length ?? 0) > 0;
+  }
+
+  /** The options to create the episode with: only what the helper takes and differs from its own values. */
   options(): HelperOptions {
-    if (!teachable(this.helper)) return {};
-    return { ...this.overrides };
+    const o: Record<string, Value> = {};
+    for (const [k, v] of Object.entries(this.overrides) as [Key, Value][]) if (this.takes(k)) o[k] = v;
+    return o as HelperOptions;
   }
 
   /** Adopts the options an episode ran with (an imported recording). */
   adopt(h: HelperId, o: Partial<Record<string, unknown>>): void {
-    const next: Partial<Values> = {};
-    for (const k of KEYS) {
-      const v = o[k];
-      if (isBool(k) ? typeof v === "boolean" : typeof v === "number" && Number.isFinite(v)) (next as Record<Key, unknown>)[k] = v;
+    const next: Values = {};
+    for (const s of this.specs) {
+      const v = o[s.key];
+      if (s.range.type === "bool" ? typeof v === "boolean" : typeof v === "number" && Number.isFinite(v)) next[s.key as Key] = v as Value;
     }
     this.overrides = next;
     this.setHelper(h);
   }
 
-  /** Puts the non-default settings into `q` (and removes the others). */
+  /** Puts the non-default settings the helper takes into `q` (and removes the others). */
   writeUrl(q: URLSearchParams): void {
-    for (const k of KEYS) q.delete(k);
-    if (!teachable(this.helper)) return;
-    for (const k of KEYS) {
-      const v = this.overrides[k];
-      if (v === undefined) continue;
-      q.set(k, typeof v === "boolean" ? (v ? "1" : "0") : String(v));
-    }
+    for (const s of this.specs) q.delete(s.key);
+    for (const [k, v] of Object.entries(this.options())) q.set(k, typeof v === "boolean" ? (v ? "1" : "0") : String(v));
   }
 
-  private set(k: Key, v: number | boolean): void {
-    (this.overrides as Record<Key, number | boolean>)[k] = v;
+  private set(k: Key, v: Value): void {
+    this.overrides[k] = v;
     this.prune();
     this.show();
     this.fire(250);
@@ -229,34 +202,44 @@ export class TeachPanel {
     }, ms);
   }
 
+  private defaults(): HelperOptions {
+    return this.registry.get(this.helper)?.defaults ?? {};
+  }
+
   private prune(): void {
-    const d = defaultsOf(this.helper);
-    for (const k of KEYS) if (this.overrides[k] === d[k]) delete this.overrides[k];
+    const d = this.defaults();
+    for (const k of Object.keys(this.overrides) as Key[]) if (this.overrides[k] === d[k]) delete this.overrides[k];
   }
 
   private show(): void {
-    const on = teachable(this.helper);
-    const d = defaultsOf(this.helper);
-    // Disabled: the helper's own values (what it runs with); the overrides wait for a NOPA-family helper.
-    const set: Partial<Values> = on ? this.overrides : {};
-    const v: Values = { ...d, ...set };
+    const on = this.teachable();
+    const d = this.defaults();
     this.fields.disabled = !on;
     this.root.dataset.enabled = String(on);
+    const info = this.registry.get(this.helper);
     this.note.textContent = on
-      ? "Changing a setting starts the episode again with it (same apartment, task, seed and helper)."
-      : "These settings apply to NOPA and its variants (NOPA, HP_GPN, the Ours ablations, GPN-S); this helper ignores them.";
-    for (const s of SLIDERS) {
-      const input = this.inputs.get(s.key)!;
-      input.value = String(v[s.key]);
-      this.outputs.get(s.key)!.textContent = fmt(s, v[s.key]);
-      input.classList.toggle("changed", set[s.key] !== undefined);
-      input.setAttribute("aria-valuetext", `${fmt(s, v[s.key])}${set[s.key] !== undefined ? "" : " (default)"}`);
+      ? `Changing a setting starts the episode again with it (same apartment, task, seed and helper). ${info?.label ?? this.helper} takes: ${info?.options.join(", ")}.`
+      : `${info?.label ?? this.helper} takes no settings; they apply to NOPA and its variants, and some to AF_GPN.`;
+    // Options this helper does not take show NOPA's values, greyed out.
+    const base = this.registry.get("nopa")?.defaults ?? {};
+    for (const s of this.specs) {
+      const k = s.key as Key;
+      const input = this.inputs.get(k)!;
+      const mine = this.takes(k);
+      const set = mine ? this.overrides[k] : undefined;
+      const v = set ?? (mine ? d[k] : base[k]);
+      input.disabled = !mine;
+      if (s.range.type === "bool") {
+        input.checked = Boolean(v);
+        input.parentElement?.classList.toggle("changed", set !== undefined);
+      } else {
+        const n = Number(v ?? 0);
+        input.value = String(n);
+        this.outputs.get(k)!.textContent = fmt(s, n);
+        input.classList.toggle("changed", set !== undefined);
+        input.setAttribute("aria-valuetext", `${fmt(s, n)}${set !== undefined ? "" : " (default)"}`);
+      }
     }
-    for (const c of CHECKS) {
-      const input = this.inputs.get(c.key)!;
-      input.checked = v[c.key];
-      input.parentElement?.classList.toggle("changed", set[c.key] !== undefined);
-    }
-    this.resetBtn.disabled = !on || !Object.keys(this.overrides).length;
+    this.resetBtn.disabled = !on || !Object.keys(this.options()).length;
   }
 }

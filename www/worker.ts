@@ -7,7 +7,7 @@
  *
  * @module
  */
-import { Game, apartments, benchGpn, benchNopa, benchPlanner, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
+import { Game, apartments, benchGpn, benchNopa, benchPlanner, helperOptions, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
 import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./protocol";
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
@@ -76,7 +76,7 @@ function tick(g: Game, { inputs, step }: TickArgs): TickResult {
 type Handlers = { [K in Op]: (req: Request<K>) => Ops[K]["result"] };
 
 const handlers: Handlers = {
-  meta: () => ({ apartments: apartments(), tasks: tasks(), helpers: helpers() }),
+  meta: () => ({ apartments: apartments(), tasks: tasks(), helpers: helpers(), options: helperOptions() }),
   create: (req) => {
     const [apartment, task, seed, helper, options] = req.args;
     return adopt(Game.withOptions(apartment, task, seed, helper as HelperId, options ?? {}));

@@ -14,10 +14,12 @@ use crate::world::{Action, ObjId, State, Target};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
+#[derive(Clone)]
 pub struct AfGpn {
     goalinf: GoalInf,
-    model: Box<dyn ProposalModel + Send>,
+    model: Arc<dyn ProposalModel + Send + Sync>,
     planner: PlannerConfig,
     s0: State,
     prev: Option<State>,
@@ -25,11 +27,11 @@ pub struct AfGpn {
 }
 
 impl AfGpn {
-    pub fn new(model: Box<dyn ProposalModel + Send>, init: &State, seed: u64) -> Self {
+    pub fn new(model: Arc<dyn ProposalModel + Send + Sync>, init: &State, seed: u64) -> Self {
         AfGpn::with_config(model, init, GoalInfConfig::default(), seed)
     }
     /// With GoalInf settings (K, T_prop, …) of its own.
-    pub fn with_config(model: Box<dyn ProposalModel + Send>, init: &State, gi: GoalInfConfig, seed: u64) -> Self {
+    pub fn with_config(model: Arc<dyn ProposalModel + Send + Sync>, init: &State, gi: GoalInfConfig, seed: u64) -> Self {
         AfGpn {
             goalinf: GoalInf::new(gi, seed),
             model,
@@ -73,6 +75,7 @@ impl Policy for AfGpn {
     }
 }
 
+#[derive(Clone)]
 pub struct Empowerment {
     goalinf: GoalInf,
     planner: PlannerConfig,

@@ -6,11 +6,16 @@ pub mod baselines;
 pub mod nopa_helper;
 pub mod planner_agent;
 pub mod random_goal;
+pub mod registry;
 
 pub use planner_agent::PlannerAgent;
 pub use random_goal::random_goal;
+pub use registry::{Family, HelperEntry, HelperInfo, HelperKind, OptionRange, OptionSpec, OPTIONS, REGISTRY};
 
+use crate::gpn::propose::ProposalModel;
+use crate::nopa::{GoalInfConfig, HelpConfig};
 use crate::task::Goal;
+use std::sync::Arc;
 use crate::world::{Action, AgentId, Outcome, Scene, State};
 
 /// What a policy observes each step: the world and the last actions, never the goal.
@@ -32,7 +37,9 @@ pub struct Observation<'a> {
     pub other_last: Option<(Action, Outcome)>,
 }
 
-pub trait Policy: Send {
+/// Policies are plain data that can be cloned, so a whole episode can be snapshotted
+/// (the page's exact Step back).
+pub trait Policy: Send + dyn_clone::DynClone {
     fn name(&self) -> &'static str;
     fn act(&mut self, obs: &Observation<'_>) -> Action;
     /// What the helper believes after its last decision (NOPA-family helpers only).
@@ -41,8 +48,10 @@ pub trait Policy: Send {
     }
 }
 
+dyn_clone::clone_trait_object!(Policy);
+
 /// A helper's belief after one decision, as plain data (the page's belief panel).
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, ts_rs::TS)]
 pub struct Belief {
     /// Proposal rounds so far.
     pub rounds: u32,
@@ -57,7 +66,7 @@ pub struct Belief {
     pub chosen: Option<crate::nopa::Candidate>,
 }
 
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, ts_rs::TS)]
 pub struct ParticleInfo {
     pub goal: Goal,
     pub alive: bool,
@@ -81,65 +90,12 @@ impl Policy for Idle {
     }
 }
 
-/// The helpers of the planner issue, by their method keys.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum HelperKind {
-    None,
-    HpGt,
-    HpRg,
-    Nopa,
-    HpGpn,
-    OursRg,
-    OursNoinvplan,
-    OursNoreturn,
-    NopaGpns,
-    HpGpnGpns,
-    AfGpn,
-    Empowerment,
-}
-
-impl HelperKind {
-    pub const ALL: [HelperKind; 12] = [
-        HelperKind::None,
-        HelperKind::HpGt,
-        HelperKind::HpRg,
-        HelperKind::Nopa,
-        HelperKind::HpGpn,
-        HelperKind::OursRg,
-        HelperKind::OursNoinvplan,
-        HelperKind::OursNoreturn,
-        HelperKind::NopaGpns,
-        HelperKind::HpGpnGpns,
-        HelperKind::AfGpn,
-        HelperKind::Empowerment,
-    ];
-    pub fn key(self) -> &'static str {
-        match self {
-            HelperKind::None => "none",
-            HelperKind::HpGt => "hp_gt",
-            HelperKind::HpRg => "hp_rg",
-            HelperKind::Nopa => "nopa",
-            HelperKind::HpGpn => "hp_gpn",
-            HelperKind::OursRg => "ours_rg",
-            HelperKind::OursNoinvplan => "ours_noinvplan",
-            HelperKind::OursNoreturn => "ours_noreturn",
-            HelperKind::NopaGpns => "nopa_gpns",
-            HelperKind::HpGpnGpns => "hp_gpn_gpns",
-            HelperKind::AfGpn => "af_gpn",
-            HelperKind::Empowerment => "empowerment",
-        }
-    }
-    pub fn parse(s: &str) -> Option<HelperKind> {
-        HelperKind::ALL.into_iter().find(|k| k.key() == s.trim().to_lowercase())
-    }
-}
-
 /// Overrides of a NOPA-family helper's settings (the page's sliders, `owah eval
 /// --options`); unset fields keep the method's own values. AF_GPN takes the GoalInf
 /// ones (k, t_prop, sims, inverse_planning); other helpers ignore them.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize, ts_rs::TS)]
 #[serde(default, deny_unknown_fields)]
+#[ts(optional_fields)]
 pub struct HelperOptions {
     /// K: particles per proposal round.
     pub k: Option<usize>,
@@ -168,25 +124,77 @@ impl HelperOptions {
         o.validate()?;
         Ok(o)
     }
+    /// Each set option with its value as a number (booleans as 0/1), in [`OPTIONS`] order.
+    fn values(&self) -> [(&'static str, Option<f64>); 11] {
+        let b = |v: Option<bool>| v.map(|x| x as u8 as f64);
+        [
+            ("k", self.k.map(|x| x as f64)),
+            ("t_prop", self.t_prop.map(|x| x as f64)),
+            ("w_r", self.w_r),
+            ("w_c", self.w_c),
+            ("w_m", self.w_m),
+            ("sims", self.sims.map(|x| x as f64)),
+            ("threshold", self.threshold),
+            ("inverse_planning", b(self.inverse_planning)),
+            ("return_edges", b(self.return_edges)),
+            ("offer_edges", b(self.offer_edges)),
+            ("uniform", b(self.uniform)),
+        ]
+    }
+    /// The keys of the options that are set.
+    pub fn set_keys(&self) -> Vec<&'static str> {
+        self.values().into_iter().filter(|(_, v)| v.is_some()).map(|(k, _)| k).collect()
+    }
+    /// Checks every set option against its range in [`OPTIONS`]; the error names it.
     pub fn validate(&self) -> Result<(), String> {
-        let bad = |name: &str, why: &str| Err(format!("helper options: {name} {why}"));
-        if matches!(self.k, Some(k) if !(1..=200).contains(&k)) {
-            return bad("k", "must be 1–200");
-        }
-        if matches!(self.t_prop, Some(t) if !(1..=100).contains(&t)) {
-            return bad("t_prop", "must be 1–100");
-        }
-        if matches!(self.sims, Some(n) if !(1..=2000).contains(&n)) {
-            return bad("sims", "must be 1–2000");
-        }
-        for (name, v) in [("w_r", self.w_r), ("w_c", self.w_c), ("w_m", self.w_m), ("threshold", self.threshold)] {
-            if matches!(v, Some(x) if !x.is_finite() || x.abs() > 1000.0) {
-                return bad(name, "must be a finite number within ±1000");
+        for ((key, v), spec) in self.values().into_iter().zip(OPTIONS.iter()) {
+            debug_assert_eq!(key, spec.key);
+            let Some(x) = v else { continue };
+            let ok = match spec.range {
+                OptionRange::Int { min, max } => x >= min as f64 && x <= max as f64,
+                OptionRange::Float { min, max } => x.is_finite() && x >= min && x <= max,
+                OptionRange::Bool => true,
+            };
+            if !ok {
+                let range = match spec.range {
+                    OptionRange::Int { min, max } => format!("a whole number from {min} to {max}"),
+                    OptionRange::Float { min, max } => format!("a finite number from {min} to {max}"),
+                    OptionRange::Bool => "true or false".into(),
+                };
+                return Err(format!("helper options: {key} must be {range}"));
             }
         }
         Ok(())
     }
-    fn apply(&self, gi: &mut crate::nopa::GoalInfConfig, help: &mut crate::nopa::HelpConfig) {
+    /// Checks that `kind` takes every set option; the error names the first it does not.
+    pub fn check_for(&self, kind: HelperKind) -> Result<(), String> {
+        match self.set_keys().into_iter().find(|k| !kind.takes(k)) {
+            None => Ok(()),
+            Some(k) => {
+                let takes = kind.info().options;
+                let list = if takes.is_empty() { "none".to_string() } else { takes.join(", ") };
+                Err(format!("helper options: {} does not take {k} (it takes: {list})", kind.key()))
+            }
+        }
+    }
+    /// The options that `kind` takes, the others left unset (`owah eval` over several helpers).
+    pub fn restricted_to(&self, kind: HelperKind) -> HelperOptions {
+        let mut o = self.clone();
+        let keep = |k: &str| kind.takes(k);
+        if !keep("k") { o.k = None }
+        if !keep("t_prop") { o.t_prop = None }
+        if !keep("w_r") { o.w_r = None }
+        if !keep("w_c") { o.w_c = None }
+        if !keep("w_m") { o.w_m = None }
+        if !keep("sims") { o.sims = None }
+        if !keep("threshold") { o.threshold = None }
+        if !keep("inverse_planning") { o.inverse_planning = None }
+        if !keep("return_edges") { o.return_edges = None }
+        if !keep("offer_edges") { o.offer_edges = None }
+        if !keep("uniform") { o.uniform = None }
+        o
+    }
+    fn apply(&self, gi: &mut GoalInfConfig, help: &mut HelpConfig) {
         if let Some(k) = self.k {
             gi.k = k;
         }
@@ -217,13 +225,27 @@ impl HelperOptions {
     }
 }
 
-/// Builds a helper. Only `HpGt` reads the oracle goal; the others get the scene and
-/// the initial state, which is all the paper allows.
-pub fn make_helper(kind: HelperKind, scene: &Scene, init: &State, oracle: &OracleGoal, seed: u64) -> Box<dyn Policy> {
-    make_helper_with(kind, &HelperOptions::default(), scene, init, oracle, seed)
+/// Why a helper could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    #[error("{0}")]
+    Options(String),
+    /// The GPN weights compiled into the binary do not load: a corrupt build.
+    #[error("{helper}: the shipped GPN{small} weights do not load: {why}")]
+    Weights { helper: &'static str, small: &'static str, why: String },
 }
 
-/// As [`make_helper`], with NOPA-family settings overridden by `opts`.
+fn load_gpn(kind: HelperKind, small: bool) -> Result<Arc<dyn ProposalModel + Send + Sync>, BuildError> {
+    crate::gpn::shipped(small).map(|m| Arc::new(m) as Arc<dyn ProposalModel + Send + Sync>).map_err(|e| BuildError::Weights {
+        helper: kind.key(),
+        small: if small { "-S" } else { "" },
+        why: e.to_string(),
+    })
+}
+
+/// Builds a helper. Only `HpGt` reads the oracle goal; the others get the scene and
+/// the initial state, which is all the paper allows. Options `kind` does not take are
+/// an error, as are shipped weights that do not load.
 pub fn make_helper_with(
     kind: HelperKind,
     opts: &HelperOptions,
@@ -231,39 +253,37 @@ pub fn make_helper_with(
     init: &State,
     oracle: &OracleGoal,
     seed: u64,
-) -> Box<dyn Policy> {
-    match kind {
+) -> Result<Box<dyn Policy>, BuildError> {
+    opts.validate().map_err(BuildError::Options)?;
+    opts.check_for(kind).map_err(BuildError::Options)?;
+    Ok(match kind {
         HelperKind::None => Box::new(Idle),
         HelperKind::HpGt => Box::new(PlannerAgent::helper(oracle.0.clone(), seed).named("hp_gt")),
         HelperKind::HpRg => Box::new(PlannerAgent::helper(random_goal(scene, init, seed), seed).named("hp_rg")),
         HelperKind::Empowerment => Box::new(baselines::Empowerment::new(init, seed)),
-        HelperKind::AfGpn => match crate::gpn::shipped(false) {
-            Ok(m) => {
-                // GoalInf settings apply as to NOPA; AF_GPN has no value function.
-                let mut gi = crate::nopa::GoalInfConfig::default();
-                opts.apply(&mut gi, &mut crate::nopa::HelpConfig::default());
-                Box::new(baselines::AfGpn::with_config(Box::new(m), init, gi, seed))
-            }
-            Err(_) => Box::new(Idle),
-        },
-        k => nopa_variant(k, opts, init, seed),
-    }
+        HelperKind::AfGpn => {
+            let (gi, _) = configs(kind, opts);
+            Box::new(baselines::AfGpn::with_config(load_gpn(kind, false)?, init, gi, seed))
+        }
+        k => {
+            let (gi, help) = configs(k, opts);
+            let model: Arc<dyn ProposalModel + Send + Sync> = if uses_uniform(k, opts) {
+                Arc::new(crate::gpn::Uniform)
+            } else {
+                load_gpn(k, matches!(k, HelperKind::NopaGpns | HelperKind::HpGpnGpns))?
+            };
+            Box::new(nopa_helper::NopaHelper::new(model, init, gi, help, seed))
+        }
+    })
 }
 
-/// NOPA and its ablations and GPN baselines (paper §V): one helper, different settings.
-fn nopa_variant(kind: HelperKind, opts: &HelperOptions, init: &State, seed: u64) -> Box<dyn Policy> {
-    use crate::gpn::propose::ProposalModel;
-    use crate::nopa::{GoalInfConfig, HelpConfig};
-    let small = matches!(kind, HelperKind::NopaGpns | HelperKind::HpGpnGpns);
-    let uniform = opts.uniform.unwrap_or(kind == HelperKind::OursRg);
-    let model: Box<dyn ProposalModel + Send> = match kind {
-        _ if uniform => Box::new(crate::gpn::Uniform),
-        // The shipped weights are part of the binary; failing to load them is a corrupt build.
-        _ => match crate::gpn::shipped(small) {
-            Ok(m) => Box::new(m),
-            Err(_) => return Box::new(Idle),
-        },
-    };
+fn uses_uniform(kind: HelperKind, opts: &HelperOptions) -> bool {
+    opts.uniform.unwrap_or(kind == HelperKind::OursRg)
+}
+
+/// The GoalInf and HelpPlanner settings of a helper of the NOPA family (paper §V: one
+/// helper, different settings) or AF_GPN, with `opts` applied.
+fn configs(kind: HelperKind, opts: &HelperOptions) -> (GoalInfConfig, HelpConfig) {
     let mut gi = GoalInfConfig::default();
     let mut help = HelpConfig::default();
     match kind {
@@ -280,5 +300,25 @@ fn nopa_variant(kind: HelperKind, opts: &HelperOptions, init: &State, seed: u64)
         _ => {}
     }
     opts.apply(&mut gi, &mut help);
-    Box::new(nopa_helper::NopaHelper::new(model, init, gi, help, seed))
+    (gi, help)
+}
+
+/// Every option `kind` takes with the value it uses when not overridden (the Teach
+/// card's starting positions); unset for options it does not take.
+pub fn defaults(kind: HelperKind) -> HelperOptions {
+    let (gi, help) = configs(kind, &HelperOptions::default());
+    let all = HelperOptions {
+        k: Some(gi.k),
+        t_prop: Some(gi.t_prop),
+        w_r: Some(help.w_r),
+        w_c: Some(help.w_c),
+        w_m: Some(help.w_m),
+        sims: Some(gi.main_planner.simulations),
+        threshold: Some(help.threshold),
+        inverse_planning: Some(gi.inverse_planning),
+        return_edges: Some(help.return_edges),
+        offer_edges: Some(help.offer_edges),
+        uniform: Some(uses_uniform(kind, &HelperOptions::default())),
+    };
+    all.restricted_to(kind)
 }

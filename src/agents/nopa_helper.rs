@@ -4,16 +4,19 @@
 
 use super::{Observation, Policy};
 use crate::gpn::propose::ProposalModel;
-use crate::nopa::help::{candidates, choose, second_object, Candidate, HelpConfig, HelpEdge, HelpInput};
+use crate::nopa::candidates::candidates;
+use crate::nopa::help::{choose, second_object, Candidate, HelpConfig, HelpEdge, HelpInput};
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::PlannerConfig;
 use crate::world::{Action, Effect, ObjId, State};
+use std::sync::Arc;
 
+#[derive(Clone)]
 pub struct NopaHelper {
     pub goalinf: GoalInf,
     pub help: HelpConfig,
     pub planner: PlannerConfig,
-    model: Box<dyn ProposalModel + Send>,
+    model: Arc<dyn ProposalModel + Send + Sync>,
     s0: State,
     prev: Option<State>,
     /// The last decision's candidates, best first (for the belief panel).
@@ -29,7 +32,7 @@ pub struct NopaHelper {
 }
 
 impl NopaHelper {
-    pub fn new(model: Box<dyn ProposalModel + Send>, init: &State, gi: GoalInfConfig, help: HelpConfig, seed: u64) -> Self {
+    pub fn new(model: Arc<dyn ProposalModel + Send + Sync>, init: &State, gi: GoalInfConfig, help: HelpConfig, seed: u64) -> Self {
         NopaHelper {
             goalinf: GoalInf::new(gi, seed),
             help,

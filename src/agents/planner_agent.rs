@@ -11,6 +11,7 @@ use rand::SeedableRng;
 use rand_pcg::Pcg32;
 use std::collections::VecDeque;
 
+#[derive(Clone)]
 pub struct PlannerAgent {
     name: &'static str,
     goal: Goal,

@@ -2,7 +2,7 @@
 //! speedups against the main agent alone; a Markdown table and `results.json`.
 
 use super::metrics::{mean_se, speedup};
-use super::runner::{run_episode, RunConfig};
+use super::runner::{check_helper, run_episode, RunConfig};
 use super::testset::TestEntry;
 use crate::agents::HelperKind;
 use crate::task::{Episode, TaskType};
@@ -86,16 +86,24 @@ pub fn evaluate(
     runs: u32,
     cfg: &RunConfig,
     tick: &(dyn Fn() + Sync),
-) -> Results {
+) -> Result<Results, String> {
     let t0 = std::time::Instant::now();
     let mut kinds = vec![HelperKind::None];
     kinds.extend(methods.iter().copied().filter(|m| *m != HelperKind::None));
     let jobs: Vec<(usize, usize, u32)> =
         (0..kinds.len()).flat_map(|k| (0..set.len()).flat_map(move |e| (0..runs).map(move |r| (k, e, r)))).collect();
+    // A helper that cannot be built fails the whole evaluation before any run.
+    if let Some((_, ep)) = set.first() {
+        for k in &kinds {
+            let c = RunConfig { options: cfg.options.restricted_to(*k), ..cfg.clone() };
+            check_helper(ep, *k, &c).map_err(|e| e.to_string())?;
+        }
+    }
     let out: Vec<((usize, usize, u32), RunStats)> = jobs
         .par_iter()
         .map(|&(k, e, r)| {
-            let t = run_episode(&set[e].1, kinds[k], r as u64, cfg);
+            let c = RunConfig { options: cfg.options.restricted_to(kinds[k]), ..cfg.clone() };
+            let t = run_episode(&set[e].1, kinds[k], r as u64, &c).map_err(|e| e.to_string())?;
             tick();
             let st = RunStats {
                 length: t.length,
@@ -105,9 +113,9 @@ pub fn evaluate(
                 helper_actions: t.helper_actions,
                 f1: t.f1,
             };
-            ((k, e, r), st)
+            Ok(((k, e, r), st))
         })
-        .collect();
+        .collect::<Result<_, String>>()?;
     let mut table: Vec<Runs> = vec![vec![vec![RunStats::default(); runs as usize]; set.len()]; kinds.len()];
     for ((k, e, r), v) in out {
         table[k][e][r as usize] = v;
@@ -133,7 +141,7 @@ pub fn evaluate(
             .collect();
         methods_out.insert(kind.key().to_string(), MethodResult { all: summarise(&all, &table[0], &table[k]), per_task });
     }
-    Results { episodes: set.len(), runs, helper_speed: cfg.helper_speed, methods: methods_out, f1_curves, seconds: t0.elapsed().as_secs_f64() }
+    Ok(Results { episodes: set.len(), runs, helper_speed: cfg.helper_speed, methods: methods_out, f1_curves, seconds: t0.elapsed().as_secs_f64() })
 }
 
 /// Bins of normalized time for the F1 curves.

@@ -2,10 +2,13 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod evaluate;
+pub mod gpn_data;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod gpn_eval;
 pub mod metrics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod plots;
 pub mod runner;
 pub mod testset;
 
-pub use runner::{run_episode, RunConfig, StepRecord, Trajectory, MAX_STEPS, WARMUP};
+pub use runner::{run_episode, RunConfig, StepRecord, Trajectory, MAX_STEPS};

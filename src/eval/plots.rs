@@ -53,5 +53,5 @@ pub fn f1_lines(r: &Results) -> String {
         .iter()
         .map(|(k, v)| (k.clone(), v.iter().map(|&f1| Prf { precision: 0.0, recall: 0.0, f1 }).collect()))
         .collect();
-    crate::gpn::eval::svg(&crate::gpn::eval::Table { episodes: r.episodes, k: 20, models })
+    super::gpn_eval::svg(&super::gpn_eval::Table { episodes: r.episodes, k: 20, models })
 }

@@ -1,29 +1,13 @@
-//! The episode runner: the main planner agent alone or with a helper, 250-step limit,
-//! two warm-up steps in which only the main agent acts (as in the original NOPA loop),
-//! the joint trajectory recorded as serde data.
+//! The evaluation's episode runner: the main planner agent alone or with a helper,
+//! played by the one [`Rollout`], with the trajectory and the metrics as serde data.
 
-use crate::agents::{make_helper_with, HelperKind, Idle, Observation, OracleGoal, PlannerAgent, Policy};
-use crate::task::Episode;
-use crate::world::{step_mut, Action, AgentId, Outcome};
-use rand::SeedableRng;
+use crate::agents::{HelperKind, HelperOptions};
+use crate::rollout::{MainKind, Rollout, RolloutConfig, RolloutError};
+use crate::task::{Episode, WARMUP};
 use serde::{Deserialize, Serialize};
 
-pub const MAX_STEPS: u32 = 250;
-/// Steps at the start in which the helper does nothing.
-pub const WARMUP: u32 = 2;
-/// The main agent repeating the same grab/put this many times ends the episode.
-pub const STUCK_REPEATS: u32 = 10;
-
-/// One played step: the joint action and what came of it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StepRecord {
-    /// The step number after this step.
-    pub step: u32,
-    pub actions: [Action; 2],
-    pub outcomes: [Outcome; 2],
-    /// State hash after the step.
-    pub hash: String,
-}
+pub use crate::rollout::StepRecord;
+pub use crate::task::{MAX_STEPS, STUCK_REPEATS};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Trajectory {
@@ -52,10 +36,6 @@ pub struct Trajectory {
     pub steps: Vec<StepRecord>,
 }
 
-fn sub_seed(seed: u64, k: u64) -> u64 {
-    crate::world::state::mix64(seed.wrapping_add(k.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
-}
-
 /// How episodes are played.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunConfig {
@@ -66,7 +46,7 @@ pub struct RunConfig {
     pub record: bool,
     /// Overrides of the NOPA-family helpers' settings.
     #[serde(default)]
-    pub options: crate::agents::HelperOptions,
+    pub options: HelperOptions,
 }
 
 impl Default for RunConfig {
@@ -75,99 +55,61 @@ impl Default for RunConfig {
     }
 }
 
-/// Plays one episode with the main planner agent and `helper` (None = main alone).
-pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig) -> Trajectory {
-    let record = cfg.record;
-    let faster;
-    let ep = if ep.scene.agents[1].speed != cfg.helper_speed {
-        match ep.clone().with_speed(AgentId::Helper, cfg.helper_speed) {
-            Ok(e) => {
-                faster = e;
-                &faster
-            }
-            Err(_) => ep,
-        }
-    } else {
-        ep
-    };
-    let scene = &ep.scene;
-    let mut state = ep.init.clone();
-    state.rng = rand_pcg::Pcg32::seed_from_u64(sub_seed(seed, 0));
-    let mut main = PlannerAgent::main(ep.goal.clone(), sub_seed(seed, 1));
-    let mut help: Box<dyn Policy> = match helper {
-        HelperKind::None => Box::new(Idle),
-        k => make_helper_with(k, &cfg.options, scene, &ep.init, &OracleGoal(ep.goal.clone()), sub_seed(seed, 2)),
-    };
-    let mut last: [Option<(Action, Outcome)>; 2] = [None, None];
-    let mut steps = Vec::new();
-    let mut repeats = 0;
-    let (mut helper_actions, mut undone) = (0, 0);
-    let mut f1 = Vec::new();
-    let goal_counts = ep.goal.counts(scene);
-    let mut success = ep.goal.is_satisfied(scene, &state);
-    while !success && state.step < MAX_STEPS {
-        let obs = |me: AgentId| Observation {
-            scene,
-            state: &state,
-            me,
-            own_last: last[me.index()],
-            other_last: last[me.other().index()],
-        };
-        let a_main = main.act(&obs(AgentId::Main));
-        let a_help = if state.step < WARMUP { Action::Noop } else { help.act(&obs(AgentId::Helper)) };
-        if let Some(b) = (state.step >= WARMUP).then(|| help.belief(scene)).flatten() {
-            let live: Vec<crate::task::Counts> = b.particles.iter().filter(|p| p.alive).map(|p| p.goal.counts(scene)).collect();
-            f1.push((state.step, crate::gpn::metrics::mean_prf(&live, &goal_counts).f1));
-        }
-        let actions = [a_main, a_help];
-        if a_help != Action::Noop {
-            helper_actions += 1;
-        }
-        if let Action::Grab { obj } = a_help {
-            undone += in_goal_place(ep, &state, obj) as u32;
-        }
-        let outcomes = step_mut(scene, &mut state, actions);
-        let same = matches!(a_main, Action::Grab { .. } | Action::Putback { .. } | Action::Putin { .. })
-            && last[0].map(|l| l.0) == Some(a_main);
-        repeats = if same { repeats + 1 } else { 0 };
-        last = [Some((a_main, outcomes[0])), Some((a_help, outcomes[1]))];
-        if record {
-            steps.push(StepRecord { step: state.step, actions, outcomes, hash: state.hash_hex() });
-        }
-        success = ep.goal.is_satisfied(scene, &state);
-        if repeats + 1 >= STUCK_REPEATS {
-            break;
-        }
-    }
-    Trajectory {
-        helper,
-        seed,
-        success,
-        length: if success { state.step } else { MAX_STEPS },
-        main_planner_calls: main.calls,
-        helper_actions,
-        unnecessary: unnecessary_changes(ep, &state),
-        undone,
-        f1,
-        steps,
-    }
+fn rollout_config(helper: HelperKind, seed: u64, cfg: &RunConfig) -> RolloutConfig {
+    RolloutConfig { helper, seed, options: cfg.options.clone(), helper_speed: Some(cfg.helper_speed), ..Default::default() }
 }
 
-/// `o` is where some goal predicate wants an object of its class.
-fn in_goal_place(ep: &Episode, s: &crate::world::State, o: crate::world::ObjId) -> bool {
-    ep.goal.wants_where_it_is(&ep.scene, s, o)
+/// Whether `helper` can be set up with `cfg` (its options, its weights, the speed).
+pub fn check_helper(ep: &Episode, helper: HelperKind, cfg: &RunConfig) -> Result<(), RolloutError> {
+    Rollout::new(ep, MainKind::Planner, rollout_config(helper, 0, cfg)).map(drop)
+}
+
+/// Plays one episode with the main planner agent and `helper` (None = main alone).
+pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig) -> Result<Trajectory, RolloutError> {
+    let mut r = Rollout::new(ep, MainKind::Planner, rollout_config(helper, seed, cfg))?;
+    let goal_counts = ep.goal.counts(&ep.scene);
+    let (mut steps, mut f1) = (Vec::new(), Vec::new());
+    while let Ok(rec) = r.step() {
+        let decided_at = rec.step - 1;
+        if let Some(b) = (decided_at >= WARMUP).then(|| r.belief()).flatten() {
+            let live: Vec<crate::task::Counts> = b.particles.iter().filter(|p| p.alive).map(|p| p.goal.counts(&ep.scene)).collect();
+            f1.push((decided_at, crate::gpn::metrics::mean_prf(&live, &goal_counts).f1));
+        }
+        if cfg.record {
+            steps.push(rec);
+        }
+    }
+    let tally = r.tally();
+    Ok(Trajectory {
+        helper,
+        seed,
+        success: r.success(),
+        length: r.length(),
+        main_planner_calls: tally.main_planner_calls,
+        helper_actions: tally.helper_actions,
+        unnecessary: unnecessary_changes(ep, r.state()),
+        undone: tally.undone,
+        f1,
+        steps,
+    })
 }
 
 /// Objects moved from their initial place that are not in a goal place (held ones count).
 pub fn unnecessary_changes(ep: &Episode, s: &crate::world::State) -> u32 {
     ep.scene
         .object_ids()
-        .filter(|&o| s.objects[o.index()] != ep.init.objects[o.index()] && !in_goal_place(ep, s, o))
+        .filter(|&o| s.objects[o.index()] != ep.init.objects[o.index()] && !ep.goal.wants_where_it_is(&ep.scene, s, o))
         .count() as u32
 }
 
 /// The final state hash of a recorded trajectory.
 pub fn trajectory_hash(t: &Trajectory) -> String {
-    let joined: String = t.steps.iter().map(|s| s.hash.as_str()).collect::<Vec<_>>().join(",");
+    hash_of_records(&t.steps)
+}
+
+/// One hash over a sequence of step records (their state hashes in order): equal
+/// trajectories, and only those, have equal hashes.
+pub fn hash_of_records(steps: &[StepRecord]) -> String {
+    let joined: String = steps.iter().map(|s| s.hash.as_str()).collect::<Vec<_>>().join(",");
     format!("{:016x}", crate::world::state::fnv1a(joined.as_bytes()))
 }

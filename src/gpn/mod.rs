@@ -2,8 +2,6 @@
 //! proposals and goal-inference metrics.
 
 pub mod data;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod eval;
 pub mod metrics;
 pub mod model;
 pub mod propose;

@@ -49,6 +49,7 @@ impl Particle {
     }
 }
 
+#[derive(Clone)]
 pub struct GoalInf {
     pub cfg: GoalInfConfig,
     pub particles: Vec<Particle>,

@@ -85,7 +85,7 @@ impl Default for HelpConfig {
 }
 
 /// A subgoal edge: object instance ON/INSIDE a furniture instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, ts_rs::TS)]
 pub struct Edge {
     pub obj: ObjId,
     pub furniture: FurnId,
@@ -93,7 +93,7 @@ pub struct Edge {
 }
 
 /// What a candidate would bring about: an edge, or the object in the main agent's hand.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, ts_rs::TS)]
 #[serde(rename_all = "lowercase")]
 pub enum HelpEdge {
     Place(Edge),
@@ -111,7 +111,7 @@ impl HelpEdge {
 }
 
 /// A scored candidate (for the belief panel and tests).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct Candidate {
     pub edge: HelpEdge,
     /// Put back to the initial place.
@@ -253,7 +253,7 @@ pub struct HelpInput<'a> {
 }
 
 /// Per edge: L_M (min over particles of the estimated step it first appears) and p(e).
-fn edge_stats(cfg: &HelpConfig, scene: &Scene, particles: &[&Particle]) -> (BTreeMap<Edge, f64>, BTreeMap<Edge, f64>) {
+pub(super) fn edge_stats(cfg: &HelpConfig, scene: &Scene, particles: &[&Particle]) -> (BTreeMap<Edge, f64>, BTreeMap<Edge, f64>) {
     let mut l_m: BTreeMap<Edge, f64> = BTreeMap::new();
     let mut p: BTreeMap<Edge, f64> = BTreeMap::new();
     let k = particles.len().max(1) as f64;
@@ -286,49 +286,6 @@ fn edge_stats(cfg: &HelpConfig, scene: &Scene, particles: &[&Particle]) -> (BTre
 /// Whether some particle's goal wants an object of `o`'s class where `o` is now.
 pub(super) fn wanted_where_it_is(scene: &Scene, st: &State, particles: &[&Particle], o: ObjId) -> bool {
     particles.iter().any(|p| p.goal.wants_where_it_is(scene, st, o))
-}
-
-/// Scores every candidate; sorted best first.
-pub fn candidates(cfg: &HelpConfig, planner: &PlannerConfig, inp: &HelpInput<'_>) -> Vec<Candidate> {
-    let HelpInput { scene, s0, st, me, particles, moved } = *inp;
-    let now: Vec<Edge> = edges(scene, st);
-    let (l_m, p) = edge_stats(cfg, scene, particles);
-    let mut out = Vec::new();
-    for (e, &lm) in &l_m {
-        let pe = p.get(e).copied().unwrap_or(0.0);
-        if lm <= 1.0 || pe <= cfg.min_p || now.contains(e) {
-            continue;
-        }
-        let d = disturbance(scene, s0, st, e);
-        if d < 0.0 {
-            continue;
-        }
-        let Some((first, lh, back)) = helper_plan(scene, st, me, e, planner) else { continue };
-        let value = cfg.w_r * (lm - lh).min(cfg.benefit_cap) * pe.min(1.0) - cfg.w_c * back * (1.0 - pe).max(0.0) - cfg.w_m * (1.0 - pe).max(0.0) * d;
-        out.push(Candidate { edge: HelpEdge::Place(*e), back: false, p: pe, l_m: lm, l_h: lh, disturbance: d, value, first });
-    }
-    if cfg.offer_edges {
-        out.extend(super::offer::offer_candidates(cfg, planner, inp, &l_m));
-    }
-    if cfg.return_edges && cfg.w_m > 0.001 {
-        // Unlike the original, which offered every initial edge back, only objects this
-        // helper moved and no particle wants where they are now: otherwise the helper
-        // undid the main agent's finished subgoals whenever the belief drifted.
-        for e in edges(scene, s0) {
-            if now.contains(&e) || !moved.contains(&e.obj) || wanted_where_it_is(scene, st, particles, e.obj) {
-                continue;
-            }
-            let d = disturbance(scene, s0, st, &e);
-            let Some((first, lh, _)) = helper_plan(scene, st, me, &e, planner) else { continue };
-            if d == 0.0 || lh == 0.0 {
-                continue;
-            }
-            let value = -cfg.w_c * lh - cfg.w_m * d;
-            out.push(Candidate { edge: HelpEdge::Place(e), back: true, p: 1.0, l_m: 0.0, l_h: lh, disturbance: d, value, first });
-        }
-    }
-    out.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.l_h.total_cmp(&b.l_h)));
-    out
 }
 
 /// Both hands, as the planner uses them: when the helper is about to carry an object

@@ -1,7 +1,8 @@
 //! NOPA (paper Alg. 1): online goal inference by GPN proposals and inverse planning
-//! ([`goalinf`], [`contains`]), and the uncertainty-aware helping planner ([`help`],
-//! with hand-overs in [`offer`]).
+//! ([`goalinf`], [`contains`]), and the uncertainty-aware helping planner: the values
+//! of [`help`], hand-overs in [`offer`], and the scored list of [`candidates`].
 
+pub mod candidates;
 pub mod contains;
 pub mod goalinf;
 pub mod help;

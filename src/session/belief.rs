@@ -44,7 +44,7 @@ impl Session {
             Some(w) => format!("{what}: {w}."),
             None => format!("{what}."),
         };
-        self.log.push(LogEntry { step: self.state.step, text });
+        self.log.push(LogEntry { step: self.state().step, text });
     }
 }
 
@@ -64,7 +64,7 @@ fn rel_word(r: crate::task::Rel) -> &'static str {
 }
 
 /// The belief in a few numbers and words, per step of a recording.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 pub struct BeliefSummary {
     pub alive: usize,
     pub particles: usize,
@@ -74,7 +74,7 @@ pub struct BeliefSummary {
 }
 
 /// The belief panel's data, in words.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct BeliefView {
     pub rounds: u32,
     pub alive: usize,
@@ -84,14 +84,14 @@ pub struct BeliefView {
     pub chosen: Option<CandidateView>,
     pub candidates: Vec<CandidateView>,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct ParticleView {
     pub goal: String,
     pub alive: bool,
     /// The observed main-agent action that rejected it, in words.
     pub rejected_by: Option<String>,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct PosteriorRow {
     /// Index into the 136 predicates.
     pub pred: usize,
@@ -99,7 +99,7 @@ pub struct PosteriorRow {
     pub text: String,
     pub p: f64,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct CandidateView {
     pub text: String,
     pub offer: bool,
@@ -109,7 +109,7 @@ pub struct CandidateView {
     pub l_h: f64,
     pub value: f64,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct LogEntry {
     pub step: u32,
     pub text: String,

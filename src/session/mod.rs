@@ -4,17 +4,14 @@
 //! stay in Rust; the UI only renders a [`View`] and sends back one of the [`Choice`]s
 //! it was offered.
 
-use crate::agents::{make_helper_with, Belief, HelperKind, HelperOptions, Observation, OracleGoal, PlannerAgent, Policy};
-use crate::eval::WARMUP;
+use crate::agents::{Belief, HelperKind, HelperOptions};
+use crate::rollout::{ChooseError, MainKind, Rollout, RolloutConfig, RolloutError};
 use crate::task::{Episode, Goal};
-use crate::world::{
-    check, step_mut, Action, AgentId, ContainerClass, Effect, FurnId, ObjId, Outcome, RoomId,
-    Scene, State, Target,
-};
+use crate::world::{check, Action, AgentId, ContainerClass, FurnId, ObjId, RoomId, Scene, State, Target};
 use serde::{Deserialize, Serialize};
 
 /// Something on the floor plan a visitor can click.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
 #[serde(tag = "kind", content = "id", rename_all = "lowercase")]
 pub enum Entity {
     Room(RoomId),
@@ -22,13 +19,13 @@ pub enum Entity {
     Object(ObjId),
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 pub struct Choice {
     pub label: String,
     pub action: Action,
 }
 
-pub use crate::eval::StepRecord;
+pub use crate::rollout::StepRecord;
 
 mod belief;
 mod recording;
@@ -37,96 +34,93 @@ pub use belief::{BeliefSummary, BeliefView, CandidateView, LogEntry, ParticleVie
 pub use recording::{RecordedStep, Recording, RECORDING_FORMAT};
 pub use view::{AgentView, ApartmentView, FurnitureView, GoalView, LastView, ObjectView, RoomView, View};
 
+/// What step back restores: the whole rollout before a step (world, both policies'
+/// generators and plans, the helper's particles) and how long the logs were then.
+#[derive(Clone)]
+struct Undo {
+    before: Rollout,
+    log_len: usize,
+    f1_len: usize,
+}
+
 pub struct Session {
-    episode: Episode,
-    state: State,
-    helper: Box<dyn Policy>,
-    helper_kind: HelperKind,
-    helper_seed: u64,
-    options: HelperOptions,
+    now: Rollout,
+    /// One snapshot per played step, newest last.
+    undo: Vec<Undo>,
     /// The helper's events in words, newest last.
     log: Vec<LogEntry>,
     /// F1 of the helper's belief against the true goal after each step (teacher view).
     f1: Vec<f64>,
     /// The helper's belief summary at each step (for exported recordings).
     beliefs: Vec<Option<BeliefSummary>>,
-    /// Watch mode: the built-in planner plays the main agent.
-    autopilot: Option<PlannerAgent>,
-    /// The main agent's chosen action; a walk stays here until it arrives or fails.
-    pending: Option<Action>,
-    last: [Option<(Action, Outcome)>; 2],
     history: Vec<StepRecord>,
-    /// Step limit of O-WAH episodes.
-    pub max_steps: u32,
 }
 
-pub use crate::eval::MAX_STEPS;
+pub use crate::task::MAX_STEPS;
 
 impl Session {
-    pub fn new(episode: Episode) -> Self {
-        Session::with_helper(episode, HelperKind::None, 0)
+    /// An episode with no helper, the visitor playing.
+    pub fn new(episode: Episode) -> Result<Self, RolloutError> {
+        Session::start(&episode, RolloutConfig::default(), MainKind::External)
     }
-    /// An episode with a helper; `seed` seeds the helper's (and autopilot's) planner.
-    pub fn with_helper(episode: Episode, kind: HelperKind, seed: u64) -> Self {
-        Session::with_options(episode, kind, seed, HelperOptions::default())
+    /// An episode with a helper and its settings; `seed` seeds the rollout (see
+    /// [`crate::rollout::seeds`]): the same seed is `owah run`'s episode.
+    pub fn with_options(episode: Episode, kind: HelperKind, seed: u64, options: HelperOptions) -> Result<Self, RolloutError> {
+        Session::start(&episode, RolloutConfig { helper: kind, seed, options, ..Default::default() }, MainKind::External)
     }
-    /// As `with_helper`, with NOPA-family settings overridden (the page's sliders).
-    pub fn with_options(episode: Episode, kind: HelperKind, seed: u64, options: HelperOptions) -> Self {
-        let state = episode.init.clone();
-        // Only the HP_GT oracle reads the goal; `make_helper_with` hands it to no one else.
-        let helper = make_helper_with(kind, &options, &episode.scene, &episode.init, &OracleGoal(episode.goal.clone()), seed);
-        Session {
-            episode,
-            state,
-            helper,
-            helper_kind: kind,
-            helper_seed: seed,
-            options,
+    pub fn start(episode: &Episode, cfg: RolloutConfig, main: MainKind) -> Result<Self, RolloutError> {
+        Ok(Session {
+            now: Rollout::new(episode, main, cfg)?,
+            undo: Vec::new(),
             log: Vec::new(),
             f1: Vec::new(),
             beliefs: Vec::new(),
-            autopilot: None,
-            pending: None,
-            last: [None, None],
             history: Vec::new(),
-            max_steps: MAX_STEPS,
-        }
+        })
     }
     /// Watch mode on or off: the built-in planner plays the main agent.
-    pub fn set_autopilot(&mut self, on: bool, seed: u64) {
-        self.pending = None;
-        self.autopilot = on.then(|| PlannerAgent::main(self.episode.goal.clone(), seed));
+    pub fn set_autopilot(&mut self, on: bool) {
+        self.now.set_main(if on { MainKind::Planner } else { MainKind::External });
     }
     pub fn autopilot(&self) -> bool {
-        self.autopilot.is_some()
+        self.now.main_kind() == MainKind::Planner
+    }
+    pub fn rollout(&self) -> &Rollout {
+        &self.now
     }
     pub fn helper_kind(&self) -> HelperKind {
-        self.helper_kind
+        self.now.helper_kind()
+    }
+    pub fn seed(&self) -> u64 {
+        self.now.config().seed
+    }
+    pub fn max_steps(&self) -> u32 {
+        self.now.config().max_steps
     }
     pub fn episode(&self) -> &Episode {
-        &self.episode
+        self.now.episode()
     }
     pub fn state(&self) -> &State {
-        &self.state
+        self.now.state()
     }
     pub fn scene(&self) -> &Scene {
-        &self.episode.scene
+        self.now.scene()
     }
     fn goal(&self) -> &Goal {
-        &self.episode.goal
+        &self.episode().goal
     }
     pub fn history(&self) -> &[StepRecord] {
         &self.history
     }
     pub fn success(&self) -> bool {
-        self.goal().is_satisfied(self.scene(), &self.state)
+        self.now.success()
     }
     pub fn finished(&self) -> bool {
-        self.success() || self.state.step >= self.max_steps
+        self.now.finished()
     }
     /// Whether a chosen action is still being carried out (always, in watch mode).
     pub fn busy(&self) -> bool {
-        !self.finished() && (self.pending.is_some() || self.autopilot.is_some())
+        !self.finished() && (self.now.pending().is_some() || self.autopilot())
     }
 
     /// The actions that make sense for the main agent at `e` right now.
@@ -135,12 +129,12 @@ impl Session {
         let me = AgentId::Main;
         let mut v = Vec::new();
         let mut push = |label: String, action: Action| {
-            if check(sc, &self.state, me, &action).is_ok() {
+            if check(sc, self.state(), me, &action).is_ok() {
                 v.push(Choice { label, action });
             }
         };
-        let held: Vec<ObjId> = self.state.hands(me).into_iter().flatten().collect();
-        let near = self.state.agent(me).near;
+        let held: Vec<ObjId> = self.state().hands(me).into_iter().flatten().collect();
+        let near = self.state().agent(me).near;
         match e {
             Entity::Room(r) => push(format!("Walk to the {}", self.room_label(r)), Action::Walktowards { target: Target::Room(r) }),
             Entity::Furniture(f) => {
@@ -158,7 +152,7 @@ impl Session {
             }
             Entity::Object(o) => {
                 let name = self.object_label(o);
-                if self.state.place(o).and_then(|p| p.furniture()) != near || near.is_none() {
+                if self.state().place(o).and_then(|p| p.furniture()) != near || near.is_none() {
                     push(format!("Walk to the {name}"), Action::Walktowards { target: Target::Object(o) });
                 }
                 push(format!("Grab the {name}"), Action::Grab { obj: o });
@@ -172,65 +166,55 @@ impl Session {
         v
     }
 
-    /// Queues the main agent's next action; refused (with the reason) if it cannot be done now.
-    pub fn choose(&mut self, a: Action) -> Result<(), crate::world::Failure> {
-        check(self.scene(), &self.state, AgentId::Main, &a)?;
-        self.pending = Some(a);
-        Ok(())
+    /// Queues the main agent's next action; refused (with the reason) if it cannot be
+    /// done now or the planner plays the main agent.
+    pub fn choose(&mut self, a: Action) -> Result<(), ChooseError> {
+        self.now.choose(a)
     }
 
     /// Cancels a walk in progress.
     pub fn cancel(&mut self) {
-        self.pending = None;
+        self.now.cancel();
     }
 
     /// Plays one step if the main agent has something to do; the world waits otherwise.
     pub fn tick(&mut self) -> Option<&StepRecord> {
         if self.finished() {
-            self.pending = None;
+            self.now.cancel();
             return None;
         }
-        let obs = |me: AgentId| Observation {
-            scene: &self.episode.scene,
-            state: &self.state,
-            me,
-            own_last: self.last[me.index()],
-            other_last: self.last[me.other().index()],
-        };
-        let main = match self.autopilot.as_mut() {
-            Some(p) => p.act(&obs(AgentId::Main)),
-            None => self.pending?,
-        };
-        // The original's two warm-up steps: only the main agent acts.
-        let helper = if self.state.step < WARMUP { Action::Noop } else { self.helper.act(&obs(AgentId::Helper)) };
-        let actions = [main, helper];
-        let outcomes = step_mut(&self.episode.scene, &mut self.state, actions);
-        self.last = [Some((main, outcomes[0])), Some((helper, outcomes[1]))];
-        // A walk continues until it arrives; anything else is done after one step.
-        if !(main.is_walk() && outcomes[0] == Ok(Effect::Walking)) {
-            self.pending = None;
+        if !self.autopilot() && self.now.pending().is_none() {
+            return None;
         }
-        self.history.push(StepRecord { step: self.state.step, actions, outcomes, hash: self.state.hash_hex() });
-        self.note_helper(helper, outcomes[1]);
+        let before = Undo { before: self.now.clone(), log_len: self.log.len(), f1_len: self.f1.len() };
+        let rec = self.now.step().ok()?;
+        self.undo.push(before);
+        let (helper, out) = (rec.actions[1], rec.outcomes[1]);
+        self.history.push(rec);
+        self.note_helper(helper, out);
         self.history.last()
     }
 
-    /// Plays one step with the main agent's action given (replaying a recording).
-    fn tick_forced(&mut self, main: Action) -> Option<&StepRecord> {
-        let auto = self.autopilot.take();
-        self.pending = Some(main);
-        let r = self.tick().is_some();
-        self.autopilot = auto;
-        if r {
-            self.history.last()
-        } else {
-            None
-        }
+    /// Undoes the last step exactly: the world, both policies and the helper's belief are
+    /// as they were before it, so the next step is the same step again. The mode (watch
+    /// or play) stays as it is now; in play mode a walk that was under way stops.
+    /// Returns false at the start.
+    pub fn step_back(&mut self) -> bool {
+        let Some(u) = self.undo.pop() else { return false };
+        let watch = self.autopilot();
+        self.now = u.before;
+        self.set_autopilot(watch);
+        self.now.cancel();
+        self.log.truncate(u.log_len);
+        self.history.pop();
+        self.f1.truncate(u.f1_len);
+        self.beliefs.truncate(self.history.len());
+        true
     }
 
     /// The helper's belief after its last decision (NOPA-family helpers).
     pub fn belief(&self) -> Option<Belief> {
-        self.helper.belief(self.scene())
+        self.now.belief()
     }
 
     pub fn room_label(&self, r: RoomId) -> String {

@@ -1,35 +1,34 @@
-//! Exported episodes: a recording replays exactly, checking every state hash, and
-//! stepping back is a replay to the step before.
+//! Exported episodes: a recording replays exactly, checking every state hash.
 
 use super::{BeliefSummary, Session};
 use crate::agents::{HelperKind, HelperOptions};
 use crate::task::Episode;
-use crate::world::{Action, AgentId};
+use crate::world::Action;
 use serde::{Deserialize, Serialize};
 
 impl Session {
     pub fn options_used(&self) -> &HelperOptions {
-        &self.options
+        &self.now.config().options
     }
 
     /// The episode so far as a replayable recording.
-    pub fn recording(&self) -> Recording {
-        Recording {
+    pub fn recording(&self) -> Result<Recording, String> {
+        Ok(Recording {
             format: RECORDING_FORMAT.into(),
-            helper: self.helper_kind,
-            helper_seed: self.helper_seed,
-            options: self.options.clone(),
-            apartment: self.episode.apartment_id,
-            task: self.episode.task,
-            seed: self.episode.seed,
-            episode_json: serde_json::to_string(&self.episode).unwrap_or_default(),
+            helper: self.helper_kind(),
+            helper_seed: self.seed(),
+            options: self.options_used().clone(),
+            apartment: self.episode().apartment_id,
+            task: self.episode().task,
+            seed: self.episode().seed,
+            episode_json: serde_json::to_string(self.episode()).map_err(|e| format!("recording: the episode does not serialise: {e}"))?,
             steps: self
                 .history
                 .iter()
                 .zip(self.beliefs.iter().chain(std::iter::repeat(&None)))
                 .map(|(r, b)| RecordedStep { main: r.actions[0], helper: r.actions[1], hash: r.hash.clone(), belief: b.clone() })
                 .collect(),
-        }
+        })
     }
 
     /// Replays a recording: the main agent's actions are taken from it, the helper
@@ -41,12 +40,14 @@ impl Session {
         }
         rec.options.validate()?;
         let ep: Episode = serde_json::from_str(&rec.episode_json).map_err(|e| format!("recording: episode_json: {e}"))?;
-        let mut s = Session::with_options(ep, rec.helper, rec.helper_seed, rec.options.clone());
+        let mut s = Session::with_options(ep, rec.helper, rec.helper_seed, rec.options.clone()).map_err(|e| format!("recording: {e}"))?;
         let n = upto.unwrap_or(rec.steps.len()).min(rec.steps.len());
         for (i, st) in rec.steps.iter().take(n).enumerate() {
-            crate::world::check(s.scene(), &s.state, AgentId::Main, &st.main)
-                .map_err(|e| format!("recording: step {}: the main agent's action cannot be done: {e}", i + 1))?;
-            let Some(r) = s.tick_forced(st.main) else {
+            if s.finished() {
+                return Err(format!("recording: step {}: the episode had already ended", i + 1));
+            }
+            s.choose(st.main).map_err(|e| format!("recording: step {}: the main agent's action cannot be done: {e}", i + 1))?;
+            let Some(r) = s.tick() else {
                 return Err(format!("recording: step {}: the episode had already ended", i + 1));
             };
             if r.actions[1] != st.helper {
@@ -64,7 +65,7 @@ impl Session {
 pub const RECORDING_FORMAT: &str = "nopa-recording/1";
 
 /// An exported episode: everything needed to replay it exactly.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, ts_rs::TS)]
 #[serde(deny_unknown_fields)]
 pub struct Recording {
     /// Always [`RECORDING_FORMAT`].
@@ -83,7 +84,7 @@ pub struct Recording {
     pub steps: Vec<RecordedStep>,
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, ts_rs::TS)]
 #[serde(deny_unknown_fields)]
 pub struct RecordedStep {
     pub main: Action,

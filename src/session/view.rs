@@ -11,18 +11,18 @@ impl Session {
     pub fn view(&self) -> View {
         let sc = self.scene();
         let apt = &sc.apartment;
-        let s = &self.state;
+        let s = self.state();
         View {
             step: s.step,
-            max_steps: self.max_steps,
+            max_steps: self.max_steps(),
             success: self.success(),
             finished: self.finished(),
             busy: self.busy(),
-            helper: self.helper_kind,
+            helper: self.helper_kind(),
             autopilot: self.autopilot(),
             hash: s.hash_hex(),
-            task: self.episode.task.name().into(),
-            task_title: self.episode.task.title().into(),
+            task: self.episode().task,
+            task_title: self.episode().task.title().into(),
             goal_text: describe(sc, self.goal()),
             goal: (0..self.goal().preds.len())
                 .map(|k| {
@@ -75,7 +75,7 @@ impl Session {
                         room: st.room.0,
                         near: st.near.map(|f| f.0),
                         hands: s.hands(a).map(|h| h.map(|o| o.0)),
-                        last: self.last[a.index()].map(|(act, out)| LastView {
+                        last: self.now.last()[a.index()].map(|(act, out)| LastView {
                             text: self.action_text(&act),
                             ok: out.is_ok(),
                             why: out.err().map(|e| e.to_string()),
@@ -88,7 +88,7 @@ impl Session {
 
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct View {
     pub step: u32,
     pub max_steps: u32,
@@ -98,7 +98,7 @@ pub struct View {
     pub helper: HelperKind,
     pub autopilot: bool,
     pub hash: String,
-    pub task: String,
+    pub task: crate::task::TaskType,
     pub task_title: String,
     pub goal_text: String,
     pub goal: Vec<GoalView>,
@@ -106,13 +106,13 @@ pub struct View {
     pub objects: Vec<ObjectView>,
     pub agents: Vec<AgentView>,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct GoalView {
     pub text: String,
     pub have: u8,
     pub need: u8,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct ApartmentView {
     pub name: String,
     pub bounds: [f64; 4],
@@ -120,13 +120,13 @@ pub struct ApartmentView {
     pub doors: Vec<[f64; 2]>,
     pub furniture: Vec<FurnitureView>,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct RoomView {
     pub id: u16,
     pub label: String,
     pub rect: [f64; 4],
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct FurnitureView {
     pub id: u16,
     pub class: String,
@@ -136,14 +136,14 @@ pub struct FurnitureView {
     pub openable: bool,
     pub open: bool,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct ObjectView {
     pub id: u16,
     pub class: String,
     pub label: String,
     pub place: Placement,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct AgentView {
     pub id: AgentId,
     pub pos: [f64; 2],
@@ -152,7 +152,7 @@ pub struct AgentView {
     pub hands: [Option<u16>; 2],
     pub last: Option<LastView>,
 }
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct LastView {
     pub text: String,
     pub ok: bool,

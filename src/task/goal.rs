@@ -5,7 +5,7 @@ use super::predicates::{pred_index, Counts, N_PRED};
 use crate::world::{ContainerClass, FurnId, GoalClass, Placement, Scene, State};
 use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Rel {
     On,
@@ -29,7 +29,7 @@ impl Rel {
 }
 
 /// One goal predicate: at least `count` objects of class `obj` `rel` furniture `container`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, ts_rs::TS)]
 pub struct GoalPred {
     pub rel: Rel,
     pub obj: GoalClass,
@@ -38,7 +38,7 @@ pub struct GoalPred {
 }
 
 /// An instance-level goal, e.g. {on_plate_kitchentable.3: 2, on_cutleryfork_kitchentable.3: 2}.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, ts_rs::TS)]
 pub struct Goal {
     pub preds: Vec<GoalPred>,
 }

@@ -3,9 +3,11 @@
 pub mod episode;
 pub mod goal;
 pub mod predicates;
+pub mod rules;
 pub mod tasks;
 
 pub use episode::{check_achievable, Episode, EpisodeError, EpisodeSpec};
 pub use goal::{describe, ClassGoal, Goal, GoalPred, Rel};
 pub use predicates::{counts, pred_index, pred_name, pred_pair, room_pred_index, Counts, N_PRED};
-pub use tasks::{enumerate, sample, TaskType};
+pub use rules::{MAX_STEPS, STUCK_REPEATS, WARMUP};
+pub use tasks::{enumerate, sample, TaskInfo, TaskType};

@@ -7,7 +7,7 @@ use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
 /// Task types, named as in the original code (paper names in `title`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "snake_case")]
 pub enum TaskType {
     SetupTable,
@@ -43,14 +43,22 @@ impl TaskType {
     /// Accepts the code names and the paper's names ("set_table", "stock fridge", …).
     pub fn parse(s: &str) -> Option<TaskType> {
         let k: String = s.trim().to_lowercase().chars().map(|c| if c == ' ' || c == '-' { '_' } else { c }).collect();
-        Some(match k.as_str() {
-            "setup_table" | "set_table" => TaskType::SetupTable,
-            "put_dishwasher" => TaskType::PutDishwasher,
-            "put_fridge" | "stock_fridge" => TaskType::PutFridge,
-            "prepare_food" | "prepare_meal" => TaskType::PrepareFood,
-            "watch_tv" | "get_snacks" => TaskType::WatchTv,
-            _ => return None,
-        })
+        TaskType::ALL.into_iter().find(|t| t.name() == k || t.aliases().contains(&k.as_str()))
+    }
+    /// The parse error, naming the value and the accepted names.
+    pub fn unknown(s: &str) -> String {
+        let names: Vec<String> = TaskType::ALL.iter().map(|t| format!("{} ({})", t.name(), t.title())).collect();
+        format!("unknown task '{s}': use {}", names.join(", "))
+    }
+    /// The paper's other names for it, as [`TaskType::parse`] accepts them.
+    pub fn aliases(self) -> &'static [&'static str] {
+        match self {
+            TaskType::SetupTable => &["set_table"],
+            TaskType::PutDishwasher => &[],
+            TaskType::PutFridge => &["stock_fridge"],
+            TaskType::PrepareFood => &["prepare_meal"],
+            TaskType::WatchTv => &["get_snacks"],
+        }
     }
     /// Candidate goal container classes, in the order of the sampling rules.
     pub fn containers(self) -> &'static [C] {
@@ -167,4 +175,18 @@ pub fn sample(t: TaskType, rng: &mut impl Rng, has: impl Fn(C) -> bool) -> Optio
         }
         TaskType::WatchTv => ClassGoal::new(vec![(G::Chips, c, 1), (G::Remotecontrol, c, 1), (G::Condimentbottle, c, 1)]),
     })
+}
+
+/// A task type as menus list it: its code name, the paper's title and other names.
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
+pub struct TaskInfo {
+    pub id: TaskType,
+    pub title: &'static str,
+    pub aliases: &'static [&'static str],
+}
+
+impl TaskType {
+    pub fn info(self) -> TaskInfo {
+        TaskInfo { id: self, title: self.title(), aliases: self.aliases() }
+    }
 }

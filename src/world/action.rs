@@ -4,7 +4,7 @@ use super::ids::{AgentId, FurnId, ObjId, RoomId};
 use serde::{Deserialize, Serialize};
 
 /// What a walk heads for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Target {
     Room(RoomId),
@@ -16,7 +16,7 @@ pub enum Target {
 }
 
 /// One agent's action for one step. Names follow the original scripts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, ts_rs::TS)]
 #[serde(tag = "type", rename_all = "lowercase")]
 pub enum Action {
     Noop,
@@ -65,7 +65,7 @@ impl Action {
 }
 
 /// What a successful action did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Effect {
     Nothing,
@@ -82,7 +82,7 @@ pub enum Effect {
 }
 
 /// Why an action failed. A failed action changes nothing.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, thiserror::Error)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, thiserror::Error, ts_rs::TS)]
 #[serde(tag = "reason", rename_all = "snake_case")]
 pub enum Failure {
     #[error("there is no room {room}")]

@@ -4,7 +4,7 @@
 use super::classes::{ContainerClass, RoomKind};
 use super::geom::{Rect, Vec2};
 use super::ids::{FurnId, RoomId};
-use super::nav::NavGraph;
+use super::nav::{NavGraph, Portal};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -163,7 +163,8 @@ impl Apartment {
             };
             stands.push(stand);
         }
-        let nav = NavGraph::new(&spec.rooms, &spec.doors);
+        let portals: Vec<Portal> = spec.doors.iter().map(|d| Portal { at: d.at, rooms: d.rooms }).collect();
+        let nav = NavGraph::new(n, &portals);
         let unreached = nav.unreachable_from(RoomId(0));
         if !unreached.is_empty() {
             return Err(E::Disconnected(unreached.into_iter().map(|r| r.0).collect()));

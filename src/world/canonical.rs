@@ -18,6 +18,20 @@ pub const COUNT: u32 = 7;
 pub const TRAIN: [u32; 5] = [0, 1, 2, 4, 5];
 pub const TEST: [u32; 2] = [3, 6];
 
+/// A canonical apartment as menus list it.
+#[derive(Clone, Debug, serde::Serialize, ts_rs::TS)]
+pub struct ApartmentInfo {
+    pub id: u32,
+    pub name: String,
+    /// "train" or "test".
+    pub split: &'static str,
+}
+
+/// Every canonical apartment, by id.
+pub fn list() -> Vec<ApartmentInfo> {
+    (0..COUNT).map(|id| ApartmentInfo { id, name: format!("Apartment {id}"), split: split(id) }).collect()
+}
+
 pub fn split(id: u32) -> &'static str {
     if TEST.contains(&id) {
         "test"

@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 macro_rules! id {
     ($(#[$m:meta])* $name:ident) => {
         $(#[$m])*
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-        #[serde(transparent)]
+        // A newtype serialises as its number (serde's newtype rule; no `transparent` needed).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, ts_rs::TS)]
         pub struct $name(pub u16);
         impl $name {
             pub fn index(self) -> usize { self.0 as usize }
@@ -26,7 +26,7 @@ id!(/// An object of the episode (goal classes and distractors).
     ObjId);
 
 /// The two agents. `Main` is the one with the goal; `Helper` assists.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "lowercase")]
 pub enum AgentId {
     Main = 0,
@@ -47,7 +47,7 @@ impl AgentId {
 }
 
 /// A hand. Grabs fill the right hand first, as in VirtualHome.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Hand {
     Right = 0,

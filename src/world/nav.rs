@@ -1,8 +1,9 @@
 //! Shortest walkable paths. Rooms are convex (axis-aligned rectangles), so inside a
 //! room an agent walks straight; between rooms it passes through door points. The
 //! door-to-door distances are precomputed (Floyd–Warshall over a handful of doors).
+//!
+//! Works on plain door points so that it does not depend on the apartment that owns it.
 
-use super::apartment::{Door, Room};
 use super::geom::Vec2;
 use super::ids::RoomId;
 
@@ -22,12 +23,20 @@ pub struct Waypoint {
     pub room: RoomId,
 }
 
+/// A door as navigation sees it: where it crosses the wall and the two rooms it joins.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Portal {
+    pub at: Vec2,
+    pub rooms: [RoomId; 2],
+}
+
 const NONE: usize = usize::MAX;
 
 impl NavGraph {
-    pub fn new(rooms: &[Room], doors: &[Door]) -> Self {
+    /// Rooms `0..num_rooms` joined by `doors`; every door room must be below `num_rooms`.
+    pub fn new(num_rooms: usize, doors: &[Portal]) -> Self {
         let n = doors.len();
-        let mut room_doors = vec![Vec::new(); rooms.len()];
+        let mut room_doors = vec![Vec::new(); num_rooms];
         for (i, d) in doors.iter().enumerate() {
             for r in d.rooms {
                 if let Some(v) = room_doors.get_mut(r.index()) {

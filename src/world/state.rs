@@ -8,7 +8,7 @@ use rand_pcg::Pcg32;
 use serde::{Deserialize, Serialize};
 
 /// Where an object is. Exactly one place by construction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Placement {
     /// ON a surface.
@@ -34,15 +34,17 @@ impl Placement {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 pub struct AgentState {
+    /// `[x, y]` in metres.
+    #[ts(as = "[f64; 2]")]
     pub pos: Vec2,
     pub room: RoomId,
     /// The furniture the agent stands at (VirtualHome's CLOSE), if any.
     pub near: Option<FurnId>,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 pub struct State {
     /// World steps taken so far.
     pub step: u32,
@@ -52,6 +54,8 @@ pub struct State {
     pub open: Vec<bool>,
     pub agents: [AgentState; 2],
     /// Resolves conflicting actions (spec §2.4); part of the state so a step is a pure function.
+    /// Its 64-bit words do not fit a JavaScript number: treat it as opaque there.
+    #[ts(type = "unknown")]
     pub rng: Pcg32,
 }
 

@@ -10,6 +10,10 @@
 //! - furniture: non-grabbable nodes directly INSIDE a room that can hold objects;
 //! - objects: GRABBABLE nodes ON a kept surface or INSIDE a kept container.
 //!
+//! An ON/INSIDE cycle among the nodes the importer uses (rooms, characters, objects, furniture
+//! candidates) is an error; cycles through ignored nodes (VH has some between overlapping
+//! curtains) only get a report line.
+//!
 //! Everything dropped on the way is counted in [`VhReport::skipped`].
 
 use super::apartment::{Apartment, ApartmentError, ApartmentSpec, Door, Furniture, Room, DOOR_TOL};
@@ -67,6 +71,9 @@ pub enum VhError {
     RoomBadBbox { id: i64, class: String, why: String },
     #[error("{n} room nodes; at most 64 rooms are supported")]
     TooManyRooms { n: usize },
+    /// `ids` are the VH node ids around the cycle, each once, starting from the first in node order.
+    #[error("ON/INSIDE edges form a containment cycle: {path}")]
+    ContainmentCycle { ids: Vec<i64>, path: String },
     #[error("rooms {unreached} are not connected to {start} by any door or shared wall")]
     Disconnected { start: String, unreached: String },
     #[error("imported apartment is invalid: {0}")]
@@ -164,6 +171,25 @@ impl Node {
     fn is_structure(&self) -> bool {
         STRUCTURE_CLASSES.contains(&self.class.as_str())
             || STRUCTURE_CATEGORIES.iter().any(|c| self.is_category(c))
+    }
+    fn is_dropped(&self) -> bool {
+        DROPPED_CLASSES.contains(&self.class.as_str())
+    }
+    fn is_furniture_like(&self) -> bool {
+        FURNITURE_CATEGORIES.iter().any(|c| self.is_category(c))
+            || self.has_prop("SURFACES")
+            || self.has_prop("CONTAINERS")
+    }
+    /// Whether the node can end up in the scene or locate something that does; the
+    /// furniture and object passes below ignore every other node with all its edges.
+    fn is_used(&self) -> bool {
+        if self.is_dropped() {
+            return false;
+        }
+        if self.is_room() || self.is_character() || self.has_prop("GRABBABLE") {
+            return true;
+        }
+        !self.is_door() && !self.is_structure() && self.is_furniture_like()
     }
     /// Floor-plan centre and size (x, z) of the bounding box, if it has a usable one.
     fn plan_box(&self) -> Result<(Vec2, f64, f64), String> {
@@ -290,6 +316,58 @@ fn snap_door(p: Vec2, a: &Rect, b: &Rect) -> Option<Vec2> {
     best.map(|(_, q)| q)
 }
 
+/// The first ON/INSIDE cycle among nodes with `keep`, as (node, relation to the next node is
+/// INSIDE) around it. Iterative DFS in node and edge order, so the answer is deterministic.
+fn find_cycle(adj: &[Vec<(usize, bool)>], keep: impl Fn(usize) -> bool) -> Option<Vec<(usize, bool)>> {
+    const NEW: u8 = 0;
+    const OPEN: u8 = 1;
+    const DONE: u8 = 2;
+    let mut color = vec![NEW; adj.len()];
+    for s in (0..adj.len()).filter(|&s| keep(s)) {
+        if color[s] != NEW {
+            continue;
+        }
+        color[s] = OPEN;
+        // (node, number of its edges tried); the last tried edge leads to the next frame.
+        let mut stack: Vec<(usize, usize)> = vec![(s, 0)];
+        while let Some(&(u, k)) = stack.last() {
+            let Some(&(v, _)) = adj[u].get(k) else {
+                color[u] = DONE;
+                stack.pop();
+                continue;
+            };
+            if let Some(top) = stack.last_mut() {
+                top.1 += 1;
+            }
+            if !keep(v) {
+                continue;
+            }
+            match color[v] {
+                NEW => {
+                    color[v] = OPEN;
+                    stack.push((v, 0));
+                }
+                OPEN => {
+                    let start = stack.iter().position(|&(w, _)| w == v).unwrap_or(0);
+                    return Some(stack[start..].iter().map(|&(w, k)| (w, adj[w][k - 1].1)).collect());
+                }
+                _ => {}
+            }
+        }
+    }
+    None
+}
+
+/// `node 7 (kitchentable) INSIDE node 9 (plate) ON node 7 (kitchentable)`.
+fn cycle_text(nodes: &[Node], cycle: &[(usize, bool)]) -> String {
+    let name = |i: usize| format!("node {} ({})", nodes[i].id, nodes[i].class);
+    let mut out = String::new();
+    for &(i, inside) in cycle {
+        out += &format!("{} {} ", name(i), if inside { "INSIDE" } else { "ON" });
+    }
+    out + &name(cycle[0].0)
+}
+
 fn find(parent: &mut [usize], mut i: usize) -> usize {
     while parent[i] != i {
         parent[i] = parent[parent[i]];
@@ -359,7 +437,26 @@ pub fn import_vh(json: &str) -> Result<VhImport, VhError> {
     }
 
     let mut skips = Skips::default();
-    let dropped = |n: &Node| DROPPED_CLASSES.contains(&n.class.as_str());
+    // A cycle has no consistent placement; the passes below would each drop some edge of it
+    // without saying so, so refuse it when it matters and report it when it does not.
+    let mut adj: Vec<Vec<(usize, bool)>> = vec![Vec::new(); nodes.len()];
+    for &(f, inside, t) in &on_inside {
+        adj[f].push((t, inside));
+    }
+    if let Some(mut c) = find_cycle(&adj, |i| nodes[i].is_used()) {
+        // Start from the first node in node order so the message does not depend on DFS order.
+        let first = (0..c.len()).min_by_key(|&k| c[k].0).unwrap_or(0);
+        c.rotate_left(first);
+        let ids = c.iter().map(|&(i, _)| nodes[i].id).collect();
+        return Err(VhError::ContainmentCycle { ids, path: cycle_text(&nodes, &c) });
+    }
+    if let Some(c) = find_cycle(&adj, |_| true) {
+        skips.note(format!(
+            "ON/INSIDE cycles through ignored nodes left as they are (e.g. {})",
+            cycle_text(&nodes, &c)
+        ));
+    }
+    let dropped = |n: &Node| n.is_dropped();
     skips.add(
         nodes.iter().filter(|n| dropped(n)).count(),
         "garbagecan/clothespile nodes dropped (as the O-WAH episode loader does)",
@@ -532,10 +629,7 @@ pub fn import_vh(json: &str) -> Result<VhImport, VhError> {
             structure += 1;
             continue;
         }
-        let furn_like = FURNITURE_CATEGORIES.iter().any(|c| n.is_category(c))
-            || n.has_prop("SURFACES")
-            || n.has_prop("CONTAINERS");
-        if !furn_like {
+        if !n.is_furniture_like() {
             let cat = if n.category.is_empty() { "no category" } else { n.category.as_str() };
             *other_nodes.entry(cat.to_string()).or_default() += 1;
             continue;

@@ -37,6 +37,6 @@ pub fn run_trajectory() -> (String, String) {
     let set = testset::load().expect("test set");
     let (_, ep) = set.iter().find(|(t, _)| t.id == g.episode).expect("episode");
     let kind = HelperKind::parse(&g.helper).expect("helper");
-    let t = run_episode(ep, kind, g.seed, &RunConfig { record: true, ..RunConfig::default() });
+    let t = run_episode(ep, kind, g.seed, &RunConfig { record: true, ..RunConfig::default() }).expect("runs");
     (trajectory_hash(&t), g.hash)
 }

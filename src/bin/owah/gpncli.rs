@@ -1,6 +1,7 @@
 //! `owah gen-data`, `owah train-gpn`, `owah gpn-eval`.
 
-use nopa::gpn::data::{load_dir, record_episode, shard_name, SHARD};
+use nopa::eval::gpn_data::record_episode;
+use nopa::gpn::data::{load_dir, shard_name, SHARD};
 use nopa::gpn::{train, Dims};
 use rayon::prelude::*;
 use std::path::Path;
@@ -39,7 +40,7 @@ pub fn gen_data(episodes: u64, out: &Path) -> ExitCode {
             let mut ok = 0;
             let end = ((k + 1) * SHARD).min(episodes);
             for id in k * SHARD..end {
-                if let Some(r) = record_episode(id) {
+                if let Some(r) = record_episode(id)? {
                     ok += r.success as u64;
                     text += &serde_json::to_string(&r).map_err(|e| e.to_string())?;
                     text.push('\n');
@@ -163,13 +164,16 @@ pub fn gpn_eval(models: &str, k: usize, out: &Path) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    let table = nopa::gpn::eval::f1_over_time(&set, &named, k, 0);
-    let svg = nopa::gpn::eval::svg(&table);
+    let table = match nopa::eval::gpn_eval::f1_over_time(&set, &named, k, 0) {
+        Ok(t) => t,
+        Err(e) => return fail(e),
+    };
+    let svg = nopa::eval::gpn_eval::svg(&table);
     let _ = std::fs::create_dir_all(out);
     let json = serde_json::to_string_pretty(&table).unwrap_or_default();
     if let Err(e) = std::fs::write(out.join("gpn_f1.svg"), svg).and_then(|_| std::fs::write(out.join("gpn_f1.json"), &json)) {
         return fail(format!("cannot write to {}: {e}", out.display()));
     }
-    println!("{}", nopa::gpn::eval::markdown(&table));
+    println!("{}", nopa::eval::gpn_eval::markdown(&table));
     ExitCode::SUCCESS
 }

@@ -14,6 +14,7 @@ mod gpncli;
 #[cfg(not(target_arch = "wasm32"))]
 mod cli {
     use clap::{Parser, Subcommand};
+    use nopa::agents::HelperKind;
     use nopa::task::{enumerate, Episode, TaskType};
     use nopa::world::{canonical, gen};
     use std::process::ExitCode;
@@ -42,19 +43,30 @@ mod cli {
         EpisodeSample {
             #[arg(long)]
             apartment: u32,
-            #[arg(long)]
-            task: String,
+            /// setup_table, put_dishwasher, put_fridge, prepare_food, watch_tv, or the
+            /// paper's names ("set table", "stock fridge", "prepare meal", "get snacks").
+            #[arg(long, value_parser = parse_task)]
+            task: TaskType,
             #[arg(long, default_value_t = 0)]
             seed: u64,
         },
-        /// Play one test-set episode with the main planner agent and a helper.
+        /// Play one episode with the main planner agent and a helper: a test-set episode
+        /// (--episode), or the page's episode of --apartment, --task and --seed (the
+        /// same seed samples the episode and seeds the rollout, as on the page).
         Run {
             /// Test-set episode id (0–99).
-            #[arg(long)]
-            episode: u32,
-            /// none, hp_gt, hp_rg or nopa.
-            #[arg(long, default_value = "none")]
-            helper: String,
+            #[arg(long, conflicts_with_all = ["apartment", "task"], required_unless_present = "apartment")]
+            episode: Option<u32>,
+            /// A canonical apartment (0–6), with --task.
+            #[arg(long, requires = "task")]
+            apartment: Option<u32>,
+            /// setup_table, put_dishwasher, put_fridge, prepare_food, watch_tv, or the
+            /// paper's names ("set table", "stock fridge", "prepare meal", "get snacks").
+            #[arg(long, requires = "apartment", value_parser = parse_task)]
+            task: Option<TaskType>,
+            #[arg(long, value_enum, default_value_t = HelperKind::None)]
+            helper: HelperKind,
+            /// Seeds the rollout (conflicts, the main planner, the helper).
             #[arg(long, default_value_t = 0)]
             seed: u64,
             /// Print the whole trajectory and metrics as JSON.
@@ -63,13 +75,15 @@ mod cli {
             /// The helper's walking speed, metres per step.
             #[arg(long, default_value_t = 1.0)]
             helper_speed: f64,
+            /// JSON overrides of the helper's settings, e.g. '{"k":10}'.
+            #[arg(long, default_value = "{}")]
+            options: String,
         },
         /// Evaluate helpers on the test set: speedup ± SE, success rate, mean length.
         Eval {
-            /// Comma-separated method keys (none, hp_gt, hp_rg, nopa, hp_gpn, ours_rg,
-            /// ours_noinvplan, ours_noreturn, nopa_gpns, hp_gpn_gpns, af_gpn, empowerment) or "all".
-            #[arg(long, default_value = "none,hp_gt,hp_rg")]
-            helpers: String,
+            /// Comma-separated helper keys, or "all".
+            #[arg(long, value_enum, value_delimiter = ',', default_value = "none,hp_gt,hp_rg")]
+            helpers: Vec<Pick>,
             #[arg(long, default_value_t = 100)]
             episodes: usize,
             #[arg(long, default_value_t = 3)]
@@ -155,6 +169,39 @@ mod cli {
         },
     }
 
+    /// One helper of the registry, or all of them.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    enum Pick {
+        All,
+        One(HelperKind),
+    }
+
+    const PICKS: [Pick; 13] = {
+        let mut out = [Pick::All; 13];
+        let mut i = 0;
+        while i < 12 {
+            out[i + 1] = Pick::One(HelperKind::ALL[i]);
+            i += 1;
+        }
+        out
+    };
+
+    impl clap::ValueEnum for Pick {
+        fn value_variants<'a>() -> &'a [Self] {
+            &PICKS
+        }
+        fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+            match self {
+                Pick::All => Some(clap::builder::PossibleValue::new("all").help("every helper")),
+                Pick::One(k) => k.to_possible_value(),
+            }
+        }
+    }
+
+    fn parse_task(s: &str) -> Result<TaskType, String> {
+        TaskType::parse(s).ok_or_else(|| TaskType::unknown(s))
+    }
+
     fn fail(msg: impl std::fmt::Display) -> ExitCode {
         eprintln!("owah: {msg}");
         ExitCode::from(2)
@@ -209,10 +256,7 @@ mod cli {
                 }
                 ExitCode::SUCCESS
             }
-            Cmd::EpisodeSample { apartment, task, seed } => {
-                let Some(t) = TaskType::parse(&task) else {
-                    return fail(format!("unknown task '{task}': use setup_table, put_dishwasher, put_fridge, prepare_food or watch_tv"));
-                };
+            Cmd::EpisodeSample { apartment, task: t, seed } => {
                 let apt = match canonical::canonical(apartment) {
                     Ok(a) => a,
                     Err(e) => return fail(e),
@@ -230,20 +274,14 @@ mod cli {
                     Ok(o) => o,
                     Err(e) => return fail(e),
                 };
-                let mut kinds = Vec::new();
-                let helpers = if helpers.trim() == "all" {
-                    nopa::agents::HelperKind::ALL.iter().map(|k| k.key()).collect::<Vec<_>>().join(",")
+                let kinds: Vec<HelperKind> = if helpers.contains(&Pick::All) {
+                    HelperKind::ALL.to_vec()
                 } else {
-                    helpers
+                    helpers.iter().filter_map(|p| if let Pick::One(k) = p { Some(*k) } else { None }).collect()
                 };
-                for h in helpers.split(',').filter(|h| !h.trim().is_empty()) {
-                    match nopa::agents::HelperKind::parse(h) {
-                        Some(k) => kinds.push(k),
-                        None => {
-                            let keys: Vec<&str> = nopa::agents::HelperKind::ALL.iter().map(|k| k.key()).collect();
-                            return fail(format!("unknown helper '{h}': use {} or all", keys.join(", ")));
-                        }
-                    }
+                let ignored: Vec<&str> = kinds.iter().filter(|k| options.check_for(**k).is_err()).map(|k| k.key()).collect();
+                if !options.set_keys().is_empty() && !ignored.is_empty() {
+                    eprintln!("owah: note: --options apply only where a helper takes them; not to {}", ignored.join(", "));
                 }
                 if !(helper_speed.is_finite() && helper_speed > 0.0) {
                     return fail("--helper-speed must be a positive number of metres per step");
@@ -260,7 +298,10 @@ mod cli {
                         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
                 );
                 let cfg = nopa::eval::RunConfig { helper_speed, record: false, options };
-                let res = nopa::eval::evaluate::evaluate(set, &kinds, runs, &cfg, &|| bar.inc(1));
+                let res = match nopa::eval::evaluate::evaluate(set, &kinds, runs, &cfg, &|| bar.inc(1)) {
+                    Ok(r) => r,
+                    Err(e) => return fail(e),
+                };
                 bar.finish_and_clear();
                 let md = nopa::eval::evaluate::markdown(&res);
                 if let Err(e) = std::fs::create_dir_all(&out)
@@ -283,27 +324,44 @@ mod cli {
                 println!("{}", serde_json::to_string_pretty(&nopa::eval::testset::build()).unwrap_or_default());
                 ExitCode::SUCCESS
             }
-            Cmd::Run { episode, helper, seed, json, helper_speed } => {
-                let Some(h) = nopa::agents::HelperKind::parse(&helper) else {
-                    return fail(format!("unknown helper '{helper}': use none, hp_gt, hp_rg or nopa"));
-                };
-                let set = match nopa::eval::testset::load() {
-                    Ok(s) => s,
+            Cmd::Run { episode, apartment, task, helper: h, seed, json, helper_speed, options } => {
+                let options = match nopa::agents::HelperOptions::from_json(&options) {
+                    Ok(o) => o,
                     Err(e) => return fail(e),
                 };
-                let Some((entry, ep)) = set.iter().find(|(t, _)| t.id == episode) else {
-                    return fail(format!("no test episode {episode}: ids are 0–{}", set.len().saturating_sub(1)));
+                let (entry, ep) = match (episode, apartment, task) {
+                    (Some(id), _, _) => {
+                        let set = match nopa::eval::testset::load() {
+                            Ok(s) => s,
+                            Err(e) => return fail(e),
+                        };
+                        let Some((entry, ep)) = set.into_iter().find(|(t, _)| t.id == id) else {
+                            return fail(format!("no test episode {id}: ids are 0–99"));
+                        };
+                        (serde_json::to_value(&entry).unwrap_or_default(), ep)
+                    }
+                    (None, Some(a), Some(t)) => {
+                        let ep = match canonical::canonical(a).and_then(|apt| Episode::sample(&apt, Some(a), t, seed).map_err(|e| e.to_string())) {
+                            Ok(ep) => ep,
+                            Err(e) => return fail(e),
+                        };
+                        (serde_json::json!({"apartment": a, "task": t.name(), "seed": seed}), ep)
+                    }
+                    _ => return fail("give --episode, or --apartment and --task"),
                 };
                 let t0 = std::time::Instant::now();
-                let cfg = nopa::eval::RunConfig { helper_speed, record: json, ..Default::default() };
-                let traj = nopa::eval::run_episode(ep, h, seed, &cfg);
+                let cfg = nopa::eval::RunConfig { helper_speed, record: json, options };
+                let traj = match nopa::eval::run_episode(&ep, h, seed, &cfg) {
+                    Ok(t) => t,
+                    Err(e) => return fail(e),
+                };
                 let secs = t0.elapsed().as_secs_f64();
                 if json {
-                    println!("{}", serde_json::json!({"episode": entry, "trajectory": traj, "seconds": secs}));
+                    let hash = nopa::eval::runner::trajectory_hash(&traj);
+                    println!("{}", serde_json::json!({"episode": entry, "trajectory": traj, "trajectory_hash": hash, "seconds": secs}));
                 } else {
                     println!(
-                        "episode {} ({} in apartment {}): helper {} seed {}: {} in {} steps ({} main planner calls, {:.2} s)",
-                        entry.id, entry.task.name(), entry.apartment, h.key(), seed,
+                        "episode {entry}: helper {h} seed {seed}: {} in {} steps ({} main planner calls, {:.2} s)",
                         if traj.success { "success" } else { "FAILED" }, traj.length, traj.main_planner_calls, secs
                     );
                 }
@@ -311,7 +369,10 @@ mod cli {
             }
             Cmd::Bench { json } => {
                 let mut figs = nopa::bench::world();
-                figs.extend(nopa::bench::planner());
+                match nopa::bench::planner() {
+                    Ok(f) => figs.extend(f),
+                    Err(e) => return fail(e),
+                }
                 if json {
                     let m: serde_json::Map<String, serde_json::Value> = figs
                         .iter()

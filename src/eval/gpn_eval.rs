@@ -1,11 +1,11 @@
 //! `owah gpn-eval`: precision, recall and F1 of K proposals against the true goal,
 //! in 20 normalized time bins over the test episodes played by the main agent alone.
 
-use super::metrics::{mean_prf, Prf};
-use super::propose::{propose, ProposalModel};
+use super::testset::TestEntry;
+use super::{run_episode, RunConfig};
 use crate::agents::HelperKind;
-use crate::eval::testset::TestEntry;
-use crate::eval::{run_episode, RunConfig};
+use crate::gpn::metrics::{mean_prf, Prf};
+use crate::gpn::propose::{propose, ProposalModel};
 use crate::task::{Episode, Goal};
 use crate::world::{step, Action, Effect, GoalClass};
 use rand::SeedableRng;
@@ -28,8 +28,8 @@ fn goal_counts(ep: &Episode, g: &Goal) -> crate::task::Counts {
 }
 
 /// Per-bin mean P/R/F1 of one model on one episode.
-fn episode_bins(ep: &Episode, model: &dyn ProposalModel, k: usize, seed: u64) -> Vec<Option<Prf>> {
-    let traj = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() });
+fn episode_bins(ep: &Episode, model: &dyn ProposalModel, k: usize, seed: u64) -> Result<Vec<Option<Prf>>, String> {
+    let traj = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() }).map_err(|e| e.to_string())?;
     let gt = goal_counts(ep, &ep.goal);
     let len = traj.steps.len().max(1);
     let mut rng = rand_pcg::Pcg32::seed_from_u64(seed);
@@ -55,16 +55,22 @@ fn episode_bins(ep: &Episode, model: &dyn ProposalModel, k: usize, seed: u64) ->
         }
         s = step(&ep.scene, &s, rec.actions).0;
     }
-    sums.into_iter()
+    Ok(sums
+        .into_iter()
         .map(|(p, n)| (n > 0).then(|| Prf { precision: p.precision / n as f64, recall: p.recall / n as f64, f1: p.f1 / n as f64 }))
-        .collect()
+        .collect())
 }
 
-pub fn f1_over_time(set: &[(TestEntry, Episode)], models: &[(String, Box<dyn ProposalModel + Sync>)], k: usize, seed: u64) -> Table {
+pub fn f1_over_time(
+    set: &[(TestEntry, Episode)],
+    models: &[(String, Box<dyn ProposalModel + Sync>)],
+    k: usize,
+    seed: u64,
+) -> Result<Table, String> {
     let mut out = BTreeMap::new();
     for (name, m) in models {
         let per_ep: Vec<Vec<Option<Prf>>> =
-            set.par_iter().map(|(t, ep)| episode_bins(ep, m.as_ref(), k, seed ^ t.id as u64)).collect();
+            set.par_iter().map(|(t, ep)| episode_bins(ep, m.as_ref(), k, seed ^ t.id as u64)).collect::<Result<_, _>>()?;
         let bins = (0..BINS)
             .map(|b| {
                 let v: Vec<Prf> = per_ep.iter().filter_map(|e| e[b]).collect();
@@ -78,7 +84,7 @@ pub fn f1_over_time(set: &[(TestEntry, Episode)], models: &[(String, Box<dyn Pro
             .collect();
         out.insert(name.clone(), bins);
     }
-    Table { episodes: set.len(), k, models: out }
+    Ok(Table { episodes: set.len(), k, models: out })
 }
 
 pub fn markdown(t: &Table) -> String {

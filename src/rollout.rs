@@ -1,0 +1,361 @@
+//! The one episode loop. Every surface that plays an episode drives a [`Rollout`]: the
+//! evaluation (`owah run`, `owah eval`), GPN data generation, the benchmarks, the page's
+//! session and the npm package. It owns the episode rules of [`crate::task::rules`]
+//! (warm-up, step limit, stuck rule) and derives every random generator from one seed
+//! ([`seeds`]), so the same (episode, helper, seed) is the same trajectory everywhere.
+//!
+//! A rollout is plain data that can be cloned: a clone is an exact snapshot (world,
+//! both policies' RNGs and plans, GoalInf's particles), which is how the page steps back.
+
+use crate::agents::{make_helper_with, BuildError, Belief, HelperKind, HelperOptions, Observation, OracleGoal, PlannerAgent, Policy};
+use crate::task::{Episode, MAX_STEPS, STUCK_REPEATS, WARMUP};
+use crate::world::{check, step_mut, Action, AgentId, Effect, Failure, Outcome, Scene, State};
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// How each random generator of a rollout is derived from its seed.
+pub mod seeds {
+    fn sub(seed: u64, k: u64) -> u64 {
+        crate::world::state::mix64(seed.wrapping_add(k.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
+    }
+    /// The world's coin for two actions on the same thing (spec §2.4).
+    pub fn conflict(seed: u64) -> u64 {
+        sub(seed, 0)
+    }
+    /// The main agent's planner.
+    pub fn main(seed: u64) -> u64 {
+        sub(seed, 1)
+    }
+    /// The helper's own generator.
+    pub fn helper(seed: u64) -> u64 {
+        sub(seed, 2)
+    }
+}
+
+/// One played step: the joint action and what came of it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+pub struct StepRecord {
+    /// The step number after this step.
+    pub step: u32,
+    pub actions: [Action; 2],
+    pub outcomes: [Outcome; 2],
+    /// State hash after the step.
+    pub hash: String,
+}
+
+/// How an episode ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(rename_all = "snake_case")]
+pub enum End {
+    /// The main agent's goal holds.
+    Success,
+    /// The step limit was reached.
+    StepLimit,
+    /// The main agent repeated the same grab/put [`STUCK_REPEATS`] times.
+    Stuck,
+}
+
+/// Why [`Rollout::step`] did not play a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Halt {
+    #[error("the episode has ended ({0:?})")]
+    Ended(End),
+    #[error("the main agent has no action: choose one first")]
+    AwaitingInput,
+}
+
+/// Why a rollout could not be set up.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RolloutError {
+    #[error(transparent)]
+    Helper(#[from] BuildError),
+    #[error("helper speed {0}: {1}")]
+    Speed(f64, String),
+    #[error("max_steps must be 1–{MAX_STEPS}, not {0}")]
+    MaxSteps(u32),
+}
+
+/// Who plays the main agent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(rename_all = "snake_case")]
+pub enum MainKind {
+    /// The built-in planner, knowing the goal (evaluation, watch mode).
+    Planner,
+    /// Actions chosen from outside, one at a time: a visitor, a script, a recording.
+    External,
+}
+
+/// A visitor's (or a script's) choices as the main agent's policy: the chosen action is
+/// played at the next step; a walk goes on by itself until it arrives or fails.
+#[derive(Clone, Debug, Default)]
+pub struct Visitor {
+    pending: Option<Action>,
+}
+
+#[derive(Clone)]
+enum Main {
+    Planner(PlannerAgent),
+    Visitor(Visitor),
+}
+
+/// Setup of a rollout.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(default, deny_unknown_fields)]
+pub struct RolloutConfig {
+    pub helper: HelperKind,
+    /// Seeds every generator (see [`seeds`]).
+    pub seed: u64,
+    /// Overrides of the helper's settings; options the helper does not take are an error.
+    pub options: HelperOptions,
+    /// The helper's walking speed in metres per step (the main agent keeps the episode's).
+    /// The original's helper walked about 3 m per step (`:3:`, spec §2.3).
+    pub helper_speed: Option<f64>,
+    /// Step limit (default [`MAX_STEPS`]; a shorter one for experiments and tests).
+    pub max_steps: u32,
+}
+
+impl Default for RolloutConfig {
+    fn default() -> Self {
+        RolloutConfig { helper: HelperKind::None, seed: 0, options: HelperOptions::default(), helper_speed: None, max_steps: MAX_STEPS }
+    }
+}
+
+/// Counters kept while playing (the evaluation's metrics).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+pub struct Tally {
+    /// Helper actions other than waiting.
+    pub helper_actions: u32,
+    /// Helper grabs of an object that was already where some goal predicate wants it.
+    pub undone: u32,
+    /// Main-agent planner calls (all planners that played the main agent).
+    pub main_planner_calls: u32,
+}
+
+/// One episode being played.
+#[derive(Clone)]
+pub struct Rollout {
+    ep: Arc<Episode>,
+    cfg: RolloutConfig,
+    state: State,
+    main: Main,
+    helper: Box<dyn Policy>,
+    last: [Option<(Action, Outcome)>; 2],
+    repeats: u32,
+    end: Option<End>,
+    tally: Tally,
+    /// Planner calls of main-agent planners replaced by a switch of [`Rollout::set_main`].
+    retired_calls: u32,
+    clock: Option<Clock>,
+    helper_us: Option<f64>,
+}
+
+/// A monotonic clock in microseconds (`Instant` natively, `performance.now()` in a
+/// browser), for timing the helper's decisions; never part of the trajectory.
+pub type Clock = fn() -> f64;
+
+impl Rollout {
+    /// Resets to the episode's start. Only HP_GT is handed the goal.
+    pub fn new(episode: &Episode, main: MainKind, cfg: RolloutConfig) -> Result<Rollout, RolloutError> {
+        Rollout::with_oracle(episode, main, cfg, OracleGoal(episode.goal.clone()))
+    }
+
+    /// As [`Rollout::new`], but the helper is built with `oracle` as the goal it may be
+    /// handed (the no-peeking test gives every helper a decoy: only HP_GT may change).
+    pub fn with_oracle(episode: &Episode, main: MainKind, cfg: RolloutConfig, oracle: OracleGoal) -> Result<Rollout, RolloutError> {
+        if !(1..=MAX_STEPS).contains(&cfg.max_steps) {
+            return Err(RolloutError::MaxSteps(cfg.max_steps));
+        }
+        let mut ep = episode.clone();
+        if let Some(v) = cfg.helper_speed {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(RolloutError::Speed(v, "must be a positive number of metres per step".into()));
+            }
+            if ep.scene.agents[1].speed != v {
+                ep = ep.with_speed(AgentId::Helper, v).map_err(|e| RolloutError::Speed(v, e.to_string()))?;
+            }
+        }
+        let mut state = ep.init.clone();
+        state.rng = rand_pcg::Pcg32::seed_from_u64(seeds::conflict(cfg.seed));
+        let helper = make_helper_with(cfg.helper, &cfg.options, &ep.scene, &ep.init, &oracle, seeds::helper(cfg.seed))?;
+        let mut r = Rollout {
+            main: Main::Visitor(Visitor::default()),
+            ep: Arc::new(ep),
+            cfg,
+            state,
+            helper,
+            last: [None, None],
+            repeats: 0,
+            end: None,
+            tally: Tally::default(),
+            retired_calls: 0,
+            clock: None,
+            helper_us: None,
+        };
+        r.set_main(main);
+        r.end = r.ep.goal.is_satisfied(&r.ep.scene, &r.state).then_some(End::Success);
+        Ok(r)
+    }
+
+    /// Times every helper decision with `clock` (see [`Rollout::helper_us`]).
+    pub fn with_clock(mut self, clock: Clock) -> Self {
+        self.clock = Some(clock);
+        self
+    }
+    /// How long the helper took to decide at the last step, in µs (with a clock).
+    pub fn helper_us(&self) -> Option<f64> {
+        self.helper_us
+    }
+
+    /// Switches who plays the main agent (the page's Watch/Play). A new planner always
+    /// starts from [`seeds::main`], so watching from step 0 is `owah run`'s episode.
+    pub fn set_main(&mut self, kind: MainKind) {
+        if self.main_kind() == kind {
+            return;
+        }
+        if let Main::Planner(p) = &self.main {
+            self.retired_calls += p.calls;
+        }
+        self.main = match kind {
+            MainKind::Planner => Main::Planner(PlannerAgent::main(self.ep.goal.clone(), seeds::main(self.cfg.seed))),
+            MainKind::External => Main::Visitor(Visitor::default()),
+        };
+    }
+
+    pub fn main_kind(&self) -> MainKind {
+        match self.main {
+            Main::Planner(_) => MainKind::Planner,
+            Main::Visitor(_) => MainKind::External,
+        }
+    }
+
+    /// Queues the main agent's next action (external main only); refused with the
+    /// reason if it cannot be done now.
+    pub fn choose(&mut self, a: Action) -> Result<(), ChooseError> {
+        let Main::Visitor(v) = &mut self.main else { return Err(ChooseError::PlannerPlays) };
+        check(&self.ep.scene, &self.state, AgentId::Main, &a).map_err(ChooseError::Illegal)?;
+        v.pending = Some(a);
+        Ok(())
+    }
+
+    /// Drops the queued action (stops a walk in progress).
+    pub fn cancel(&mut self) {
+        if let Main::Visitor(v) = &mut self.main {
+            v.pending = None;
+        }
+    }
+
+    /// The queued main-agent action, if any (external main).
+    pub fn pending(&self) -> Option<Action> {
+        match &self.main {
+            Main::Visitor(v) => v.pending,
+            Main::Planner(_) => None,
+        }
+    }
+
+    /// Plays one joint step: the main agent's action, the helper's (waiting during the
+    /// warm-up), the world's transition, then the episode rules.
+    pub fn step(&mut self) -> Result<StepRecord, Halt> {
+        if let Some(e) = self.end {
+            return Err(Halt::Ended(e));
+        }
+        let (scene, state) = (&self.ep.scene, &self.state);
+        let obs = |me: AgentId| Observation { scene, state, me, own_last: self.last[me.index()], other_last: self.last[me.other().index()] };
+        let a_main = match &mut self.main {
+            Main::Planner(p) => p.act(&obs(AgentId::Main)),
+            Main::Visitor(v) => v.pending.ok_or(Halt::AwaitingInput)?,
+        };
+        let t0 = self.clock.map(|c| c());
+        let a_help = if state.step < WARMUP { Action::Noop } else { self.helper.act(&obs(AgentId::Helper)) };
+        self.helper_us = self.clock.zip(t0).map(|(c, t)| c() - t);
+        if a_help != Action::Noop {
+            self.tally.helper_actions += 1;
+        }
+        if let Action::Grab { obj } = a_help {
+            self.tally.undone += self.ep.goal.wants_where_it_is(scene, state, obj) as u32;
+        }
+        let actions = [a_main, a_help];
+        let outcomes = step_mut(&self.ep.scene, &mut self.state, actions);
+        if let Main::Visitor(v) = &mut self.main {
+            if !(a_main.is_walk() && outcomes[0] == Ok(Effect::Walking)) {
+                v.pending = None;
+            }
+        }
+        let same = matches!(a_main, Action::Grab { .. } | Action::Putback { .. } | Action::Putin { .. })
+            && self.last[0].map(|l| l.0) == Some(a_main);
+        self.repeats = if same { self.repeats + 1 } else { 0 };
+        self.last = [Some((a_main, outcomes[0])), Some((a_help, outcomes[1]))];
+        self.end = if self.ep.goal.is_satisfied(&self.ep.scene, &self.state) {
+            Some(End::Success)
+        } else if self.repeats + 1 >= STUCK_REPEATS {
+            Some(End::Stuck)
+        } else if self.state.step >= self.cfg.max_steps {
+            Some(End::StepLimit)
+        } else {
+            None
+        };
+        Ok(StepRecord { step: self.state.step, actions, outcomes, hash: self.state.hash_hex() })
+    }
+
+    /// Steps until the episode ends (planner main) and returns every record.
+    pub fn run(&mut self) -> Vec<StepRecord> {
+        std::iter::from_fn(|| self.step().ok()).collect()
+    }
+
+    pub fn episode(&self) -> &Episode {
+        &self.ep
+    }
+    pub fn scene(&self) -> &Scene {
+        &self.ep.scene
+    }
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+    pub fn config(&self) -> &RolloutConfig {
+        &self.cfg
+    }
+    pub fn helper_kind(&self) -> HelperKind {
+        self.cfg.helper
+    }
+    /// Both agents' last actions and outcomes.
+    pub fn last(&self) -> [Option<(Action, Outcome)>; 2] {
+        self.last
+    }
+    pub fn end(&self) -> Option<End> {
+        self.end
+    }
+    pub fn finished(&self) -> bool {
+        self.end.is_some()
+    }
+    pub fn success(&self) -> bool {
+        self.end == Some(End::Success)
+    }
+    /// Steps counted for the speedup: the step of success, else the step limit.
+    pub fn length(&self) -> u32 {
+        if self.success() {
+            self.state.step
+        } else {
+            self.cfg.max_steps
+        }
+    }
+    pub fn tally(&self) -> Tally {
+        let now = match &self.main {
+            Main::Planner(p) => p.calls,
+            Main::Visitor(_) => 0,
+        };
+        Tally { main_planner_calls: self.retired_calls + now, ..self.tally.clone() }
+    }
+    /// The helper's belief after its last decision (NOPA-family helpers), else `None`.
+    pub fn belief(&self) -> Option<Belief> {
+        self.helper.belief(&self.ep.scene)
+    }
+}
+
+/// Why a main-agent action was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ChooseError {
+    #[error("the built-in planner plays the main agent (watch mode)")]
+    PlannerPlays,
+    #[error(transparent)]
+    Illegal(Failure),
+}

@@ -1,0 +1,70 @@
+/**
+ * An episode out of the page and back in: a file download, a copied link, and the
+ * episode settings of an imported recording (read as data: the worker checks that the
+ * recording replays).
+ *
+ * @module
+ */
+import type { View } from "./nopa";
+import { MAX_SEED, type Catalog, type Params } from "./url-state";
+
+/** Offers `json` as a download named `name`. */
+export function saveFile(json: string, name: string): void {
+  const blob = new Blob([json], { type: "application/json" });
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+}
+
+/**
+ * Copies `href` to the clipboard and says so in `note`; without clipboard access, shows
+ * it selected in `field` for the visitor to copy.
+ */
+export async function copyLink(href: string, field: HTMLInputElement, note: HTMLElement): Promise<void> {
+  field.value = href;
+  try {
+    if (!navigator.clipboard) throw new Error("no clipboard");
+    await navigator.clipboard.writeText(href);
+    field.hidden = true;
+    note.textContent = "Link copied.";
+  } catch {
+    field.hidden = false;
+    field.focus();
+    field.select();
+    let copied = false;
+    try {
+      copied = document.execCommand("copy");
+    } catch {
+      copied = false;
+    }
+    note.textContent = copied ? "Link copied." : "Press Ctrl+C (⌘C) to copy the selected link.";
+  }
+}
+
+/** The helper options a recording ran with (`{}` if it names none). */
+export function recordingOptions(json: string): Record<string, unknown> {
+  try {
+    const o = (JSON.parse(json) as { options?: unknown }).options;
+    return o && typeof o === "object" ? (o as Record<string, unknown>) : {};
+  } catch {
+    return {};
+  }
+}
+
+/** The selector values of a recording (replayed to the view `v`), if it names a canonical apartment. */
+export function recordingParams(json: string, v: View, c: Catalog): Params | null {
+  try {
+    const r = JSON.parse(json) as { apartment?: unknown; seed?: unknown };
+    const a = r.apartment;
+    const seed = r.seed;
+    if (typeof a !== "number" || typeof seed !== "number" || !Number.isSafeInteger(seed) || seed < 0 || seed > MAX_SEED) return null;
+    if (!c.tasks.some((t) => t.id === v.task) || !(c.helpers as readonly string[]).includes(v.helper)) return null;
+    return { apartment: a, task: v.task, seed, helper: v.helper };
+  } catch {
+    return null;
+  }
+}
