@@ -10,16 +10,19 @@ import { Compare } from "./compare";
 import { ActionMenu, menuHeading } from "./controls";
 import { byId } from "./dom";
 import { GameDriver, type DriverHooks } from "./driver";
+import { EpisodeForm, helperTitle } from "./episode-form";
 import { F1Chart } from "./f1chart";
 import { chooseLayout, planSize } from "./layout";
-import type { Choice, Entity, HelperId, HelperInfo, TaskId, View } from "./nopa";
+import { ModeControls } from "./mode-controls";
+import type { Choice, Entity, HelperId, View } from "./nopa";
 import { SidePanel, stepMessage } from "./panel";
-import type { Meta } from "./protocol";
-import { Plan, entityKey, entityOf } from "./render";
-import { copyLink, recordingOptions, recordingParams, saveFile } from "./share";
+import { SuccessDialog } from "./success";
+import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "./plan-input";
+import { Plan, entityKey } from "./render";
+import { copyLink, recordingOptions, recordingParams, wireFiles } from "./share";
 import { TeachPanel } from "./teach";
 import { message, steps } from "./text";
-import { DEFAULTS, helperOf, readUrlState, seedOfField, writeUrlState, type Catalog, type Mode, type Params } from "./url-state";
+import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params } from "./url-state";
 import { NopaWorker, WorkerGame } from "./worker-client";
 
 declare global {
@@ -83,6 +86,9 @@ const svg = document.getElementById("plan") as unknown as SVGSVGElement;
 const plan = new Plan(svg);
 const menu = new ActionMenu(byId<HTMLElement>("menu"), (c) => choose(c));
 const panel = new SidePanel(ui);
+const form = new EpisodeForm(ui);
+const controls = new ModeControls(ui);
+const success = new SuccessDialog(ui);
 const beliefPanel = new BeliefPanel();
 const f1Chart = new F1Chart(document.getElementById("f1-chart") as unknown as SVGSVGElement, byId<HTMLElement>("f1-caption"));
 const teach = new TeachPanel(() => void start(params, { run: driver?.running ?? false }));
@@ -97,7 +103,6 @@ let view: View | null = null;
 let params: Params = { ...DEFAULTS };
 let mode: Mode = "play";
 let speed = 4;
-let successShown = false;
 let drawnWidth = 0;
 let catalog: Catalog = { apartmentCount: 7, tasks: [], helpers: ["nopa"] };
 /** Bumped by every start(), so replies for an older episode are dropped. */
@@ -110,10 +115,7 @@ const hooks: DriverHooks = {
   mode: () => mode,
   speed: () => speed,
   onView: (v, back) => {
-    if (back && !v.success) {
-      successShown = false;
-      if (ui.success.open) ui.success.close();
-    }
+    if (back && !v.success) success.reset();
     refresh(v);
   },
   onBelief: (g) => {
@@ -124,8 +126,8 @@ const hooks: DriverHooks = {
     const text = stepMessage(rec, v);
     if (text !== null) setStatus(text);
   },
-  onStatus: (text) => setStatus(text),
-  onControls: () => renderTransport(),
+  onStatus: setStatus,
+  onControls: renderTransport,
 };
 
 /** The belief panel and the F1 chart, from the game's last reply. */
@@ -147,22 +149,6 @@ function writeUrl(): void {
   history.replaceState(null, "", u);
 }
 
-function paramsFromForm(): Params {
-  return {
-    apartment: Number(ui.apartment.value),
-    task: ui.task.value as TaskId,
-    seed: seedOfField(ui.seed.value),
-    helper: helperOf(ui.helper.value, catalog.helpers) ?? DEFAULTS.helper,
-  };
-}
-
-function showParams(p: Params): void {
-  ui.apartment.value = String(p.apartment);
-  ui.task.value = p.task;
-  ui.seed.value = String(p.seed);
-  ui.helper.value = p.helper;
-}
-
 // ---- episode -----------------------------------------------------------------------
 
 /**
@@ -172,10 +158,9 @@ function showParams(p: Params): void {
 async function start(p: Params, { run = false, notices = [] as string[] } = {}): Promise<void> {
   const token = ++startToken;
   menu.close(false);
-  if (ui.success.open) ui.success.close();
-  successShown = false;
+  success.reset();
   params = p;
-  showParams(p);
+  form.show(p);
   teach.setHelper(p.helper);
   writeUrl();
   // Anything queued was meant for the old episode; its driver drops the replies.
@@ -241,7 +226,7 @@ async function importRecording(json: string, name: string): Promise<void> {
   const token = ++startToken;
   driver?.stopTimer();
   menu.close(false);
-  if (ui.success.open) ui.success.close();
+  success.close();
   ui.importError.hidden = true;
   setStatus(`Replaying ${name}…`);
   let g: WorkerGame;
@@ -264,11 +249,11 @@ async function importRecording(json: string, name: string): Promise<void> {
   const p = recordingParams(json, v, catalog);
   if (p) {
     params = p;
-    showParams(p);
+    form.show(p);
     teach.adopt(p.helper, recordingOptions(json));
     writeUrl();
   }
-  successShown = v.success;
+  success.reset(v.success);
   if (p) void compare.reset(p, compareWith);
   show(g, v);
   setStatus(`Imported ${name}: ${steps(v.step)} replayed, every state hash matches.`);
@@ -279,10 +264,10 @@ function refresh(v: View): void {
   const focusKey = focusedKey();
   plan.update(v);
   renderSide(v);
-  restoreFocus(focusKey);
+  keepFocus(focusKey);
 }
 
-/** The side panel, the Stop button, the plan's state attributes and the success dialog. */
+/** The side panel, the Stop button, the plan's state attributes and (once) the success dialog. */
 function renderSide(v: View): void {
   panel.render(v);
   // A choice still waiting in the queue (sent with the next tick) can be stopped too: an
@@ -291,12 +276,7 @@ function renderSide(v: View): void {
   svg.dataset.helper = v.helper;
   svg.dataset.autopilot = String(v.autopilot);
   svg.dataset.busy = String(v.busy);
-  if (v.success && !successShown) {
-    successShown = true;
-    ui.successSteps.textContent = steps(v.step);
-    menu.close(false);
-    ui.success.showModal();
-  }
+  if (success.show(v)) menu.close(false);
 }
 
 function choose(c: Choice): void {
@@ -328,10 +308,7 @@ function setMode(m: Mode): void {
 
 function renderMode(): void {
   const watch = mode === "watch";
-  ui.modePlay.setAttribute("aria-pressed", String(!watch));
-  ui.modeWatch.setAttribute("aria-pressed", String(watch));
-  ui.transport.hidden = !watch;
-  ui.stop.hidden = watch;
+  controls.showMode(mode);
   document.body.classList.toggle("watching", watch);
   ui.youWho.textContent = watch ? "the main agent: the planner plays it (watch mode)" : "the main agent: you choose its actions";
   ui.playAgain.textContent = watch ? "Watch again" : "Play again";
@@ -339,34 +316,18 @@ function renderMode(): void {
 }
 
 function renderTransport(): void {
-  const running = driver?.running ?? false;
-  const over = !driver || !!view?.finished;
-  ui.watchPlay.disabled = over || running;
-  ui.watchPause.disabled = !running;
-  ui.watchStep.disabled = over;
-  ui.transport.dataset.running = String(running);
-  ui.stepBack.disabled = !driver || !view || view.step === 0;
+  controls.showTransport({ game: !!driver, over: !!view?.finished, running: driver?.running ?? false, step: view?.step ?? 0 });
   ui.exportRec.disabled = !driver;
 }
 
 // ---- focus -------------------------------------------------------------------------
 
-function focusedKey(): string | null {
-  const hit = entityOf(document.activeElement);
-  return hit ? entityKey(hit.entity) : null;
-}
+const side = byId<HTMLElement>("side");
+const find = (key: string) => findEntity(plan, key, side);
 
-function findEntity(key: string): HTMLElement | SVGElement | null {
-  const [kind, id] = key.split(":");
-  return plan.find(key) ?? document.querySelector<HTMLElement>(`.side [data-kind="${kind}"][data-id="${id}"]`);
-}
-
-/** After a redraw, puts focus back on the same entity if it was lost. */
-function restoreFocus(key: string | null): void {
-  if (!key || menu.isOpen || ui.success.open) return;
-  const a = document.activeElement;
-  if (a && a !== document.body && a.isConnected) return;
-  findEntity(key)?.focus({ preventScroll: true });
+/** After a redraw, puts focus back on the same entity if it was lost (not while a menu or dialog has it). */
+function keepFocus(key: string | null): void {
+  if (!menu.isOpen && !success.open) restoreFocus(key, find);
 }
 
 // ---- menu --------------------------------------------------------------------------
@@ -409,74 +370,36 @@ async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
     empty,
     extra,
     anchor,
-    restoreFocus: () => findEntity(key)?.focus({ preventScroll: true }),
+    restoreFocus: () => find(key)?.focus({ preventScroll: true }),
   });
 }
 
 // ---- wiring ------------------------------------------------------------------------
 
 function wire(): void {
-  svg.addEventListener("click", (e) => {
-    const hit = entityOf(e.target as Element);
-    if (!hit) return;
-    const isEnt = hit.el.classList.contains("ent");
-    const anchor = isEnt ? hit.el.getBoundingClientRect() : new DOMRect(e.clientX, e.clientY, 0, 0);
-    void openMenu(hit.entity, anchor);
+  const open = (entity: Entity, anchor: DOMRect) => void openMenu(entity, anchor);
+  wirePlan(svg, plan, open);
+  wireEntityButtons(ui.youHolds, open);
+  form.listen(() => void start(form.read()));
+  controls.listen({
+    setMode,
+    play: () => driver?.play(),
+    pause: () => driver?.pause(),
+    stepOnce: () => driver?.stepOnce(),
+    stop,
+    stepBack: () => driver?.stepBack(),
+    setSpeed: (s) => {
+      speed = s;
+      plan.stepMs = Math.min(400, 1000 / s);
+    },
   });
-  svg.addEventListener("keydown", (e) => {
-    if (e.key !== "Enter" && e.key !== " ") return;
-    const hit = entityOf(e.target as Element);
-    if (!hit) return;
-    e.preventDefault();
-    void openMenu(hit.entity, hit.el.getBoundingClientRect());
-  });
-  // Hovering or focusing a label (or chip) highlights its piece of furniture on the plan.
-  const highlight = (e: Event) => {
-    const hit = entityOf(e.target as Element);
-    let fid: number | null = null;
-    if (hit?.entity.kind === "furniture") fid = hit.entity.id;
-    else if (hit?.entity.kind === "object") {
-      const f = (hit.el as HTMLElement | SVGElement).dataset.furniture;
-      fid = f === undefined ? null : Number(f);
-    }
-    plan.highlight(fid);
-  };
-  svg.addEventListener("pointerover", highlight);
-  svg.addEventListener("focusin", highlight);
-  svg.addEventListener("pointerleave", () => plan.highlight(null));
-  svg.addEventListener("focusout", () => plan.highlight(null));
-  ui.youHolds.addEventListener("click", (e) => {
-    const hit = entityOf(e.target as Element);
-    if (hit) void openMenu(hit.entity, hit.el.getBoundingClientRect());
-  });
-  const restart = () => void start(paramsFromForm());
-  ui.form.addEventListener("submit", (e) => {
-    e.preventDefault();
-    restart();
-  });
-  for (const s of [ui.apartment, ui.task, ui.seed, ui.helper]) s.addEventListener("change", restart);
-  const setSpeed = () => {
-    speed = Math.max(1, Math.min(20, Number(ui.speed.value) || 4));
-    ui.speedOut.textContent = `${steps(speed)}/s`;
-    plan.stepMs = Math.min(400, 1000 / speed);
-  };
-  ui.speed.addEventListener("input", setSpeed);
-  setSpeed();
-  ui.stop.addEventListener("click", () => stop());
-  ui.modePlay.addEventListener("click", () => setMode("play"));
-  ui.modeWatch.addEventListener("click", () => setMode("watch"));
-  ui.watchPlay.addEventListener("click", () => driver?.play());
-  ui.watchPause.addEventListener("click", () => driver?.pause());
-  ui.watchStep.addEventListener("click", () => driver?.stepOnce());
   ui.playAgain.addEventListener("click", () => void start(params, { run: mode === "watch" }));
   ui.nextSeed.addEventListener("click", () => void start({ ...params, seed: (params.seed + 1) >>> 0 }, { run: mode === "watch" }));
-  ui.successClose.addEventListener("click", () => ui.success.close());
   document
     .querySelectorAll<HTMLButtonElement>("[data-action=restart]")
     .forEach((b) => b.addEventListener("click", () => void start(params)));
-  ui.stepBack.addEventListener("click", () => driver?.stepBack());
   ui.compareWith.addEventListener("change", () => {
-    compareWith = helperOf(ui.compareWith.value, catalog.helpers);
+    compareWith = form.compareWith;
     writeUrl();
     if (!driver) return;
     void compare.reset(params, compareWith);
@@ -486,45 +409,19 @@ function wire(): void {
     writeUrl();
     void copyLink(location.href, ui.linkField, ui.linkNote);
   });
-  ui.exportRec.addEventListener("click", async () => {
-    const g = driver?.game;
-    if (!g) return;
-    let json: string;
-    try {
-      json = await g.recordingJson();
-    } catch (e) {
-      setStatus(`Could not export the episode: ${message(e)}`);
-      return;
-    }
-    const step = g.lastView.step;
-    saveFile(json, `nopa-apartment${params.apartment}-${params.task}-seed${params.seed}-${params.helper}-step${step}.json`);
-    setStatus(`Exported the episode (${steps(step)}).`);
-  });
-  ui.importRec.addEventListener("change", async () => {
-    const f = ui.importRec.files?.[0];
-    if (!f) return;
-    let text: string;
-    try {
-      text = await f.text();
-    } catch (e) {
-      ui.importError.textContent = `Could not read ${f.name}: ${message(e)}`;
-      ui.importError.hidden = false;
-      return;
-    } finally {
-      ui.importRec.value = "";
-    }
-    await importRecording(text, f.name);
-  });
-  ui.download.addEventListener("click", async () => {
-    if (!episodeJson) return;
-    let json: string;
-    try {
-      json = await episodeJson;
-    } catch (e) {
-      setStatus(`Could not download the episode: ${message(e)}`);
-      return;
-    }
-    saveFile(json, `nopa-apartment${params.apartment}-${params.task}-seed${params.seed}.json`);
+  const name = (p: Params) => `nopa-apartment${p.apartment}-${p.task}-seed${p.seed}`;
+  wireFiles(ui, {
+    recording: () => {
+      const g = driver?.game;
+      if (!g) return null;
+      return g.recordingJson().then((json) => {
+        const step = g.lastView.step;
+        return { json, name: `${name(params)}-${params.helper}-step${step}.json`, step };
+      });
+    },
+    episode: () => (episodeJson ? { json: episodeJson, name: `${name(params)}.json` } : null),
+    replay: importRecording,
+    status: setStatus,
   });
   let resizeTimer: ReturnType<typeof setTimeout> | null = null;
   window.addEventListener("resize", () => {
@@ -537,24 +434,9 @@ function wire(): void {
       const key = focusedKey();
       drawnWidth = size.width;
       plan.draw(view, size);
-      restoreFocus(key);
+      keepFocus(key);
     }, 200);
   });
-}
-
-function fillSelectors(meta: Meta): void {
-  const apts = meta.apartments;
-  const hs: HelperInfo[] = meta.helpers;
-  catalog = { apartmentCount: apts.length, tasks: meta.tasks, helpers: hs.map((h) => h.kind) };
-  ui.apartment.replaceChildren(
-    ...apts.map((a) => new Option(`${a.id} (${a.split === "test" ? "test" : "train"})`, String(a.id))),
-  );
-  ui.task.replaceChildren(...meta.tasks.map((t) => new Option(t.title, t.id)));
-  const title = (h: HelperInfo): string => `${h.label}: ${h.description}`;
-  ui.helper.replaceChildren(...hs.map((h) => new Option(title(h), h.kind)));
-  ui.compareWith.replaceChildren(new Option("— (no comparison)", ""), ...hs.map((h) => new Option(title(h), h.kind)));
-  compare.setTitles(hs.map((h) => ({ id: h.kind, title: title(h) })));
-  teach.setRegistry(hs, meta.options);
 }
 
 async function main(): Promise<void> {
@@ -565,7 +447,10 @@ async function main(): Promise<void> {
   window.nopaWorker = info.inWorker;
   document.body.dataset.engine = info.inWorker ? "worker" : "other";
   ui.engine.textContent = info.inWorker ? "the game runs in a Web Worker" : "the game runs off the page";
-  fillSelectors(await nw.meta());
+  const meta = await nw.meta();
+  catalog = form.fill(meta);
+  compare.setTitles(meta.helpers.map((h) => ({ id: h.kind, title: helperTitle(h) })));
+  teach.setRegistry(meta.helpers, meta.options);
   wire();
   const q = new URLSearchParams(location.search);
   const link = readUrlState(q, catalog);
@@ -573,7 +458,7 @@ async function main(): Promise<void> {
   mode = link.mode;
   compareWith = link.compare;
   renderMode();
-  ui.compareWith.value = compareWith ?? "";
+  form.compareWith = compareWith;
   await start(link.params, { notices: link.notices });
   window.nopaReady = true;
   document.body.classList.add("ready");

@@ -6,7 +6,75 @@
  * @module
  */
 import type { View } from "./nopa";
+import { message, steps } from "./text";
 import { MAX_SEED, type Catalog, type Params } from "./url-state";
+
+/** The file buttons (the page's ids in brackets). */
+export interface FileElements {
+  /** Export the episode so far as a recording (#export). */
+  exportRec: HTMLButtonElement;
+  /** Import a recording (#import, a file input). */
+  importRec: HTMLInputElement;
+  /** Why an import failed (#import-error). */
+  importError: HTMLElement;
+  /** Download the episode (#download). */
+  download: HTMLButtonElement;
+}
+
+/** What the file buttons get from the page. */
+export interface FileHooks {
+  /** The recording so far, its file name and step count; `null` without a game. */
+  recording(): Promise<{ json: string; name: string; step: number }> | null;
+  /** The episode's JSON and file name; `null` without a game. */
+  episode(): { json: Promise<string>; name: string } | null;
+  /** Replays the text of an imported file (it shows its own errors). */
+  replay(json: string, name: string): Promise<void>;
+  status(text: string): void;
+}
+
+/** Wires the export, import and download buttons. */
+export function wireFiles(el: FileElements, hooks: FileHooks): void {
+  el.exportRec.addEventListener("click", async () => {
+    const r = hooks.recording();
+    if (!r) return;
+    let rec: Awaited<typeof r>;
+    try {
+      rec = await r;
+    } catch (e) {
+      hooks.status(`Could not export the episode: ${message(e)}`);
+      return;
+    }
+    saveFile(rec.json, rec.name);
+    hooks.status(`Exported the episode (${steps(rec.step)}).`);
+  });
+  el.importRec.addEventListener("change", async () => {
+    const f = el.importRec.files?.[0];
+    if (!f) return;
+    let text: string;
+    try {
+      text = await f.text();
+    } catch (e) {
+      el.importError.textContent = `Could not read ${f.name}: ${message(e)}`;
+      el.importError.hidden = false;
+      return;
+    } finally {
+      el.importRec.value = "";
+    }
+    await hooks.replay(text, f.name);
+  });
+  el.download.addEventListener("click", async () => {
+    const ep = hooks.episode();
+    if (!ep) return;
+    let json: string;
+    try {
+      json = await ep.json;
+    } catch (e) {
+      hooks.status(`Could not download the episode: ${message(e)}`);
+      return;
+    }
+    saveFile(json, ep.name);
+  });
+}
 
 /** Offers `json` as a download named `name`. */
 export function saveFile(json: string, name: string): void {

@@ -97,6 +97,21 @@ mod cli {
             /// JSON overrides of the NOPA-family settings, e.g. '{"w_c":0.5,"k":10}'.
             #[arg(long, default_value = "{}")]
             options: String,
+            /// Which fixed set: validation (tune on it) or test (run once for the tables).
+            #[arg(long, default_value = "test", value_parser = parse_split)]
+            set: nopa::eval::testset::Split,
+            /// Play only shard i of n (jobs whose index is i modulo n), e.g. 2/8 as one task
+            /// of a job array; it writes runs.json for `owah eval-merge`.
+            #[arg(long, value_parser = parse_shard)]
+            shard: Option<(usize, usize)>,
+        },
+        /// Merge the runs.json of the shards of one evaluation into the same tables as one run.
+        EvalMerge {
+            /// The shards' output directories.
+            #[arg(required = true)]
+            dirs: Vec<std::path::PathBuf>,
+            #[arg(long)]
+            out: std::path::PathBuf,
         },
         /// Generate GPN training data: main-agent-alone episodes on training apartments.
         GenData {
@@ -143,8 +158,12 @@ mod cli {
             #[arg(long, default_value = "docs")]
             out: std::path::PathBuf,
         },
-        /// Rebuild the test-set list (data/test_set.json) and print it.
-        TestSet,
+        /// Rebuild a fixed set's list (data/test_set.json, data/validation_set.json) and print it.
+        TestSet {
+            /// test or validation.
+            #[arg(long, default_value = "test", value_parser = parse_split)]
+            set: nopa::eval::testset::Split,
+        },
         /// Benchmarks: medians and p99 over repeated batches.
         Bench {
             #[arg(long)]
@@ -196,6 +215,36 @@ mod cli {
                 Pick::One(k) => k.to_possible_value(),
             }
         }
+    }
+
+    fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+        let bad = || format!("--shard {s}: use i/n with 1 ≤ i ≤ n, e.g. 2/8");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (i, n): (usize, usize) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if i == 0 || n == 0 || i > n {
+            return Err(bad());
+        }
+        Ok((i, n))
+    }
+
+    /// Writes runs.json, results.json, results.md and the figures of a complete evaluation.
+    fn write_results(raw: &nopa::eval::evaluate::RawRuns, out: &std::path::Path) -> Result<String, String> {
+        let res = nopa::eval::evaluate::summarise_runs(raw)?;
+        let md = nopa::eval::evaluate::markdown(&res);
+        let runs = serde_json::to_string(raw).map_err(|e| e.to_string())?;
+        let results = serde_json::to_string_pretty(&res).map_err(|e| e.to_string())?;
+        std::fs::create_dir_all(out)
+            .and_then(|_| std::fs::write(out.join("results.md"), &md))
+            .and_then(|_| std::fs::write(out.join("results.json"), results))
+            .and_then(|_| std::fs::write(out.join("runs.json"), runs))
+            .and_then(|_| std::fs::write(out.join("speedup.svg"), nopa::eval::plots::speedup_bars(&res)))
+            .and_then(|_| if res.f1_curves.is_empty() { Ok(()) } else { std::fs::write(out.join("f1.svg"), nopa::eval::plots::f1_lines(&res)) })
+            .map_err(|e| format!("cannot write to {}: {e}", out.display()))?;
+        Ok(md)
+    }
+
+    fn parse_split(s: &str) -> Result<nopa::eval::testset::Split, String> {
+        nopa::eval::testset::Split::parse(s)
     }
 
     fn parse_task(s: &str) -> Result<TaskType, String> {
@@ -269,7 +318,29 @@ mod cli {
                     Err(e) => fail(e),
                 }
             }
-            Cmd::Eval { helpers, episodes, runs, helper_speed, out, options } => {
+            Cmd::EvalMerge { dirs, out } => {
+                let mut parts = Vec::new();
+                for d in &dirs {
+                    let f = d.join("runs.json");
+                    let text = match std::fs::read_to_string(&f) {
+                        Ok(t) => t,
+                        Err(e) => return fail(format!("cannot read {}: {e}", f.display())),
+                    };
+                    match serde_json::from_str::<nopa::eval::evaluate::RawRuns>(&text) {
+                        Ok(r) => parts.push(r),
+                        Err(e) => return fail(format!("{}: not the runs of an evaluation: {e}", f.display())),
+                    }
+                }
+                match nopa::eval::evaluate::merge(&parts).and_then(|raw| write_results(&raw, &out).map(|md| (raw, md))) {
+                    Ok((raw, md)) => {
+                        println!("{md}");
+                        eprintln!("owah: merged {} shards, {} runs → {}", parts.len(), raw.cells.len(), out.display());
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => fail(e),
+                }
+            }
+            Cmd::Eval { helpers, episodes, runs, helper_speed, out, options, set: split, shard } => {
                 let options = match nopa::agents::HelperOptions::from_json(&options) {
                     Ok(o) => o,
                     Err(e) => return fail(e),
@@ -286,7 +357,7 @@ mod cli {
                 if !(helper_speed.is_finite() && helper_speed > 0.0) {
                     return fail("--helper-speed must be a positive number of metres per step");
                 }
-                let set = match nopa::eval::testset::load() {
+                let set = match nopa::eval::testset::load_split(split) {
                     Ok(s) => s,
                     Err(e) => return fail(e),
                 };
@@ -298,32 +369,43 @@ mod cli {
                         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
                 );
                 let cfg = nopa::eval::RunConfig { helper_speed, record: false, options };
-                let res = match nopa::eval::evaluate::evaluate(set, &kinds, runs, &cfg, &|| bar.inc(1)) {
+                let raw = match nopa::eval::evaluate::play(split, set, &kinds, runs, &cfg, shard, &|| bar.inc(1)) {
                     Ok(r) => r,
                     Err(e) => return fail(e),
                 };
                 bar.finish_and_clear();
-                let md = nopa::eval::evaluate::markdown(&res);
-                if let Err(e) = std::fs::create_dir_all(&out)
-                    .and_then(|_| std::fs::write(out.join("results.md"), &md))
-                    .and_then(|_| std::fs::write(out.join("results.json"), serde_json::to_string_pretty(&res).unwrap_or_default()))
-                    .and_then(|_| std::fs::write(out.join("speedup.svg"), nopa::eval::plots::speedup_bars(&res)))
-                    .and_then(|_| if res.f1_curves.is_empty() { Ok(()) } else { std::fs::write(out.join("f1.svg"), nopa::eval::plots::f1_lines(&res)) })
-                {
-                    return fail(format!("cannot write to {}: {e}", out.display()));
+                if let Some((i, n)) = shard {
+                    let json = serde_json::to_string(&raw).map_err(|e| e.to_string());
+                    return match json.and_then(|j| {
+                        std::fs::create_dir_all(&out).and_then(|_| std::fs::write(out.join("runs.json"), j)).map_err(|e| format!("cannot write to {}: {e}", out.display()))
+                    }) {
+                        Ok(()) => {
+                            eprintln!("owah: shard {i}/{n}: {} runs → {}/runs.json; merge all shards with owah eval-merge", raw.cells.len(), out.display());
+                            ExitCode::SUCCESS
+                        }
+                        Err(e) => fail(e),
+                    };
                 }
-                println!("{md}");
-                ExitCode::SUCCESS
+                match write_results(&raw, &out) {
+                    Ok(md) => {
+                        println!("{md}");
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => fail(e),
+                }
             }
             Cmd::GenData { episodes, out } => super::gpncli::gen_data(episodes, &out),
             Cmd::TrainGpn { data, out, arch, epochs, seed, max_seconds, samples_per_epoch, f32, no_small } => {
                 super::gpncli::train_gpn(&data, &out, &arch, epochs, seed, max_seconds, samples_per_epoch, !f32, !no_small)
             }
             Cmd::GpnEval { models, k, out } => super::gpncli::gpn_eval(&models, k, &out),
-            Cmd::TestSet => {
-                println!("{}", serde_json::to_string_pretty(&nopa::eval::testset::build()).unwrap_or_default());
-                ExitCode::SUCCESS
-            }
+            Cmd::TestSet { set } => match serde_json::to_string_pretty(&nopa::eval::testset::build_split(set)) {
+                Ok(j) => {
+                    println!("{j}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            },
             Cmd::Run { episode, apartment, task, helper: h, seed, json, helper_speed, options } => {
                 let options = match nopa::agents::HelperOptions::from_json(&options) {
                     Ok(o) => o,

@@ -1,0 +1,54 @@
+// Bad values in a link are not used, and the status line says which and what was used
+// instead; the paper's task names are accepted and written back as the task's id.
+//
+//   node --test e2e/url.test.mjs
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { openDemo, ready } from "./harness.mjs";
+
+test("a link with bad values says what it used instead; paper task names are accepted", { timeout: 5 * 60_000 }, async () => {
+  const { page, url, close } = await openDemo({ pathname: "/?apartment=99&seed=abc&task=get%20snacks&helper=evil" });
+  try {
+    await ready(page);
+    const status = await page.textContent("#status");
+    for (const want of [
+      "apartment=99 is not an apartment (0–6); apartment 0 is used",
+      "seed=abc is not a seed",
+      "seed 1 is used",
+      "helper=evil is not a helper",
+      "helper nopa is used",
+    ]) {
+      assert.ok(status.includes(want), `the status line says "${want}": ${status}`);
+    }
+    assert.doesNotMatch(status, /task=/, "a paper task name is not a bad value");
+    assert.equal(await page.inputValue("#task"), "watch_tv");
+    assert.equal(await page.inputValue("#apartment"), "0");
+    assert.equal(await page.inputValue("#seed"), "1");
+    assert.equal(await page.inputValue("#helper"), "nopa");
+    const u = new URL(page.url());
+    assert.equal(u.searchParams.get("task"), "watch_tv");
+    assert.equal(u.searchParams.get("apartment"), "0");
+    assert.equal(u.searchParams.get("seed"), "1");
+    assert.equal(u.searchParams.get("helper"), "nopa");
+
+    // Other spellings of the paper's names, and the remaining checks.
+    await page.goto(new URL("/?task=Stock-Fridge&seed=5", url).href);
+    await ready(page);
+    assert.equal(await page.inputValue("#task"), "put_fridge");
+    assert.equal(new URL(page.url()).searchParams.get("task"), "put_fridge");
+    assert.match(await page.textContent("#status"), /Your turn/, "a good link has no notice");
+
+    await page.goto(new URL("/?task=nonsense&mode=xyz&compare=bogus", url).href);
+    await ready(page);
+    const status2 = await page.textContent("#status");
+    for (const want of ["task=nonsense is not a task", "task setup_table is used", "mode=xyz is not a mode", "play mode is used", "compare=bogus is not a helper"]) {
+      assert.ok(status2.includes(want), `the status line says "${want}": ${status2}`);
+    }
+    const u2 = new URL(page.url());
+    assert.equal(u2.searchParams.get("task"), "setup_table");
+    assert.equal(u2.searchParams.get("mode"), "play");
+    assert.equal(u2.searchParams.get("compare"), null);
+  } finally {
+    await close();
+  }
+});

@@ -1,0 +1,66 @@
+//! The evaluation protocol: a validation set apart from the test apartments, paired
+//! differences worked by hand, and shards that merge into exactly one run's tables.
+#![cfg(not(target_arch = "wasm32"))]
+
+use nopa::agents::HelperKind;
+use nopa::eval::evaluate::{merge, paired, play, summarise_runs};
+use nopa::eval::testset::{build_split, load_split, Split};
+use nopa::eval::RunConfig;
+use nopa::world::canonical;
+
+#[test]
+fn the_validation_set_never_uses_the_test_apartments_and_reproduces() {
+    let v = load_split(Split::Validation).expect("data/validation_set.json regenerates with its hashes");
+    assert_eq!(v.len(), 100);
+    assert!(v.iter().all(|(t, _)| canonical::TRAIN.contains(&t.apartment) && !canonical::TEST.contains(&t.apartment)));
+    let t = load_split(Split::Test).expect("test set");
+    assert!(t.iter().all(|(e, _)| canonical::TEST.contains(&e.apartment)));
+    let seeds: std::collections::BTreeSet<u64> = t.iter().map(|(e, _)| e.seed).collect();
+    assert!(v.iter().all(|(e, _)| !seeds.contains(&e.seed) && e.seed >= 6_000), "no seed shared with the test set or GPN training (ids < 6,000)");
+    // The same task shares as the test set (22/22/21/16/19).
+    for task in nopa::task::TaskType::ALL {
+        let n = |s: &[(nopa::eval::testset::TestEntry, nopa::task::Episode)]| s.iter().filter(|(e, _)| e.task == task).count();
+        assert_eq!(n(&v), n(&t), "{task:?}");
+    }
+    let entries: Vec<_> = v.iter().map(|(e, _)| e.clone()).collect();
+    assert_eq!(build_split(Split::Validation), entries, "the committed list is what build_split makes");
+}
+
+#[test]
+fn a_paired_difference_is_the_mean_and_numpy_se_of_per_episode_differences() {
+    // Episodes 1 and 2 pair (differences 0.5 and 0.0); episode 3 has no speedup for A.
+    let a = [Some(1.0), Some(0.5), None];
+    let b = [Some(0.5), Some(0.5), Some(2.0)];
+    let p = paired(&a, &b);
+    assert_eq!(p.episodes, 2);
+    assert!((p.mean - 0.25).abs() < 1e-12);
+    // std with ddof 0 is 0.25; SE = 0.25 / √2.
+    assert!((p.se - 0.25 / 2f64.sqrt()).abs() < 1e-12, "{}", p.se);
+}
+
+#[test]
+fn two_shards_merged_give_the_tables_of_one_run() {
+    let set = load_split(Split::Validation).unwrap();
+    let set = &set[..4];
+    let helpers = [HelperKind::HpGt, HelperKind::HpRg];
+    let cfg = RunConfig::default();
+    let whole = play(Split::Validation, set, &helpers, 2, &cfg, None, &|| ()).unwrap();
+    let a = play(Split::Validation, set, &helpers, 2, &cfg, Some((1, 2)), &|| ()).unwrap();
+    let b = play(Split::Validation, set, &helpers, 2, &cfg, Some((2, 2)), &|| ()).unwrap();
+    assert_eq!(a.cells.len() + b.cells.len(), whole.cells.len());
+    assert!(!a.cells.is_empty() && !b.cells.is_empty());
+    assert!(summarise_runs(&a).is_err(), "a shard alone is not the tables");
+    let merged = merge(&[b.clone(), a.clone()]).unwrap();
+    assert_eq!(merged.cells, whole.cells);
+    let strip = |r: &nopa::eval::evaluate::Results| {
+        let mut v = serde_json::to_value(r).unwrap();
+        v["seconds"] = serde_json::json!(0);
+        v
+    };
+    assert_eq!(strip(&summarise_runs(&merged).unwrap()), strip(&summarise_runs(&whole).unwrap()));
+    // A shard missing, or one given twice, is an error that says so.
+    assert!(merge(&[a.clone()]).unwrap_err().contains("missing"));
+    assert!(merge(&[a.clone(), a.clone(), b.clone()]).unwrap_err().contains("two parts"));
+    let other = play(Split::Validation, set, &helpers, 1, &cfg, Some((2, 2)), &|| ()).unwrap();
+    assert!(merge(&[a, other]).unwrap_err().contains("another set"));
+}
