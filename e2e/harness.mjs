@@ -137,13 +137,16 @@ export async function screenshot(page, name, { fullPage = true } = {}) {
 
 /**
  * Browser + server + watched page on `pathname` (default "/"), waiting for `waitUntil` (default "load").
+ * With `clock`, the page's timers run on Playwright's clock (time flows as usual until
+ * {@link runTimers}); it also fakes `performance`, whose resource entries then read empty.
  * close() asserts the page is clean (unless { check: false }), then shuts everything down.
  */
-export async function openDemo({ pathname = "/", waitUntil = "load", ...launchOptions } = {}) {
+export async function openDemo({ pathname = "/", waitUntil = "load", clock = false, ...launchOptions } = {}) {
   const server = await serveDist();
   let context;
   try {
     context = await launch(launchOptions);
+    if (clock) await context.clock.install();
     const page = await newPage(context);
     await page.goto(new URL(pathname, server.url).href, { waitUntil });
     return {
@@ -180,4 +183,41 @@ export async function stepNow(page) {
   const m = /Step (\d+)/.exec(t ?? "");
   if (!m) throw new Error(`#step reads "${t}"`);
   return Number(m[1]);
+}
+
+/**
+ * Waits until the worker has answered every request the page's game sent, and the page has
+ * drawn the replies. A probe request (`diag`) is answered after everything sent before it;
+ * if the game's driver drew replies meanwhile (`window.nopaReplies`), one of them may have
+ * sent the next request at once, so it probes again. Resolves with the number of replies
+ * the driver drew meanwhile (0: nothing was on its way).
+ *
+ * A step the page has only scheduled (a timer, at the chosen speed) is not waited for: use
+ * {@link runTimers} for "nothing more will play".
+ */
+export async function settled(page) {
+  return page.evaluate(async () => {
+    const count = () => window.nopaReplies ?? 0;
+    const start = count();
+    for (;;) {
+      const before = count();
+      await window.nopaClient.diag();
+      if (count() === before) return before - start;
+    }
+  });
+}
+
+/**
+ * Fires at once every timer the page has set for the next `ms` of its clock (the next step
+ * at the chosen speed, even at 1 step/s), then waits, as {@link settled} does, for the
+ * worker's replies to whatever that sent. Needs `openDemo({ clock: true })`. Resolves with
+ * the number of replies the game's driver drew meanwhile.
+ */
+export async function runTimers(page, ms = 5_000) {
+  const replies = () => page.evaluate(() => window.nopaReplies ?? 0);
+  const before = await replies();
+  // Replies can come in while the clock runs (it yields between timers): count from before.
+  await page.clock.runFor(ms);
+  await settled(page);
+  return (await replies()) - before;
 }

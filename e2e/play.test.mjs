@@ -6,7 +6,7 @@
 //   node --test e2e/
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
+import { openDemo, screenshot, settled, WAIT, ready, stepNow } from "./harness.mjs";
 
 /** A short episode (about 60 steps) that also needs one closed container opened. */
 const EPISODE = "/?apartment=0&task=watch_tv&seed=2&helper=none";
@@ -184,12 +184,16 @@ test("keyboard only: Tab to a room, Enter, Enter on Walk to", { timeout: 5 * 60_
     await page.waitForSelector("#menu", { state: "hidden", timeout: WAIT });
     assert.equal(await page.evaluate(() => document.activeElement?.getAttribute("data-label")), room);
 
-    // Space opens it too, without also pressing the first item.
-    await page.keyboard.press(" ");
+    // Space opens it too, without also pressing the first item, even held down (as a person
+    // does) until the menu has focused that item. Had the key pressed it, its choice would
+    // be on its way to the worker by now: once every reply is in, nothing was played.
+    await page.keyboard.down(" ");
     await page.waitForFunction(() => document.activeElement?.matches("#menu button.menu-item") === true, null, { timeout: WAIT });
-    await page.waitForTimeout(300);
+    await page.keyboard.up(" ");
+    assert.equal(await settled(page), 0, "Space also sent the menu's first choice to the worker");
     assert.equal(await stepNow(page), 0);
     assert.equal(await page.isVisible("#menu"), true);
+    assert.equal(await page.evaluate(() => document.activeElement?.textContent), first, "focus stays on the first item");
     await page.keyboard.press("Escape");
     await page.waitForSelector("#menu", { state: "hidden", timeout: WAIT });
 

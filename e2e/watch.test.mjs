@@ -8,7 +8,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import path from "node:path";
-import { DIST, assertClean, launch, newPage, openDemo, screenshot, serveDist, WAIT, ready, stepNow } from "./harness.mjs";
+import { DIST, assertClean, launch, newPage, openDemo, runTimers, screenshot, serveDist, settled, WAIT, ready, stepNow } from "./harness.mjs";
 
 const HP_GT_EPISODE = "/?apartment=3&task=setup_table&seed=1&helper=hp_gt";
 
@@ -24,6 +24,16 @@ async function waitStep(page, n) {
 async function waitIdle(page) {
   await page.waitForFunction(() => document.querySelector("#stop")?.disabled === true, null, { timeout: WAIT, polling: 50 });
 }
+
+/** Whether Watch mode's planner plays on, as the page shows it (Pause enabled, Play not). */
+async function running(page) {
+  return page.evaluate(() => ({
+    running: document.querySelector("#transport")?.dataset.running,
+    play: document.querySelector("#watch-play")?.disabled,
+    pause: document.querySelector("#watch-pause")?.disabled,
+  }));
+}
+const PAUSED = { running: "false", play: false, pause: true };
 
 async function fastest(page) {
   await page.focus("#speed");
@@ -213,7 +223,7 @@ test("with HP_GT in play mode the helper moves while the visitor walks", { timeo
 });
 
 test("watch mode: plan clicks do not act, Play mode hands control back, helper and mode are in the URL", { timeout: 5 * 60_000 }, async () => {
-  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&helper=none&mode=watch" });
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&helper=none&mode=watch", clock: true });
   try {
     await ready(page);
     // The mode comes from the URL; the helper selector offers NOPA first, then none / HP_GT / HP_RG and the rest.
@@ -251,17 +261,24 @@ test("watch mode: plan clicks do not act, Play mode hands control back, helper a
     await page.keyboard.press("Escape");
     assert.equal(await stepNow(page), 0);
 
-    // Step plays exactly one step; Play and Pause.
+    // Step plays exactly one step: once its reply is drawn, the page shows itself paused,
+    // and firing every timer it set (a next step would be due within 1/speed s) sends
+    // nothing more to the worker.
     await page.click("#watch-step");
     await waitStep(page, 1);
-    await page.waitForTimeout(300);
+    assert.deepEqual(await running(page), PAUSED, "Step leaves the planner paused");
+    assert.equal(await runTimers(page), 0, "Step played on: the page asked the worker for more steps");
     assert.equal(await stepNow(page), 1, "Step plays one step, then waits");
+    // Play and Pause: the step on its way when Pause is pressed still comes back; after it
+    // the page shows itself paused and its timers send nothing more.
     await page.click("#watch-play");
     await waitStep(page, 3);
     await page.click("#watch-pause");
-    await page.waitForTimeout(500);
+    await settled(page);
     const paused = await stepNow(page);
-    await page.waitForTimeout(800);
+    assert.ok(paused >= 3, `step ${paused}`);
+    assert.deepEqual(await running(page), PAUSED, "Pause leaves the planner paused");
+    assert.equal(await runTimers(page), 0, "after Pause the page still asked the worker for steps");
     assert.equal(await stepNow(page), paused, "Pause stops the planner");
 
     // The menu's "Switch to Play mode" hands control to the visitor, mid-episode.
@@ -300,7 +317,7 @@ test("watch mode: plan clicks do not act, Play mode hands control back, helper a
 });
 
 test("input pressed while a step is being computed is queued, not lost", { timeout: 5 * 60_000 }, async () => {
-  const { page, close } = await openDemo({ pathname: `${HP_GT_EPISODE}&mode=watch` });
+  const { page, close } = await openDemo({ pathname: `${HP_GT_EPISODE}&mode=watch`, clock: true });
   try {
     await ready(page);
     // Three Step presses in one go: the first sends a tick, the other two arrive while it
@@ -312,8 +329,11 @@ test("input pressed while a step is being computed is queued, not lost", { timeo
       b.click();
     });
     await waitStep(page, 3);
-    await page.waitForTimeout(500);
-    assert.equal(await stepNow(page), 3);
+    // Exactly three: every reply is in (a fourth step would have been asked for at once or
+    // by a timer, and fired now), and the page shows itself paused.
+    assert.equal(await runTimers(page), 0, "after the third step the page still asked the worker for steps");
+    assert.equal(await stepNow(page), 3, "three Step presses played more than three steps");
+    assert.deepEqual(await running(page), PAUSED);
 
     // Play mode: choose a walk and press Stop before its first step has come back. The
     // walk plays that one step, then the queued Stop ends it.
@@ -337,8 +357,10 @@ test("input pressed while a step is being computed is queued, not lost", { timeo
       document.querySelector("#stop").click();
     });
     await waitStep(page, 4);
+    // Stop is disabled again once the worker's reply says the walk is over (after the
+    // Stop, or, if it was lost, at the end of the walk); then the page's timers send nothing more.
     await waitIdle(page);
-    await page.waitForTimeout(500);
+    assert.equal(await runTimers(page), 0, "after the walk stopped the page still asked the worker for steps");
     assert.equal(await stepNow(page), 4, "the walk went on after Stop");
     assert.match(await page.textContent("#status"), /Stopped/);
   } finally {

@@ -359,3 +359,208 @@ pub enum ChooseError {
     #[error(transparent)]
     Illegal(Failure),
 }
+
+/// The episode rules on hand-built cases that need the loop's private parts: a main
+/// agent made to repeat one action (the stuck rule) and a scripted helper (warm-up,
+/// undone grabs). Every expectation is the rule's, counted by hand.
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::{Rel, TaskType};
+    use crate::world::{canonical, FurnId, Hand, ObjId, Placement, Target};
+    use std::sync::{Arc, Mutex};
+
+    /// Apartment 3, "stock fridge": every goal predicate is INSIDE the one fridge.
+    fn episode() -> Episode {
+        let apt = canonical::canonical(3).expect("apartment 3");
+        Episode::sample(&apt, Some(3), TaskType::PutFridge, 10056).expect("episode")
+    }
+
+    /// A helper that plays a fixed script (then waits) and notes the step of each decision.
+    #[derive(Clone)]
+    struct Script {
+        plan: Vec<Action>,
+        decided_at: Arc<Mutex<Vec<u32>>>,
+    }
+    impl Policy for Script {
+        fn name(&self) -> &'static str {
+            "script"
+        }
+        fn act(&mut self, obs: &Observation<'_>) -> Action {
+            self.decided_at.lock().unwrap().push(obs.state.step);
+            if self.plan.is_empty() {
+                Action::Noop
+            } else {
+                self.plan.remove(0)
+            }
+        }
+    }
+
+    /// A rollout with an external main agent, no helper and the default limit (250).
+    fn rollout(ep: &Episode) -> Rollout {
+        Rollout::new(ep, MainKind::External, RolloutConfig::default()).unwrap()
+    }
+
+    /// Plays one step with the main agent doing `a`, even an action that will fail
+    /// (queued directly, as a planner whose plan repeats a failing action would).
+    fn play(r: &mut Rollout, a: Action) -> StepRecord {
+        match &mut r.main {
+            Main::Visitor(v) => v.pending = Some(a),
+            Main::Planner(_) => panic!("external main expected"),
+        }
+        r.step().expect("the episode is still on")
+    }
+
+    /// The goal container (the fridge) and a goal object of the first predicate.
+    fn fridge_and_goal_object(ep: &Episode) -> (FurnId, ObjId) {
+        let p = ep.goal.preds[0];
+        assert_eq!(p.rel, Rel::Inside);
+        assert!(ep.scene.apartment.furn(p.container).unwrap().openable, "the fridge opens and closes");
+        (p.container, ep.objects_of(p.obj)[0])
+    }
+
+    /// Puts `agent` at furniture `f` (standing at it, in its room).
+    fn stand_at(r: &mut Rollout, agent: AgentId, f: FurnId) {
+        let apt = &r.ep.scene.apartment;
+        let (pos, room) = (apt.stand(f), apt.furniture()[f.index()].room);
+        let a = &mut r.state.agents[agent.index()];
+        (a.pos, a.room, a.near) = (pos, room, Some(f));
+    }
+
+    /// The main agent holds a goal object at the closed fridge: putting it in fails
+    /// (ContainerClosed) every time, the case the stuck rule is for.
+    fn stuck_at_closed_fridge() -> (Rollout, Action) {
+        let ep = episode();
+        let (fridge, o) = fridge_and_goal_object(&ep);
+        let mut r = rollout(&ep);
+        stand_at(&mut r, AgentId::Main, fridge);
+        r.state.objects[o.index()] = Placement::Held(AgentId::Main, Hand::Right);
+        r.state.open[fridge.index()] = false;
+        (r, Action::Putin { obj: o, furniture: fridge })
+    }
+
+    #[test]
+    fn the_tenth_identical_failing_put_in_a_row_ends_the_episode_as_stuck() {
+        assert_eq!(STUCK_REPEATS, 10, "spec §2.4: the same put/grab 10 times in a row");
+        let (mut r, put) = stuck_at_closed_fridge();
+        for k in 1..=9 {
+            let rec = play(&mut r, put);
+            assert_eq!(rec.outcomes[0], Err(Failure::ContainerClosed), "put {k} fails");
+            assert_eq!(r.end(), None, "{k} identical puts in a row: not stuck yet");
+        }
+        let rec = play(&mut r, put);
+        assert_eq!(rec.step, 10);
+        assert_eq!(r.end(), Some(End::Stuck), "the 10th identical put in a row ends the episode");
+        assert_eq!(r.step(), Err(Halt::Ended(End::Stuck)));
+        // A stuck episode is a failure: it counts the step limit (250), not the 10 steps played.
+        assert!(!r.success());
+        assert_eq!(MAX_STEPS, 250);
+        assert_eq!(r.length(), 250, "a failed episode counts as 250 steps");
+    }
+
+    #[test]
+    fn the_same_grab_ten_times_in_a_row_is_stuck_too() {
+        // The main agent stands nowhere near the object: every grab fails (NotClose).
+        let ep = episode();
+        let (_, o) = fridge_and_goal_object(&ep);
+        let mut r = rollout(&ep);
+        let grab = Action::Grab { obj: o };
+        for k in 1..=9 {
+            assert_eq!(play(&mut r, grab).outcomes[0], Err(Failure::NotClose));
+            assert_eq!(r.end(), None, "{k} grabs");
+        }
+        play(&mut r, grab);
+        assert_eq!((r.end(), r.state().step, r.length()), (Some(End::Stuck), 10, 250));
+    }
+
+    #[test]
+    fn a_different_action_in_between_starts_the_count_again() {
+        let (mut r, put) = stuck_at_closed_fridge();
+        let Action::Putin { obj, furniture } = put else { unreachable!() };
+        // 9 puts, then a different action (a wait, a grab of another object, a walk), three
+        // times over: never 10 identical puts in a row. Then 10 in a row: stuck.
+        let other = r.ep.scene.object_ids().find(|&x| x != obj).unwrap();
+        let breaks = [Action::Noop, Action::Grab { obj: other }, Action::Walktowards { target: Target::Furniture(furniture) }];
+        for b in breaks {
+            for k in 1..=9 {
+                play(&mut r, put);
+                assert_eq!(r.end(), None, "{k} puts since the last different action");
+            }
+            play(&mut r, b);
+            assert_eq!(r.end(), None, "{b:?} resets the count");
+        }
+        assert_eq!(r.state().step, 30);
+        for _ in 1..=9 {
+            play(&mut r, put);
+        }
+        assert_eq!(r.end(), None);
+        play(&mut r, put);
+        assert_eq!((r.end(), r.state().step), (Some(End::Stuck), 40), "10 in a row after the last break");
+    }
+
+    #[test]
+    fn repeated_walks_and_waits_are_not_stuck() {
+        // Only grabs and puts count: walking on and waiting are normal.
+        let ep = episode();
+        let (fridge, _) = fridge_and_goal_object(&ep);
+        let mut r = rollout(&ep);
+        for _ in 0..12 {
+            play(&mut r, Action::Noop);
+        }
+        for _ in 0..12 {
+            play(&mut r, Action::Walktowards { target: Target::Furniture(fridge) });
+        }
+        assert_eq!((r.end(), r.state().step), (None, 24));
+    }
+
+    #[test]
+    fn the_helper_first_decides_after_the_two_warm_up_steps() {
+        assert_eq!(WARMUP, 2, "spec §2.4: two steps where only the main agent acts");
+        let ep = episode();
+        let mut r = rollout(&ep);
+        let decided_at = Arc::new(Mutex::new(Vec::new()));
+        let walk = Action::Walktowards { target: Target::Room(ep.init.agent(AgentId::Main).room) };
+        r.helper = Box::new(Script { plan: vec![walk; 10], decided_at: decided_at.clone() });
+        let recs: Vec<StepRecord> = (0..5).map(|_| play(&mut r, Action::Noop)).collect();
+        assert_eq!(recs[0].actions[1], Action::Noop, "step 1: the helper waits");
+        assert_eq!(recs[1].actions[1], Action::Noop, "step 2: the helper waits");
+        assert!(recs[2..].iter().all(|s| s.actions[1] == walk), "steps 3–5: the helper acts");
+        assert_eq!(*decided_at.lock().unwrap(), vec![2, 3, 4], "not even asked during the warm-up");
+        assert_eq!(r.tally().helper_actions, 3, "the warm-up's waits are not helper actions");
+    }
+
+    #[test]
+    fn a_helper_grab_of_an_object_already_in_a_goal_place_is_undone() {
+        let ep = episode();
+        let (fridge, g) = fridge_and_goal_object(&ep);
+        let want = ep.goal.preds[0].obj;
+        // Another object of the goal's class, and a distractor (no goal class).
+        let g2 = ep.objects_of(want)[1];
+        let d = ep.scene.object_ids().find(|&o| ep.scene.goal_class(o).is_none()).unwrap();
+        let mut r = rollout(&ep);
+        // By hand: the fridge open, g, g2 and d inside it, both agents standing at it.
+        r.state.open[fridge.index()] = true;
+        for o in [g, g2, d] {
+            r.state.objects[o.index()] = Placement::In(fridge);
+        }
+        stand_at(&mut r, AgentId::Main, fridge);
+        stand_at(&mut r, AgentId::Helper, fridge);
+        let decided_at = Arc::new(Mutex::new(Vec::new()));
+        r.helper = Box::new(Script { plan: vec![Action::Grab { obj: d }, Action::Grab { obj: g }], decided_at });
+        play(&mut r, Action::Noop);
+        play(&mut r, Action::Noop);
+        // Step 3: the helper takes the distractor out (not a goal place for it: 0 undone)
+        // while the main agent takes g2 out (only the helper's grabs count: 0).
+        let rec = play(&mut r, Action::Grab { obj: g2 });
+        assert_eq!(rec.outcomes, [Ok(Effect::Grabbed), Ok(Effect::Grabbed)]);
+        assert!(matches!(r.state().objects[d.index()], Placement::Held(AgentId::Helper, _)));
+        assert_eq!(r.tally().undone, 0);
+        // Step 4: the helper takes g, a goal object inside the goal's fridge, out: 1 undone.
+        let rec = play(&mut r, Action::Noop);
+        assert_eq!(rec.outcomes[1], Ok(Effect::Grabbed));
+        assert!(matches!(r.state().objects[g.index()], Placement::Held(AgentId::Helper, _)));
+        assert_eq!(r.end(), None);
+        assert_eq!(r.tally().undone, 1);
+        assert_eq!(r.tally().helper_actions, 2);
+    }
+}

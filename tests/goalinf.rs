@@ -1,4 +1,5 @@
-//! GoalInf: the "contains" rule case by case, and survivors that explain the observed actions.
+//! GoalInf: the "contains" rule case by case, open / close and grabs rejecting particles, the
+//! T_prop clock counted by hand, and survivors that explain the observed actions.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -6,7 +7,11 @@ use common::*;
 use nopa::agents::HelperKind;
 use nopa::eval::{run_episode, testset, RunConfig};
 use nopa::nopa::contains::contains;
-use nopa::nopa::{GoalInf, GoalInfConfig};
+use nopa::gpn::model::N_COUNT;
+use nopa::gpn::propose::ProposalModel;
+use nopa::nopa::{GoalInf, GoalInfConfig, Particle};
+use nopa::planner::Prediction;
+use nopa::task::{pred_index, Counts, Goal, GoalPred, Rel, N_PRED};
 use nopa::world::*;
 
 fn walk_f(f: FurnId) -> Action {
@@ -44,23 +49,42 @@ fn contains_cases() {
 
 /// Over test episodes played by the main agent alone: whenever a round of particles
 /// survives an observed put, every survivor's goal has that (class, container) predicate,
-/// and every survivor's goal covers all grabbed classes; rejected ones name the action.
+/// and every survivor's goal has a predicate for each goal class the main agent has
+/// grabbed so far (docs/nopa.md: "a particle survives if its goal names every class the
+/// main agent has grabbed"), with the grabbed classes read off the trajectory here, not
+/// from GoalInf; rejected ones name the action.
 #[test]
 fn survivors_explain_the_observed_actions() {
     let model = nopa::gpn::shipped(false).unwrap();
     let set = testset::load().unwrap();
-    let (mut checked_puts, mut rejections) = (0, 0);
+    let (mut checked_puts, mut rejections, mut checked_grabs) = (0, 0, 0);
     for (t, ep) in set.iter().step_by(9) {
         let traj = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() }).expect("runs");
         let mut gi = GoalInf::new(GoalInfConfig::default(), t.id as u64);
         let mut s = ep.init.clone();
+        // Goal classes of the objects the main agent has grabbed, from its own actions.
+        let mut grabbed: Vec<GoalClass> = Vec::new();
         for rec in &traj.steps {
             let next = step(&ep.scene, &s, rec.actions).0;
+            if let (Action::Grab { obj }, Ok(Effect::Grabbed)) = (rec.actions[0], rec.outcomes[0]) {
+                if let Some(g) = ep.scene.goal_class(obj) {
+                    if !grabbed.contains(&g) {
+                        grabbed.push(g);
+                    }
+                }
+            }
             let round = gi.rounds;
             gi.observe(&model, &ep.scene, &ep.init, &s, &next, Some((rec.actions[0], rec.outcomes[0])));
             for p in gi.alive() {
-                assert!(nopa::gpn::propose::covers(&p.goal, &gi.grabbed), "a survivor lacks a grabbed class");
+                for g in &grabbed {
+                    assert!(
+                        p.goal.preds.iter().any(|pred| pred.obj == *g),
+                        "survivor {:?} has no predicate for {g:?}, which the main agent grabbed",
+                        p.goal
+                    );
+                }
             }
+            checked_grabs += grabbed.len() * gi.alive().count();
             if gi.rounds == round {
                 rejections += gi.particles.iter().filter(|p| p.rejected_by == Some(rec.actions[0])).count();
                 if let (Action::Putback { obj, furniture } | Action::Putin { obj, furniture }, Ok(_)) = (rec.actions[0], rec.outcomes[0]) {
@@ -74,5 +98,143 @@ fn survivors_explain_the_observed_actions() {
             s = next;
         }
     }
-    assert!(checked_puts > 5 && rejections > 20, "puts checked {checked_puts}, rejections {rejections}");
+    assert!(checked_puts > 5 && rejections > 20 && checked_grabs > 20, "puts checked {checked_puts}, rejections {rejections}, grabbed classes checked {checked_grabs}");
+}
+
+/// A proposal model that always proposes "1 apple ON the kitchen table" (in the tiny
+/// scene the only kitchentable is TABLE, and the apple starts in the fridge).
+struct AppleOnTable;
+
+impl ProposalModel for AppleOnTable {
+    fn name(&self) -> &'static str {
+        "apple-on-table"
+    }
+    fn probs(&self, _: &Counts) -> Vec<[f32; N_COUNT]> {
+        let apple_table = pred_index(GoalClass::Apple, ContainerClass::Kitchentable);
+        (0..N_PRED)
+            .map(|i| {
+                let mut p = [0f32; N_COUNT];
+                p[usize::from(i == apple_table)] = 1.0;
+                p
+            })
+            .collect()
+    }
+}
+
+/// The proposal round after each of `n` observed main-agent `Noop`s (a noop is no
+/// evidence and rejects no particle, so only the T_prop clock can bring a new round).
+fn rounds_after_noops(cfg: GoalInfConfig, n: usize) -> Vec<u32> {
+    let sc = scene();
+    let s = state(&sc);
+    let mut gi = GoalInf::new(cfg, 3);
+    (0..n)
+        .map(|_| {
+            gi.observe(&AppleOnTable, &sc, &s, &s, &s, Some((Action::Noop, Ok(Effect::Nothing))));
+            assert!(gi.alive().count() > 0, "the apple-on-table proposals are never empty");
+            gi.rounds
+        })
+        .collect()
+}
+
+/// Reproposal "after T_prop steps" (paper Alg. 2; spec §6 step 3: filtering continues
+/// while steps_since < T_prop, and at T_prop the particles are re-proposed), counted by
+/// hand for T_prop = 3:
+///
+/// | observe | what happens                                    | rounds |
+/// |---------|-------------------------------------------------|--------|
+/// | 1       | no particles yet: round 1 is proposed            | 1      |
+/// | 2, 3, 4 | the 1st, 2nd, 3rd action checked against round 1 | 1      |
+/// | 5       | T_prop = 3 steps have passed: round 2            | 2      |
+/// | 6, 7, 8 | checked against round 2                          | 2      |
+/// | 9       | round 3                                          | 3      |
+#[test]
+fn reproposal_comes_after_exactly_t_prop_checked_steps() {
+    let cfg = GoalInfConfig { k: 2, t_prop: 3, ..GoalInfConfig::default() };
+    assert_eq!(rounds_after_noops(cfg, 9), vec![1, 1, 1, 1, 2, 2, 2, 2, 3]);
+}
+
+/// The same count with the default T_prop = 15 (docs/nopa.md; the original's
+/// `reset_steps` = 15): observe 1 proposes, observes 2–16 are the 15 checked steps,
+/// observe 17 proposes round 2, observes 18–32 are checked, observe 33 proposes round 3.
+#[test]
+fn default_t_prop_is_15_steps() {
+    let cfg = GoalInfConfig { k: 2, ..GoalInfConfig::default() };
+    let mut want = vec![1u32; 16];
+    want.extend([2u32; 16]);
+    want.push(3);
+    assert_eq!(rounds_after_noops(cfg, 33), want);
+}
+
+fn hand_particle(goal: Goal, actions: Vec<Action>, s: &State) -> Particle {
+    let n = actions.len();
+    Particle {
+        goal,
+        plan: Prediction { actions, subgoals: Vec::new(), states: vec![s.clone(); n], metres: vec![0.0; n] },
+        rejected_by: None,
+    }
+}
+
+/// contains.rs: an observed open / close is in a plan only if the plan opens / closes
+/// that same furniture instance. Particles whose plan does not are rejected by GoalInf,
+/// the others survive, and the round goes on (no reproposal while one survives).
+#[test]
+fn open_and_close_reject_particles_whose_plan_lacks_them() {
+    let sc = scene();
+    let s = state(&sc);
+    let apple = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Apple, container: TABLE, count: 1 }] };
+    let plate = Goal { preds: vec![GoalPred { rel: Rel::Inside, obj: GoalClass::Plate, container: DISHWASHER, count: 1 }] };
+    let fridge_plan = vec![walk_f(FRIDGE), Action::Open { furniture: FRIDGE }, Action::Grab { obj: APPLE }, Action::Close { furniture: FRIDGE }];
+    let fridge_open_only = vec![walk_f(FRIDGE), Action::Open { furniture: FRIDGE }, Action::Grab { obj: APPLE }, walk_f(TABLE)];
+    let dishwasher_plan = vec![walk_o(PLATE), Action::Grab { obj: PLATE }, walk_f(DISHWASHER), Action::Open { furniture: DISHWASHER }];
+    let no_opening = vec![walk_o(PLATE), Action::Grab { obj: PLATE }, walk_f(SOFA), Action::Putback { obj: PLATE, furniture: SOFA }];
+    let cfg = GoalInfConfig { k: 2, ..GoalInfConfig::default() };
+
+    // The main agent opens the fridge.
+    let open = Action::Open { furniture: FRIDGE };
+    let mut opened = s.clone();
+    opened.open[FRIDGE.index()] = true;
+    let mut gi = GoalInf::new(cfg.clone(), 1);
+    gi.particles = vec![
+        hand_particle(apple.clone(), fridge_plan.clone(), &s),
+        hand_particle(plate.clone(), dishwasher_plan.clone(), &s),
+        hand_particle(plate.clone(), no_opening.clone(), &s),
+    ];
+    gi.observe(&AppleOnTable, &sc, &s, &s, &opened, Some((open, Ok(Effect::Opened))));
+    let rejected: Vec<Option<Action>> = gi.particles.iter().map(|p| p.rejected_by).collect();
+    assert_eq!(rejected, vec![None, Some(open), Some(open)], "only the plan that opens the fridge survives");
+    assert_eq!(gi.rounds, 0, "a particle survived: no new round");
+
+    // Later it closes the fridge: a plan that only opens it does not contain the close.
+    let close = Action::Close { furniture: FRIDGE };
+    let mut gi = GoalInf::new(cfg, 1);
+    gi.particles = vec![
+        hand_particle(apple.clone(), fridge_plan, &opened),
+        hand_particle(apple, fridge_open_only, &opened),
+        hand_particle(plate, dishwasher_plan, &opened),
+    ];
+    gi.observe(&AppleOnTable, &sc, &s, &opened, &s, Some((close, Ok(Effect::Closed))));
+    let rejected: Vec<Option<Action>> = gi.particles.iter().map(|p| p.rejected_by).collect();
+    assert_eq!(rejected, vec![None, Some(close), Some(close)], "only the plan that closes the fridge survives");
+    assert_eq!(gi.rounds, 0);
+}
+
+/// docs/nopa.md: "a particle survives if its goal names every class the main agent has
+/// grabbed *and* its plan contains the action". Both particles' plans contain the grab of
+/// the plate; only the one whose goal has a plate predicate survives.
+#[test]
+fn a_grab_rejects_particles_whose_goal_does_not_name_the_class() {
+    let sc = scene();
+    let s = at(&sc, state(&sc), AgentId::Main, TABLE);
+    let plan = vec![Action::Grab { obj: PLATE }, walk_f(DISHWASHER), Action::Open { furniture: DISHWASHER }];
+    let plate = Goal { preds: vec![GoalPred { rel: Rel::Inside, obj: GoalClass::Plate, container: DISHWASHER, count: 1 }] };
+    let fork = Goal { preds: vec![GoalPred { rel: Rel::Inside, obj: GoalClass::Cutleryfork, container: DISHWASHER, count: 1 }] };
+    let grab = Action::Grab { obj: PLATE };
+    let mut held = s.clone();
+    held.objects[PLATE.index()] = Placement::Held(AgentId::Main, Hand::Right);
+    let mut gi = GoalInf::new(GoalInfConfig { k: 2, ..GoalInfConfig::default() }, 1);
+    gi.particles = vec![hand_particle(plate, plan.clone(), &s), hand_particle(fork, plan, &s)];
+    gi.observe(&AppleOnTable, &sc, &s, &s, &held, Some((grab, Ok(Effect::Grabbed))));
+    let rejected: Vec<Option<Action>> = gi.particles.iter().map(|p| p.rejected_by).collect();
+    assert_eq!(rejected, vec![None, Some(grab)], "the fork goal does not name the grabbed plate");
+    assert_eq!(gi.rounds, 0);
 }

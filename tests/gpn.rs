@@ -1,5 +1,5 @@
-//! The GPN: training lowers the loss, proposals respect grabbed classes and never see
-//! the true goal, and the shipped weights give the golden forward pass (which the wasm
+//! The GPN: training lowers the loss, proposals respect grabbed classes and depend on
+//! the observed changes, not the true goal, and the shipped weights give the golden forward pass (which the wasm
 //! test checks too).
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -11,7 +11,9 @@ use nopa::gpn::propose::{covers, propose, Uniform};
 use nopa::gpn::train::{train, TrainConfig};
 use nopa::gpn::{Dims, Gpn};
 use nopa::task::{Episode, Goal, GoalPred, Rel, TaskType};
-use nopa::world::{canonical, GoalClass};
+use nopa::agents::HelperKind;
+use nopa::eval::{run_episode, RunConfig};
+use nopa::world::{canonical, step, AgentId, GoalClass, State};
 use rand::SeedableRng;
 
 #[test]
@@ -45,18 +47,59 @@ fn two_episodes_differing_only_in_goal() -> (Episode, Episode) {
     (a, b)
 }
 
+/// The states of an episode played by the main agent alone (the planner, driven by the
+/// episode's true goal), from s⁰ on.
+fn played(ep: &Episode) -> Vec<State> {
+    let traj = run_episode(ep, HelperKind::None, 0, &RunConfig { record: true, ..RunConfig::default() }).expect("runs");
+    let mut states = vec![ep.init.clone()];
+    for rec in &traj.steps {
+        let next = step(&ep.scene, states.last().unwrap(), rec.actions).0;
+        states.push(next);
+    }
+    states
+}
+
+/// q(g | s⁰, sᵗ) sees the observed changes only: the GPN reads the increases of the
+/// predicate counts (spec §5) and instances come from where objects are, never from the
+/// true goal. Two episodes with the same scene and start but different true goals
+/// ("a plate ON the kitchen table" / "a plate ON the stove") are played by the main agent
+/// itself; it heads for different plates, so where it stands differs, but until the first
+/// object is moved or opened every object is where it started and each agent is in the
+/// same room in both. At every such step the proposals must be the same.
 #[test]
-fn proposals_do_not_depend_on_the_true_goal() {
-    // `propose` takes no episode and no goal: the same scene and states give the same
-    // proposals whatever the goal is.
-    let (a, b) = two_episodes_differing_only_in_goal();
+fn proposals_depend_on_the_observed_changes_not_on_the_true_goal() {
+    let apt = canonical::canonical(3).unwrap();
+    let base = Episode::sample(&apt, Some(3), TaskType::SetupTable, 4).unwrap();
+    let with_goal = |container| {
+        let mut spec = base.spec().clone();
+        spec.goal = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Plate, container, count: 1 }] };
+        Episode::try_from(spec).unwrap()
+    };
+    let table = base.scene.apartment.furniture_named("kitchentable")[0];
+    let stove = base.scene.apartment.furniture_named("stove")[0];
+    let (a, b) = (with_goal(table), with_goal(stove));
+    assert_eq!((&a.scene, &a.init), (&b.scene, &b.init));
     assert_ne!(a.goal, b.goal);
     let model = Gpn::load(include_bytes!("../assets/gpn.safetensors")).unwrap();
-    let run = |ep: &Episode| {
+    let run = |ep: &Episode, st: &State| {
         let mut rng = rand_pcg::Pcg32::seed_from_u64(8);
-        propose(&model, &ep.scene, &ep.init, &ep.init, &[], 20, &mut rng)
+        propose(&model, &ep.scene, &ep.init, st, &[], 20, &mut rng)
     };
-    assert_eq!(run(&a), run(&b));
+    let rooms = |s: &State| [s.agent(AgentId::Main).room, s.agent(AgentId::Helper).room];
+    let same_changes = |x: &State, y: &State| x.objects == y.objects && x.open == y.open && rooms(x) == rooms(y);
+    let (sa, sb) = (played(&a), played(&b));
+    let (mut compared, mut apart) = (0, 0);
+    for (t, (x, y)) in sa.iter().zip(&sb).enumerate().take_while(|(_, (x, y))| same_changes(x, y)) {
+        let (pa, pb) = (run(&a, x), run(&b, y));
+        assert!(!pa.is_empty());
+        assert_eq!(pa, pb, "step {t}: the same observed changes, different proposals");
+        compared += 1;
+        if x.agent(AgentId::Main).pos != y.agent(AgentId::Main).pos {
+            apart += 1;
+        }
+    }
+    // The goals did drive the main agent apart before anything was moved.
+    assert!(compared >= 3 && apart >= 2, "compared {compared} steps, {apart} with the main agent elsewhere");
 }
 
 #[test]

@@ -1,10 +1,11 @@
-//! HelpPlanner on a hand-built state: disturbance, candidate set, values, the choice.
+//! HelpPlanner on hand-built states: disturbance, candidate set, values worked by hand
+//! (Eq. 1 with w_m and p < 1), the commitment to last step's edge, the choice.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
 use common::*;
 use nopa::nopa::candidates::candidates;
-use nopa::nopa::help::{choose, disturbance, Edge, HelpConfig, HelpEdge, HelpInput};
+use nopa::nopa::help::{choose, disturbance, Candidate, Edge, HelpConfig, HelpEdge, HelpInput};
 use nopa::nopa::Particle;
 use nopa::planner::{PlannerConfig, Prediction};
 use nopa::task::{Goal, GoalPred, Rel};
@@ -42,8 +43,14 @@ fn a_certain_goal_edge_is_chosen_and_an_uncertain_target_is_not_guessed() {
     let best = &c[0];
     assert_eq!(best.edge, HelpEdge::Place(Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside }));
     assert_eq!((best.p, best.l_m, best.disturbance), (1.0, 100.0, 2.0));
-    // p = 1: no cost and no disturbance (both are scaled by 1 − p).
-    assert_eq!(best.value, cfg.w_r * (best.l_m - best.l_h).min(cfg.benefit_cap));
+    // L_H by hand (stand points 0.35 m off the footprint side with the most space, walks
+    // rounded to whole steps): the helper at (8, 2) walks via the door (5, 2) to the
+    // table's stand (1.65, 1.95): 3 + √(3.35² + 0.05²) = 6.35 m → 6; grab 1; walk to the
+    // dishwasher's stand (3.65, 0.4): √(2² + 1.55²) = 2.53 m → 3; open 1; put in 1.
+    assert_eq!(best.l_h, 12.0);
+    // p = 1: no cost and no disturbance (both are scaled by 1 − p):
+    // V = 1·min(100 − 12, 100)·1 − 1·L_back·0 − 5·0·2 = 88.
+    assert_eq!(best.value, 88.0);
     let chosen = choose(&c, &cfg, None).expect("a certain far edge beats the threshold 3");
     assert_eq!(chosen.first, Action::Walktowards { target: Target::Object(PLATE) });
     let ps: Vec<Particle> = [DISHWASHER, SOFA, TABLE]
@@ -209,4 +216,136 @@ fn carrying_one_object_the_helper_fetches_a_second_for_the_same_trip() {
     let c = candidates(&cfg, &PlannerConfig::helper(), &inp);
     let chosen = choose(&c, &cfg, None).expect("still worth carrying");
     assert_eq!(second_object(&sc, &full, AgentId::Helper, &c, chosen, cfg.threshold), None);
+}
+
+/// One straight kitchen, 12 m × 4 m, with three surfaces whose stands lie on the line
+/// y = 1: the coffee table at x = 1, the kitchen table at x = 6, the stove at x = 11.
+/// Two plates: plate 0 starts on the kitchen table, plate 1 on the stove.
+fn straight_kitchen() -> (Scene, [FurnId; 3]) {
+    let surface = |class: &str, x: f64| Furniture {
+        stand: Some(Vec2::new(x, 1.0)),
+        ..furniture(class, 0, Rect::new(x - 0.5, 2.0, x + 0.5, 3.0), true, false, false)
+    };
+    let spec = ApartmentSpec {
+        name: "straight".into(),
+        rooms: vec![Room { kind: RoomKind::Kitchen, rect: Rect::new(0.0, 0.0, 12.0, 4.0) }],
+        doors: vec![],
+        furniture: vec![surface("kitchentable", 6.0), surface("coffeetable", 1.0), surface("stove", 11.0)],
+    };
+    let sc = Scene::new(
+        Apartment::new(spec).expect("straight kitchen is valid"),
+        vec![ObjectSpec { class: "plate".into() }, ObjectSpec { class: "plate".into() }],
+        [AgentSpec::default(); 2],
+    )
+    .expect("straight scene is valid");
+    (sc, [FurnId(0), FurnId(1), FurnId(2)])
+}
+
+/// Eq. 1 as docs/nopa.md states it, V = w_r·min(L_M − L_H, L_cap)·p − w_c·L_back·(1 − p)
+/// − w_m·(1 − p)·D, on two candidates that differ only in D, with p = 1/2.
+///
+/// s⁰: plate 0 ON kitchentable, plate 1 ON stove. sᵗ: the main agent has picked plate 1
+/// up. The helper stands at the kitchen table. Two particles: "a plate ON the stove" and
+/// "a plate ON the coffee table" (goal-only, so L_M = L_max = 100 and p = 1/2 for each).
+///
+/// - e₁ = plate 0 → stove. Class counts ON: s⁰ {table 1, stove 1}; sᵗ {table 1} (held
+///   objects do not count): |sᵗ − s⁰| = 1. After e₁ {stove 1}: 1. D = 1 − 1 = 0.
+/// - e₂ = plate 0 → coffee table. After e₂ {coffee table 1}: 1 + 1 + 1 = 3. D = 2.
+/// - Both helper plans: grab 1, walk 5 m → 5, put 1: L_H = 7; the plan does not start
+///   with a walk, so L_back = 7.
+///
+/// V(e₁) = 1·min(100 − 7, 100)·0.5 − 1·7·0.5 − 5·0.5·0 = 46.5 − 3.5 − 0 = 43
+/// V(e₂) = 46.5 − 3.5 − 5·0.5·2                         = 46.5 − 3.5 − 5 = 38
+///
+/// With w_m = 0 the two are worth the same (43); with w_m = 1, V(e₂) = 42.
+#[test]
+fn disturbance_weighs_in_with_w_m_when_p_is_below_one() {
+    let (sc, [kt, ct, stove]) = straight_kitchen();
+    let (p0, p1) = (ObjId(0), ObjId(1));
+    let mut s0 = State::new(
+        vec![Placement::On(kt), Placement::On(stove)],
+        3,
+        [
+            AgentState { pos: Vec2::new(6.0, 3.5), room: RoomId(0), near: None },
+            AgentState { pos: Vec2::new(6.0, 1.0), room: RoomId(0), near: None },
+        ],
+        5,
+    );
+    s0 = at(&sc, s0, AgentId::Helper, kt);
+    let mut st = s0.clone();
+    st.objects[p1.index()] = Placement::Held(AgentId::Main, Hand::Right);
+    let ps = [particle(GoalClass::Plate, stove, Rel::On), particle(GoalClass::Plate, ct, Rel::On)];
+    let refs: Vec<&Particle> = ps.iter().collect();
+    let inp = HelpInput { scene: &sc, s0: &s0, st: &st, me: AgentId::Helper, particles: &refs, moved: &[] };
+    let pc = PlannerConfig::helper();
+    let (e1, e2) = (Edge { obj: p0, furniture: stove, rel: Rel::On }, Edge { obj: p0, furniture: ct, rel: Rel::On });
+
+    let place_values = |cfg: &HelpConfig| {
+        let c = candidates(cfg, &pc, &inp);
+        let get = |e: Edge| c.iter().find(|x| x.edge == HelpEdge::Place(e)).unwrap_or_else(|| panic!("{e:?} is a candidate: {c:#?}")).clone();
+        (get(e1), get(e2), c)
+    };
+    let cfg = HelpConfig { offer_edges: false, ..HelpConfig::default() };
+    assert_eq!((cfg.w_r, cfg.w_c, cfg.w_m), (1.0, 1.0, 5.0), "docs/nopa.md weights");
+    let (c1, c2, c) = place_values(&cfg);
+    // The fixture: what the hand computation above assumes.
+    for x in [&c1, &c2] {
+        assert_eq!((x.p, x.l_m, x.l_h), (0.5, 100.0, 7.0), "{x:?}");
+        assert_eq!(x.first, Action::Grab { obj: p0 });
+    }
+    assert_eq!((c1.disturbance, c2.disturbance), (0.0, 2.0));
+    assert_eq!((c1.value, c2.value), (43.0, 38.0), "V(e1) = 46.5 − 3.5 − 0, V(e2) = 46.5 − 3.5 − 5");
+    let chosen = choose(&c, &cfg, None).expect("43 beats the threshold 3");
+    assert_eq!(chosen.edge, HelpEdge::Place(e1), "the edge that disturbs less wins: {c:#?}");
+
+    let (c1, c2, _) = place_values(&HelpConfig { w_m: 0.0, ..cfg.clone() });
+    assert_eq!((c1.value, c2.value), (43.0, 43.0), "without w_m, D does not count");
+    let (c1, c2, _) = place_values(&HelpConfig { w_m: 1.0, ..cfg.clone() });
+    assert_eq!((c1.value, c2.value), (43.0, 42.0), "w_m = 1: V(e2) = 46.5 − 3.5 − 1·0.5·2");
+}
+
+fn scored(edge: HelpEdge, value: f64) -> Candidate {
+    Candidate { edge, back: false, p: 1.0, l_m: 100.0, l_h: 5.0, disturbance: 0.0, value, first: Action::Noop }
+}
+
+/// docs/nopa.md: "The helper takes the first action of the best candidate above the
+/// threshold [3]. While it is within 3 of the best, the helper keeps the edge it chose
+/// the step before."
+#[test]
+fn the_helper_keeps_last_steps_edge_while_it_is_within_the_margin() {
+    let cfg = HelpConfig::default();
+    assert_eq!((cfg.threshold, cfg.commit_margin), (3.0, 3.0));
+    let a = HelpEdge::Place(Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside });
+    let b = HelpEdge::Place(Edge { obj: FORK, furniture: SOFA, rel: Rel::On });
+    let other = HelpEdge::Offer(APPLE);
+    let pick = |vals: &[(HelpEdge, f64)], last: Option<HelpEdge>| {
+        let c: Vec<Candidate> = vals.iter().map(|&(e, v)| scored(e, v)).collect();
+        choose(&c, &cfg, last).map(|x| x.edge)
+    };
+    // Best first, as `candidates` sorts them.
+    assert_eq!(pick(&[(a, 10.0), (b, 8.0)], None), Some(a), "no previous edge: the best");
+    assert_eq!(pick(&[(a, 10.0), (b, 8.0)], Some(b)), Some(b), "10 − 8 = 2 ≤ 3: keep b");
+    assert_eq!(pick(&[(a, 10.0), (b, 7.5)], Some(b)), Some(b), "10 − 7.5 = 2.5 ≤ 3: keep b");
+    assert_eq!(pick(&[(a, 10.0), (b, 6.5)], Some(b)), Some(a), "10 − 6.5 = 3.5 > 3: switch to a");
+    assert_eq!(pick(&[(a, 10.0), (b, 8.0)], Some(a)), Some(a), "the best is kept");
+    assert_eq!(pick(&[(a, 10.0), (b, 8.0)], Some(other)), Some(a), "the previous edge is no longer a candidate");
+    assert_eq!(pick(&[(a, 5.0), (b, 2.5)], Some(b)), Some(a), "within 3 of the best but not above the threshold 3");
+    assert_eq!(pick(&[(a, 2.5), (b, 2.0)], Some(b)), None, "nothing above the threshold: wait");
+}
+
+#[test]
+fn the_helpers_steps_count_its_own_speed() {
+    // The case above with the helper at 3 m per step (the original's `:3:`, spec §2.3):
+    // walks of 6.35 m → 6.35 / 3 = 2.1 → 2 steps and 2.53 m → 0.84 → 1 step; grab, open
+    // and put 1 each: L_H = 6 (12 at 1 m per step), and V = 100 − 6 = 94.
+    let mut sc = scene();
+    sc.agents[AgentId::Helper.index()].speed = 3.0;
+    let s0 = state(&sc);
+    let ps: Vec<Particle> = (0..4).map(|_| particle(GoalClass::Plate, DISHWASHER, Rel::Inside)).collect();
+    let refs: Vec<&Particle> = ps.iter().collect();
+    let inp = HelpInput { scene: &sc, s0: &s0, st: &s0, me: AgentId::Helper, particles: &refs, moved: &[] };
+    let c = candidates(&HelpConfig::default(), &PlannerConfig::helper(), &inp);
+    let best = &c[0];
+    assert_eq!(best.edge, HelpEdge::Place(Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside }));
+    assert_eq!((best.l_h, best.value), (6.0, 94.0));
 }

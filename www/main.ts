@@ -33,6 +33,8 @@ declare global {
     nopaWorker?: boolean;
     /** The worker connection (for tests and `npm run bench:wasm`). */
     nopaClient?: NopaWorker;
+    /** How many replies of the worker the game's driver has drawn, steps and step backs alike (for tests and tools). */
+    nopaReplies?: number;
   }
 }
 
@@ -115,6 +117,7 @@ const hooks: DriverHooks = {
   mode: () => mode,
   speed: () => speed,
   onView: (v, back) => {
+    window.nopaReplies = (window.nopaReplies ?? 0) + 1;
     if (back && !v.success) success.reset();
     refresh(v);
   },

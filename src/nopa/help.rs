@@ -137,9 +137,15 @@ pub fn edges(scene: &Scene, s: &State) -> Vec<Edge> {
         .collect()
 }
 
-/// Estimated world steps of an action: its metres walked, rounded, at least 1.
-pub(super) fn steps_of(metres: f64) -> f64 {
-    metres.round().max(1.0)
+/// Estimated world steps of a walk of `metres` at `speed` metres per step: rounded, at
+/// least 1. (The original assumed 1 m per step; its helper walked 3, spec §2.3.)
+pub(super) fn steps_at(metres: f64, speed: f64) -> f64 {
+    (metres / speed).round().max(1.0)
+}
+
+/// An agent's walking speed in metres per step.
+pub(super) fn speed(scene: &Scene, a: AgentId) -> f64 {
+    scene.agents[a.index()].speed
 }
 
 /// ON/INSIDE class counts (no held objects, no rooms): the disturbance's measure.
@@ -180,11 +186,12 @@ pub fn disturbance(scene: &Scene, s0: &State, st: &State, e: &Edge) -> f64 {
 #[derive(Default)]
 pub(super) struct Tally {
     pub first: Option<Action>,
-    /// Estimated world steps: a walk's metres rounded (at least 1), 1 for anything else.
+    /// Estimated world steps: a walk's metres over the walker's speed, rounded (at least
+    /// 1); 1 for anything else.
     pub steps: f64,
     /// Steps of the plan's first walk, when the plan starts with one.
     pub first_walk: f64,
-    /// Steps of the last walk to the other agent, counted at half its length: the two
+    /// Steps of the last walk to the other agent, at the two agents' speeds added: they
     /// close in on each other (the main agent is on its way to the object, or comes for
     /// it when it has nothing else to do).
     pub meet: f64,
@@ -196,10 +203,10 @@ impl Tally {
         for a in acts {
             let n = match *a {
                 Action::Walktowards { target: t @ crate::world::Target::Agent(_) } => {
-                    self.meet = steps_of(walk_distance(scene, s, me, t) / 2.0);
+                    self.meet = steps_at(walk_distance(scene, s, me, t), speed(scene, me) + speed(scene, me.other()));
                     self.meet
                 }
-                Action::Walktowards { target } => steps_of(walk_distance(scene, s, me, target)),
+                Action::Walktowards { target } => steps_at(walk_distance(scene, s, me, target), speed(scene, me)),
                 _ => 1.0,
             };
             if self.steps == 0.0 && a.is_walk() {
@@ -261,7 +268,7 @@ pub(super) fn edge_stats(cfg: &HelpConfig, scene: &Scene, particles: &[&Particle
         let mut seen: std::collections::BTreeSet<Edge> = Default::default();
         let mut t = 0.0;
         for (a, (s, m)) in part.plan.actions.iter().zip(part.plan.states.iter().zip(&part.plan.metres)) {
-            t += if a.is_walk() { steps_of(*m) } else { 1.0 };
+            t += if a.is_walk() { steps_at(*m, speed(scene, AgentId::Main)) } else { 1.0 };
             for e in edges(scene, s) {
                 let v = l_m.entry(e).or_insert(f64::INFINITY);
                 *v = v.min(t);

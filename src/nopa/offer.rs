@@ -1,7 +1,7 @@
 //! Offer edges (the original's HOLD → `offer`): when the object is certain and its
 //! place is not, the helper hands the object to the main agent (paper Fig. 1).
 
-use super::help::{edges, steps_of, wanted_where_it_is, Candidate, Edge, HelpConfig, HelpEdge, HelpInput, Tally};
+use super::help::{edges, speed, steps_at, wanted_where_it_is, Candidate, Edge, HelpConfig, HelpEdge, HelpInput, Tally};
 use crate::planner::sim::walk_distance;
 use crate::planner::{script, PlannerConfig, Subgoal};
 use crate::task::Rel;
@@ -51,7 +51,7 @@ pub(super) fn offer_candidates(cfg: &HelpConfig, planner: &PlannerConfig, inp: &
                 p += 1.0 / k;
             }
             for f in needs {
-                rest.push(steps_of(walk_distance(scene, st, AgentId::Main, crate::world::Target::Furniture(f))) + 1.0);
+                rest.push(steps_at(walk_distance(scene, st, AgentId::Main, crate::world::Target::Furniture(f)), speed(scene, AgentId::Main)) + 1.0);
             }
         }
         if p <= cfg.min_p || rest.is_empty() {
