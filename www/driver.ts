@@ -149,7 +149,7 @@ export class GameDriver {
     this.submit(null, true);
   }
 
-  /** Undoes the last step (the worker replays the episode from its seed); stops playing on. */
+  /** Undoes the last step exactly (the worker restores its snapshot from before it); stops playing on. */
   stepBack(): void {
     if (this.v.step === 0) return;
     this.on = false;

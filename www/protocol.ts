@@ -89,7 +89,7 @@ export interface TickResult extends Snapshot {
   record: StepRecord | null;
 }
 
-/** The reply to `stepBack`: the step count now, and the whole (replayed) log. */
+/** The reply to `stepBack`: the step count now, and the whole log as it was before the undone step. */
 export interface SteppedBack extends Snapshot {
   step: number;
 }

@@ -288,7 +288,7 @@ export class WorkerGame {
     return r;
   }
 
-  /** Goes back one step (the worker replays the episode from its seed); resolves with the view, belief and whole log. */
+  /** Goes back one step (the worker restores its snapshot from before that step); resolves with the view, belief and whole log. */
   async stepBack(): Promise<SteppedBack> {
     const r = await this.call("stepBack", []);
     this.note(r);

@@ -39,7 +39,7 @@ function freshView(g: Game): View {
 
 /**
  * View, belief and the log entries not sent yet (all of them if `whole`: a new game, or a
- * step back that replayed the log).
+ * step back, which truncates the log).
  */
 function snapshot(g: Game, whole = false): Snapshot {
   const view = freshView(g);
