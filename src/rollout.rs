@@ -168,9 +168,7 @@ impl Rollout {
         }
         let mut ep = episode.clone();
         if let Some(v) = cfg.helper_speed {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(RolloutError::Speed(v, "must be a positive number of metres per step".into()));
-            }
+            // The scene refuses a speed that is not a positive number (NaN included).
             if ep.scene.agents[1].speed != v {
                 ep = ep.with_speed(AgentId::Helper, v).map_err(|e| RolloutError::Speed(v, e.to_string()))?;
             }

@@ -102,3 +102,61 @@ fn a_clone_is_an_exact_snapshot() {
     assert_eq!(a, b, "the snapshot plays on exactly as the original");
     assert!(!a.is_empty());
 }
+
+#[test]
+fn the_helper_walks_at_the_configured_speed() {
+    let ep = episode();
+    let cfg = RolloutConfig { helper: HelperKind::HpGt, helper_speed: Some(3.0), seed: 1, ..Default::default() };
+    let mut r = Rollout::new(&ep, MainKind::Planner, cfg).unwrap();
+    assert_eq!(r.scene().agents[AgentId::Helper.index()].speed, 3.0);
+    assert_eq!(r.scene().agents[AgentId::Main.index()].speed, 1.0, "the main agent keeps its speed");
+    // Every step the helper walks covers at most 3 m, and some walk covers more than 1 m.
+    let mut longest: f64 = 0.0;
+    for _ in 0..20 {
+        let before = r.state().agent(AgentId::Helper).pos;
+        let Ok(rec) = r.step() else { break };
+        let moved = r.state().agent(AgentId::Helper).pos.dist(before);
+        if rec.actions[1].is_walk() {
+            assert!(moved <= 3.0 + 1e-9, "{moved} m in one step");
+            longest = longest.max(moved);
+        }
+    }
+    assert!(longest > 1.0 + 1e-9, "the helper never walked faster than 1 m per step ({longest} m)");
+}
+
+static TICKS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+/// A clock that advances 5 µs at every reading.
+fn fake_clock() -> f64 {
+    TICKS.fetch_add(5, std::sync::atomic::Ordering::SeqCst) as f64
+}
+
+#[test]
+fn the_helpers_decision_is_timed_only_with_a_clock() {
+    let ep = episode();
+    let cfg = RolloutConfig { helper: HelperKind::HpGt, seed: 1, ..Default::default() };
+    let mut plain = Rollout::new(&ep, MainKind::Planner, cfg.clone()).unwrap();
+    plain.step().unwrap();
+    assert_eq!(plain.helper_us(), None);
+    let mut timed = Rollout::new(&ep, MainKind::Planner, cfg).unwrap().with_clock(fake_clock);
+    timed.step().unwrap();
+    // One reading before the helper decides and one after: 5 µs apart.
+    assert_eq!(timed.helper_us(), Some(5.0));
+}
+
+#[test]
+fn planner_calls_add_up_over_a_switch_to_play_and_back() {
+    let ep = episode();
+    let mut r = Rollout::new(&ep, MainKind::Planner, RolloutConfig { seed: 1, ..Default::default() }).unwrap();
+    for _ in 0..3 {
+        r.step().unwrap();
+    }
+    let first = r.tally().main_planner_calls;
+    assert!(first >= 1);
+    r.set_main(MainKind::External);
+    assert_eq!(r.tally().main_planner_calls, first, "the retired planner's calls still count");
+    r.set_main(MainKind::Planner);
+    r.step().unwrap();
+    let after = r.tally().main_planner_calls;
+    // A fresh planner plans once on its first step (its plan is empty).
+    assert_eq!(after, first + 1, "{first} before the switch, then one new plan");
+}
