@@ -1,15 +1,14 @@
 //! The episode rules of the one loop, each on a case worked by hand.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use nopa::agents::{HelperKind, HelperOptions};
 use nopa::rollout::{ChooseError, End, Halt, MainKind, Rollout, RolloutConfig, RolloutError};
-use nopa::task::{Episode, TaskType, MAX_STEPS, WARMUP};
-use nopa::world::{canonical, Action, AgentId, Effect, FurnId, Target};
+use nopa::task::{MAX_STEPS, WARMUP};
+use nopa::world::{Action, AgentId, Effect, FurnId, Target};
 
-fn episode() -> Episode {
-    let apt = canonical::canonical(3).expect("apartment 3");
-    Episode::sample(&apt, Some(3), TaskType::PutFridge, 10056).expect("episode")
-}
+use common::fridge_episode as episode;
 
 #[test]
 fn the_helper_waits_exactly_the_warm_up_steps() {

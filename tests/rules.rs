@@ -3,18 +3,15 @@
 //! are tested in `src/rollout.rs`; the step limit's own tests are in tests/rollout.rs.)
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use nopa::agents::HelperKind;
 use nopa::eval::runner::{run_episode, unnecessary_changes, RunConfig};
 use nopa::rollout::{End, MainKind, Rollout, RolloutConfig};
-use nopa::task::{Episode, Rel, TaskType, MAX_STEPS, STUCK_REPEATS, WARMUP};
-use nopa::world::{canonical, Action, AgentId, FurnId, Hand, ObjId, Placement};
+use nopa::task::{Episode, Rel, MAX_STEPS, STUCK_REPEATS, WARMUP};
+use nopa::world::{Action, AgentId, FurnId, Hand, ObjId, Placement};
 
-/// Apartment 3, "stock fridge": every goal predicate is INSIDE the one fridge, and no
-/// object starts in it.
-fn episode() -> Episode {
-    let apt = canonical::canonical(3).expect("apartment 3");
-    Episode::sample(&apt, Some(3), TaskType::PutFridge, 10056).expect("episode")
-}
+use common::fridge_episode as episode;
 
 #[test]
 fn the_rules_have_the_originals_numbers() {

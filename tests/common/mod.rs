@@ -70,3 +70,10 @@ pub fn at(scene: &Scene, mut s: State, who: AgentId, f: FurnId) -> State {
     a.near = Some(f);
     s
 }
+
+/// Apartment 3, "stock fridge", seed 10056 (a golden episode): every goal predicate is
+/// INSIDE the one fridge, and no object starts in it.
+pub fn fridge_episode() -> nopa::task::Episode {
+    let apt = canonical::canonical(3).expect("apartment 3");
+    nopa::task::Episode::sample(&apt, Some(3), nopa::task::TaskType::PutFridge, 10056).expect("episode")
+}
