@@ -125,6 +125,8 @@ test("play an episode to success with the mouse", { timeout: 15 * 60_000 }, asyn
       }
       await act(page, chipSel, /^Grab the /, log);
       assert.match(await page.textContent("#you-holds"), new RegExp(chip.label));
+      // And on the plan, in You's hands: the object's picture by the dot.
+      assert.ok((await page.locator("#plan .agent-main use.held-icon").count()) >= 1, "what You hold is drawn in your hands");
       if (round === 0) await screenshot(page, "play-holding", { fullPage: false });
 
       // Put it on/in the goal furniture, opening that first if it is a closed container.

@@ -49,11 +49,14 @@ test("the page loads with the defaults and puts them in the URL", { timeout: 5 *
     assert.equal(await page.locator("#plan [data-kind=room]").count(), 4);
     assert.ok((await page.locator("#plan [data-kind=furniture]").count()) >= 10);
     assert.ok((await page.locator("#plan [data-kind=object]").count()) >= 10);
-    // Everything on the plan is focusable and named.
-    const bad = await page.$$eval("#plan .ent", (els) =>
-      els.filter((e) => e.getAttribute("tabindex") !== "0" || !e.getAttribute("aria-label")).length,
-    );
-    assert.equal(bad, 0);
+    // Everything on the plan is focusable and named; the plan is one Tab stop (roving
+    // tabindex: the arrow keys move between its things, e2e/keyboard.test.mjs).
+    const tabs = await page.$$eval("#plan .ent", (els) => ({
+      bad: els.filter((e) => !["0", "-1"].includes(e.getAttribute("tabindex")) || !e.getAttribute("aria-label")).length,
+      stops: els.filter((e) => e.getAttribute("tabindex") === "0").length,
+    }));
+    assert.equal(tabs.bad, 0);
+    assert.equal(tabs.stops, 1);
     // Openables say whether they are open, in the label and in the accessible name.
     const fridge = page.locator('#plan [data-kind=furniture][data-class="fridge"]');
     assert.match(await fridge.textContent(), /\((closed|open)\)$/);

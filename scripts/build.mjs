@@ -5,6 +5,7 @@
 //      wasm-opt -Oz (npm binaryen) in place
 //   2. esbuild www/main.ts (+ www/worker.ts if present) -> dist/ (ESM, bundled, minified, sourcemaps)
 //      copy www/index.html, www/*.css and other static top-level www files, pkg/nopa_bg.wasm -> dist/
+//      www/lessons/lessons.ts -> dist/lessons/lessons.js, with the lessons' html and json files
 //   3. print + write dist/sizes.json (wasm bytes/gzip, dist total gzip)
 // Each step is skipped when its inputs (src/, data/, Cargo.*; www/, pkg/) are older than its outputs
 // (use --force to rebuild).
@@ -104,7 +105,7 @@ function staticFiles() {
 }
 
 async function buildFrontEnd(force) {
-  const entries = ["main.ts", "worker.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
+  const entries = ["main.ts", "worker.ts", "lessons/lessons.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
   const inputs = [WWW, WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF];
   if (!force && existsSync(SIZES) && mtime(SIZES) >= newest(inputs)) {
     log("dist/ up to date (www/, pkg/ unchanged)");
@@ -144,6 +145,12 @@ async function buildFrontEnd(force) {
   await pack();
   cpSync(NPM, path.join(DIST, "npm"), { recursive: true });
   if (existsSync(path.join(WWW, "examples"))) cpSync(path.join(WWW, "examples"), path.join(DIST, "examples"), { recursive: true });
+  // The guided lessons (/lessons/): their page, and each lesson with its recording as data.
+  const lessons = path.join(WWW, "lessons");
+  if (existsSync(lessons)) {
+    mkdirSync(path.join(DIST, "lessons"), { recursive: true });
+    for (const f of readdirSync(lessons)) if (!TS_RE.test(f)) copyFileSync(path.join(lessons, f), path.join(DIST, "lessons", f));
+  }
   log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e)).join(", ") || "no entries"}) ${secs(t)}`);
   return true;
 }
@@ -160,8 +167,8 @@ function sizes() {
   const walk = (dir) => {
     for (const e of readdirSync(dir, { withFileTypes: true })) {
       const p = path.join(dir, e.name);
-      // The package copy and the example page are not part of the demo's page weight.
-      if (e.isDirectory() && dir === DIST && (e.name === "npm" || e.name === "examples")) continue;
+      // The package copy, the example page and the lessons are not part of the demo's page weight.
+      if (e.isDirectory() && dir === DIST && (e.name === "npm" || e.name === "examples" || e.name === "lessons")) continue;
       if (e.isDirectory()) walk(p);
       else if (!e.name.endsWith(".map") && p !== SIZES) {
         const buf = readFileSync(p);

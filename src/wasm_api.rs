@@ -73,6 +73,13 @@ pub fn raw_tasks() -> Result<JsValue, JsError> {
     to_js(&v)
 }
 
+/// The task id a name stands for (code or paper name, any case, spaces or hyphens for
+/// underscores, as the CLI reads it), or `null`.
+#[wasm_bindgen(js_name = rawParseTask)]
+pub fn raw_parse_task(name: &str) -> Option<String> {
+    TaskType::parse(name).map(|t| t.name().to_string())
+}
+
 /// One interactive episode.
 #[wasm_bindgen]
 pub struct RawGame {

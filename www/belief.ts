@@ -25,6 +25,21 @@ function el<K extends keyof HTMLElementTagNameMap>(tag: K, cls?: string, text?: 
   return e;
 }
 
+/**
+ * What the helper is up to, in one sentence from its belief: waiting for hypotheses,
+ * exploring (its move serves less than half of them) or helping with what most agree on.
+ */
+export function nowWords(b: BeliefView): string {
+  if (b.particles.length === 0 || b.alive === 0) return "Waiting: no hypotheses yet, the helper needs to see what your actions change.";
+  const c = b.chosen;
+  if (!c) return "Waiting: no move is worth its cost for the current hypotheses.";
+  const share = pct(c.p);
+  if (c.back) return `Tidying up: ${c.text} (no hypothesis needs it where it is).`;
+  if (c.offer) return `Handing over: ${share} of its hypotheses need this object but disagree on where, so it brings it to you: ${c.text}.`;
+  if (c.p < 0.5) return `Exploring: no confident hypothesis yet; it is fetching what ${share} of its hypotheses need: ${c.text}.`;
+  return `Helping: ${share} of its hypotheses agree on this: ${c.text}.`;
+}
+
 /** At most this many log entries are drawn (the newest). */
 const LOG_SHOWN = 60;
 
@@ -39,6 +54,8 @@ export class BeliefPanel {
   private readonly particles = byId<HTMLUListElement>("particles");
   private readonly events = byId<HTMLOListElement>("events");
   private readonly live = byId<HTMLElement>("helper-live");
+  private readonly now = byId<HTMLElement>("belief-now");
+  private nowText = "";
   private beliefSig = "";
   private logShown = -1;
   private logFirst = "";
@@ -49,11 +66,15 @@ export class BeliefPanel {
     this.logShown = -1;
     this.logFirst = "";
     this.live.textContent = "";
+    this.nowText = "";
+    this.now.textContent = "";
   }
 
   /** Draws the belief (or the "no belief" note) and the log; cheap when nothing changed. */
   render(belief: BeliefView | null, log: readonly LogEntry[]): void {
     this.renderBelief(belief);
+    this.nowText = belief ? nowWords(belief) : "";
+    if (this.now.textContent !== this.nowText) this.now.textContent = this.nowText;
     this.renderLog(log);
   }
 
@@ -91,11 +112,12 @@ export class BeliefPanel {
         bar.append(fill);
         const share = el("span", "post-p", pct(r.p));
         li.append(label, bar, share);
-        li.setAttribute("aria-label", `${r.text}: ${pct(r.p)} of live hypotheses`);
+        li.setAttribute("aria-label", `${r.text}: in ${pct(r.p)} of the live hypotheses`);
+        share.title = "share of the helper's live hypotheses that include this";
         return li;
       }),
     );
-    if (!b.posterior.length) this.posterior.replaceChildren(el("li", "muted", "Nothing yet."));
+    if (!b.posterior.length) this.posterior.replaceChildren(el("li", "muted", "No hypotheses yet: they come from what your first actions change."));
 
     this.chosen.replaceChildren(...this.candidate(b.chosen));
 
@@ -131,13 +153,17 @@ export class BeliefPanel {
 
   private renderLog(log: readonly LogEntry[]): void {
     const first = log[0]?.text ?? "";
-    if (log.length === this.logShown && first === this.logFirst) return;
+    if (log.length === this.logShown && first === this.logFirst && (log.length > 0 || this.events.dataset.now === this.nowText)) return;
+    this.events.dataset.now = this.nowText;
     const grew = this.logShown >= 0 && log.length > this.logShown && first === this.logFirst;
     this.logShown = log.length;
     this.logFirst = first;
     const shown = log.slice(-LOG_SHOWN).reverse();
     if (!shown.length) {
-      this.events.replaceChildren(el("li", "muted", "Nothing yet."));
+      // Walks are logged when the helper arrives: say what it is up to meanwhile.
+      const none = el("li", "muted", "No finished helper action yet.");
+      if (this.nowText) none.append(" ", el("span", "ev-now", `Now: ${this.nowText}`));
+      this.events.replaceChildren(none);
     } else {
       this.events.replaceChildren(
         ...shown.map((e) => {

@@ -8,7 +8,7 @@
  */
 import type { HelperInfo } from "./nopa";
 import type { Meta } from "./protocol";
-import { DEFAULTS, helperOf, seedOfField, type Catalog, type Params } from "./url-state";
+import { DEFAULTS, MAX_SEED, helperOf, seedOfField, type Catalog, type Params } from "./url-state";
 
 /** The elements of the selectors (the page's ids in brackets). */
 export interface FormElements {
@@ -76,6 +76,20 @@ export class EpisodeForm {
       seed: seedOfField(this.el.seed.value),
       helper: helperOf(this.el.helper.value, this.catalog.helpers) ?? DEFAULTS.helper,
     };
+  }
+
+  /**
+   * As {@link read}, with a notice for a Seed box value that is not a seed (naming it and
+   * the seed used instead).
+   */
+  readChecked(): { params: Params; notices: string[] } {
+    const params = this.read();
+    const raw = this.el.seed.value;
+    const notices: string[] = [];
+    // A number input reports "" for text it cannot read; validity tells those apart from an empty box.
+    const shown = raw === "" ? (this.el.seed.validity.badInput ? "(not a number)" : "(empty)") : raw;
+    if (String(params.seed) !== raw.trim()) notices.push(`Seed ${shown} is not a seed (a whole number from 0 to ${MAX_SEED}); seed ${params.seed} is used`);
+    return { params, notices };
   }
 
   /** The "Compare with" helper, or `null`. */

@@ -10,13 +10,23 @@ import type { View } from "./nopa";
 export function planSize(box: HTMLElement): { width: number; height: number } {
   const top = box.getBoundingClientRect().top + window.scrollY;
   return {
-    width: Math.max(320, box.clientWidth),
-    height: Math.max(420, window.innerHeight - Math.min(top, 200) - 40),
+    width: Math.max(280, box.clientWidth),
+    // The legend line under the plan stays in view too.
+    height: Math.max(300, window.innerHeight - Math.min(top, 220) - 48),
   };
 }
 
+/** The width of the panels beside the plan, px (style.css: 19rem + 21rem at ≥ 1280 px, 21rem below), or 0 if they go underneath. */
+function panelWidth(): number {
+  const rem = parseFloat(getComputedStyle(document.documentElement).fontSize) || 16;
+  const w = window.innerWidth;
+  if (w >= 1280) return 40 * rem + 24;
+  if (w > 1000) return 21 * rem + 12;
+  return 0;
+}
+
 /**
- * Side panel on the right, or (for long, flat apartments) underneath (`body.wide`):
+ * Panels to the right of the plan, or (for long, flat apartments) underneath (`body.wide`):
  * whichever draws the plan of `v` bigger, keeping the task card on screen in the second case.
  */
 export function chooseLayout(v: View): void {
@@ -24,10 +34,9 @@ export function chooseLayout(v: View): void {
   const aw = Math.max(1, x1 - x0);
   const ah = Math.max(1, y1 - y0);
   const full = document.documentElement.clientWidth - 40;
-  // The panel column is 22rem wide (style.css).
-  const side = 22 * (parseFloat(getComputedStyle(document.documentElement).fontSize) || 16);
-  const h = window.innerHeight - 110;
-  const sSide = Math.min((full - side - 16) / aw, h / ah);
+  const side = panelWidth();
+  const h = window.innerHeight - 130;
+  const sSide = Math.min((full - side) / aw, h / ah);
   const sWide = Math.min(full / aw, (h - 230) / ah);
-  document.body.classList.toggle("wide", full >= 700 && sWide > sSide * 1.15);
+  document.body.classList.toggle("wide", side > 0 && sWide > sSide * 1.15);
 }

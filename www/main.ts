@@ -82,6 +82,9 @@ const ui = {
   copyLink: byId<HTMLButtonElement>("copy-link"),
   linkField: byId<HTMLInputElement>("link-field"),
   linkNote: byId<HTMLElement>("link-note"),
+  nowLast: byId<HTMLElement>("now-last"),
+  notice: byId<HTMLElement>("notice"),
+  howto: byId<HTMLElement>("howto"),
 };
 
 const svg = document.getElementById("plan") as unknown as SVGSVGElement;
@@ -139,6 +142,53 @@ function renderBelief(g: WorkerGame): void {
   f1Chart.render(g.lastF1, g.lastView.step);
 }
 
+/** The notice under the header (bad link or form values), or none for "". */
+function showNotice(text: string): void {
+  ui.notice.textContent = text;
+  ui.notice.hidden = text === "";
+}
+
+/** How to play: shown until dismissed; the choice is remembered in this browser. */
+const HOWTO_KEY = "nopa.howto.dismissed";
+function wireHowto(): void {
+  let dismissed = false;
+  try {
+    dismissed = localStorage.getItem(HOWTO_KEY) === "1";
+  } catch {
+    // Storage may be off: show it.
+  }
+  ui.howto.hidden = dismissed;
+  byId<HTMLButtonElement>("howto-close").addEventListener("click", () => {
+    ui.howto.hidden = true;
+    try {
+      localStorage.setItem(HOWTO_KEY, "1");
+    } catch {
+      // Not remembered; it is still closed for now.
+    }
+    if (view) redrawPlan();
+  });
+  byId<HTMLButtonElement>("howto-show").addEventListener("click", () => {
+    ui.howto.hidden = false;
+    try {
+      localStorage.removeItem(HOWTO_KEY);
+    } catch {
+      // ignore
+    }
+    ui.howto.scrollIntoView({ block: "nearest" });
+  });
+}
+
+/** Draws the plan again at the size its box has now (the layout around it changed). */
+function redrawPlan(): void {
+  if (!view) return;
+  chooseLayout(view);
+  const size = planSize(ui.planBox);
+  const key = focusedKey();
+  drawnWidth = size.width;
+  plan.draw(view, size);
+  keepFocus(key);
+}
+
 function setStatus(text: string): void {
   if (ui.status.textContent !== text) ui.status.textContent = text;
 }
@@ -190,6 +240,9 @@ async function start(p: Params, { run = false, notices = [] as string[] } = {}):
   }
   const unused = [...notices, ...teach.rejected];
   if (unused.length) setStatus(`Not used from the link: ${unused.join("; ")}.`);
+  showNotice(unused.length ? `Not used from the link: ${unused.join("; ")}.` : "");
+  // Said once: a restart later uses the values shown.
+  teach.rejected = [];
 }
 
 /** Drops the current game on the page's side (its driver, the belief panel). */
@@ -377,13 +430,46 @@ async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
   });
 }
 
+/**
+ * What the `G` key goes through: for each goal part not done yet, the objects of its
+ * class that are not there yet, then its furniture.
+ */
+function goalKeys(): string[] {
+  const v = view;
+  if (!v) return [];
+  const keys: string[] = [];
+  for (const g of v.goal) {
+    if (g.have >= g.need) continue;
+    const rel = g.rel === "on" ? "on" : "in";
+    for (const o of v.objects) {
+      if (o.class !== g.class) continue;
+      const p = o.place as Record<string, unknown>;
+      if (p[rel] === g.furniture) continue;
+      // Inside something closed: that has to be opened first.
+      const box = typeof p["in"] === "number" ? v.apartment.furniture[p["in"]] : undefined;
+      if (box?.openable && !box.open) keys.push(`furniture:${box.id}`);
+      keys.push(`object:${o.id}`);
+    }
+    keys.push(`furniture:${g.furniture}`);
+  }
+  return [...new Set(keys)];
+}
+
 // ---- wiring ------------------------------------------------------------------------
 
 function wire(): void {
   const open = (entity: Entity, anchor: DOMRect) => void openMenu(entity, anchor);
-  wirePlan(svg, plan, open);
+  wirePlan(svg, plan, open, goalKeys);
   wireEntityButtons(ui.youHolds, open);
-  form.listen(() => void start(form.read()));
+  form.listen(() => {
+    const { params: p, notices } = form.readChecked();
+    void start(p, { notices: [] }).then(() => {
+      if (notices.length) {
+        showNotice(`Not used from the form: ${notices.join("; ")}.`);
+        setStatus(`Not used from the form: ${notices.join("; ")}.`);
+      }
+    });
+  });
   controls.listen({
     setMode,
     play: () => driver?.play(),
@@ -444,6 +530,7 @@ function wire(): void {
 
 async function main(): Promise<void> {
   setStatus("Loading…");
+  wireHowto();
   nw = NopaWorker.start();
   window.nopaClient = nw;
   const info = await nw.ready;

@@ -31,6 +31,8 @@ export interface PanelElements {
   helperLast: HTMLElement;
   /** The world state's hash (#hash). */
   hash: HTMLElement;
+  /** Both agents' last actions in one line, kept in view on phones (#now-last). */
+  nowLast?: HTMLElement;
   /** Shown once the episode ended without success (#failure). */
   failure: HTMLElement;
 }
@@ -59,6 +61,10 @@ export class SidePanel {
     renderHands(el.helperHolds, v, helper?.hands ?? [null, null], false);
     renderLast(el.youLast, me?.last ?? null);
     renderLast(el.helperLast, helper?.last ?? null);
+    if (el.nowLast) {
+      const words = (l: Last) => (l ? `${capital(l.text)}${l.ok ? "" : " (failed)"}` : "—");
+      el.nowLast.textContent = `Step ${v.step} · You: ${words(me?.last ?? null)} · Helper: ${words(helper?.last ?? null)}`;
+    }
     el.hash.textContent = v.hash;
     el.failure.hidden = !(v.finished && !v.success);
   }
@@ -75,6 +81,9 @@ export class SidePanel {
         li.dataset.have = String(g.have);
         li.dataset.need = String(g.need);
         li.dataset.text = g.text;
+        li.dataset.class = g.class;
+        li.dataset.furniture = String(g.furniture);
+        li.dataset.rel = g.rel;
         const mark = document.createElement("span");
         mark.className = "mark";
         mark.setAttribute("aria-hidden", "true");

@@ -1,22 +1,30 @@
 // The floor plan: an SVG drawn from a View, in screen pixels (1 viewBox unit = 1 CSS px,
 // so text keeps its size whatever the apartment). Static layers (rooms, walls, doors,
-// furniture) are drawn once per episode and layout; the labels layer (room names,
-// furniture headers and object chips, all focusable) is rebuilt only when objects move or
-// something opens/closes; the agents layer moves every step.
+// furniture pictures) are drawn once per episode and size, and so is the label layout
+// (room names, furniture headers, slots for object icons): the labels layer is re-emitted
+// at the same places when objects move or something opens/closes; the agents layer (dots
+// with what they hold) moves every step.
 import type { AgentView, Entity, FurnitureView, ObjectView, Placement, RoomView, View } from "./nopa";
 import { svgEl as el } from "./dom";
+import { defineIcons, drawFurnitureShape, iconId } from "./icons";
 
 
 /** Margin around the apartment, px. */
 const MARGIN = 14;
+/** Label text sizes, px (smaller on a small plan: style.css `.small`). */
 const FONT = 13;
 const ROOM_FONT = 15;
-const ROW = 20;
-const CHIP_H = 18;
+const SMALL_FONT = 11;
+const SMALL_ROOM_FONT = 13;
+const CHIP_H_BIG = 18;
 const CHIP_PAD = 6;
-const INDENT = 8;
-/** Chips per column before a block wraps into a second column. */
-const MAX_ROWS = 6;
+const INDENT = 4;
+/** An object icon, px, and the distance between icon slots. */
+const ICON = 16;
+const PITCH = 19;
+/** An agent's dot, and the icons in its hands, px. */
+const AGENT_R = 9;
+const HELD = 13;
 /** Door opening, metres. */
 const DOOR_W = 0.9;
 
@@ -110,12 +118,19 @@ export class Plan {
   readonly svg: SVGSVGElement;
   private view: View | null = null;
   private scale = 50;
+  private font = FONT;
+  private roomFont = ROOM_FONT;
+  private chipH = CHIP_H_BIG;
+  /** Left margin beside the apartment, px, and the drawing's width. */
+  private ox = 0;
+  private canvasW = 0;
   private b: Rect = [0, 0, 1, 1];
   private layers: Record<"rooms" | "furniture" | "doors" | "labels" | "agents", SVGGElement> | null = null;
   private labelSig = "";
-  /** Where each furniture block / room label was last drawn, so redraws move as little as possible. */
-  private prevBlock = new Map<number, Box>();
-  private prevRoom = new Map<number, Box>();
+  /** Where the labels go, for the whole episode (see {@link layoutLabels}). */
+  private layout: Layout | null = null;
+  /** The one plan entity in the Tab order (roving tabindex); arrow keys move it. */
+  private rovingKey: string | null = null;
   private agentEls: SVGGElement[] = [];
   private measureCtx: CanvasRenderingContext2D | null = null;
   private family = "sans-serif";
@@ -136,9 +151,18 @@ export class Plan {
     const ah = b[3] - b[1];
     const byW = (opt.width - 2 * MARGIN) / aw;
     const byH = (opt.height - 2 * MARGIN) / ah;
-    this.scale = Math.max(34, Math.min(90, byW, Math.max(byH, 48)));
-    const W = Math.ceil(aw * this.scale + 2 * MARGIN);
+    this.scale = Math.max(26, Math.min(90, byW, byH));
+    const small = this.scale < 36;
+    this.font = small ? SMALL_FONT : FONT;
+    this.roomFont = small ? SMALL_ROOM_FONT : ROOM_FONT;
+    this.chipH = small ? 15 : CHIP_H_BIG;
+    this.svg.classList.toggle("small", small);
+    // Room to spare beside the apartment (up to 200 px a side) takes labels that would crowd it.
+    const inner = Math.ceil(aw * this.scale + 2 * MARGIN);
+    const W = Math.min(Math.max(inner, Math.floor(opt.width)), inner + 400);
+    this.ox = Math.floor((W - inner) / 2);
     const H = Math.ceil(ah * this.scale + 2 * MARGIN);
+    this.canvasW = W;
     const svg = this.svg;
     svg.replaceChildren();
     svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
@@ -146,6 +170,7 @@ export class Plan {
     svg.setAttribute("height", String(H));
     this.family = getComputedStyle(svg).fontFamily || "sans-serif";
     this.widthCache.clear();
+    defineIcons(svg);
     el("rect", { x: 0, y: 0, width: W, height: H, class: "backdrop" }, svg);
     const layers = {
       rooms: el("g", { class: "rooms" }, svg),
@@ -159,8 +184,7 @@ export class Plan {
     this.drawDoors(v, layers.doors);
     this.drawFurniture(v, layers.furniture);
     this.labelSig = "";
-    this.prevBlock.clear();
-    this.prevRoom.clear();
+    this.layout = this.layoutLabels(v);
     this.agentEls = [];
     this.update(v);
   }
@@ -176,6 +200,7 @@ export class Plan {
       const focusKey = focused && this.svg.contains(focused.el) ? entityKey(focused.entity) : null;
       this.drawFurnitureState(v);
       this.drawLabels(v, this.layers.labels);
+      this.applyRoving();
       if (focusKey) this.find(focusKey)?.focus({ preventScroll: true });
     }
     this.drawAgents(v, this.layers.agents);
@@ -195,6 +220,33 @@ export class Plan {
     }
   }
 
+  /**
+   * Makes entity `key` the plan's one Tab stop (the others are reached with the arrow
+   * keys); if it is not drawn, the first room name is.
+   */
+  setRoving(key: string | null): void {
+    this.rovingKey = key;
+    this.applyRoving();
+  }
+
+  private applyRoving(): void {
+    const ents = [...this.svg.querySelectorAll<SVGElement>(".ent")];
+    const stop = (this.rovingKey && this.find(this.rovingKey)) || ents[0] || null;
+    for (const e of ents) e.setAttribute("tabindex", e === stop ? "0" : "-1");
+  }
+
+  /** Every focusable entity on the plan with its centre on screen. */
+  entities(): { el: SVGElement; key: string; x: number; y: number }[] {
+    const out: { el: SVGElement; key: string; x: number; y: number }[] = [];
+    for (const e of this.svg.querySelectorAll<SVGElement>(".ent")) {
+      const hit = entityOf(e);
+      if (!hit) continue;
+      const r = (e.querySelector(".bg") ?? e).getBoundingClientRect();
+      out.push({ el: e, key: entityKey(hit.entity), x: r.left + r.width / 2, y: r.top + r.height / 2 });
+    }
+    return out;
+  }
+
   /** The focusable element for an entity key ("object:5"), if drawn. */
   find(key: string): (SVGElement & HTMLOrSVGElement) | null {
     const [kind, id] = key.split(":");
@@ -202,7 +254,7 @@ export class Plan {
   }
 
   private x(m: number): number {
-    return MARGIN + (m - this.b[0]) * this.scale;
+    return MARGIN + this.ox + (m - this.b[0]) * this.scale;
   }
   private y(m: number): number {
     return MARGIN + (m - this.b[1]) * this.scale;
@@ -265,12 +317,14 @@ export class Plan {
         {
           ...xywh(b),
           rx: 2,
-          class: `furn ${f.openable ? "openable" : "surface"}`,
+          class: `furn ${f.openable ? "openable" : "surface"} fc-${f.class}`,
           "data-ref": `furniture:${f.id}`,
           "data-fid": f.id,
         },
         g,
       );
+      const deco = el("g", { class: "fp", "data-fid": f.id }, g);
+      drawFurnitureShape(f.class, b, deco);
     }
   }
 
@@ -280,36 +334,31 @@ export class Plan {
       const f = v.apartment.furniture[Number(r.dataset.fid)];
       r.classList.toggle("is-open", !!f?.open);
     }
+    for (const d of this.layers.furniture.querySelectorAll<SVGGElement>("g.fp")) {
+      d.classList.toggle("is-open", !!v.apartment.furniture[Number(d.dataset.fid)]?.open);
+    }
   }
 
-  /** Room names, furniture headers with their objects as chips, laid out without overlaps where possible. */
-  private drawLabels(v: View, g: SVGGElement): void {
-    g.replaceChildren();
+  /**
+   * Where every label goes, computed once per draw (apartment and size) and kept for the
+   * whole episode: room names, furniture headers, and a tray of icon slots per piece of
+   * furniture (inside the furniture when its objects fit there, else under its header).
+   * Only the icons in the slots change when objects move; a header's width is reserved
+   * for its longest text, so opening or closing changes its look, not its place.
+   */
+  private layoutLabels(v: View): Layout {
     const S = this.scale;
-    const canvas: Box = { x: 2, y: 2, w: this.x(this.b[2]) + MARGIN - 4, h: this.y(this.b[3]) + MARGIN - 4 };
+    const canvas: Box = { x: 2, y: 2, w: this.canvasW - 4, h: this.y(this.b[3]) + MARGIN - 4 };
     const furnBoxes = v.apartment.furniture.map((f) => this.box(f.rect));
-    const placed: Box[] = [];
-    // Doors should stay readable: treat them as small obstacles.
     const doorBoxes = v.apartment.doors.map(([dx, dy]) => grow({ x: this.x(dx), y: this.y(dy), w: 0, h: 0 }, (DOOR_W / 2) * S));
+    const placed: Box[] = [];
 
-    // Where the agents stand now (circle and name), so labels are not hidden under them.
-    const ar = Math.max(8, 0.2 * S);
-    const agentSpots: Box[] = v.agents.map((a) => {
-      const x = this.x(a.pos[0]);
-      const y = this.y(a.pos[1]);
-      return a.id === "main"
-        ? { x: x - ar - 36, y: y - ar - 2, w: 2 * ar + 36, h: 2 * ar + 4 }
-        : { x: x - ar, y: y - ar - 2, w: 2 * ar + 56, h: 2 * ar + 4 };
-    });
-
-    // Room labels: preferably a corner with no furniture in the way; placed once before the
-    // furniture blocks (which avoid them) and again after (to move off any block that had to overlap).
-    const roomLabel = new Map<number, Box>();
+    const rooms = new Map<number, Box>();
     const placeRoomLabel = (r: RoomView, obstacles: Box[]): Box => {
       const rb = this.box(r.rect);
       const text = r.label.toUpperCase();
-      const w = this.textWidth(text, ROOM_FONT, 700) + 12;
-      const h = ROOM_FONT + 9;
+      const w = this.textWidth(text, this.roomFont, 700) + 12;
+      const h = this.roomFont + 9;
       const pad = 6;
       const cands: Box[] = [
         { x: rb.x + pad, y: rb.y + pad, w, h },
@@ -318,29 +367,17 @@ export class Plan {
         { x: rb.x + rb.w - pad - w, y: rb.y + rb.h - pad - h, w, h },
         { x: rb.x + (rb.w - w) / 2, y: rb.y + pad, w, h },
         { x: rb.x + (rb.w - w) / 2, y: rb.y + rb.h - pad - h, w, h },
-        { x: rb.x + (rb.w - w) / 2, y: rb.y + (rb.h - h) / 2, w, h },
       ];
       const nPreferred = cands.length;
-      // On the outer wall, like a tab (the label has a solid background).
-      const outer: Box[] = [];
-      const xs = [rb.x + 12, rb.x + (rb.w - w) / 2, rb.x + rb.w - 12 - w];
-      const ys = [rb.y + 12, rb.y + (rb.h - h) / 2, rb.y + rb.h - 12 - h];
-      if (Math.abs(r.rect[1] - this.b[1]) < 1e-6) for (const x of xs) outer.push({ x, y: rb.y - h / 2, w, h });
-      if (Math.abs(r.rect[3] - this.b[3]) < 1e-6) for (const x of xs) outer.push({ x, y: rb.y + rb.h - h / 2, w, h });
-      if (Math.abs(r.rect[0] - this.b[0]) < 1e-6 && w < 2 * MARGIN) for (const y of ys) outer.push({ x: rb.x - w / 2, y, w, h });
-      cands.push(...outer);
-      const nOuter = cands.length;
       for (let y = rb.y + pad; y + h <= rb.y + rb.h - pad; y += 12) {
         for (let x = rb.x + pad; x + w <= rb.x + rb.w - pad; x += 16) cands.push({ x, y, w, h });
       }
-      const prev = this.prevRoom.get(r.id);
-      if (prev && prev.w === w) cands.push(prev);
       let best = cands[0]!;
       let bestCost = Infinity;
       cands.forEach((c, i) => {
-        let cost = i < nPreferred ? i * 5 : i < nOuter ? 45 : 60;
-        if (prev) cost += Math.min(200, (Math.abs(c.x - prev.x) + Math.abs(c.y - prev.y)) * 2);
-        for (const fb of furnBoxes) cost += overlap(grow(c, 4), fb) * 4;
+        let cost = i < nPreferred ? i * 5 : 60;
+        // Chairs stand around tables: keep a margin so a room name never lies on furniture.
+        for (const fb of furnBoxes) cost += overlap(grow(c, 10), fb) * 6;
         for (const d of doorBoxes) cost += overlap(c, d) * 2;
         for (const o of obstacles) cost += overlap(grow(c, 3), o) * 14;
         if (cost < bestCost) {
@@ -350,18 +387,112 @@ export class Plan {
       });
       return best;
     };
-    // On the first layout of an episode, keep room names off the agents' starting spots too.
-    const agentBoxes: Box[] =
-      this.prevRoom.size === 0
-        ? v.agents.map((a) => ({ x: this.x(a.pos[0]) - 60, y: this.y(a.pos[1]) - 22, w: 120, h: 40 }))
-        : [];
     for (const r of v.apartment.rooms) {
-      const best = placeRoomLabel(r, agentBoxes);
-      roomLabel.set(r.id, best);
+      const best = placeRoomLabel(r, []);
+      rooms.set(r.id, best);
       placed.push(grow(best, 2));
     }
 
-    // Which objects are where.
+    // Slots per piece of furniture: what is there now plus what the goal will bring.
+    const count = new Map<number, number>();
+    for (const o of v.objects) {
+      const p = placeIn(o.place);
+      if (p) count.set(p.furniture, (count.get(p.furniture) ?? 0) + 1);
+    }
+    for (const g of v.goal) count.set(g.furniture, (count.get(g.furniture) ?? 0) + g.need);
+
+    const blocks: BlockLayout[] = v.apartment.furniture.map((f) => {
+      const headers = f.openable ? [`${f.label} (closed)`, `${f.label} (open)`] : [f.label];
+      const headerW = Math.max(...headers.map((t) => this.textWidth(t, this.font, 600))) + 2 * CHIP_PAD;
+      const cap = Math.max(1, count.get(f.id) ?? 0);
+      const fb = furnBoxes[f.id]!;
+      const fcols = Math.floor((fb.w - 2) / PITCH);
+      const frows = Math.floor((fb.h - 2) / PITCH);
+      // On or in the furniture itself when every slot fits there.
+      if (fcols * frows >= cap) {
+        const cols = Math.min(fcols, cap);
+        const rows = Math.ceil(cap / cols);
+        const x0 = fb.x + (fb.w - cols * PITCH) / 2 + (PITCH - ICON) / 2;
+        const y0 = fb.y + (fb.h - rows * PITCH) / 2 + (PITCH - ICON) / 2;
+        return { f, headerW, at: { x: 0, y: 0, w: headerW, h: this.chipH }, onFurniture: true, cols, slot0: { x: x0, y: y0 }, inside: false };
+      }
+      const cols = Math.min(cap, Math.max(3, Math.floor((headerW - INDENT) / PITCH)));
+      const rows = Math.ceil(cap / cols);
+      const w = Math.max(headerW, INDENT + cols * PITCH);
+      return { f, headerW, at: { x: 0, y: 0, w, h: this.chipH + 2 + rows * PITCH }, onFurniture: false, cols, slot0: { x: INDENT, y: this.chipH + 2 }, inside: false };
+    });
+
+    const taken = new Map<number, Box>();
+    const bestFor = (bl: BlockLayout): { b: Box; inside: boolean } => {
+      const fb = furnBoxes[bl.f.id]!;
+      const room = roomOfFurniture(v, bl.f);
+      const rb = room ? grow(this.box(room.rect), -3) : canvas;
+      const otherRooms = v.apartment.rooms.filter((r) => r.id !== room?.id).map((r) => grow(this.box(r.rect), 3));
+      const { w, h } = bl.at;
+      const cx = fb.x + fb.w / 2;
+      const cy = fb.y + fb.h / 2;
+      const others: Box[] = [];
+      for (const [id, bx] of taken) if (id !== bl.f.id) others.push(bx);
+      // Icons drawn on a piece of furniture are obstacles too.
+      const cands: { b: Box; cost: number; inside: boolean }[] = [];
+      if (!bl.onFurniture && w <= fb.w - 4 && h <= fb.h - 4) cands.push({ b: { x: cx - w / 2, y: cy - h / 2, w, h }, cost: -80, inside: true });
+      for (const gap of [3, 10, 20, 34, 52, 76]) {
+        const gc = (gap - 3) * 10;
+        for (let k = -8; k <= 8; k++) {
+          const slide = Math.abs(k) * 10;
+          cands.push({ b: { x: fb.x + fb.w + gap, y: cy - h / 2 + k * 10, w, h }, cost: gc + slide, inside: false });
+          cands.push({ b: { x: fb.x - gap - w, y: cy - h / 2 + k * 10, w, h }, cost: gc + slide, inside: false });
+          cands.push({ b: { x: cx - w / 2 + k * 14, y: fb.y + fb.h + gap, w, h }, cost: gc + slide, inside: false });
+          cands.push({ b: { x: cx - w / 2 + k * 14, y: fb.y - gap - h, w, h }, cost: gc + slide, inside: false });
+        }
+      }
+      let best = cands[0]!;
+      let bestCost = Infinity;
+      for (const c of cands) {
+        const cb = c.b;
+        let cost = c.cost + outside(cb, canvas) * 60;
+        const out = outside(cb, rb);
+        if (out > 0) {
+          let inOther = 0;
+          for (const ob of otherRooms) inOther += overlap(cb, ob);
+          cost += inOther * 10 + Math.max(0, out - inOther) * 1.5;
+        }
+        if (cost >= bestCost) continue;
+        for (const p of placed) cost += overlap(cb, p) * 40;
+        for (const p of others) cost += overlap(cb, p) * 20;
+        if (cost >= bestCost) continue;
+        for (let i = 0; i < furnBoxes.length; i++) {
+          if (i === bl.f.id && c.inside) continue;
+          cost += overlap(cb, grow(furnBoxes[i]!, 2)) * (i === bl.f.id ? 3 : 5);
+        }
+        for (const d of doorBoxes) cost += overlap(cb, d) * 2;
+        if (cost < bestCost) {
+          bestCost = cost;
+          best = c;
+        }
+      }
+      return best;
+    };
+    const order = [...blocks].sort((a, b) => b.at.w * b.at.h - a.at.w * a.at.h || a.f.id - b.f.id);
+    for (let pass = 0; pass < 3; pass++) {
+      let moved = false;
+      for (const bl of order) {
+        const chosen = bestFor(bl);
+        if (chosen.b.x !== bl.at.x || chosen.b.y !== bl.at.y) moved = true;
+        bl.at = chosen.b;
+        bl.inside = chosen.inside;
+        taken.set(bl.f.id, grow(chosen.b, 2));
+      }
+      if (!moved) break;
+    }
+    return { rooms, blocks };
+  }
+
+  /** Room names, furniture headers and object icons, at the places {@link layoutLabels} chose. */
+  private drawLabels(v: View, g: SVGGElement): void {
+    g.replaceChildren();
+    const layout = this.layout;
+    if (!layout) return;
     const at = new Map<number, ObjectView[]>();
     for (const o of v.objects) {
       const p = placeIn(o.place);
@@ -371,159 +502,6 @@ export class Plan {
       list.push(o);
     }
     for (const list of at.values()) list.sort((a, b) => a.label.localeCompare(b.label) || a.id - b.id);
-
-    // Furniture blocks: a header, then the objects as chips, in one of a few shapes
-    // (one column, or rows of chips of a bounded width); placement tries every shape.
-    interface Shape {
-      w: number;
-      h: number;
-      /** Chip positions relative to the block's top-left corner. */
-      chips: { x: number; y: number }[];
-    }
-    interface Block {
-      f: FurnitureView;
-      header: string;
-      headerW: number;
-      objs: ObjectView[];
-      chipW: number[];
-      shapes: Shape[];
-      shape: Shape | null;
-      at: Box | null;
-      inside: boolean;
-    }
-    const blocks: Block[] = v.apartment.furniture.map((f) => {
-      const header = f.openable ? `${f.label} (${openWord(f)})` : f.label;
-      const headerW = this.textWidth(header, FONT, 600) + 2 * CHIP_PAD;
-      const objs = at.get(f.id) ?? [];
-      const chipW = objs.map((o) => this.textWidth(o.label, FONT - 1) + 2 * CHIP_PAD);
-      const shapes: Shape[] = [];
-      const seen = new Set<string>();
-      const widest = Math.max(0, ...chipW);
-      for (const maxW of [0, Math.max(headerW - INDENT, 150), Math.max(headerW - INDENT, 195), Math.max(headerW - INDENT, 240)]) {
-        const chips: { x: number; y: number }[] = [];
-        let x = 0;
-        let row = 0;
-        let rowW = 0;
-        chipW.forEach((cw, i) => {
-          const limit = maxW === 0 ? 0 : Math.max(maxW, widest);
-          if (i > 0 && (limit === 0 || x + cw > limit)) {
-            row++;
-            x = 0;
-          }
-          chips.push({ x: INDENT + x, y: CHIP_H + 2 + row * ROW });
-          x += cw + 4;
-          rowW = Math.max(rowW, x - 4);
-        });
-        if (maxW === 0 && objs.length > MAX_ROWS) continue;
-        const rows = objs.length ? row + 1 : 0;
-        const shape = { w: Math.max(headerW, INDENT + rowW), h: CHIP_H + rows * ROW + 1, chips };
-        const k = `${Math.round(shape.w)}x${shape.h}`;
-        if (!seen.has(k)) {
-          seen.add(k);
-          shapes.push(shape);
-        }
-      }
-      return { f, header, headerW, objs, chipW, shapes, shape: null, at: null, inside: false };
-    });
-    const area = (b: Block) => Math.min(...b.shapes.map((s) => s.w * s.h));
-    const order = [...blocks].sort((a, b) => area(b) - area(a) || a.f.id - b.f.id);
-    const fixed = placed.slice();
-    const taken = new Map<number, Box>();
-    const bestFor = (bl: Block): { b: Box; inside: boolean; shape: Shape } | null => {
-      const fb = furnBoxes[bl.f.id]!;
-      const room = roomOfFurniture(v, bl.f);
-      const rb = room ? grow(this.box(room.rect), -3) : canvas;
-      const otherRooms = v.apartment.rooms.filter((r) => r.id !== room?.id).map((r) => grow(this.box(r.rect), 3));
-      const cx = fb.x + fb.w / 2;
-      const cy = fb.y + fb.h / 2;
-      const others: Box[] = [];
-      for (const [id, bx] of taken) if (id !== bl.f.id) others.push(bx);
-      let best: { b: Box; inside: boolean; shape: Shape } | null = null;
-      let bestCost = Infinity;
-      const prev = this.prevBlock.get(bl.f.id);
-      bl.shapes.forEach((shape, si) => {
-        const { w, h } = shape;
-        const cands: { b: Box; cost: number; inside: boolean }[] = [];
-        if (prev) {
-          // Same top-left corner as last time (with the new size).
-          const b = { x: prev.x, y: prev.y, w, h };
-          const inside = b.x >= fb.x && b.y >= fb.y && b.x + w <= fb.x + fb.w && b.y + h <= fb.y + fb.h;
-          cands.push({ b, cost: si * 20, inside });
-        }
-        if (w <= fb.w - 4 && h <= fb.h - 4) cands.push({ b: { x: cx - w / 2, y: cy - h / 2, w, h }, cost: -80, inside: true });
-        for (const gap of [4, 14, 28, 46, 70, 100]) {
-          const gc = (gap - 4) * 12 + si * 20;
-          for (let k = -9; k <= 9; k++) {
-            const sy = k * 12;
-            const sx = k * 16;
-            const slide = Math.abs(k) * 12;
-            cands.push({ b: { x: fb.x + fb.w + gap, y: cy - h / 2 + sy, w, h }, cost: gc + slide, inside: false });
-            cands.push({ b: { x: fb.x - gap - w, y: cy - h / 2 + sy, w, h }, cost: gc + slide, inside: false });
-            cands.push({ b: { x: cx - w / 2 + sx, y: fb.y + fb.h + gap, w, h }, cost: gc + slide, inside: false });
-            cands.push({ b: { x: cx - w / 2 + sx, y: fb.y - gap - h, w, h }, cost: gc + slide, inside: false });
-          }
-          for (const y of [fb.y, fb.y + fb.h - h]) {
-            cands.push({ b: { x: fb.x + fb.w + gap, y, w, h }, cost: gc, inside: false });
-            cands.push({ b: { x: fb.x - gap - w, y, w, h }, cost: gc, inside: false });
-          }
-          for (const x of [fb.x, fb.x + fb.w - w]) {
-            cands.push({ b: { x, y: fb.y + fb.h + gap, w, h }, cost: gc, inside: false });
-            cands.push({ b: { x, y: fb.y - gap - h, w, h }, cost: gc, inside: false });
-          }
-        }
-        for (const c of cands) {
-          let cost = c.cost;
-          const cb = c.b;
-          if (prev) cost += Math.min(400, (Math.abs(cb.x - prev.x) + Math.abs(cb.y - prev.y)) * 3);
-          cost += outside(cb, canvas) * 60;
-          // Spilling into another room is confusing; into the empty space outside the apartment, less so.
-          const out = outside(cb, rb);
-          if (out > 0) {
-            let inOther = 0;
-            for (const ob of otherRooms) inOther += overlap(cb, ob);
-            cost += inOther * 10 + Math.max(0, out - inOther) * 4;
-          }
-          if (cost >= bestCost) continue;
-          for (const p of fixed) cost += overlap(cb, p) * 40;
-          for (const p of others) cost += overlap(cb, p) * 14;
-          if (cost >= bestCost) continue;
-          for (let i = 0; i < furnBoxes.length; i++) {
-            if (i === bl.f.id && c.inside) continue;
-            cost += overlap(cb, grow(furnBoxes[i]!, 2)) * (i === bl.f.id ? 3 : 5);
-          }
-          for (const d of doorBoxes) cost += overlap(cb, d) * 2;
-          for (const a of agentSpots) cost += overlap(cb, a) * 8;
-          if (cost < bestCost) {
-            bestCost = cost;
-            best = { b: cb, inside: c.inside, shape };
-          }
-        }
-      });
-      return best;
-    };
-    // Greedy, biggest first; then a few rounds of re-placing each block among all the others.
-    for (let pass = 0; pass < 3; pass++) {
-      let moved = false;
-      for (const bl of order) {
-        const chosen = bestFor(bl);
-        if (!chosen) continue;
-        const same = bl.at && bl.at.x === chosen.b.x && bl.at.y === chosen.b.y && bl.shape === chosen.shape;
-        if (!same) moved = true;
-        bl.at = chosen.b;
-        bl.inside = chosen.inside;
-        bl.shape = chosen.shape;
-        taken.set(bl.f.id, grow(chosen.b, 2));
-      }
-      if (!moved) break;
-    }
-
-    const blockBoxes = [...taken.values()];
-    for (const r of v.apartment.rooms) {
-      const best = placeRoomLabel(r, [...blockBoxes, ...agentBoxes]);
-      roomLabel.set(r.id, best);
-      this.prevRoom.set(r.id, best);
-    }
-    for (const bl of blocks) if (bl.at) this.prevBlock.set(bl.f.id, bl.at);
 
     // Emit in reading/tab order: per room, its name, then each piece of furniture followed by its objects.
     const furnIn = new Map<number, FurnitureView[]>();
@@ -538,12 +516,12 @@ export class Plan {
     for (const rid of roomIds) {
       const room = v.apartment.rooms.find((r) => r.id === rid);
       if (room) {
-        const lb = roomLabel.get(room.id)!;
+        const lb = layout.rooms.get(room.id)!;
         const gr = el(
           "g",
           {
             class: `ent room-label rl-${roomKind(room.label)}`,
-            tabindex: 0,
+            tabindex: -1,
             role: "button",
             "aria-label": `${room.label}, room`,
             "data-kind": "room",
@@ -557,33 +535,23 @@ export class Plan {
       }
       const list = (furnIn.get(rid) ?? []).slice().sort((a, b) => a.rect[1] - b.rect[1] || a.rect[0] - b.rect[0]);
       for (const f of list) {
-        const bl = blocks[f.id]!;
-        if (bl.at && bl.shape) this.emitBlock(v, g, bl.f, bl.at, bl.header, bl.headerW, bl.objs, bl.chipW, bl.shape.chips, room, furnBoxes[f.id]!, bl.inside);
+        const bl = layout.blocks[f.id];
+        if (bl) this.emitBlock(v, g, bl, at.get(f.id) ?? [], room, this.box(f.rect));
       }
     }
   }
 
-  private emitBlock(
-    v: View,
-    g: SVGGElement,
-    f: FurnitureView,
-    at: Box,
-    header: string,
-    headerW: number,
-    objs: ObjectView[],
-    chipW: number[],
-    chipAt: { x: number; y: number }[],
-    room: RoomView | undefined,
-    fb: Box,
-    inside: boolean,
-  ): void {
+  private emitBlock(v: View, g: SVGGElement, bl: BlockLayout, objs: ObjectView[], room: RoomView | undefined, fb: Box): void {
+    const f = v.apartment.furniture[bl.f.id] ?? bl.f;
+    const at = bl.at;
     const roomWords = room ? `, in the ${room.label}` : "";
-    // A leader line when the block does not touch its furniture.
-    if (!inside) {
-      const hb: Box = { x: at.x, y: at.y, w: headerW, h: CHIP_H };
+    const header = f.openable ? `${f.label} (${openWord(f)})` : f.label;
+    const hb: Box = { x: at.x, y: at.y, w: bl.headerW, h: this.chipH };
+    // A leader line when the header does not touch its furniture.
+    if (!bl.inside) {
       const gapX = Math.max(fb.x - (hb.x + hb.w), hb.x - (fb.x + fb.w), 0);
       const gapY = Math.max(fb.y - (hb.y + hb.h), hb.y - (fb.y + fb.h), 0);
-      if (gapX > 8 || gapY > 8) {
+      if (gapX > 6 || gapY > 6) {
         const px = clamp(fb.x + fb.w / 2, hb.x, hb.x + hb.w);
         const py = clamp(fb.y + fb.h / 2, hb.y, hb.y + hb.h);
         const qx = clamp(px, fb.x, fb.x + fb.w);
@@ -596,7 +564,7 @@ export class Plan {
       "g",
       {
         class: `ent furn-label${f.openable ? (f.open ? " is-open" : " is-closed") : ""}`,
-        tabindex: 0,
+        tabindex: -1,
         role: "button",
         "aria-label": `${f.label}${state ? `, ${state}` : ""}${roomWords}${objs.length ? `, ${objs.length} object${objs.length > 1 ? "s" : ""}` : ""}`,
         "data-kind": "furniture",
@@ -608,18 +576,19 @@ export class Plan {
       },
       g,
     );
-    el("rect", { x: at.x, y: at.y, width: headerW, height: CHIP_H, rx: 3, class: "bg" }, gf);
-    el("text", { x: at.x + CHIP_PAD, y: at.y + CHIP_H / 2, class: "furn-name" }, gf, header);
+    el("rect", { x: hb.x, y: hb.y, width: hb.w, height: this.chipH, rx: 3, class: "bg" }, gf);
+    el("text", { x: hb.x + CHIP_PAD, y: hb.y + this.chipH / 2, class: "furn-name" }, gf, header);
+    const base = bl.onFurniture ? bl.slot0 : { x: at.x + bl.slot0.x, y: at.y + bl.slot0.y };
     objs.forEach((o, i) => {
-      const x = at.x + (chipAt[i]?.x ?? INDENT);
-      const y = at.y + (chipAt[i]?.y ?? CHIP_H + 2 + i * ROW);
+      const x = base.x + (i % bl.cols) * PITCH;
+      const y = base.y + Math.floor(i / bl.cols) * PITCH;
       const p = placeIn(o.place)!;
       const hidden = p.rel === "in" && f.openable && !f.open;
       const go = el(
         "g",
         {
           class: `ent chip chip-${p.rel}${hidden ? " chip-closed" : ""}`,
-          tabindex: 0,
+          tabindex: -1,
           role: "button",
           "aria-label": `${o.label}, ${placeWords(v, o)}${roomWords}`,
           "data-kind": "object",
@@ -631,34 +600,67 @@ export class Plan {
         },
         g,
       );
-      el("rect", { x, y, width: chipW[i]!, height: CHIP_H - 1, rx: 8, class: "bg" }, go);
-      el("text", { x: x + CHIP_PAD, y: y + (CHIP_H - 1) / 2, class: "chip-name" }, go, o.label);
+      el("title", {}, go, `${o.label}, ${placeWords(v, o)}`);
+      el("rect", { x: x - 1.5, y: y - 1.5, width: ICON + 3, height: ICON + 3, rx: 4, class: "bg" }, go);
+      el("use", { href: `#${iconId(this.svg, o.class)}`, x, y, width: ICON, height: ICON, class: "icon" }, go);
     });
   }
 
   private drawAgents(v: View, g: SVGGElement): void {
-    const r = Math.max(8, 0.2 * this.scale);
+    const r = AGENT_R;
+    const pos = v.agents.map((a) => [this.x(a.pos[0]), this.y(a.pos[1])] as const);
+    // Both on one spot: side by side, so neither hides the other.
+    const close = pos.length === 2 && Math.hypot(pos[0]![0] - pos[1]![0], pos[0]![1] - pos[1]![1]) < 2 * r + 2;
     v.agents.forEach((a: AgentView, i) => {
       let ag = this.agentEls[i];
       const main = a.id === "main";
       if (!ag) {
-        ag = el("g", { class: `agent agent-${a.id}` }, g);
+        ag = el("g", { class: `agent agent-${a.id}`, "data-agent": a.id }, g);
         el("circle", { cx: 0, cy: 0, r, class: "body" }, ag);
-        const name = main ? "You" : "Helper";
-        const lx = main ? -r - 4 : r + 4;
-        const anchor = main ? "end" : "start";
-        el("text", { x: lx, y: -2, "text-anchor": anchor, class: "agent-name halo" }, ag, name);
-        el("text", { x: lx, y: -2, "text-anchor": anchor, class: "agent-name" }, ag, name);
-        el("text", { x: lx, y: 14, "text-anchor": anchor, class: "agent-holds halo" }, ag);
-        el("text", { x: lx, y: 14, "text-anchor": anchor, class: "agent-holds" }, ag);
+        el("text", { x: 0, y: 0.5, "text-anchor": "middle", class: "agent-letter" }, ag, main ? "Y" : "H");
+        el("g", { class: "hands" }, ag);
         this.agentEls[i] = ag;
       }
-      const held = a.hands.filter((h): h is number => h !== null).map((h) => v.objects[h]?.label ?? `object ${h}`);
-      for (const t of ag.querySelectorAll("text.agent-holds")) t.textContent = held.length ? `holding ${held.join(", ")}` : "";
+      const hands = ag.querySelector<SVGGElement>("g.hands")!;
+      const held = a.hands.filter((h): h is number => h !== null);
+      const sig = held.join(",");
+      if (hands.dataset.held !== sig) {
+        hands.dataset.held = sig;
+        hands.replaceChildren();
+        held.forEach((h, k) => {
+          const o = v.objects[h];
+          const hx = k === 0 ? -r - HELD + 3 : r - 3;
+          el("rect", { x: hx - 1, y: r - HELD / 2 - 1, width: HELD + 2, height: HELD + 2, rx: 3, class: "held-bg" }, hands);
+          el("use", { href: `#${iconId(this.svg, o?.class ?? "")}`, x: hx, y: r - HELD / 2, width: HELD, height: HELD, class: "held-icon", "data-held": h }, hands);
+        });
+      }
+      let [x, y] = pos[i]!;
+      if (close) x += main ? -r - 1 : r + 1;
+      ag.dataset.x = x.toFixed(1);
+      ag.dataset.y = y.toFixed(1);
       ag.style.transitionDuration = `${Math.round(this.stepMs)}ms`;
-      ag.style.transform = `translate(${this.x(a.pos[0]).toFixed(1)}px, ${this.y(a.pos[1]).toFixed(1)}px)`;
+      ag.style.transform = `translate(${x.toFixed(1)}px, ${y.toFixed(1)}px)`;
     });
   }
+}
+
+interface BlockLayout {
+  f: FurnitureView;
+  headerW: number;
+  /** The header (and, unless `onFurniture`, the tray of slots under it). */
+  at: Box;
+  /** Icons drawn on the furniture's own rectangle (at `slot0`, absolute) rather than under the header. */
+  onFurniture: boolean;
+  cols: number;
+  /** The first icon slot: absolute if `onFurniture`, else relative to `at`. */
+  slot0: { x: number; y: number };
+  /** The header sits inside the furniture's rectangle. */
+  inside: boolean;
+}
+
+interface Layout {
+  rooms: Map<number, Box>;
+  blocks: BlockLayout[];
 }
 
 function xywh(b: Box): Record<string, number> {

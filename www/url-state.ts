@@ -74,8 +74,9 @@ export function helperOf(raw: string, helpers: readonly HelperId[]): HelperId | 
   return (helpers as readonly string[]).includes(raw) ? (raw as HelperId) : null;
 }
 
-/** The seed typed in a form field: truncated, capped at {@link MAX_SEED}; the default if not a number ≥ 0. */
+/** The seed typed in a form field: truncated, capped at {@link MAX_SEED}; the default if empty or not a number ≥ 0. */
 export function seedOfField(raw: string): number {
+  if (raw.trim() === "") return DEFAULTS.seed;
   const seed = Math.trunc(Number(raw));
   return Number.isFinite(seed) && seed >= 0 ? Math.min(seed, MAX_SEED) : DEFAULTS.seed;
 }

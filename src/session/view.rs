@@ -31,6 +31,9 @@ impl Session {
                         text: format!("{} {} {}", p.obj.words().1, if p.rel == crate::task::Rel::On { "on" } else { "in" }, self.furniture_label(p.container)),
                         have: self.goal().satisfied_count(sc, s, k).min(p.count),
                         need: p.count,
+                        class: p.obj.name().into(),
+                        furniture: p.container.0,
+                        rel: p.rel,
                     }
                 })
                 .collect(),
@@ -111,6 +114,11 @@ pub struct GoalView {
     pub text: String,
     pub have: u8,
     pub need: u8,
+    /// The goal object class (as in `ObjectView::class`), so the page can find the objects.
+    pub class: String,
+    /// The goal's furniture.
+    pub furniture: u16,
+    pub rel: crate::task::Rel,
 }
 #[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct ApartmentView {
