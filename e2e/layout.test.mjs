@@ -74,6 +74,15 @@ test("desktop 1366×768: plan, goal card and belief in view at once; favicon and
     await settled(page);
     assert.ok((await inView(page, "#plan")).whole);
     assert.ok((await inView(page, "#belief", 260)).top);
+    // The panel explains itself without hover: what a percentage is, what p(e), L_M, L_H, V are,
+    // and what the helper is up to (also in the log before its first finished action).
+    assert.match(await page.textContent("#posterior-key"), /share of the helper's live hypotheses that include this part/);
+    assert.ok(await page.isVisible("#terms-key"));
+    assert.match(await page.textContent("#terms-key"), /p\(e\).*L_M.*L_H.*V/s);
+    const now = await page.textContent("#belief-now");
+    assert.match(now, /^(Waiting|Exploring|Helping|Handing over|Tidying up):/);
+    const log = await page.$$eval("#events li", (lis) => lis.map((l) => l.textContent));
+    if (log.length === 1 && /No finished helper action yet/.test(log[0])) assert.ok(log[0].includes(now), "the empty log says what the panel says");
     await screenshot(page, "desktop-1366", { fullPage: false });
 
     // Favicon and CSP.

@@ -65,6 +65,7 @@ export class EpisodeForm {
     this.el.apartment.value = String(p.apartment);
     this.el.task.value = p.task;
     this.el.seed.value = String(p.seed);
+    this.shownSeed = this.el.seed.value;
     this.el.helper.value = p.helper;
   }
 
@@ -89,8 +90,21 @@ export class EpisodeForm {
     // A number input reports "" for text it cannot read; validity tells those apart from an empty box.
     const shown = raw === "" ? (this.el.seed.validity.badInput ? "(not a number)" : "(empty)") : raw;
     if (String(params.seed) !== raw.trim()) notices.push(`Seed ${shown} is not a seed (a whole number from 0 to ${MAX_SEED}); seed ${params.seed} is used`);
+    // One edit can ask twice (change, then submit): the second read sees the seed already
+    // corrected by show(), and keeps the first read's notice until it has been shown.
+    if (notices.length) this.carry = notices;
+    else if (raw === this.shownSeed) return { params, notices: this.carry };
+    else this.carry = [];
     return { params, notices };
   }
+
+  /** The form's notices have been shown: forget them. */
+  noticesShown(): void {
+    this.carry = [];
+  }
+
+  private carry: string[] = [];
+  private shownSeed = "";
 
   /** The "Compare with" helper, or `null`. */
   get compareWith(): Params["helper"] | null {

@@ -206,9 +206,10 @@ function writeUrl(): void {
 
 /**
  * Starts an episode in the worker (replacing the current one) and draws it. In Watch mode
- * it starts paused, unless `run`. `notices` (about the link) go into the status line.
+ * it starts paused, unless `run`. `notices` (about the link) and `formNotices` (about the
+ * form's values) go into the status line and the notice under the header.
  */
-async function start(p: Params, { run = false, notices = [] as string[] } = {}): Promise<void> {
+async function start(p: Params, { run = false, notices = [] as string[], formNotices = [] as string[] } = {}): Promise<void> {
   const token = ++startToken;
   menu.close(false);
   success.reset();
@@ -240,7 +241,13 @@ async function start(p: Params, { run = false, notices = [] as string[] } = {}):
   }
   const unused = [...notices, ...teach.rejected];
   if (unused.length) setStatus(`Not used from the link: ${unused.join("; ")}.`);
-  showNotice(unused.length ? `Not used from the link: ${unused.join("; ")}.` : "");
+  const said = [
+    ...(unused.length ? [`Not used from the link: ${unused.join("; ")}.`] : []),
+    ...(formNotices.length ? [`Not used from the form: ${formNotices.join("; ")}.`] : []),
+  ].join(" ");
+  if (formNotices.length) setStatus(said);
+  showNotice(said);
+  form.noticesShown();
   // Said once: a restart later uses the values shown.
   teach.rejected = [];
 }
@@ -463,12 +470,7 @@ function wire(): void {
   wireEntityButtons(ui.youHolds, open);
   form.listen(() => {
     const { params: p, notices } = form.readChecked();
-    void start(p, { notices: [] }).then(() => {
-      if (notices.length) {
-        showNotice(`Not used from the form: ${notices.join("; ")}.`);
-        setStatus(`Not used from the form: ${notices.join("; ")}.`);
-      }
-    });
+    void start(p, { formNotices: notices });
   });
   controls.listen({
     setMode,
@@ -543,7 +545,10 @@ async function main(): Promise<void> {
   teach.setRegistry(meta.helpers, meta.options);
   wire();
   const q = new URLSearchParams(location.search);
-  const link = readUrlState(q, catalog);
+  // The task name is read by Rust, as the CLI reads it (paper names included).
+  const rawTask = q.get("task");
+  const parsedTask = rawTask !== null && rawTask.trim() !== "" ? await nw.parseTask(rawTask) : undefined;
+  const link = readUrlState(q, catalog, parsedTask);
   teach.readUrl(q);
   mode = link.mode;
   compareWith = link.compare;

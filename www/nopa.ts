@@ -149,6 +149,14 @@ export function tasks(): TaskInfo[] {
   return call(() => raw.rawTasks() as TaskInfo[]);
 }
 
+/**
+ * The task id `name` stands for, read by Rust's `TaskType::parse` (as the CLI reads it:
+ * the code names and the paper's, any case, spaces or hyphens for underscores), or `null`.
+ */
+export function parseTask(name: string): TaskId | null {
+  return call(() => (raw.rawParseTask(name) ?? null) as TaskId | null);
+}
+
 /** The helper registry, in menu order (NOPA, the page's default, first). */
 export function helpers(): HelperInfo[] {
   return call(() => raw.rawHelpers() as HelperInfo[]);

@@ -32,6 +32,7 @@ import type {
   LogEntry,
   PlannerSamples,
   StepRecord,
+  TaskId,
   TaskInfo,
   View,
 } from "./nopa";
@@ -108,6 +109,8 @@ export interface Diag {
  */
 export interface Ops {
   meta: { args: []; result: Meta };
+  /** A task name read as the CLI reads it (Rust's `TaskType::parse`): its id, or `null`. */
+  parseTask: { args: [name: string]; result: TaskId | null };
   create: { args: [apartment: number, task: string, seed: number, helper: HelperId, options?: HelperOptions]; result: Created };
   /** Replays a recording (replacing the current game); fails with the message naming the step that differs. */
   replay: { args: [json: string, upto?: number]; result: Created };
@@ -137,7 +140,7 @@ export type Op = keyof Ops;
 export interface Request<K extends Op = Op> {
   id: number;
   op: K;
-  /** The game number, for the operations on a game (all but `meta`, `create`, `replay`, `bench`, `benchGpn`, `benchNopa`, `diag`). */
+  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `replay`, `bench`, `benchGpn`, `benchNopa`, `diag`). */
   game?: number;
   args: Ops[K]["args"];
 }

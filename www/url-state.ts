@@ -88,9 +88,11 @@ function quoted(raw: string): string {
 
 /**
  * Reads the episode, mode and comparison from a URL query. Missing or empty values take
- * the defaults silently; invalid ones take them with a notice.
+ * the defaults silently; invalid ones take them with a notice. `parsedTask` is what Rust's
+ * `TaskType::parse` made of the `task` value (the page asks the worker); without it the
+ * catalog's names and aliases (which come from Rust too) are used.
  */
-export function readUrlState(q: URLSearchParams, c: Catalog): ReadUrl {
+export function readUrlState(q: URLSearchParams, c: Catalog, parsedTask?: TaskId | null): ReadUrl {
   const notices: string[] = [];
   /** The value of `key` read by `parse`, or `dflt` (with `why` noted if the value was given but unusable). */
   const read = <T>(key: string, parse: (raw: string) => T | null, dflt: T, why: string): T => {
@@ -106,7 +108,7 @@ export function readUrlState(q: URLSearchParams, c: Catalog): ReadUrl {
   const last = c.apartmentCount - 1;
   const params: Params = {
     apartment: read("apartment", (s) => int(s, 0, last), DEFAULTS.apartment, `is not an apartment (0–${last}); apartment ${DEFAULTS.apartment} is used`),
-    task: read("task", (s) => taskOf(s, c.tasks), DEFAULTS.task, `is not a task (${taskIds}); task ${DEFAULTS.task} is used`),
+    task: read("task", (s) => (parsedTask !== undefined ? parsedTask : taskOf(s, c.tasks)), DEFAULTS.task, `is not a task (${taskIds}); task ${DEFAULTS.task} is used`),
     seed: read("seed", (s) => int(s, 0, MAX_SEED), DEFAULTS.seed, `is not a seed (a whole number from 0 to ${MAX_SEED}); seed ${DEFAULTS.seed} is used`),
     helper: read("helper", (s) => helperOf(s, c.helpers), DEFAULTS.helper, `is not a helper (${helperIds}); helper ${DEFAULTS.helper} is used`),
   };

@@ -123,6 +123,11 @@ export class NopaWorker {
     return this.call("meta", []);
   }
 
+  /** A task name read by Rust's `TaskType::parse`: its id, or `null`. */
+  parseTask(name: string): Promise<TaskId | null> {
+    return this.call("parseTask", [name]);
+  }
+
   /** GPN forward + K-goal sampling latency (µs) measured in the worker (slow; benchmarks only). */
   benchGpn(episodes: number, k = 20): Promise<number[]> {
     return this.call("benchGpn", [episodes, k]);

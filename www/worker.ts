@@ -7,7 +7,7 @@
  *
  * @module
  */
-import { Game, apartments, benchGpn, benchNopa, benchPlanner, helperOptions, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
+import { Game, apartments, benchGpn, benchNopa, benchPlanner, helperOptions, helpers, initNopa, parseTask, tasks, type HelperId, type View } from "./nopa";
 import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./protocol";
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
@@ -77,6 +77,7 @@ type Handlers = { [K in Op]: (req: Request<K>) => Ops[K]["result"] };
 
 const handlers: Handlers = {
   meta: () => ({ apartments: apartments(), tasks: tasks(), helpers: helpers(), options: helperOptions() }),
+  parseTask: (req) => parseTask(req.args[0]),
   create: (req) => {
     const [apartment, task, seed, helper, options] = req.args;
     return adopt(Game.withOptions(apartment, task, seed, helper as HelperId, options ?? {}));
