@@ -85,6 +85,15 @@ test("desktop 1366×768: plan, goal card and belief in view at once; favicon and
     if (log.length === 1 && /No finished helper action yet/.test(log[0])) assert.ok(log[0].includes(now), "the empty log says what the panel says");
     await screenshot(page, "desktop-1366", { fullPage: false });
 
+    // A long, flat apartment: the plan gets the width, the task and the belief start under it, in view.
+    await page.selectOption("#apartment", "1");
+    await page.waitForFunction(() => new URL(location.href).searchParams.get("apartment") === "1", null, { timeout: WAIT });
+    await page.evaluate(() => window.scrollTo(0, 0));
+    assert.ok((await inView(page, "#plan")).whole, "apartment 1: the whole plan is in view");
+    assert.ok((await inView(page, ".task-card", 150)).top, "apartment 1: the goal card is in view");
+    assert.ok((await inView(page, "#belief", 200)).top, `apartment 1: the belief's first 200 px are in view: ${(await inView(page, "#belief")).r}`);
+    await screenshot(page, "desktop-1366-apartment1", { fullPage: false });
+
     // Favicon and CSP.
     const icon = await page.$eval('link[rel="icon"]', (l) => l.href);
     const res = await page.request.get(icon);

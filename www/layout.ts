@@ -6,13 +6,17 @@
  */
 import type { View } from "./nopa";
 
+/** Height kept for the panels under a wide plan, px. */
+const WIDE_PANELS = 250;
+
 /** The size to draw the plan at in `box`: its width, and the window's height below its top. */
 export function planSize(box: HTMLElement): { width: number; height: number } {
   const top = box.getBoundingClientRect().top + window.scrollY;
   return {
     width: Math.max(280, box.clientWidth),
-    // The legend line under the plan stays in view too.
-    height: Math.max(300, window.innerHeight - Math.min(top, 220) - 48),
+    // The legend line under the plan stays in view too; with the panels underneath
+    // (`body.wide`), so do the tops of the task card and the belief.
+    height: Math.max(300, window.innerHeight - Math.min(top, 220) - 48 - (document.body.classList.contains("wide") ? WIDE_PANELS : 0)),
   };
 }
 
@@ -37,6 +41,6 @@ export function chooseLayout(v: View): void {
   const side = panelWidth();
   const h = window.innerHeight - 130;
   const sSide = Math.min((full - side) / aw, h / ah);
-  const sWide = Math.min(full / aw, (h - 230) / ah);
+  const sWide = Math.min(full / aw, (h - WIDE_PANELS) / ah);
   document.body.classList.toggle("wide", side > 0 && sWide > sSide * 1.15);
 }

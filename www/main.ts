@@ -158,6 +158,8 @@ function wireHowto(): void {
     // Storage may be off: show it.
   }
   ui.howto.hidden = dismissed;
+  // A returning visitor has read it: the belief's explanation starts folded too.
+  if (dismissed) byId<HTMLDetailsElement>("belief-about").open = false;
   byId<HTMLButtonElement>("howto-close").addEventListener("click", () => {
     ui.howto.hidden = true;
     try {
