@@ -558,6 +558,8 @@ async function main(): Promise<void> {
   form.compareWith = compareWith;
   await start(link.params, { notices: link.notices });
   window.nopaReady = true;
+  // For `scripts`/benchmarks: when the first plan was drawn (never asserted in tests).
+  performance.mark("nopa-first-plan");
   document.body.classList.add("ready");
 }
 
