@@ -98,3 +98,26 @@ test("furniture labels and room names do not move during a 20-step episode; both
     await close();
   }
 });
+
+test("before it has a confident hypothesis the helper is said to be exploring, in the panel and in the log", { timeout: 5 * 60_000 }, async () => {
+  // Apartment 0, stock the fridge, seed 1: NOPA first goes for an apple that 29 % of its hypotheses need.
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=put_fridge&seed=1&helper=nopa&mode=watch" });
+  try {
+    await ready(page);
+    assert.match(await page.textContent("#belief-now"), /^Waiting: no hypotheses yet/);
+    assert.match(await page.textContent("#events"), /No finished helper action yet\. Now: Waiting/);
+    let exploring = false;
+    for (let i = 0; i < 8; i++) {
+      const s0 = await stepNow(page);
+      await page.click("#watch-step");
+      await page.waitForFunction((s) => Number(/Step (\d+)/.exec(document.querySelector("#step")?.textContent ?? "")?.[1]) > s, s0, { timeout: WAIT });
+      await settled(page);
+      if (/^Exploring: no confident hypothesis yet; it is fetching what \d+ ?% of its hypotheses need/.test(await page.textContent("#belief-now"))) exploring = true;
+    }
+    assert.ok(exploring, "the panel said Exploring while the helper walked");
+    const log = await page.$$eval("#events li.event .ev-text", (els) => els.map((e) => e.textContent));
+    assert.ok(log.some((t) => /^Helper walked to the apple: exploring, 29 % of its hypotheses need an apple /.test(t)), log.join("\n"));
+  } finally {
+    await close();
+  }
+});

@@ -32,11 +32,14 @@ impl Session {
         let why = belief.as_ref().and_then(|b| b.chosen.as_ref()).map(|c| {
             let pct = (c.p * 100.0).round();
             let class = self.object_label(c.edge.obj());
+            let a = if class.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+            // Under half of the hypotheses behind the move: no confident guess yet, so say so.
+            let unsure = if c.p < 0.5 { "exploring, " } else { "" };
             match c.edge {
                 _ if c.back => format!("putting the {class} back: no hypothesis needs it there"),
-                crate::nopa::HelpEdge::Offer(_) => format!("{pct} % of its hypotheses need a {class}, but not where"),
+                crate::nopa::HelpEdge::Offer(_) => format!("{unsure}{pct} % of its hypotheses need {a} {class}, but not where"),
                 crate::nopa::HelpEdge::Place(e) => {
-                    format!("{pct} % of its hypotheses need a {class} {} the {}", rel_word(e.rel), self.furniture_label(e.furniture))
+                    format!("{unsure}{pct} % of its hypotheses need {a} {class} {} the {}", rel_word(e.rel), self.furniture_label(e.furniture))
                 }
             }
         });
