@@ -123,6 +123,7 @@ export class Plan {
   private chipH = CHIP_H_BIG;
   /** Left margin beside the apartment, px, and the drawing's width. */
   private ox = 0;
+  private oy = 0;
   private canvasW = 0;
   private b: Rect = [0, 0, 1, 1];
   private layers: Record<"rooms" | "furniture" | "doors" | "labels" | "agents", SVGGElement> | null = null;
@@ -161,7 +162,9 @@ export class Plan {
     const inner = Math.ceil(aw * this.scale + 2 * MARGIN);
     const W = Math.min(Math.max(inner, Math.floor(opt.width)), inner + 400);
     this.ox = Math.floor((W - inner) / 2);
-    const H = Math.ceil(ah * this.scale + 2 * MARGIN);
+    // A plan too narrow for room beside it (a phone) gets some above and below instead.
+    this.oy = W - inner < 80 ? 44 : 0;
+    const H = Math.ceil(ah * this.scale + 2 * MARGIN + 2 * this.oy);
     this.canvasW = W;
     const svg = this.svg;
     svg.replaceChildren();
@@ -257,7 +260,7 @@ export class Plan {
     return MARGIN + this.ox + (m - this.b[0]) * this.scale;
   }
   private y(m: number): number {
-    return MARGIN + (m - this.b[1]) * this.scale;
+    return MARGIN + this.oy + (m - this.b[1]) * this.scale;
   }
   private box(r: Rect): Box {
     return { x: this.x(r[0]), y: this.y(r[1]), w: (r[2] - r[0]) * this.scale, h: (r[3] - r[1]) * this.scale };
@@ -348,7 +351,7 @@ export class Plan {
    */
   private layoutLabels(v: View): Layout {
     const S = this.scale;
-    const canvas: Box = { x: 2, y: 2, w: this.canvasW - 4, h: this.y(this.b[3]) + MARGIN - 4 };
+    const canvas: Box = { x: 2, y: 2, w: this.canvasW - 4, h: this.y(this.b[3]) + MARGIN + this.oy - 4 };
     const furnBoxes = v.apartment.furniture.map((f) => this.box(f.rect));
     const doorBoxes = v.apartment.doors.map(([dx, dy]) => grow({ x: this.x(dx), y: this.y(dy), w: 0, h: 0 }, (DOOR_W / 2) * S));
     const placed: Box[] = [];
