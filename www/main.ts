@@ -454,7 +454,7 @@ function goalKeys(): string[] {
       if (o.class !== g.class) continue;
       const p = o.place as Record<string, unknown>;
       if (p[rel] === g.furniture) continue;
-      // Inside something closed: that has to be opened first.
+      // G visits a closed container before what is in it (so Enter can open it).
       const box = typeof p["in"] === "number" ? v.apartment.furniture[p["in"]] : undefined;
       if (box?.openable && !box.open) keys.push(`furniture:${box.id}`);
       keys.push(`object:${o.id}`);
