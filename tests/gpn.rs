@@ -129,3 +129,15 @@ fn write_golden_forward() {
     let p: Vec<f32> = model.probs(&gpn_forward::input()).unwrap().into_iter().flatten().collect();
     std::fs::write("tests/golden/gpn_forward.json", serde_json::to_string(&p).unwrap()).unwrap();
 }
+
+/// Issue 15: truncated GPN-S weights once left the helper standing still without a word.
+/// Every cut of either shipped file is an error at load, and a loaded model runs.
+#[test]
+fn truncated_weights_are_an_error_at_load() {
+    for (name, bytes) in [("gpn", nopa::gpn::SHIPPED), ("gpn-s", nopa::gpn::SHIPPED_SMALL)] {
+        assert!(Gpn::load(bytes).is_ok(), "{name}: the shipped file loads");
+        for cut in [0, 8, bytes.len() / 4, bytes.len() / 2, bytes.len() - 1] {
+            assert!(Gpn::load(&bytes[..cut]).is_err(), "{name} cut at {cut} of {} bytes loaded", bytes.len());
+        }
+    }
+}

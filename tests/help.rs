@@ -349,3 +349,63 @@ fn the_helpers_steps_count_its_own_speed() {
     assert_eq!(best.edge, HelpEdge::Place(Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside }));
     assert_eq!((best.l_h, best.value), (6.0, 94.0));
 }
+
+fn with_goal(preds: &[(GoalClass, FurnId, Rel, u8)]) -> Particle {
+    let preds = preds.iter().map(|&(obj, container, rel, count)| GoalPred { rel, obj, container, count }).collect();
+    Particle { goal: Goal { preds }, plan: Prediction::default(), rejected_by: None }
+}
+
+/// The belief's whole goal keeps a predicate with the largest count that a share tau of
+/// the particles ask for (worked by hand over 4 particles).
+#[test]
+fn the_whole_goal_keeps_what_a_share_tau_of_the_particles_agree_on() {
+    use nopa::nopa::consensus::consensus_goal;
+    let pl = |n| (GoalClass::Plate, DISHWASHER, Rel::Inside, n);
+    let fork = (GoalClass::Cutleryfork, TABLE, Rel::On, 1);
+    let apple = (GoalClass::Apple, FRIDGE, Rel::Inside, 1);
+    let ps = [with_goal(&[pl(2), fork]), with_goal(&[pl(1)]), with_goal(&[pl(2)]), with_goal(&[apple])];
+    let refs: Vec<&Particle> = ps.iter().collect();
+    let g = |tau| consensus_goal(&refs, tau).preds.iter().map(|p| (p.obj, p.container, p.rel, p.count)).collect::<Vec<_>>();
+    // tau = 0.5: 2 of 4 must agree. Plates in the dishwasher: asked 2, 1, 2 → two ask for
+    // at least 2. The fork and the apple have one particle each.
+    assert_eq!(g(0.5), vec![pl(2)]);
+    // tau = 0.75: 3 of 4 → the plate predicate with the count all three reach, 1.
+    assert_eq!(g(0.75), vec![pl(1)]);
+    // tau = 1: nothing all four share.
+    assert_eq!(g(1.0), vec![]);
+    // tau = 0.25: one particle suffices, each with its largest count.
+    let mut all = g(0.25);
+    all.sort();
+    let mut want = vec![pl(2), fork, apple];
+    want.sort();
+    assert_eq!(all, want);
+    assert!(consensus_goal(&[], 0.5).preds.is_empty(), "no particle, no goal");
+}
+
+/// Issue 11: Empowerment's candidates came only from the main agent's predicted plans,
+/// which never place what the helper holds; with both hands full it waited for ever
+/// (success 0.49 on the test set). Now it frees a hand within a few steps.
+#[test]
+fn empowerment_with_both_hands_full_does_not_wait_for_ever() {
+    use nopa::agents::baselines::Empowerment;
+    use nopa::agents::{Observation, Policy};
+    let sc = scene();
+    let s0 = state(&sc);
+    let mut st = at(&sc, s0.clone(), AgentId::Helper, TABLE);
+    st.objects[PLATE.index()] = Placement::Held(AgentId::Helper, Hand::Right);
+    st.objects[FORK.index()] = Placement::Held(AgentId::Helper, Hand::Left);
+    let mut helper = Empowerment::new(&s0, 7);
+    let mut own = None;
+    let main = Some((Action::Noop, Ok(Effect::Nothing)));
+    let mut freed = None;
+    for t in 0..20 {
+        let a = helper.act(&Observation { scene: &sc, state: &st, me: AgentId::Helper, own_last: own, other_last: main });
+        let [_, out] = step_mut(&sc, &mut st, [Action::Noop, a]);
+        own = Some((a, out));
+        if st.free_hand(AgentId::Helper).is_some() {
+            freed = Some(t);
+            break;
+        }
+    }
+    assert!(freed.is_some(), "the helper still holds both objects after 20 steps");
+}

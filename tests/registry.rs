@@ -31,7 +31,7 @@ fn options_named_by_helpers_exist_and_the_nopa_family_takes_all_of_them() {
     for k in ["nopa", "hp_gpn", "ours_rg", "ours_noinvplan", "ours_noreturn", "nopa_gpns", "hp_gpn_gpns"] {
         assert_eq!(HelperKind::parse(k).unwrap().info().options.len(), OPTIONS.len(), "{k}");
     }
-    assert_eq!(HelperKind::AfGpn.info().options, ["k", "t_prop", "sims", "inverse_planning"]);
+    assert_eq!(HelperKind::AfGpn.info().options, ["k", "t_prop", "sims", "inverse_planning", "main_view"]);
     for k in ["none", "hp_gt", "hp_rg", "empowerment"] {
         assert!(HelperKind::parse(k).unwrap().info().options.is_empty(), "{k}");
     }
@@ -56,7 +56,7 @@ fn a_helper_refuses_options_it_does_not_take() {
     let o = HelperOptions { w_m: Some(2.0), ..Default::default() };
     assert!(o.check_for(HelperKind::Nopa).is_ok());
     let e = o.check_for(HelperKind::AfGpn).unwrap_err();
-    assert!(e.contains("af_gpn does not take w_m") && e.contains("k, t_prop, sims, inverse_planning"), "{e}");
+    assert!(e.contains("af_gpn does not take w_m") && e.contains("k, t_prop, sims, inverse_planning, main_view"), "{e}");
     assert!(o.check_for(HelperKind::HpGt).unwrap_err().contains("it takes: none"));
     assert_eq!(o.restricted_to(HelperKind::HpGt), HelperOptions::default());
 }
@@ -64,8 +64,17 @@ fn a_helper_refuses_options_it_does_not_take() {
 #[test]
 fn defaults_are_the_papers_settings_of_each_variant() {
     let d = defaults(HelperKind::Nopa);
-    // Paper §V: K = 20, T_prop = 15; our w_m = 5 (docs/nopa.md); 100 main-model simulations.
-    assert_eq!((d.k, d.t_prop, d.w_r, d.w_c, d.w_m, d.sims), (Some(20), Some(15), Some(1.0), Some(1.0), Some(5.0), Some(100)));
+    // Paper §V: K = 20; our w_m = 5 (docs/nopa.md); 100 main-model simulations. Tuned on
+    // the validation set (issue 11, docs/nopa.md): T_prop = 5 (the paper's 15), the whole
+    // goal at half the particles, proposals from the main agent's changes.
+    assert_eq!((d.k, d.t_prop, d.w_r, d.w_c, d.w_m, d.sims), (Some(20), Some(5), Some(1.0), Some(1.0), Some(5.0), Some(100)));
+    assert_eq!((d.whole_goal, d.main_view), (Some(0.5), Some(true)));
+    assert_eq!((defaults(HelperKind::HpGpn).t_prop, defaults(HelperKind::HpGpn).whole_goal), (Some(5), Some(0.0)), "HP_GPN: edge by edge");
+    assert_eq!(defaults(HelperKind::AfGpn).t_prop, Some(8));
+    for k in [HelperKind::OursNoinvplan, HelperKind::OursNoreturn, HelperKind::NopaGpns, HelperKind::OursRg] {
+        let a = defaults(k);
+        assert_eq!((a.t_prop, a.whole_goal), (d.t_prop, d.whole_goal), "{k}: an ablation keeps NOPA's other settings");
+    }
     assert_eq!((d.inverse_planning, d.return_edges, d.offer_edges, d.uniform), (Some(true), Some(true), Some(true), Some(false)));
     let r = defaults(HelperKind::OursNoreturn);
     assert_eq!((r.w_m, r.return_edges), (Some(0.0), Some(false)), "Ours_-Return: no disturbance term, no return edges");

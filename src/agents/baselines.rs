@@ -8,6 +8,7 @@
 use super::{Observation, Policy};
 use crate::gpn::propose::ProposalModel;
 use crate::nopa::help::{edges, helper_plan, Edge};
+use crate::nopa::main_view::MainView;
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::{plan, PlannerConfig, Problem};
 use crate::world::{Action, ObjId, State, Target};
@@ -24,6 +25,8 @@ pub struct AfGpn {
     s0: State,
     prev: Option<State>,
     rng: Pcg32,
+    /// The GPN's input: what the main agent alone changed (as NOPA's).
+    main_view: MainView,
 }
 
 impl AfGpn {
@@ -39,6 +42,7 @@ impl AfGpn {
             s0: init.clone(),
             prev: None,
             rng: Pcg32::seed_from_u64(seed ^ 0xaf),
+            main_view: MainView::default(),
         }
     }
 }
@@ -57,7 +61,9 @@ impl Policy for AfGpn {
     }
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.replace(o.state.clone()).unwrap_or_else(|| o.state.clone());
-        self.goalinf.observe(self.model.as_ref(), o.scene, &self.s0, &before, o.state, o.other_last);
+        self.main_view.observe(o.own_last, o.other_last);
+        let view = if self.goalinf.cfg.main_view { self.main_view.view(&self.s0, o.state) } else { o.state.clone() };
+        self.goalinf.observe_view(self.model.as_ref(), o.scene, &self.s0, &before, o.state, &view, o.other_last);
         let exclude = main_target(o);
         let mut votes: Vec<(Action, usize)> = Vec::new();
         for p in self.goalinf.alive() {
@@ -98,9 +104,19 @@ impl Policy for Empowerment {
         let before = self.prev.replace(o.state.clone()).unwrap_or_else(|| o.state.clone());
         self.goalinf.observe(&crate::gpn::Uniform, o.scene, &self.s0, &before, o.state, o.other_last);
         let now = edges(o.scene, o.state);
+        let held: Vec<ObjId> = o.state.hands(o.me).into_iter().flatten().collect();
         let mut freq: BTreeMap<Edge, usize> = BTreeMap::new();
         for p in self.goalinf.alive() {
             let mut seen: Vec<Edge> = p.plan.states.iter().flat_map(|s| edges(o.scene, s)).filter(|e| !now.contains(e)).collect();
+            // The main agent's plans place other instances of what this helper holds (it
+            // cannot grab those): each such edge is also an edge for the held object of
+            // the same class. Without it held objects were never candidates, and a
+            // helper with both hands full waited for ever.
+            let subst: Vec<Edge> = seen
+                .iter()
+                .flat_map(|e| held.iter().filter(|&&x| x != e.obj && o.scene.goal_class(x) == o.scene.goal_class(e.obj)).map(move |&x| Edge { obj: x, ..*e }))
+                .collect();
+            seen.extend(subst);
             seen.sort();
             seen.dedup();
             for e in seen {
@@ -112,6 +128,14 @@ impl Policy for Empowerment {
         for (e, _) in ranked {
             if let Some((first, _, _)) = helper_plan(o.scene, o.state, o.me, &e, &self.planner) {
                 return first;
+            }
+        }
+        // Nothing to do with what it holds: put it back where it started, freeing a hand.
+        for x in held {
+            if let Some(e) = edges(o.scene, &self.s0).into_iter().find(|e| e.obj == x) {
+                if let Some((first, _, _)) = helper_plan(o.scene, o.state, o.me, &e, &self.planner) {
+                    return first;
+                }
             }
         }
         Action::Noop

@@ -115,6 +115,10 @@ pub struct HelperOptions {
     pub offer_edges: Option<bool>,
     /// Uniform proposals instead of the GPN (Ours_RG).
     pub uniform: Option<bool>,
+    /// Plan for the belief's whole goal at this share of agreeing particles (0: off).
+    pub whole_goal: Option<f64>,
+    /// Propose from the main agent's changes alone.
+    pub main_view: Option<bool>,
 }
 
 impl HelperOptions {
@@ -125,7 +129,7 @@ impl HelperOptions {
         Ok(o)
     }
     /// Each set option with its value as a number (booleans as 0/1), in [`OPTIONS`] order.
-    fn values(&self) -> [(&'static str, Option<f64>); 11] {
+    fn values(&self) -> [(&'static str, Option<f64>); 13] {
         let b = |v: Option<bool>| v.map(|x| x as u8 as f64);
         [
             ("k", self.k.map(|x| x as f64)),
@@ -139,7 +143,28 @@ impl HelperOptions {
             ("return_edges", b(self.return_edges)),
             ("offer_edges", b(self.offer_edges)),
             ("uniform", b(self.uniform)),
+            ("whole_goal", self.whole_goal),
+            ("main_view", b(self.main_view)),
         ]
+    }
+    /// These options laid over `base`: what is set here wins, the rest comes from `base`
+    /// (a recording stores a helper's full settings, so it replays after a default changes).
+    pub fn over(&self, base: &HelperOptions) -> HelperOptions {
+        HelperOptions {
+            k: self.k.or(base.k),
+            t_prop: self.t_prop.or(base.t_prop),
+            w_r: self.w_r.or(base.w_r),
+            w_c: self.w_c.or(base.w_c),
+            w_m: self.w_m.or(base.w_m),
+            sims: self.sims.or(base.sims),
+            threshold: self.threshold.or(base.threshold),
+            inverse_planning: self.inverse_planning.or(base.inverse_planning),
+            return_edges: self.return_edges.or(base.return_edges),
+            offer_edges: self.offer_edges.or(base.offer_edges),
+            uniform: self.uniform.or(base.uniform),
+            whole_goal: self.whole_goal.or(base.whole_goal),
+            main_view: self.main_view.or(base.main_view),
+        }
     }
     /// The keys of the options that are set.
     pub fn set_keys(&self) -> Vec<&'static str> {
@@ -192,6 +217,8 @@ impl HelperOptions {
         if !keep("return_edges") { o.return_edges = None }
         if !keep("offer_edges") { o.offer_edges = None }
         if !keep("uniform") { o.uniform = None }
+        if !keep("whole_goal") { o.whole_goal = None }
+        if !keep("main_view") { o.main_view = None }
         o
     }
     fn apply(&self, gi: &mut GoalInfConfig, help: &mut HelpConfig) {
@@ -221,6 +248,12 @@ impl HelperOptions {
         }
         if let Some(b) = self.offer_edges {
             help.offer_edges = b;
+        }
+        if let Some(x) = self.whole_goal {
+            help.whole_goal = (x > 0.0).then_some(x);
+        }
+        if let Some(b) = self.main_view {
+            gi.main_view = b;
         }
     }
 }
@@ -286,12 +319,25 @@ fn uses_uniform(kind: HelperKind, opts: &HelperOptions) -> bool {
 fn configs(kind: HelperKind, opts: &HelperOptions) -> (GoalInfConfig, HelpConfig) {
     let mut gi = GoalInfConfig::default();
     let mut help = HelpConfig::default();
+    // Settings tuned on the validation set (docs/nopa.md, issue 11), each method on its own:
+    // NOPA and its ablations plan for what half the particles agree on, with T_prop = 5
+    // (0.204 → 0.267); HP_GPN predicts 5 steps (0.162 → 0.174); AF_GPN filters over 8
+    // (0.235 → 0.282). Empowerment keeps the paper's 15 (its K goals are new every step).
+    let nopa_family = matches!(kind, HelperKind::Nopa | HelperKind::OursRg | HelperKind::OursNoinvplan | HelperKind::OursNoreturn | HelperKind::NopaGpns);
+    if nopa_family {
+        gi.t_prop = 5;
+        help.whole_goal = Some(0.5);
+    }
     match kind {
-        // HP_GPN: the argmax goal at every step, no filtering, the same helping planner.
+        // HP_GPN: the argmax goal at every step, no filtering, the same helping planner
+        // (edge by edge: HP_GT's whole-goal planner on the argmax goal measured 0.114
+        // against 0.162 on validation, so the stronger edge version is HP_GPN).
         HelperKind::HpGpn | HelperKind::HpGpnGpns => {
             gi.argmax = true;
             gi.inverse_planning = false;
+            gi.t_prop = 5;
         }
+        HelperKind::AfGpn => gi.t_prop = 8,
         HelperKind::OursNoinvplan => gi.inverse_planning = false,
         HelperKind::OursNoreturn => {
             help.w_m = 0.0;
@@ -319,6 +365,8 @@ pub fn defaults(kind: HelperKind) -> HelperOptions {
         return_edges: Some(help.return_edges),
         offer_edges: Some(help.offer_edges),
         uniform: Some(uses_uniform(kind, &HelperOptions::default())),
+        whole_goal: Some(help.whole_goal.unwrap_or(0.0)),
+        main_view: Some(gi.main_view),
     };
     all.restricted_to(kind)
 }

@@ -2,9 +2,10 @@
 //! HelpPlanner's best edge. It sees the scene, the initial and current states and the
 //! main agent's actions — never the goal.
 
-use super::{Observation, Policy};
+use super::{Observation, PlannerAgent, Policy};
 use crate::gpn::propose::ProposalModel;
 use crate::nopa::candidates::candidates;
+use crate::nopa::main_view::MainView;
 use crate::nopa::help::{choose, second_object, Candidate, HelpConfig, HelpEdge, HelpInput};
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::PlannerConfig;
@@ -29,13 +30,17 @@ pub struct NopaHelper {
     pub moved: Vec<ObjId>,
     /// A second object to fetch before carrying the first one to its container.
     pub detour: Option<ObjId>,
+    /// The GPN's input: what the main agent alone changed.
+    main_view: MainView,
+    /// The helper's planner on the belief's whole goal (`HelpConfig::whole_goal`).
+    whole: Option<PlannerAgent>,
 }
 
 impl NopaHelper {
     pub fn new(model: Arc<dyn ProposalModel + Send + Sync>, init: &State, gi: GoalInfConfig, help: HelpConfig, seed: u64) -> Self {
         NopaHelper {
             goalinf: GoalInf::new(gi, seed),
-            help,
+            help: help.clone(),
             planner: PlannerConfig::helper(),
             model,
             s0: init.clone(),
@@ -45,6 +50,8 @@ impl NopaHelper {
             committed: None,
             moved: Vec::new(),
             detour: None,
+            main_view: MainView::default(),
+            whole: help.whole_goal.map(|_| PlannerAgent::helper(crate::task::Goal::default(), seed ^ 0x5e11)),
         }
     }
 }
@@ -77,16 +84,30 @@ impl Policy for NopaHelper {
 
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.take().unwrap_or_else(|| o.state.clone());
-        self.goalinf.observe(self.model.as_ref(), o.scene, &self.s0, &before, o.state, o.other_last);
         if let Some((Action::Grab { obj }, Ok(Effect::Grabbed))) = o.own_last {
             if !self.moved.contains(&obj) {
                 self.moved.push(obj);
             }
         }
+        self.main_view.observe(o.own_last, o.other_last);
+        let view = if self.goalinf.cfg.main_view { self.main_view.view(&self.s0, o.state) } else { o.state.clone() };
+        self.goalinf.observe_view(self.model.as_ref(), o.scene, &self.s0, &before, o.state, &view, o.other_last);
         let alive: Vec<_> = self.goalinf.alive().collect();
         let inp = HelpInput { scene: o.scene, s0: &self.s0, st: o.state, me: o.me, particles: &alive, moved: &self.moved };
         self.last_candidates = candidates(&self.help, &self.planner, &inp);
         self.prev = Some(o.state.clone());
+        if let (Some(tau), Some(pa)) = (self.help.whole_goal, self.whole.as_mut()) {
+            let goal = crate::nopa::consensus::consensus_goal(&alive, tau);
+            pa.set_goal(goal.clone());
+            let a = pa.act(o);
+            if a != Action::Noop {
+                self.committed = None;
+                self.detour = None;
+                // The panel and the log show the scored edge this step works on.
+                self.last_chosen = serving(o, &goal, &a).and_then(|e| self.last_candidates.iter().find(|c| c.edge == HelpEdge::Place(e) && !c.back).cloned());
+                return a;
+            }
+        }
         let c = choose(&self.last_candidates, &self.help, self.committed).cloned();
         self.committed = c.as_ref().map(|c| c.edge);
         let a = match c.as_ref() {
@@ -110,5 +131,23 @@ impl Policy for NopaHelper {
             candidates: self.last_candidates.iter().take(8).cloned().collect(),
             chosen: self.last_chosen.clone(),
         })
+    }
+}
+
+/// The goal edge an action of the whole-goal plan works on: the object it walks to,
+/// grabs or puts (a walk to furniture: the held object that goes there), with the
+/// container the goal wants it in.
+fn serving(o: &Observation<'_>, goal: &crate::task::Goal, a: &Action) -> Option<crate::nopa::Edge> {
+    use crate::world::Target;
+    let edge_for = |x: ObjId, at: Option<crate::world::FurnId>| {
+        let class = o.scene.goal_class(x)?;
+        let p = goal.preds.iter().find(|p| p.obj == class && at.is_none_or(|f| f == p.container))?;
+        Some(crate::nopa::Edge { obj: x, furniture: p.container, rel: p.rel })
+    };
+    match *a {
+        Action::Walktowards { target: Target::Object(x) } | Action::Grab { obj: x } => edge_for(x, None),
+        Action::Putback { obj, furniture } | Action::Putin { obj, furniture } => edge_for(obj, Some(furniture)),
+        Action::Walktowards { target: Target::Furniture(f) } => o.state.hands(o.me).into_iter().flatten().find_map(|x| edge_for(x, Some(f))),
+        _ => None,
     }
 }

@@ -53,6 +53,13 @@ impl PlannerAgent {
     pub fn goal(&self) -> &Goal {
         &self.goal
     }
+    /// Plans for `goal` from now on; a different goal drops the plan under way.
+    pub fn set_goal(&mut self, goal: Goal) {
+        if goal != self.goal {
+            self.goal = goal;
+            self.plan.clear();
+        }
+    }
     pub fn current_plan(&self) -> impl Iterator<Item = &Action> {
         self.plan.iter()
     }

@@ -51,9 +51,9 @@ pub struct HelperInfo {
     pub options: &'static [&'static str],
 }
 
-const ALL_OPTS: &[&str] = &["k", "t_prop", "w_r", "w_c", "w_m", "sims", "threshold", "inverse_planning", "return_edges", "offer_edges", "uniform"];
+const ALL_OPTS: &[&str] = &["k", "t_prop", "w_r", "w_c", "w_m", "sims", "threshold", "inverse_planning", "return_edges", "offer_edges", "uniform", "whole_goal", "main_view"];
 /// AF_GPN has GoalInf but no value function.
-const GOALINF_OPTS: &[&str] = &["k", "t_prop", "sims", "inverse_planning"];
+const GOALINF_OPTS: &[&str] = &["k", "t_prop", "sims", "inverse_planning", "main_view"];
 
 const fn e(
     kind: HelperKind,
@@ -109,7 +109,7 @@ const fn o(key: &'static str, label: &'static str, description: &'static str, ra
 }
 
 /// Every option with its accepted range; [`super::HelperOptions::validate`] checks these.
-pub const OPTIONS: [OptionSpec; 11] = {
+pub const OPTIONS: [OptionSpec; 13] = {
     use OptionRange::{Bool, Float, Int};
     let w = Float { min: -1000.0, max: 1000.0 };
     [
@@ -124,6 +124,18 @@ pub const OPTIONS: [OptionSpec; 11] = {
         o("return_edges", "put back", "consider putting back what the helper moved and no hypothesis needs", Bool),
         o("offer_edges", "hand over", "hand an object over when its place is uncertain", Bool),
         o("uniform", "uniform proposals", "propose goals uniformly instead of with the GPN (Ours_RG)", Bool),
+        o(
+            "whole_goal",
+            "whole goal",
+            "plan for what at least this share of the hypotheses agree on, as HP_GT plans for the true goal (0: subgoal by subgoal only, the paper's Alg. 3)",
+            Float { min: 0.0, max: 1.0 },
+        ),
+        o(
+            "main_view",
+            "main agent's changes",
+            "propose goals from what the main agent alone changed, not from the helper's own moves too",
+            Bool,
+        ),
     ]
 };
 

@@ -95,7 +95,11 @@ impl Gpn {
         let vb = VarBuilder::from_buffered_safetensors(bytes.to_vec(), DType::F32, &Device::Cpu)?;
         let dims = vb.get(3, "dims")?.to_vec1::<f32>()?;
         let dims = Dims { d: dims[0] as usize, h: dims[1] as usize, hidden: dims[2] as usize };
-        Gpn::new(vb, dims)
+        let gpn = Gpn::new(vb, dims)?;
+        // Weights that load but do not fit together fail here, when the helper is built,
+        // not at its first proposal.
+        gpn.probs(&[0; N_PRED])?;
+        Ok(gpn)
     }
 
     /// Number of weights.

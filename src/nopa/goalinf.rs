@@ -27,11 +27,13 @@ pub struct GoalInfConfig {
     pub main_planner: PlannerConfig,
     /// One particle, the GPN's most probable goal, instead of K samples (HP_GPN).
     pub argmax: bool,
+    /// Propose from what the main agent alone changed (`main_view`), not the whole state.
+    pub main_view: bool,
 }
 
 impl Default for GoalInfConfig {
     fn default() -> Self {
-        GoalInfConfig { k: 20, t_prop: 15, inverse_planning: true, main_planner: PlannerConfig::main(), argmax: false }
+        GoalInfConfig { k: 20, t_prop: 15, inverse_planning: true, main_planner: PlannerConfig::main(), argmax: false, main_view: true }
     }
 }
 
@@ -81,6 +83,23 @@ impl GoalInf {
         now: &State,
         main_last: Option<(Action, Outcome)>,
     ) {
+        self.observe_view(model, scene, s0, before, now, now, main_last)
+    }
+
+    /// As [`observe`](Self::observe), with the GPN's proposals made from `gpn_now` instead
+    /// of `now` (the state without the helper's own moves: the GPN was trained on the main
+    /// agent alone, and a helper reading its own moves as evidence confirms itself).
+    #[allow(clippy::too_many_arguments)]
+    pub fn observe_view(
+        &mut self,
+        model: &dyn ProposalModel,
+        scene: &Scene,
+        s0: &State,
+        before: &State,
+        now: &State,
+        gpn_now: &State,
+        main_last: Option<(Action, Outcome)>,
+    ) {
         if let Some((Action::Grab { obj }, Ok(Effect::Grabbed))) = main_last {
             if let Some(g) = scene.goal_class(obj) {
                 if !self.grabbed.contains(&g) {
@@ -102,20 +121,20 @@ impl GoalInf {
             }
         }
         if !filter || self.alive().next().is_none() {
-            self.repropose(model, scene, s0, now);
+            self.repropose(model, scene, s0, now, gpn_now);
         } else {
             self.steps_since += 1;
             self.repredict(scene, now);
         }
     }
 
-    fn repropose(&mut self, model: &dyn ProposalModel, scene: &Scene, s0: &State, now: &State) {
+    fn repropose(&mut self, model: &dyn ProposalModel, scene: &Scene, s0: &State, now: &State, gpn_now: &State) {
         self.steps_since = 0;
         self.rounds += 1;
         let goals = if self.cfg.argmax {
-            crate::gpn::propose::propose_argmax(model, scene, s0, now, &self.grabbed, &mut self.rng).into_iter().collect()
+            crate::gpn::propose::propose_argmax(model, scene, s0, gpn_now, &self.grabbed, &mut self.rng).into_iter().collect()
         } else {
-            propose(model, scene, s0, now, &self.grabbed, self.cfg.k, &mut self.rng)
+            propose(model, scene, s0, gpn_now, &self.grabbed, self.cfg.k, &mut self.rng)
         };
         self.particles = goals
             .into_iter()

@@ -65,6 +65,11 @@ pub struct HelpConfig {
     /// best (the original re-decided every step with no commitment, and its helper
     /// dithered between near-equal edges, walking back and forth).
     pub commit_margin: f64,
+    /// Plan for the belief's whole goal (`consensus::consensus_goal` at this share of
+    /// particles) with the helper's planner, as HP_GT does for the true goal; the edge
+    /// candidates above decide only when that goal is empty or done. None: edge by edge
+    /// only, as in the paper's Alg. 3.
+    pub whole_goal: Option<f64>,
 }
 
 impl Default for HelpConfig {
@@ -80,6 +85,7 @@ impl Default for HelpConfig {
             return_edges: true,
             offer_edges: true,
             commit_margin: 3.0,
+            whole_goal: None,
         }
     }
 }

@@ -3,9 +3,11 @@
 //! of [`help`], hand-overs in [`offer`], and the scored list of [`candidates`].
 
 pub mod candidates;
+pub mod consensus;
 pub mod contains;
 pub mod goalinf;
 pub mod help;
+pub mod main_view;
 pub mod offer;
 
 pub use goalinf::{GoalInf, GoalInfConfig, Particle};

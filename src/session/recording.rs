@@ -17,7 +17,8 @@ impl Session {
             format: RECORDING_FORMAT.into(),
             helper: self.helper_kind(),
             helper_seed: self.seed(),
-            options: self.options_used().clone(),
+            // Every setting, defaults included: the recording replays after a default changes.
+            options: self.options_used().over(&crate::agents::defaults(self.helper_kind())),
             apartment: self.episode().apartment_id,
             task: self.episode().task,
             seed: self.episode().seed,

@@ -33,4 +33,12 @@ inverse_planning?: boolean, return_edges?: boolean, offer_edges?: boolean,
 /**
  * Uniform proposals instead of the GPN (Ours_RG).
  */
-uniform?: boolean, };
+uniform?: boolean, 
+/**
+ * Plan for the belief's whole goal at this share of agreeing particles (0: off).
+ */
+whole_goal?: number, 
+/**
+ * Propose from the main agent's changes alone.
+ */
+main_view?: boolean, };

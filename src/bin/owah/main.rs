@@ -54,9 +54,12 @@ mod cli {
         /// (--episode), or the page's episode of --apartment, --task and --seed (the
         /// same seed samples the episode and seeds the rollout, as on the page).
         Run {
-            /// Test-set episode id (0–99).
+            /// Episode id (0–99) of the fixed set (--set).
             #[arg(long, conflicts_with_all = ["apartment", "task"], required_unless_present = "apartment")]
             episode: Option<u32>,
+            /// Which fixed set --episode is from: test or validation.
+            #[arg(long, default_value = "test", value_parser = parse_split, requires = "episode")]
+            set: nopa::eval::testset::Split,
             /// A canonical apartment (0–6), with --task.
             #[arg(long, requires = "task")]
             apartment: Option<u32>,
@@ -406,19 +409,19 @@ mod cli {
                 }
                 Err(e) => fail(e),
             },
-            Cmd::Run { episode, apartment, task, helper: h, seed, json, helper_speed, options } => {
+            Cmd::Run { episode, set: split, apartment, task, helper: h, seed, json, helper_speed, options } => {
                 let options = match nopa::agents::HelperOptions::from_json(&options) {
                     Ok(o) => o,
                     Err(e) => return fail(e),
                 };
                 let (entry, ep) = match (episode, apartment, task) {
                     (Some(id), _, _) => {
-                        let set = match nopa::eval::testset::load() {
+                        let set = match nopa::eval::testset::load_split(split) {
                             Ok(s) => s,
                             Err(e) => return fail(e),
                         };
                         let Some((entry, ep)) = set.into_iter().find(|(t, _)| t.id == id) else {
-                            return fail(format!("no test episode {id}: ids are 0–99"));
+                            return fail(format!("no {} episode {id}: ids are 0–99", split.name()));
                         };
                         (serde_json::to_value(&entry).unwrap_or_default(), ep)
                     }
