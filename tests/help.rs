@@ -409,3 +409,26 @@ fn empowerment_with_both_hands_full_does_not_wait_for_ever() {
     }
     assert!(freed.is_some(), "the helper still holds both objects after 20 steps");
 }
+
+/// The GPN's input is what the main agent alone changed: an object the helper moved is
+/// seen where it started, until the main agent takes it (or puts what it was handed).
+#[test]
+fn the_main_view_hides_the_helpers_own_moves_until_the_main_agent_takes_over() {
+    use nopa::nopa::main_view::MainView;
+    let sc = scene();
+    let s0 = state(&sc);
+    let mut st = s0.clone();
+    st.objects[PLATE.index()] = Placement::In(DISHWASHER); // the helper put it there
+    st.objects[FORK.index()] = Placement::On(SOFA); // the main agent put it there
+    let mut v = MainView::default();
+    let grabbed = |o| Some((Action::Grab { obj: o }, Ok(Effect::Grabbed)));
+    v.observe(grabbed(PLATE), grabbed(FORK));
+    let seen = v.view(&s0, &st);
+    assert_eq!(seen.objects[PLATE.index()], Placement::On(TABLE), "the helper's move is not evidence");
+    assert_eq!(seen.objects[FORK.index()], Placement::On(SOFA), "the main agent's is");
+    // A failed grab by the main agent changes nothing; its put of the plate makes it its own.
+    v.observe(None, Some((Action::Grab { obj: PLATE }, Err(Failure::HeldBy { holder: AgentId::Helper }))));
+    assert_eq!(v.view(&s0, &st).objects[PLATE.index()], Placement::On(TABLE));
+    v.observe(None, Some((Action::Putin { obj: PLATE, furniture: DISHWASHER }, Ok(Effect::Put))));
+    assert_eq!(v.view(&s0, &st).objects[PLATE.index()], Placement::In(DISHWASHER));
+}
