@@ -3,7 +3,7 @@
 //!
 //! Layers, imports pointing one way (`tests/layers.rs` checks it): [`world`] → [`task`] →
 //! [`planner`] → [`gpn`] → [`nopa`] → [`agents`] → [`rollout`] → [`eval`] → [`session`] →
-//! the wasm facade and the CLI.
+//! [`study`] → the wasm facade and the CLI.
 
 pub mod agents;
 #[cfg(not(target_arch = "wasm32"))]
@@ -15,6 +15,7 @@ pub mod nopa;
 pub mod planner;
 pub mod rollout;
 pub mod session;
+pub mod study;
 pub mod task;
 pub mod world;
 

@@ -73,6 +73,43 @@ pub fn raw_tasks() -> Result<JsValue, JsError> {
     to_js(&v)
 }
 
+/// Reads and validates a study protocol (the same code as `owah protocol check`);
+/// returns `{protocol, consent_html, instructions_html, debrief_html}` or throws
+/// "protocol: FIELD: why".
+#[wasm_bindgen(js_name = rawProtocol)]
+pub fn raw_protocol(json: &str) -> Result<JsValue, JsError> {
+    use crate::study::markdown::to_html;
+    let p = crate::study::Protocol::parse(json).map_err(|e| JsError::new(&e.to_string()))?;
+    let instructions: Vec<(String, String)> = p.instructions.iter().map(|i| (i.title.clone(), to_html(&i.body))).collect();
+    to_js(&serde_json::json!({
+        "protocol": p,
+        "consent_html": to_html(&p.consent),
+        "instructions_html": instructions,
+        "debrief_html": to_html(&p.debrief),
+    }))
+}
+
+/// A participant's sequence: `{participant, number, trials: TrialPlan[]}`. `id` is taken
+/// as given or refused (the error says why); `number` overrides the one derived from it.
+#[wasm_bindgen(js_name = rawAssign)]
+pub fn raw_assign(protocol: &str, id: &str, number: Option<f64>) -> Result<JsValue, JsError> {
+    let p = crate::study::Protocol::parse(protocol).map_err(|e| JsError::new(&e.to_string()))?;
+    let participant = crate::study::sanitize_participant(id).map_err(|e| JsError::new(&e))?;
+    let n = match number {
+        Some(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 9.0e15 => x as u64,
+        Some(x) => return Err(JsError::new(&format!("participant number {x}: use a whole number ≥ 0"))),
+        None => crate::study::participant_number(&participant),
+    };
+    to_js(&serde_json::json!({ "participant": participant, "number": n, "trials": crate::study::assign(&p, n) }))
+}
+
+/// Rows (a JSON array of `Row`) as CSV with jsPsych-style columns.
+#[wasm_bindgen(js_name = rawRowsCsv)]
+pub fn raw_rows_csv(rows_json: &str) -> Result<String, JsError> {
+    let rows: Vec<crate::study::Row> = serde_json::from_str(rows_json).map_err(|e| JsError::new(&format!("rows: {e}")))?;
+    Ok(crate::study::rows::to_csv(&rows))
+}
+
 /// One interactive episode.
 #[wasm_bindgen]
 pub struct RawGame {
@@ -104,13 +141,40 @@ impl RawGame {
         Ok(RawGame { s })
     }
 
+    /// A study trial (a `TrialPlan` as JSON): its episode, helper, options, rollout seed
+    /// and step limit; every helper decision is timed (`helperMs`).
+    #[wasm_bindgen(js_name = forTrial)]
+    pub fn for_trial(plan: &str) -> Result<RawGame, JsError> {
+        let t: crate::study::TrialPlan = serde_json::from_str(plan).map_err(|e| JsError::new(&format!("trial: {e}")))?;
+        let ep = crate::wasm_raw::sample_episode(t.episode.apartment, t.episode.task.name(), t.episode.seed as u32).map_err(|e| JsError::new(&e))?;
+        let cfg = crate::rollout::RolloutConfig { helper: t.helper, seed: t.rollout_seed, options: t.options, max_steps: t.max_steps, ..Default::default() };
+        let mut s = Session::start(&ep, cfg, crate::rollout::MainKind::External).map_err(|e| JsError::new(&e.to_string()))?;
+        s.set_clock(now_us);
+        Ok(RawGame { s })
+    }
+
+    /// The helper's decision time at the last step in ms, if timed.
+    #[wasm_bindgen(js_name = helperMs)]
+    pub fn helper_ms(&self) -> Option<f64> {
+        self.s.helper_us().map(|us| us / 1000.0)
+    }
+
+    /// The belief's three most supported predicates `[[text, share]]` after the last step.
+    #[wasm_bindgen(js_name = beliefTop3)]
+    pub fn belief_top3(&self) -> Result<JsValue, JsError> {
+        let top: Vec<(String, f64)> = self.s.belief_summary().map(|b| b.top.into_iter().take(3).collect()).unwrap_or_default();
+        to_js(&top)
+    }
+
     /// Replays an exported recording (as `recordingJson` writes it), checking every
     /// state hash; `upto` stops after that many steps. Throws, naming the first step
     /// that differs, if the recording does not replay.
     #[wasm_bindgen(js_name = fromRecording)]
     pub fn from_recording(json: &str, upto: Option<u32>) -> Result<RawGame, JsError> {
         let rec: crate::session::Recording = serde_json::from_str(json).map_err(|e| JsError::new(&format!("recording: {e}")))?;
-        Session::replay(&rec, upto.map(|n| n as usize)).map(|s| RawGame { s }).map_err(|e| JsError::new(&e))
+        let mut s = Session::replay(&rec, upto.map(|n| n as usize)).map_err(|e| JsError::new(&e))?;
+        s.set_clock(now_us);
+        Ok(RawGame { s })
     }
 
     /// The episode so far as JSON: episode, helper, seed, options, per-step joint

@@ -1,6 +1,6 @@
 //! The layering the README promises, enforced: every `crate::` path in `src/` points down
 //! the order world → task → planner → gpn → nopa → agents → rollout → eval → session →
-//! the wasm facades, and no two submodules of one layer import each other in a cycle.
+//! study → the wasm facades, and no two submodules of one layer import each other in a cycle.
 #![cfg(not(target_arch = "wasm32"))]
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -19,6 +19,8 @@ const LAYERS: &[(&str, u32)] = &[
     ("bench_common", 8),
     ("bench", 9),
     ("session", 8),
+    // Human studies: protocols, assignment, rows, analysis (uses eval and session).
+    ("study", 9),
     ("wasm_raw", 9),
     ("wasm_api", 10),
 ];

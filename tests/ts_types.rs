@@ -37,6 +37,9 @@ fn export_the_boundary_types_to_www_gen() {
         nopa::world::State,
         nopa::world::canonical::ApartmentInfo,
         nopa::task::TaskInfo,
+        nopa::study::Protocol,
+        nopa::study::TrialPlan,
+        nopa::study::Row,
     );
     let after = contents(&dir);
     assert!(after.len() >= 30, "only {} files in www/gen", after.len());

@@ -64,7 +64,8 @@ impl Split {
             Split::Validation => 20_000,
         }
     }
-    fn data(self) -> &'static str {
+    /// The committed list as JSON text.
+    pub fn data(self) -> &'static str {
         match self {
             Split::Test => include_str!("../../data/test_set.json"),
             Split::Validation => include_str!("../../data/validation_set.json"),

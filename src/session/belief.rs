@@ -153,6 +153,11 @@ impl Session {
         }
     }
 
+    /// The belief summary recorded at the last step (None before any, or without a belief).
+    pub fn belief_summary(&self) -> Option<BeliefSummary> {
+        self.beliefs.last().cloned().flatten()
+    }
+
     /// The belief panel (None for helpers without a belief).
     pub fn belief_view(&self) -> Option<BeliefView> {
         let b = self.belief()?;

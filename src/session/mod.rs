@@ -78,6 +78,14 @@ impl Session {
             history: Vec::new(),
         })
     }
+    /// Times every helper decision with `clock` (see [`Session::helper_us`]).
+    pub fn set_clock(&mut self, clock: crate::rollout::Clock) {
+        self.now = self.now.clone().with_clock(clock);
+    }
+    /// How long the helper took to decide at the last step, µs (with a clock).
+    pub fn helper_us(&self) -> Option<f64> {
+        self.now.helper_us()
+    }
     /// Watch mode on or off: the built-in planner plays the main agent.
     pub fn set_autopilot(&mut self, on: bool) {
         self.now.set_main(if on { MainKind::Planner } else { MainKind::External });

@@ -21,6 +21,7 @@ impl Session {
             apartment: self.episode().apartment_id,
             task: self.episode().task,
             seed: self.episode().seed,
+            max_steps: (self.max_steps() != crate::task::MAX_STEPS).then_some(self.max_steps()),
             episode_json: serde_json::to_string(self.episode()).map_err(|e| format!("recording: the episode does not serialise: {e}"))?,
             steps: self
                 .history
@@ -40,7 +41,14 @@ impl Session {
         }
         rec.options.validate()?;
         let ep: Episode = serde_json::from_str(&rec.episode_json).map_err(|e| format!("recording: episode_json: {e}"))?;
-        let mut s = Session::with_options(ep, rec.helper, rec.helper_seed, rec.options.clone()).map_err(|e| format!("recording: {e}"))?;
+        let cfg = crate::rollout::RolloutConfig {
+            helper: rec.helper,
+            seed: rec.helper_seed,
+            options: rec.options.clone(),
+            max_steps: rec.max_steps.unwrap_or(crate::task::MAX_STEPS),
+            ..Default::default()
+        };
+        let mut s = Session::start(&ep, cfg, crate::rollout::MainKind::External).map_err(|e| format!("recording: {e}"))?;
         let n = upto.unwrap_or(rec.steps.len()).min(rec.steps.len());
         for (i, st) in rec.steps.iter().take(n).enumerate() {
             if s.finished() {
@@ -78,6 +86,10 @@ pub struct Recording {
     pub apartment: Option<u32>,
     pub task: crate::task::TaskType,
     pub seed: u64,
+    /// The step limit when not the default (a study's trials may be shorter).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub max_steps: Option<u32>,
     /// The episode file as text: its state holds 64-bit RNG words that JavaScript
     /// numbers cannot carry, and a string survives any JSON tool that re-saves the file.
     pub episode_json: String,

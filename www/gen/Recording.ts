@@ -17,6 +17,10 @@ format: string, helper: HelperKind, helper_seed: number, options: HelperOptions,
  */
 apartment: number | null, task: TaskType, seed: number, 
 /**
+ * The step limit when not the default (a study's trials may be shorter).
+ */
+max_steps?: number, 
+/**
  * The episode file as text: its state holds 64-bit RNG words that JavaScript
  * numbers cannot carry, and a string survives any JSON tool that re-saves the file.
  */

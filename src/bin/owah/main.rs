@@ -11,6 +11,38 @@ fn main() -> std::process::ExitCode {
 #[cfg(not(target_arch = "wasm32"))]
 mod gpncli;
 
+/// `owah analyze`: reads every file (CSV by extension, else JSON rows), writes the outputs.
+#[cfg(not(target_arch = "wasm32"))]
+fn analyze(files: &[std::path::PathBuf], out: &std::path::Path, protocol: Option<&std::path::Path>, planner: bool) -> Result<String, String> {
+    use nopa::study::{analyze as an, rows};
+    let mut trials = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(f).map_err(|e| format!("cannot read {}: {e}", f.display()))?;
+        let got = if f.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")) {
+            rows::trials_from_csv(&text)
+        } else {
+            serde_json::from_str::<Vec<nopa::study::Row>>(&text).map(|v| v.into_iter().filter_map(|r| if let nopa::study::Row::Trial(t) = r { Some(t) } else { None }).collect()).map_err(|e| e.to_string())
+        };
+        trials.extend(got.map_err(|e| format!("{}: {e}", f.display()))?);
+    }
+    let mut options = std::collections::BTreeMap::new();
+    if let Some(p) = protocol {
+        let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+        let pr = nopa::study::Protocol::parse(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+        options = pr.conditions.into_iter().map(|c| (c.key, c.options)).collect();
+    }
+    let run: an::PlannerRun = &an::planner_run;
+    let a = an::analyze(&trials, &options, planner.then_some(run))?;
+    let md = an::markdown(&a);
+    let json = serde_json::to_string_pretty(&a).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(out)
+        .and_then(|_| std::fs::write(out.join("analysis.json"), json))
+        .and_then(|_| std::fs::write(out.join("analysis.md"), &md))
+        .and_then(|_| std::fs::write(out.join("fig4d.svg"), an::figure(&a)))
+        .map_err(|e| format!("cannot write to {}: {e}", out.display()))?;
+    Ok(md)
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 mod cli {
     use clap::{Parser, Subcommand};
@@ -176,6 +208,27 @@ mod cli {
             #[arg(long)]
             json: bool,
         },
+        /// Human-study protocols (see the README's "Run a study").
+        Protocol {
+            #[command(subcommand)]
+            cmd: ProtocolCmd,
+        },
+        /// Analyse exported study data (CSV or JSON files of many participants): per
+        /// condition speedup ± SE against the same episode's alone trials, success, answers,
+        /// the planner-main speedups on the same episodes, NOPA's paired human-vs-planner
+        /// t-test; writes DIR/analysis.json, analysis.md and fig4d.svg.
+        Analyze {
+            #[arg(required = true)]
+            data: Vec<std::path::PathBuf>,
+            #[arg(long)]
+            out: std::path::PathBuf,
+            /// The study's protocol, for each condition's helper options in the planner runs.
+            #[arg(long)]
+            protocol: Option<std::path::PathBuf>,
+            /// Skip the planner runs (and the paired test).
+            #[arg(long)]
+            no_planner: bool,
+        },
         /// Generate a procedural apartment and print it as JSON.
         GenApartment {
             #[arg(long, default_value_t = 0)]
@@ -186,6 +239,12 @@ mod cli {
             #[arg(long)]
             name: Option<String>,
         },
+    }
+
+    #[derive(Subcommand)]
+    enum ProtocolCmd {
+        /// Validate a protocol file; the error names the field and why.
+        Check { file: std::path::PathBuf },
     }
 
     /// One helper of the registry, or all of them.
@@ -486,6 +545,27 @@ mod cli {
                     Err(e) => fail(format!("{}: {e}", file.display())),
                 }
             }
+            Cmd::Protocol { cmd: ProtocolCmd::Check { file } } => {
+                let text = match std::fs::read_to_string(&file) {
+                    Ok(t) => t,
+                    Err(e) => return fail(format!("cannot read {}: {e}", file.display())),
+                };
+                match nopa::study::Protocol::parse(&text) {
+                    Ok(p) => {
+                        println!(
+                            "{}: valid ({}, study {}: {} conditions, {} episodes, {} trials per participant{})",
+                            file.display(), nopa::study::PROTOCOL_FORMAT, p.study_id, p.conditions.len(), p.episodes.len(), p.trials_per_participant,
+                            if p.practice.is_some() { " + practice" } else { "" }
+                        );
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => fail(format!("{}: {e}", file.display())),
+                }
+            }
+            Cmd::Analyze { data, out, protocol, no_planner } => super::analyze(&data, &out, protocol.as_deref(), !no_planner).map_or_else(fail, |md| {
+                println!("{md}");
+                ExitCode::SUCCESS
+            }),
             Cmd::GenApartment { seed, layout, name } => {
                 let layout = match layout.as_deref() {
                     None => None,

@@ -1,0 +1,116 @@
+//! A small, safe Markdown subset for consent, instructions and debrief texts: every
+//! character of the source is HTML-escaped first, so no tag, attribute or script of the
+//! file can reach the page; only the markup below is produced. Headings (`#`, `##`,
+//! `###`), paragraphs (blank-line separated), `- ` / `* ` lists, `**bold**`, `*italic*`.
+//! Raw HTML in the file is shown as text (that is the sanitising).
+
+/// Escapes `& < > " '`.
+pub fn escape(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&#39;"),
+            c => o.push(c),
+        }
+    }
+    o
+}
+
+/// `**x**` → `<strong>x</strong>`, `*x*` → `<em>x</em>` on already-escaped text.
+fn inline(s: &str) -> String {
+    let mut out = String::new();
+    let mut rest = s;
+    while let Some(i) = rest.find('*') {
+        out.push_str(&rest[..i]);
+        let after = &rest[i..];
+        let (mark, tag) = if after.starts_with("**") { ("**", "strong") } else { ("*", "em") };
+        let body = &after[mark.len()..];
+        match body.find(mark) {
+            Some(j) if j > 0 => {
+                out.push_str(&format!("<{tag}>{}</{tag}>", &body[..j]));
+                rest = &body[j + mark.len()..];
+            }
+            _ => {
+                out.push_str(mark);
+                rest = body;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Renders the subset to HTML (see the module comment).
+pub fn to_html(src: &str) -> String {
+    let mut html = String::new();
+    let mut para: Vec<String> = Vec::new();
+    let mut list: Vec<String> = Vec::new();
+    let flush = |html: &mut String, para: &mut Vec<String>, list: &mut Vec<String>| {
+        if !para.is_empty() {
+            html.push_str(&format!("<p>{}</p>\n", inline(&para.join(" "))));
+            para.clear();
+        }
+        if !list.is_empty() {
+            html.push_str("<ul>");
+            for li in list.iter() {
+                html.push_str(&format!("<li>{}</li>", inline(li)));
+            }
+            html.push_str("</ul>\n");
+            list.clear();
+        }
+    };
+    for raw in src.lines() {
+        let line = escape(raw.trim());
+        if line.is_empty() {
+            flush(&mut html, &mut para, &mut list);
+        } else if let Some((level, text)) = heading(&line) {
+            flush(&mut html, &mut para, &mut list);
+            html.push_str(&format!("<h{level}>{}</h{level}>\n", inline(text)));
+        } else if let Some(item) = line.strip_prefix("- ").or_else(|| line.strip_prefix("* ")) {
+            if !para.is_empty() {
+                let mut none = Vec::new();
+                flush(&mut html, &mut para, &mut none);
+            }
+            list.push(item.to_string());
+        } else {
+            if !list.is_empty() {
+                let mut none = Vec::new();
+                flush(&mut html, &mut none, &mut list);
+            }
+            para.push(line);
+        }
+    }
+    flush(&mut html, &mut para, &mut list);
+    html
+}
+
+fn heading(line: &str) -> Option<(usize, &str)> {
+    let n = line.chars().take_while(|c| *c == '#').count();
+    (1..=3).contains(&n).then(|| line[n..].strip_prefix(' ')).flatten().map(|t| (n + 1, t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::to_html;
+
+    #[test]
+    fn html_in_the_source_is_text_not_markup() {
+        let h = to_html("Hi <script>alert(1)</script> <img src=x onerror=\"y\">");
+        assert_eq!(h, "<p>Hi &lt;script&gt;alert(1)&lt;/script&gt; &lt;img src=x onerror=&quot;y&quot;&gt;</p>\n");
+    }
+
+    #[test]
+    fn headings_lists_emphasis_and_paragraphs() {
+        let h = to_html("# Consent\n\nYou **may** stop *at any time*.\nReally.\n\n- one\n- two\n\nEnd");
+        assert_eq!(h, "<h2>Consent</h2>\n<p>You <strong>may</strong> stop <em>at any time</em>. Really.</p>\n<ul><li>one</li><li>two</li></ul>\n<p>End</p>\n");
+    }
+
+    #[test]
+    fn a_lone_star_stays_a_star() {
+        assert_eq!(to_html("5 * 3"), "<p>5 * 3</p>\n");
+    }
+}

@@ -1,0 +1,16 @@
+//! Human experiments (the paper's §V-C study, Fig. 4d): a versioned [`Protocol`] file and
+//! its validation, the [`assign`]ment of episodes and conditions to a participant, the
+//! per-step and per-trial [`rows`] every browser sink stores (one documented schema,
+//! generated for TypeScript), and the [`analyze`] of exported data. All pure: the page
+//! reaches it through the wasm facade, `owah protocol check` and `owah analyze` natively.
+
+pub mod analyze;
+pub mod assign;
+pub mod markdown;
+pub mod protocol;
+pub mod rows;
+pub mod stats;
+
+pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
+pub use protocol::{Protocol, ProtocolError, PROTOCOL_FORMAT};
+pub use rows::{Answer, Row, StepRow, TrialRow};

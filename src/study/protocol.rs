@@ -1,0 +1,478 @@
+//! The protocol file of a study (`nopa-protocol/1`): what a participant sees and plays,
+//! and where the data goes. [`Protocol::parse`] reads and validates it; an error names
+//! the field and why (`conditions[1].options: …`). `owah protocol check FILE` and the
+//! page (through the wasm facade) run this same code.
+
+use crate::agents::{HelperKind, HelperOptions};
+use crate::task::{TaskType, MAX_STEPS};
+use serde::{Deserialize, Serialize};
+
+/// The schema version this code reads.
+pub const PROTOCOL_FORMAT: &str = "nopa-protocol/1";
+
+/// A study's protocol (see `examples/protocols/paper.json` and the README's "Run a study").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct Protocol {
+    /// Always [`PROTOCOL_FORMAT`].
+    pub format: String,
+    /// Names the study in every row: letters, digits, `_`, `-`, `.`; 1–64 characters.
+    pub study_id: String,
+    /// Consent text, Markdown (rendered safely: raw HTML is shown as text).
+    pub consent: String,
+    /// Pages shown after consent, in order.
+    #[serde(default)]
+    pub instructions: Vec<Page>,
+    /// A practice trial before the test trials (logged with `practice: true`).
+    #[serde(default)]
+    pub practice: Option<Practice>,
+    /// The episodes trials are drawn from; default: 10 of the test set, 2 per task.
+    #[serde(default = "default_episodes")]
+    pub episodes: Vec<EpisodeRef>,
+    /// The conditions; default: none, nopa, hp_gpn, hp_rg (the paper's §V-C).
+    #[serde(default = "default_conditions")]
+    pub conditions: Vec<Condition>,
+    /// Test trials per participant (each on a different episode).
+    pub trials_per_participant: u32,
+    #[serde(default)]
+    pub assignment: Assignment,
+    /// Asked after every trial (practice included).
+    #[serde(default)]
+    pub questions: Vec<Question>,
+    /// Shown at the end, Markdown.
+    pub debrief: String,
+    /// Where rows go besides this browser's IndexedDB (a download is always offered).
+    #[serde(default = "default_sinks")]
+    pub sinks: Vec<Sink>,
+    /// How the partner is named on screen (never by its method).
+    #[serde(default)]
+    pub partner: PartnerNames,
+    /// Step limit of a trial (default [`MAX_STEPS`]).
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct Page {
+    pub title: String,
+    /// Markdown.
+    pub body: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct Practice {
+    pub episode: EpisodeRef,
+    /// A condition key of [`Protocol::conditions`].
+    pub condition: String,
+}
+
+/// An episode: a test-set id (`{"test": 3}`), or a canonical apartment, task and seed.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct EpisodeRef {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub test: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub apartment: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub task: Option<TaskType>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub seed: Option<u64>,
+}
+
+/// An episode as the page starts it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+pub struct ResolvedEpisode {
+    /// "test:3", or "a3/setup_table/7".
+    pub id: String,
+    pub apartment: u32,
+    pub task: TaskType,
+    pub seed: u64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct Condition {
+    /// The condition's key in the data (e.g. "nopa"); never shown to participants.
+    pub key: String,
+    pub helper: HelperKind,
+    /// Overrides of the helper's settings, checked against the registry.
+    #[serde(default)]
+    pub options: HelperOptions,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(tag = "scheme", rename_all = "snake_case")]
+pub enum Assignment {
+    /// Condition order from a cyclic Latin square row (participant number mod conditions),
+    /// episodes rotated by participant number (see [`super::assign`]).
+    #[default]
+    LatinSquare,
+    /// A seeded shuffle per participant (episodes without repetition, conditions balanced
+    /// within the participant).
+    Seeded { seed: u64 },
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Question {
+    /// A rating from `min` to `max` (default 1–7) with labelled ends.
+    Likert {
+        id: String,
+        text: String,
+        #[serde(default = "one")]
+        min: u8,
+        #[serde(default = "seven")]
+        max: u8,
+        #[serde(default)]
+        left: String,
+        #[serde(default)]
+        right: String,
+    },
+    /// Free text (optional unless `required`).
+    Text {
+        id: String,
+        text: String,
+        #[serde(default)]
+        required: bool,
+    },
+}
+
+impl Question {
+    pub fn id(&self) -> &str {
+        match self {
+            Question::Likert { id, .. } | Question::Text { id, .. } => id,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Sink {
+    /// CSV and JSON files offered at the end (always on, listed for clarity).
+    Download,
+    /// Each row POSTed as JSON to `url` with an `Idempotency-Key` header (its `row_id`),
+    /// retried with exponential backoff until acknowledged (2xx).
+    Post { url: String },
+    /// `jatos.appendResultData` per trial and `submitResultData` at the end, when the page
+    /// runs inside JATOS (jatos.js present).
+    Jatos,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(rename_all = "snake_case")]
+pub enum PartnerNames {
+    /// "your partner" in every condition.
+    #[default]
+    YourPartner,
+    /// "partner A", "partner B", … by condition order in the protocol.
+    Letters,
+}
+
+fn one() -> u8 {
+    1
+}
+fn seven() -> u8 {
+    7
+}
+fn default_max_steps() -> u32 {
+    MAX_STEPS
+}
+fn default_sinks() -> Vec<Sink> {
+    vec![Sink::Download]
+}
+
+/// Ten test-set episodes, two of each task (the set lists the tasks in blocks of
+/// 22/22/21/16/19).
+pub const DEFAULT_TEST_IDS: [u32; 10] = [0, 1, 22, 23, 44, 45, 65, 66, 81, 82];
+
+fn default_episodes() -> Vec<EpisodeRef> {
+    DEFAULT_TEST_IDS.iter().map(|&t| EpisodeRef { test: Some(t), ..Default::default() }).collect()
+}
+
+fn default_conditions() -> Vec<Condition> {
+    [("alone", HelperKind::None), ("nopa", HelperKind::Nopa), ("hp_gpn", HelperKind::HpGpn), ("hp_rg", HelperKind::HpRg)]
+        .into_iter()
+        .map(|(k, h)| Condition { key: k.into(), helper: h, options: HelperOptions::default() })
+        .collect()
+}
+
+/// Why a protocol was refused: the field (a JSON path such as `conditions[1].key`) and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("protocol: {field}: {why}")]
+pub struct ProtocolError {
+    pub field: String,
+    pub why: String,
+}
+
+fn bad(field: impl Into<String>, why: impl Into<String>) -> ProtocolError {
+    ProtocolError { field: field.into(), why: why.into() }
+}
+
+/// Letters, digits, `_`, `-`, `.`; 1–`max` characters.
+pub fn is_token(s: &str, max: usize) -> bool {
+    !s.is_empty() && s.len() <= max && s.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
+impl Protocol {
+    /// Reads and validates a protocol file.
+    pub fn parse(json: &str) -> Result<Protocol, ProtocolError> {
+        let v: serde_json::Value = serde_json::from_str(json).map_err(|e| bad("(file)", format!("not JSON: {e}")))?;
+        match v.get("format").and_then(|f| f.as_str()) {
+            Some(PROTOCOL_FORMAT) => {}
+            Some(f) => return Err(bad("format", format!("'{f}' is not '{PROTOCOL_FORMAT}' (this version reads only that one)"))),
+            None => return Err(bad("format", format!("missing: write \"format\": \"{PROTOCOL_FORMAT}\""))),
+        }
+        // ts-rs cannot carry deny_unknown_fields on the tagged enums: their fields are checked here.
+        unknown_keys(&v, "assignment", &["scheme", "seed"])?;
+        unknown_list_keys(&v, "questions", &["kind", "id", "text", "min", "max", "left", "right", "required"])?;
+        unknown_list_keys(&v, "sinks", &["kind", "url"])?;
+        let p: Protocol = serde_json::from_value(v).map_err(|e| bad("(schema)", e.to_string()))?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks what the schema cannot: ids, references, ranges, the registry's options.
+    pub fn validate(&self) -> Result<(), ProtocolError> {
+        if !is_token(&self.study_id, 64) {
+            return Err(bad("study_id", "use 1–64 letters, digits, '_', '-' or '.'"));
+        }
+        if self.consent.trim().is_empty() {
+            return Err(bad("consent", "is empty: participants must be told what they agree to"));
+        }
+        if self.debrief.trim().is_empty() {
+            return Err(bad("debrief", "is empty"));
+        }
+        for (i, p) in self.instructions.iter().enumerate() {
+            if p.title.trim().is_empty() {
+                return Err(bad(format!("instructions[{i}].title"), "is empty"));
+            }
+        }
+        if !(1..=MAX_STEPS).contains(&self.max_steps) {
+            return Err(bad("max_steps", format!("must be 1–{MAX_STEPS}, not {}", self.max_steps)));
+        }
+        if self.episodes.is_empty() {
+            return Err(bad("episodes", "is empty"));
+        }
+        let mut ids = std::collections::BTreeSet::new();
+        for (i, e) in self.episodes.iter().enumerate() {
+            let r = resolve(e, &format!("episodes[{i}]"))?;
+            if !ids.insert(r.id.clone()) {
+                return Err(bad(format!("episodes[{i}]"), format!("episode {} is listed twice", r.id)));
+            }
+        }
+        if self.conditions.is_empty() {
+            return Err(bad("conditions", "is empty"));
+        }
+        let mut keys = std::collections::BTreeSet::new();
+        for (i, c) in self.conditions.iter().enumerate() {
+            if !is_token(&c.key, 32) {
+                return Err(bad(format!("conditions[{i}].key"), "use 1–32 letters, digits, '_', '-' or '.'"));
+            }
+            if !keys.insert(c.key.as_str()) {
+                return Err(bad(format!("conditions[{i}].key"), format!("'{}' is used twice", c.key)));
+            }
+            c.options.validate().map_err(|e| bad(format!("conditions[{i}].options"), e))?;
+            c.options.check_for(c.helper).map_err(|e| bad(format!("conditions[{i}].options"), e))?;
+        }
+        if let Some(pr) = &self.practice {
+            resolve(&pr.episode, "practice.episode")?;
+            if !keys.contains(pr.condition.as_str()) {
+                return Err(bad("practice.condition", format!("'{}' is not a condition key ({})", pr.condition, keys.iter().copied().collect::<Vec<_>>().join(", "))));
+            }
+        }
+        let (t, e, c) = (self.trials_per_participant as usize, self.episodes.len(), self.conditions.len());
+        if t == 0 {
+            return Err(bad("trials_per_participant", "must be at least 1"));
+        }
+        if t > e {
+            return Err(bad("trials_per_participant", format!("{t} trials need {t} different episodes; the protocol lists {e}")));
+        }
+        if self.assignment == Assignment::LatinSquare && c * t.div_ceil(c) > e {
+            return Err(bad(
+                "trials_per_participant",
+                format!("the Latin square needs conditions × ⌈trials / conditions⌉ = {} ≤ episodes ({e}); add episodes or use \"scheme\": \"seeded\"", c * t.div_ceil(c)),
+            ));
+        }
+        let mut qids = std::collections::BTreeSet::new();
+        for (i, q) in self.questions.iter().enumerate() {
+            if !is_token(q.id(), 32) {
+                return Err(bad(format!("questions[{i}].id"), "use 1–32 letters, digits, '_', '-' or '.'"));
+            }
+            if !qids.insert(q.id()) {
+                return Err(bad(format!("questions[{i}].id"), format!("'{}' is used twice", q.id())));
+            }
+            if let Question::Likert { min, max, text, .. } = q {
+                if min >= max || *max > 11 {
+                    return Err(bad(format!("questions[{i}]"), format!("min {min} / max {max}: need min < max ≤ 11")));
+                }
+                if text.trim().is_empty() {
+                    return Err(bad(format!("questions[{i}].text"), "is empty"));
+                }
+            }
+        }
+        for (i, s) in self.sinks.iter().enumerate() {
+            if let Sink::Post { url } = s {
+                let ok = (url.starts_with('/') && !url.starts_with("//")) || url.starts_with("https://") || url.starts_with("http://127.0.0.1") || url.starts_with("http://localhost");
+                if !ok || url.chars().any(|c| c.is_whitespace()) {
+                    return Err(bad(format!("sinks[{i}].url"), format!("'{url}': use a path on the study's own server (\"/collect\") or an https:// URL")));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The episodes, resolved (validated protocols only).
+    pub fn resolved_episodes(&self) -> Vec<ResolvedEpisode> {
+        self.episodes.iter().enumerate().filter_map(|(i, e)| resolve(e, &format!("episodes[{i}]")).ok()).collect()
+    }
+
+    pub fn condition(&self, key: &str) -> Option<(usize, &Condition)> {
+        self.conditions.iter().enumerate().find(|(_, c)| c.key == key)
+    }
+
+    /// What the participant calls the partner in condition number `i`.
+    pub fn partner_name(&self, i: usize) -> String {
+        match self.partner {
+            PartnerNames::YourPartner => "your partner".into(),
+            PartnerNames::Letters => format!("partner {}", (b'A' + (i % 26) as u8) as char),
+        }
+    }
+}
+
+fn unknown_keys(v: &serde_json::Value, field: &str, known: &[&str]) -> Result<(), ProtocolError> {
+    if let Some(o) = v.get(field).and_then(|x| x.as_object()) {
+        if let Some(k) = o.keys().find(|k| !known.contains(&k.as_str())) {
+            return Err(bad(field, format!("unknown field `{k}`, expected one of {}", known.join(", "))));
+        }
+    }
+    Ok(())
+}
+
+fn unknown_list_keys(v: &serde_json::Value, field: &str, known: &[&str]) -> Result<(), ProtocolError> {
+    for (i, x) in v.get(field).and_then(|x| x.as_array()).into_iter().flatten().enumerate() {
+        unknown_keys(&serde_json::json!({ "x": x }), "x", known).map_err(|e| bad(format!("{field}[{i}]"), e.why))?;
+    }
+    Ok(())
+}
+
+/// A test-set id or apartment + task + seed, checked.
+pub fn resolve(e: &EpisodeRef, field: &str) -> Result<ResolvedEpisode, ProtocolError> {
+    match (e.test, e.apartment, e.task, e.seed) {
+        (Some(id), None, None, None) => {
+            let set: Vec<crate::eval::testset::TestEntry> = serde_json::from_str(crate::eval::testset::Split::Test.data()).map_err(|x| bad(field, x.to_string()))?;
+            let t = set.into_iter().find(|t| t.id == id).ok_or_else(|| bad(format!("{field}.test"), format!("no test episode {id}: ids are 0–99")))?;
+            Ok(ResolvedEpisode { id: format!("test:{id}"), apartment: t.apartment, task: t.task, seed: t.seed })
+        }
+        (None, Some(a), Some(task), Some(seed)) => {
+            if a >= crate::world::canonical::COUNT {
+                return Err(bad(format!("{field}.apartment"), format!("no apartment {a}: ids are 0–{}", crate::world::canonical::COUNT - 1)));
+            }
+            if seed > u32::MAX as u64 {
+                return Err(bad(format!("{field}.seed"), "must fit in 32 bits (as on the page)"));
+            }
+            Ok(ResolvedEpisode { id: format!("a{a}/{}/{seed}", task.name()), apartment: a, task, seed })
+        }
+        _ => Err(bad(field, "give either {\"test\": id} or {\"apartment\", \"task\", \"seed\"}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn minimal() -> serde_json::Value {
+        serde_json::json!({
+            "format": PROTOCOL_FORMAT, "study_id": "s1", "consent": "Agree?", "debrief": "Thanks",
+            "trials_per_participant": 4
+        })
+    }
+
+    fn check(v: serde_json::Value) -> Result<Protocol, ProtocolError> {
+        Protocol::parse(&v.to_string())
+    }
+
+    #[test]
+    fn the_defaults_are_the_papers_design() {
+        let p = check(minimal()).unwrap();
+        let keys: Vec<&str> = p.conditions.iter().map(|c| c.key.as_str()).collect();
+        assert_eq!(keys, ["alone", "nopa", "hp_gpn", "hp_rg"]);
+        let eps = p.resolved_episodes();
+        assert_eq!(eps.len(), 10);
+        assert_eq!(eps[0].id, "test:0");
+        // Test episode 22 is the first put_dishwasher one (blocks of 22/22/21/16/19).
+        assert_eq!(eps[2].task, TaskType::PutDishwasher);
+        assert_eq!(eps[8].task, TaskType::WatchTv);
+        assert_eq!(p.sinks, vec![Sink::Download]);
+        assert_eq!(p.max_steps, MAX_STEPS);
+    }
+
+    #[test]
+    fn errors_name_the_field_and_why() {
+        let cases: Vec<(serde_json::Value, &str)> = vec![
+            (serde_json::json!({"format": "nopa-protocol/9"}), "format"),
+            (serde_json::json!({"study_id": "has space"}), "study_id"),
+            (serde_json::json!({"conditions": [{"key": "a", "helper": "nopa", "options": {"k": 0}}]}), "conditions[0].options"),
+            (serde_json::json!({"conditions": [{"key": "a", "helper": "hp_rg", "options": {"k": 5}}]}), "conditions[0].options"),
+            (serde_json::json!({"conditions": [{"key": "a", "helper": "none"}, {"key": "a", "helper": "nopa"}]}), "conditions[1].key"),
+            (serde_json::json!({"episodes": [{"test": 100}]}), "episodes[0].test"),
+            (serde_json::json!({"episodes": [{"test": 1, "seed": 3}]}), "episodes[0]"),
+            (serde_json::json!({"trials_per_participant": 11}), "trials_per_participant"),
+            (serde_json::json!({"practice": {"episode": {"test": 5}, "condition": "oops"}}), "practice.condition"),
+            (serde_json::json!({"questions": [{"kind": "likert", "id": "h", "text": "x", "min": 7, "max": 1}]}), "questions[0]"),
+            (serde_json::json!({"sinks": [{"kind": "post", "url": "javascript:alert(1)"}]}), "sinks[0].url"),
+            (serde_json::json!({"max_steps": 0}), "max_steps"),
+            (serde_json::json!({"consent": "  "}), "consent"),
+        ];
+        for (patch, field) in cases {
+            let mut v = minimal();
+            for (k, x) in patch.as_object().unwrap() {
+                v[k] = x.clone();
+            }
+            let e = check(v).expect_err(field);
+            assert_eq!(e.field, field, "{e}");
+            assert!(!e.why.is_empty());
+        }
+    }
+
+    #[test]
+    fn unknown_fields_and_helpers_are_refused_by_name() {
+        let mut v = minimal();
+        v["colour"] = "red".into();
+        assert!(check(v).unwrap_err().why.contains("colour"));
+        let mut v = minimal();
+        v["conditions"] = serde_json::json!([{"key": "x", "helper": "superbot"}]);
+        assert!(check(v).unwrap_err().why.contains("superbot"));
+        let mut v = minimal();
+        v["questions"] = serde_json::json!([{"kind": "text", "id": "a", "text": "?", "colour": 1}]);
+        let e = check(v).unwrap_err();
+        assert_eq!(e.field, "questions[0]");
+        assert!(e.why.contains("colour"));
+    }
+
+    #[test]
+    fn the_latin_square_needs_enough_episodes() {
+        let mut v = minimal();
+        v["episodes"] = serde_json::json!([{"test": 0}, {"test": 1}, {"test": 2}, {"test": 3}, {"test": 4}]);
+        v["trials_per_participant"] = 5.into();
+        // 4 conditions × ⌈5/4⌉ = 8 > 5 episodes.
+        assert_eq!(check(v.clone()).unwrap_err().field, "trials_per_participant");
+        v["assignment"] = serde_json::json!({"scheme": "seeded", "seed": 3});
+        assert!(check(v).is_ok());
+    }
+
+    #[test]
+    fn the_shipped_paper_protocol_is_valid() {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/protocols/paper.json")).unwrap();
+        let p = Protocol::parse(&text).unwrap();
+        assert_eq!(p.trials_per_participant, 4);
+        assert_eq!(p.episodes.len(), 10);
+        assert_eq!(p.conditions.len(), 4);
+    }
+}

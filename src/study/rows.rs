@@ -1,0 +1,308 @@
+//! The rows a study stores: one [`StepRow`] per played step, one [`TrialRow`] per trial.
+//! This is the one schema of every sink (IndexedDB, the CSV/JSON download, the HTTP POST
+//! endpoint, JATOS) and of any other front-end that runs nopa trials (a jsPsych plugin):
+//! `www/gen/Row.ts`, `StepRow.ts`, `TrialRow.ts` are generated from it. Column names
+//! follow jsPsych where one exists (`trial_type`, `trial_index`, `time_elapsed`, `rt`).
+//!
+//! `row_id` is the row's idempotency key, unique per study, participant, trial and step:
+//! a sink that sees a key twice keeps one row.
+
+use crate::agents::HelperKind;
+use crate::world::{Action, Outcome};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A stored row; `trial_type` says which kind.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(tag = "trial_type")]
+pub enum Row {
+    #[serde(rename = "nopa-step")]
+    Step(StepRow),
+    #[serde(rename = "nopa-trial")]
+    Trial(TrialRow),
+}
+
+impl Row {
+    pub fn row_id(&self) -> &str {
+        match self {
+            Row::Step(r) => &r.row_id,
+            Row::Trial(r) => &r.row_id,
+        }
+    }
+}
+
+/// One played step of a trial, stored before the participant's next input is accepted.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct StepRow {
+    /// `{study}/{participant}/{trial_index}/{step}`: the idempotency key.
+    pub row_id: String,
+    pub study: String,
+    /// The participant id exactly as given (or generated).
+    pub participant: String,
+    /// Position in the participant's sequence (the practice is 0 when there is one).
+    pub trial_index: u32,
+    pub practice: bool,
+    /// "test:3", or "a3/setup_table/7".
+    pub episode: String,
+    /// The condition's key; the helper's method key is in `helper`. Never shown.
+    pub condition: String,
+    pub helper: HelperKind,
+    /// The step number after this step (1 for the first).
+    pub step: u32,
+    pub main_action: Action,
+    pub helper_action: Action,
+    #[ts(type = "{ Ok: import(\"./Effect\").Effect } | { Err: import(\"./Failure\").Failure }")]
+    pub main_outcome: Outcome,
+    #[ts(type = "{ Ok: import(\"./Effect\").Effect } | { Err: import(\"./Failure\").Failure }")]
+    pub helper_outcome: Outcome,
+    /// State hash after the step (a replay must reproduce it).
+    pub hash: String,
+    /// Milliseconds from the trial's start (its first screen) to this step's result.
+    pub time_elapsed: f64,
+    /// The participant's think time for this step in ms: from the moment input was
+    /// accepted to the choice (0 for the later steps of a walk, which go on by themselves).
+    pub rt: f64,
+    /// The helper's decision time at this step, ms (measured in the worker).
+    pub helper_ms: Option<f64>,
+    /// The helper's three most supported goal predicates with their share of live
+    /// particles, best first (empty for helpers without a belief). Never shown.
+    pub belief_top3: Vec<(String, f64)>,
+}
+
+/// An answer to a post-trial question.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(untagged)]
+pub enum Answer {
+    Rating(i64),
+    Text(String),
+}
+
+/// One trial: how it ended and the answers given after it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct TrialRow {
+    /// `{study}/{participant}/{trial_index}/trial`: the idempotency key.
+    pub row_id: String,
+    pub study: String,
+    pub participant: String,
+    pub trial_index: u32,
+    pub practice: bool,
+    pub episode: String,
+    pub condition: String,
+    pub helper: HelperKind,
+    /// Steps played.
+    pub length: u32,
+    pub success: bool,
+    /// The trial's step limit (a failed trial counts this long in the analysis, as in the paper).
+    pub max_steps: u32,
+    /// Milliseconds from the trial's start to its end.
+    pub time_elapsed: f64,
+    /// By question id.
+    pub answers: BTreeMap<String, Answer>,
+    /// Final state hash.
+    pub hash: String,
+    /// The trial as a `nopa-recording/1` file (JSON text): the demo's Import replays it.
+    pub recording: String,
+}
+
+/// The CSV columns of step and trial rows, in order; `q_<id>` columns follow for answers.
+pub const CSV_COLUMNS: [&str; 23] = [
+    "trial_type", "row_id", "study", "participant", "trial_index", "practice", "episode", "condition", "helper", "step",
+    "main_action", "helper_action", "main_outcome", "helper_outcome", "hash", "time_elapsed", "rt", "helper_ms",
+    "belief_top3", "length", "success", "max_steps", "recording",
+];
+
+fn json<T: Serialize>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_default()
+}
+
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Rows as CSV (RFC 4180): one header, then one line per row; JSON-valued cells (actions,
+/// outcomes, the belief, the recording) hold compact JSON.
+pub fn to_csv(rows: &[Row]) -> String {
+    let qs: std::collections::BTreeSet<&String> = rows.iter().filter_map(|r| if let Row::Trial(t) = r { Some(t.answers.keys()) } else { None }).flatten().collect();
+    let mut out: Vec<String> = vec![CSV_COLUMNS.iter().map(|s| s.to_string()).chain(qs.iter().map(|q| format!("q_{q}"))).collect::<Vec<_>>().join(",")];
+    for r in rows {
+        let mut cells: Vec<String> = match r {
+            Row::Step(s) => vec![
+                "nopa-step".into(), s.row_id.clone(), s.study.clone(), s.participant.clone(), s.trial_index.to_string(), s.practice.to_string(),
+                s.episode.clone(), s.condition.clone(), s.helper.key().into(), s.step.to_string(), json(&s.main_action), json(&s.helper_action),
+                json(&s.main_outcome), json(&s.helper_outcome), s.hash.clone(), s.time_elapsed.to_string(), s.rt.to_string(),
+                s.helper_ms.map(|x| x.to_string()).unwrap_or_default(), json(&s.belief_top3), String::new(), String::new(), String::new(), String::new(),
+            ],
+            Row::Trial(t) => vec![
+                "nopa-trial".into(), t.row_id.clone(), t.study.clone(), t.participant.clone(), t.trial_index.to_string(), t.practice.to_string(),
+                t.episode.clone(), t.condition.clone(), t.helper.key().into(), String::new(), String::new(), String::new(), String::new(), String::new(),
+                t.hash.clone(), t.time_elapsed.to_string(), String::new(), String::new(), String::new(), t.length.to_string(), t.success.to_string(),
+                t.max_steps.to_string(), t.recording.clone(),
+            ],
+        };
+        for q in &qs {
+            let a = if let Row::Trial(t) = r { t.answers.get(*q) } else { None };
+            cells.push(match a {
+                Some(Answer::Rating(n)) => n.to_string(),
+                Some(Answer::Text(s)) => s.clone(),
+                None => String::new(),
+            });
+        }
+        out.push(cells.iter().map(|c| quote(c)).collect::<Vec<_>>().join(","));
+    }
+    out.join("\r\n") + "\r\n"
+}
+
+/// Parses RFC 4180 CSV into records (quoted fields may hold commas, quotes and newlines).
+pub fn parse_csv(text: &str) -> Result<Vec<Vec<String>>, String> {
+    let mut recs = Vec::new();
+    let (mut rec, mut field) = (Vec::new(), String::new());
+    let mut chars = text.chars().peekable();
+    let mut quoted = false;
+    let mut line = 1;
+    while let Some(c) = chars.next() {
+        if quoted {
+            match c {
+                '"' if chars.peek() == Some(&'"') => {
+                    chars.next();
+                    field.push('"');
+                }
+                '"' => quoted = false,
+                c => {
+                    if c == '\n' {
+                        line += 1;
+                    }
+                    field.push(c)
+                }
+            }
+            continue;
+        }
+        match c {
+            '"' if field.is_empty() => quoted = true,
+            ',' => rec.push(std::mem::take(&mut field)),
+            '\r' => {}
+            '\n' => {
+                line += 1;
+                rec.push(std::mem::take(&mut field));
+                recs.push(std::mem::take(&mut rec));
+            }
+            c => field.push(c),
+        }
+    }
+    if quoted {
+        return Err(format!("line {line}: a quoted field is not closed"));
+    }
+    if !field.is_empty() || !rec.is_empty() {
+        rec.push(field);
+        recs.push(rec);
+    }
+    Ok(recs)
+}
+
+/// The trial rows of a CSV export (step rows are skipped: the analysis needs trials only).
+pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
+    let recs = parse_csv(text)?;
+    let Some((head, body)) = recs.split_first() else { return Ok(Vec::new()) };
+    let col = |name: &str| head.iter().position(|h| h == name).ok_or_else(|| format!("no column '{name}'"));
+    let idx: Vec<usize> = ["trial_type", "row_id", "study", "participant", "trial_index", "practice", "episode", "condition", "helper", "length", "success", "max_steps", "hash", "time_elapsed"]
+        .iter()
+        .map(|c| col(c))
+        .collect::<Result<_, _>>()?;
+    let rec_col = head.iter().position(|h| h == "recording");
+    let qcols: Vec<(usize, String)> = head.iter().enumerate().filter_map(|(i, h)| h.strip_prefix("q_").map(|q| (i, q.to_string()))).collect();
+    let mut out = Vec::new();
+    for (n, r) in body.iter().enumerate() {
+        let at = |k: usize| r.get(idx[k]).map(String::as_str).unwrap_or("");
+        if at(0) != "nopa-trial" {
+            continue;
+        }
+        let line = n + 2;
+        let num = |k: usize| at(k).parse::<u32>().map_err(|_| format!("row {line}: {} '{}' is not a whole number", head[idx[k]], at(k)));
+        let boolean = |k: usize| at(k).parse::<bool>().map_err(|_| format!("row {line}: {} '{}' is not true/false", head[idx[k]], at(k)));
+        let helper = HelperKind::parse(at(8)).ok_or_else(|| format!("row {line}: {}", HelperKind::unknown(at(8))))?;
+        let mut answers = BTreeMap::new();
+        for (i, q) in &qcols {
+            let v = r.get(*i).map(String::as_str).unwrap_or("");
+            if !v.is_empty() {
+                answers.insert(q.clone(), v.parse::<i64>().map(Answer::Rating).unwrap_or_else(|_| Answer::Text(v.to_string())));
+            }
+        }
+        out.push(TrialRow {
+            row_id: at(1).into(),
+            study: at(2).into(),
+            participant: at(3).into(),
+            trial_index: num(4)?,
+            practice: boolean(5)?,
+            episode: at(6).into(),
+            condition: at(7).into(),
+            helper,
+            length: num(9)?,
+            success: boolean(10)?,
+            max_steps: num(11)?,
+            hash: at(12).into(),
+            time_elapsed: at(13).parse().unwrap_or(0.0),
+            answers,
+            recording: rec_col.and_then(|i| r.get(i)).cloned().unwrap_or_default(),
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{Effect, Target};
+
+    fn step() -> StepRow {
+        StepRow {
+            row_id: "s/p1/1/1".into(), study: "s".into(), participant: "p1".into(), trial_index: 1, practice: false,
+            episode: "test:0".into(), condition: "nopa".into(), helper: HelperKind::Nopa, step: 1,
+            main_action: Action::Walktowards { target: Target::Room(crate::world::RoomId(2)) }, helper_action: Action::Noop,
+            main_outcome: Ok(Effect::Walking), helper_outcome: Ok(Effect::Nothing), hash: "ab".into(), time_elapsed: 1200.5,
+            rt: 800.0, helper_ms: Some(3.5), belief_top3: vec![("plate on table".into(), 0.5)],
+        }
+    }
+
+    fn trial() -> TrialRow {
+        TrialRow {
+            row_id: "s/p1/1/trial".into(), study: "s".into(), participant: "p1".into(), trial_index: 1, practice: false,
+            episode: "test:0".into(), condition: "nopa".into(), helper: HelperKind::Nopa, length: 40, success: true, max_steps: 250,
+            time_elapsed: 9000.0, answers: [("helpful".to_string(), Answer::Rating(6)), ("notes".to_string(), Answer::Text("it said \"hi\", then,\nleft".into()))].into(),
+            hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(),
+        }
+    }
+
+    #[test]
+    fn rows_carry_their_trial_type_tag() {
+        let v = serde_json::to_value(Row::Step(step())).unwrap();
+        assert_eq!(v["trial_type"], "nopa-step");
+        assert_eq!(v["main_outcome"], serde_json::json!({"Ok": "walking"}));
+        let back: Row = serde_json::from_value(v).unwrap();
+        assert_eq!(back, Row::Step(step()));
+    }
+
+    #[test]
+    fn csv_round_trips_trials_with_quotes_commas_and_newlines() {
+        let csv = to_csv(&[Row::Step(step()), Row::Trial(trial())]);
+        let head = csv.lines().next().unwrap();
+        assert!(head.starts_with("trial_type,row_id,study,participant,trial_index"));
+        assert!(head.ends_with(",q_helpful,q_notes"));
+        let recs = parse_csv(&csv).unwrap();
+        assert_eq!(recs.len(), 3);
+        assert_eq!(recs[1][10], serde_json::to_string(&step().main_action).unwrap());
+        assert_eq!(recs[1][12], "{\"Ok\":\"walking\"}");
+        assert_eq!(trials_from_csv(&csv).unwrap(), vec![trial()]);
+    }
+
+    #[test]
+    fn the_csv_parser_reads_rfc4180_by_hand() {
+        let r = parse_csv("a,\"b,c\",\"d\"\"e\"\r\n1,,\"x\ny\"\n").unwrap();
+        assert_eq!(r, vec![vec!["a", "b,c", "d\"e"], vec!["1", "", "x\ny"]]);
+        assert!(parse_csv("a,\"b").is_err());
+    }
+}
