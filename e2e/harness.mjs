@@ -82,8 +82,8 @@ export async function launch({ viewport = { width: 1280, height: 800 }, ...optio
 }
 
 /** Serve dist/ on 127.0.0.1 with a random port. Resolves to { url, port, close }. */
-export async function serveDist({ root = DIST } = {}) {
-  return startServer({ port: 0, root, host: "127.0.0.1" });
+export async function serveDist({ root = DIST, handle = null } = {}) {
+  return startServer({ port: 0, root, host: "127.0.0.1", handle });
 }
 
 /**

@@ -3,8 +3,10 @@
 //   1. cargo build --lib --release --target wasm32-unknown-unknown
 //      wasm-bindgen --target web --out-dir pkg      (root pkg/, never committed)
 //      wasm-opt -Oz (npm binaryen) in place
-//   2. esbuild www/main.ts (+ www/worker.ts if present) -> dist/ (ESM, bundled, minified, sourcemaps)
-//      copy www/index.html, www/*.css and other static top-level www files, pkg/nopa_bg.wasm -> dist/
+//   2. esbuild www/main.ts, www/worker.ts, www/experiment.ts, www/experiment-data.ts -> dist/ (ESM,
+//      bundled, minified, sourcemaps); copy www/index.html, www/*.css and other static top-level www
+//      files, pkg/nopa_bg.wasm -> dist/; www/experiment/ (the study pages) -> dist/experiment/ and
+//      examples/protocols/ -> dist/experiment/protocols/
 //   3. print + write dist/sizes.json (wasm bytes/gzip, dist total gzip)
 // Each step is skipped when its inputs (src/, data/, Cargo.*; www/, pkg/) are older than its outputs
 // (use --force to rebuild).
@@ -23,6 +25,7 @@ const SIZES = path.join(DIST, "sizes.json");
 const CARGO_WASM = path.join(ROOT, "target", WASM_TARGET, "release", "nopa.wasm");
 const BIN = path.join(ROOT, "node_modules", ".bin");
 const SELF = path.join(ROOT, "scripts", "build.mjs");
+const PROTOCOLS = path.join(ROOT, "examples", "protocols");
 
 export const WASM_OPT_FEATURES = [
   "--enable-bulk-memory",
@@ -104,8 +107,8 @@ function staticFiles() {
 }
 
 async function buildFrontEnd(force) {
-  const entries = ["main.ts", "worker.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
-  const inputs = [WWW, WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF];
+  const entries = ["main.ts", "worker.ts", "experiment.ts", "experiment-data.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
+  const inputs = [WWW, PROTOCOLS, WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF];
   if (!force && existsSync(SIZES) && mtime(SIZES) >= newest(inputs)) {
     log("dist/ up to date (www/, pkg/ unchanged)");
     return false;
@@ -143,6 +146,9 @@ async function buildFrontEnd(force) {
   // The npm package, and the example page that loads it with no bundler.
   await pack();
   cpSync(NPM, path.join(DIST, "npm"), { recursive: true });
+  // The study pages and the shipped protocols (/experiment/?protocol=paper).
+  if (existsSync(path.join(WWW, "experiment"))) cpSync(path.join(WWW, "experiment"), path.join(DIST, "experiment"), { recursive: true });
+  if (existsSync(PROTOCOLS)) cpSync(PROTOCOLS, path.join(DIST, "experiment", "protocols"), { recursive: true });
   if (existsSync(path.join(WWW, "examples"))) cpSync(path.join(WWW, "examples"), path.join(DIST, "examples"), { recursive: true });
   log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e)).join(", ") || "no entries"}) ${secs(t)}`);
   return true;

@@ -60,12 +60,15 @@ function resolveFile(root, urlPath) {
 }
 
 /**
- * Start serving `root` (default dist/). port 0 picks a free port.
+ * Start serving `root` (default dist/). port 0 picks a free port. `handle(req, res)`, if given,
+ * sees every request first and returns true when it answered it.
  * @returns {Promise<{url: string, port: number, server: import("node:http").Server, close: () => Promise<void>}>}
  */
-export function startServer({ port = 8080, root = DIST, host = "127.0.0.1", quiet = true } = {}) {
+export function startServer({ port = 8080, root = DIST, host = "127.0.0.1", quiet = true, handle = null } = {}) {
   const base = path.resolve(root);
   const server = createServer((req, res) => {
+    // A test's own routes first (e.g. a study's POST endpoint); `handle` returns true if it answered.
+    if (handle && handle(req, res)) return;
     if (req.method !== "GET" && req.method !== "HEAD") {
       res.setHeader("Allow", "GET, HEAD");
       return send(res, 405, "method not allowed\n");

@@ -96,8 +96,8 @@ pub fn raw_assign(protocol: &str, id: &str, number: Option<f64>) -> Result<JsVal
     let p = crate::study::Protocol::parse(protocol).map_err(|e| JsError::new(&e.to_string()))?;
     let participant = crate::study::sanitize_participant(id).map_err(|e| JsError::new(&e))?;
     let n = match number {
-        Some(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 9.0e15 => x as u64,
-        Some(x) => return Err(JsError::new(&format!("participant number {x}: use a whole number ≥ 0"))),
+        Some(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 4_294_967_296.0 => x as u64,
+        Some(x) => return Err(JsError::new(&format!("participant number {x}: use a whole number from 0 to 4294967295"))),
         None => crate::study::participant_number(&participant),
     };
     to_js(&serde_json::json!({ "participant": participant, "number": n, "trials": crate::study::assign(&p, n) }))

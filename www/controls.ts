@@ -3,7 +3,7 @@
 // Space chooses; Escape (or Tab) closes and gives focus back to where the menu came from.
 // menuHeading says what the menu of an entity is headed with, from the View alone.
 import type { Choice, Entity, View } from "./nopa";
-import { openWord, placeWords, roomOfFurniture } from "./render";
+import { agentNames, openWord, placeWords, roomOfFurniture } from "./render";
 import { capital } from "./text";
 
 export interface MenuRequest {
@@ -178,7 +178,7 @@ export function menuHeading(v: View, entity: Entity): MenuHeading | null {
   } else if ("held" in o.place && o.place.held[0] === "main") {
     h.empty = "Walk to a piece of furniture to put it there.";
   } else if ("held" in o.place) {
-    h.empty = "The helper is holding it.";
+    h.empty = `${capital(agentNames.thePartner)} is holding it.`;
   }
   return h;
 }

@@ -58,6 +58,13 @@ import type { Target } from "./gen/Target";
 import type { TaskInfo } from "./gen/TaskInfo";
 import type { TaskType } from "./gen/TaskType";
 import type { View } from "./gen/View";
+import type { Protocol } from "./gen/Protocol";
+import type { Question } from "./gen/Question";
+import type { Row } from "./gen/Row";
+import type { StepRow } from "./gen/StepRow";
+import type { TrialRow } from "./gen/TrialRow";
+import type { TrialPlan } from "./gen/TrialPlan";
+import type { Answer } from "./gen/Answer";
 
 // The boundary types are generated from the Rust types by ts-rs (`cargo test --test
 // ts_types` writes www/gen/); none is written again by hand here.
@@ -95,7 +102,54 @@ export type {
   TaskInfo,
   TaskType,
   View,
+  Protocol,
+  Question,
+  Row,
+  StepRow,
+  TrialRow,
+  TrialPlan,
+  Answer,
 };
+
+/** A validated study protocol with its texts rendered to safe HTML (raw HTML in the file is shown as text). */
+export interface CheckedProtocol {
+  protocol: Protocol;
+  consent_html: string;
+  /** `[title, body as HTML]` per instructions page. */
+  instructions_html: [string, string][];
+  debrief_html: string;
+}
+
+/** A participant's sequence: the id as accepted, the number its assignment is indexed by, and the trials (practice first). */
+export interface Assigned {
+  participant: string;
+  number: number;
+  trials: TrialPlan[];
+}
+
+/**
+ * Reads and validates a study protocol (the same Rust code as `owah protocol check`).
+ *
+ * @throws Error "protocol: FIELD: why"
+ */
+export function checkProtocol(json: string): CheckedProtocol {
+  return call(() => raw.rawProtocol(json) as CheckedProtocol);
+}
+
+/**
+ * A participant's sequence of trials (pure: the same id always gets the same one).
+ *
+ * @param number the participant number to index the Latin square by; default: derived from the id
+ * @throws Error if the protocol is invalid or the id is refused (it says why)
+ */
+export function assignParticipant(protocolJson: string, id: string, number?: number): Assigned {
+  return call(() => raw.rawAssign(protocolJson, id, number) as Assigned);
+}
+
+/** Rows as CSV with jsPsych-style column names (`trial_type`, `trial_index`, `time_elapsed`, `rt`, …). */
+export function rowsCsv(rows: Row[]): string {
+  return call(() => raw.rawRowsCsv(JSON.stringify(rows)));
+}
 
 /** The result of one action in one step: `{Ok: effect}` or `{Err: failure}` (serde's `Result`). */
 export type Outcome = StepRecord["outcomes"][number];
@@ -259,6 +313,21 @@ export class Game {
   static fromRecording(json: string, upto?: number): Game {
     const n = upto === undefined ? undefined : Math.max(0, Math.trunc(upto)) >>> 0;
     return call(() => new Game(raw.RawGame.fromRecording(json, n)));
+  }
+
+  /** A study trial: its episode, helper, options, rollout seed and step limit; helper decisions are timed. */
+  static forTrial(plan: TrialPlan): Game {
+    return call(() => new Game(raw.RawGame.forTrial(JSON.stringify(plan))));
+  }
+
+  /** The helper's decision time at the last step, ms (games from {@link Game.forTrial} or {@link Game.fromRecording}). */
+  helperMs(): number | null {
+    return this.raw.helperMs() ?? null;
+  }
+
+  /** The helper's three most supported goal predicates after the last step, `[text, share]`, best first. */
+  beliefTop3(): [string, number][] {
+    return call(() => this.raw.beliefTop3() as [string, number][]);
   }
 
   /**

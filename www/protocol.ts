@@ -34,6 +34,9 @@ import type {
   StepRecord,
   TaskInfo,
   View,
+  Assigned,
+  CheckedProtocol,
+  TrialPlan,
 } from "./nopa";
 
 /** Static lists for the selectors. */
@@ -87,6 +90,10 @@ export interface TickResult extends Snapshot {
   applied: InputResult[];
   /** The step played, or `null` if none was (not asked, or nothing queued, or the episode is over). */
   record: StepRecord | null;
+  /** The helper's decision time at that step, ms (timed games only). */
+  helperMs: number | null;
+  /** The helper's three most supported predicates after it (`[text, share]`). */
+  top3: [string, number][];
 }
 
 /** The reply to `stepBack`: the step count now, and the whole log as it was before the undone step. */
@@ -128,6 +135,14 @@ export interface Ops {
   bench: { args: [episodes: number]; result: PlannerSamples };
   benchGpn: { args: [episodes: number, k: number]; result: number[] };
   diag: { args: []; result: Diag };
+  /** Starts a study trial (replacing the current game). */
+  trial: { args: [plan: TrialPlan]; result: Created };
+  /** Validates a protocol; fails with "protocol: FIELD: why". */
+  protocol: { args: [json: string]; result: CheckedProtocol };
+  /** A participant's sequence; fails if the id is refused. */
+  assign: { args: [json: string, id: string, number?: number]; result: Assigned };
+  /** Rows (JSON text of a `Row[]`) as CSV. */
+  csv: { args: [rowsJson: string]; result: string };
 }
 
 /** An operation name. */

@@ -89,7 +89,7 @@ export function openWord(f: FurnitureView): string {
 /** Where an object is, in words: "on the kitchen table", "inside the fridge (closed)", "held by you". */
 export function placeWords(v: View, o: ObjectView): string {
   const p = o.place;
-  if ("held" in p) return p.held[0] === "main" ? "held by you" : "held by the helper";
+  if ("held" in p) return p.held[0] === "main" ? "held by you" : `held by ${agentNames.thePartner}`;
   const where = placeIn(p);
   if (!where) return "";
   const f = v.apartment.furniture[where.furniture];
@@ -97,6 +97,12 @@ export function placeWords(v: View, o: ObjectView): string {
   if (where.rel === "on") return `on the ${f.label}`;
   return `inside the ${f.label}${f.openable ? ` (${openWord(f)})` : ""}`;
 }
+
+/**
+ * What the page calls the other agent: "Helper" on the demo; a study names it as its
+ * protocol says ("Your partner", never by its method).
+ */
+export const agentNames = { partner: "Helper", thePartner: "the helper" };
 
 export interface PlanOptions {
   /** Width the plan may use, px. */
@@ -644,7 +650,7 @@ export class Plan {
       if (!ag) {
         ag = el("g", { class: `agent agent-${a.id}` }, g);
         el("circle", { cx: 0, cy: 0, r, class: "body" }, ag);
-        const name = main ? "You" : "Helper";
+        const name = main ? "You" : agentNames.partner;
         const lx = main ? -r - 4 : r + 4;
         const anchor = main ? "end" : "start";
         el("text", { x: lx, y: -2, "text-anchor": anchor, class: "agent-name halo" }, ag, name);

@@ -15,6 +15,10 @@
  * @module
  */
 import type {
+  Assigned,
+  CheckedProtocol,
+  Row,
+  TrialPlan,
   Action,
   BeliefView,
   Choice,
@@ -138,6 +142,21 @@ export class NopaWorker {
     return this.call("bench", [episodes]);
   }
 
+  /** Validates a study protocol in the worker (the Rust code of `owah protocol check`); rejects with "protocol: FIELD: why". */
+  checkProtocol(json: string): Promise<CheckedProtocol> {
+    return this.call("protocol", [json]);
+  }
+
+  /** A participant's sequence of trials; rejects if the protocol is invalid or the id is refused. */
+  assign(json: string, id: string, number?: number): Promise<Assigned> {
+    return this.call("assign", number === undefined ? [json, id] : [json, id, number]);
+  }
+
+  /** Rows as CSV (jsPsych-style columns), made in the worker. */
+  rowsCsv(rows: Row[]): Promise<string> {
+    return this.call("csv", [JSON.stringify(rows)]);
+  }
+
   /** Where the worker runs and what it fetched (for tests). */
   diag(): Promise<Diag> {
     return this.call("diag", []);
@@ -191,6 +210,11 @@ export class WorkerGame {
     options: HelperOptions = {},
   ): Promise<WorkerGame> {
     return new WorkerGame(nw, await nw.call("create", [apartment, task, seed >>> 0, helper, options]));
+  }
+
+  /** Starts a study trial in the worker (replacing the worker's previous game). */
+  static async forTrial(nw: NopaWorker, plan: TrialPlan): Promise<WorkerGame> {
+    return new WorkerGame(nw, await nw.call("trial", [plan]));
   }
 
   /**

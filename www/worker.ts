@@ -7,7 +7,23 @@
  *
  * @module
  */
-import { Game, apartments, benchGpn, benchNopa, benchPlanner, helperOptions, helpers, initNopa, tasks, type HelperId, type View } from "./nopa";
+import {
+  Game,
+  apartments,
+  assignParticipant,
+  benchGpn,
+  benchNopa,
+  benchPlanner,
+  checkProtocol,
+  helperOptions,
+  helpers,
+  initNopa,
+  rowsCsv,
+  tasks,
+  type HelperId,
+  type Row,
+  type View,
+} from "./nopa";
 import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./protocol";
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
@@ -70,7 +86,7 @@ function tick(g: Game, { inputs, step }: TickArgs): TickResult {
     }
   });
   const record = step && g.busy ? g.tick() : null;
-  return { applied, record, ...snapshot(g) };
+  return { applied, record, helperMs: record ? g.helperMs() : null, top3: record ? g.beliefTop3() : [], ...snapshot(g) };
 }
 
 type Handlers = { [K in Op]: (req: Request<K>) => Ops[K]["result"] };
@@ -120,6 +136,10 @@ const handlers: Handlers = {
   },
   bench: (req) => benchPlanner(req.args[0]),
   benchGpn: (req) => benchGpn(req.args[0], req.args[1]),
+  trial: (req) => adopt(Game.forTrial(req.args[0])),
+  protocol: (req) => checkProtocol(req.args[0]),
+  assign: (req) => assignParticipant(req.args[0], req.args[1], req.args[2]),
+  csv: (req) => rowsCsv(JSON.parse(req.args[0]) as Row[]),
   diag: () => ({
     inWorker: inWorker(),
     resources: performance

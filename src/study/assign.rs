@@ -45,10 +45,16 @@ pub fn sanitize_participant(raw: &str) -> Result<String, String> {
     }
 }
 
-/// The participant's number when none is given: FNV-1a (64-bit) of the id, so the same id
-/// always gets the same row.
+/// FNV-1a, 64-bit.
+pub fn fnv1a64(s: &str) -> u64 {
+    s.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+}
+
+/// The participant's number when none is given: FNV-1a of the id folded to 32 bits (a
+/// JavaScript number carries it exactly), so the same id always gets the same row.
 pub fn participant_number(id: &str) -> u64 {
-    id.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+    let h = fnv1a64(id);
+    (h >> 32) ^ (h & 0xffff_ffff)
 }
 
 /// Condition and episode index of every test trial of participant `p`.
@@ -174,8 +180,11 @@ mod tests {
     #[test]
     fn fnv1a_matches_the_reference_values() {
         // FNV-1a 64 test vectors: "" → cbf29ce484222325, "a" → af63dc4c8601ec8c.
-        assert_eq!(participant_number(""), 0xcbf29ce484222325);
-        assert_eq!(participant_number("a"), 0xaf63dc4c8601ec8c);
+        assert_eq!(fnv1a64(""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a64("a"), 0xaf63dc4c8601ec8c);
+        // Folded: the high word XOR the low word.
+        assert_eq!(participant_number(""), 0xcbf29ce4 ^ 0x84222325);
+        assert_eq!(participant_number("a"), 0x296230c0);
     }
 
     #[test]

@@ -1,0 +1,356 @@
+// The study page (/experiment/) acted as a participant would, in the built page (dist/):
+// consent → instructions → practice → 4 trials with questions → debrief, then the
+// downloaded rows are checked against what was played (count, steps, hashes, condition
+// keys from the hand-worked Latin square, recordings that replay) and the participant's
+// screen never names the helper. Then: a tab closed mid-trial reopens at the same step
+// with the same hash and no row lost or doubled; a flaky POST endpoint (refusals, dropped
+// connections) gets every row exactly once; declining consent stores nothing; a refused
+// participant id is an error on screen; the researcher page lists, exports and clears.
+// Needs a build (npm run build) and /usr/bin/chromium.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { readFile } from "node:fs/promises";
+import { assertClean, launch, newPage, serveDist, WAIT } from "./harness.mjs";
+
+const PILOT = "/experiment/?protocol=pilot";
+
+/** Every method key and label a participant must never see. */
+const METHOD_WORDS = /\b(nopa|hp_gpn|hp_rg|hp_gt|ours_\w+|af_gpn|empowerment)\b|helper/i;
+
+/** A small seeded generator for the simulated participant's picks (test-side only). */
+function lcg(seed) {
+  let s = seed >>> 0;
+  return () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32);
+}
+
+async function visible(page, id) {
+  await page.waitForSelector(`#${id}:not([hidden])`, { timeout: WAIT });
+}
+
+/** Waits for the page's reply to the last input: input accepted again, or the trial over. */
+async function replied(page) {
+  await page.waitForFunction(() => window.nopaStudy?.accepting === true || window.nopaStudy?.stage === "questions", null, {
+    timeout: WAIT,
+    polling: 50,
+  });
+}
+
+/** One choice by keyboard: focus a random room or piece of furniture, Enter, take its first action. */
+async function actOnce(page, rnd) {
+  const sels = await page.$$eval('#plan [data-kind="room"], #plan [data-kind="furniture"]', (els) =>
+    els.map((e) => `#plan [data-kind="${e.getAttribute("data-kind")}"][data-id="${e.getAttribute("data-id")}"]`),
+  );
+  await page.focus(sels[Math.floor(rnd() * sels.length)]);
+  await page.keyboard.press("Enter");
+  await page.waitForSelector("#menu:not([hidden]) button.menu-item", { timeout: WAIT });
+  const items = page.locator("#menu button.menu-item:not(.cancel)");
+  if ((await items.count()) === 0) {
+    await page.locator("#menu button.menu-item.cancel").click();
+    return false;
+  }
+  await items.first().click();
+  await replied(page);
+  return true;
+}
+
+/** Plays the trial on screen until its questions come (the pilot's trials end after 6 steps). */
+async function playTrial(page, rnd, { blind = true } = {}) {
+  await page.waitForFunction(() => window.nopaStudy?.accepting === true, null, { timeout: WAIT });
+  for (let i = 0; i < 200 && (await page.evaluate(() => window.nopaStudy.stage)) === "trial"; i++) {
+    if (blind) {
+      const text = await page.evaluate(() => document.body.innerText);
+      assert.doesNotMatch(text, METHOD_WORDS, "the participant's screen names the helper");
+    }
+    await actOnce(page, rnd);
+  }
+  await visible(page, "s-questions");
+}
+
+async function answer(page, rating, note) {
+  for (const name of await page.$$eval("#q-form .likert input", (is) => [...new Set(is.map((i) => i.name))])) {
+    await page.check(`#q-form input[name="${name}"][value="${rating}"]`);
+  }
+  if (note) await page.fill("#q-form textarea", note);
+  await page.click("#q-next");
+}
+
+async function downloadText(page, button) {
+  const [dl] = await Promise.all([page.waitForEvent("download", { timeout: WAIT }), page.click(button)]);
+  return readFile(await dl.path(), "utf8");
+}
+
+async function start(t, pathname, options = {}) {
+  const server = await serveDist(options);
+  const context = await launch();
+  const page = await newPage(context);
+  t.after(async () => {
+    await context.close();
+    await server.close();
+  });
+  await page.goto(new URL(pathname, server.url).href);
+  return { server, context, page };
+}
+
+test("a participant plays the pilot study; the exported rows are what was played, and the screen stays blind", { timeout: 900_000 }, async (t) => {
+  const { server, context, page } = await start(t, `${PILOT}&PROLIFIC_PID=tester01&n=1`);
+  const rnd = lcg(1);
+  await visible(page, "s-consent");
+  assert.match(await page.textContent("#consent-text"), /five-minute/);
+  await page.click("#consent-yes");
+  await visible(page, "s-instructions");
+  await page.click("#instr-next");
+  const progress = [];
+  for (let k = 0; k < 5; k++) {
+    await visible(page, "s-trial-intro");
+    progress.push(await page.textContent("#progress"));
+    assert.doesNotMatch(await page.evaluate(() => document.body.innerText), METHOD_WORDS);
+    await page.click("#intro-start");
+    await visible(page, "s-trial");
+    await playTrial(page, rnd);
+    await answer(page, 2 + k, k === 2 ? 'it said "hi", then, left' : "");
+  }
+  assert.deepEqual(progress, ["Practice", "Trial 1 of 4", "Trial 2 of 4", "Trial 3 of 4", "Trial 4 of 4"]);
+  await visible(page, "s-debrief");
+  await page.waitForFunction(() => /All your data are saved/.test(document.querySelector("#saved-note")?.textContent ?? ""), null, { timeout: WAIT });
+
+  const rows = JSON.parse(await downloadText(page, "#dl-json"));
+  const csv = await downloadText(page, "#dl-csv");
+  const played = await page.evaluate(() => window.nopaStudy.played);
+  const steps = rows.filter((r) => r.trial_type === "nopa-step");
+  const trials = rows.filter((r) => r.trial_type === "nopa-trial");
+  // One row per step played, in order, with the page's hashes; one per trial.
+  assert.deepEqual(
+    steps.map((r) => ({ trial: r.trial_index, step: r.step, hash: r.hash })),
+    played,
+  );
+  assert.equal(new Set(rows.map((r) => r.row_id)).size, rows.length, "a row_id twice");
+  assert.equal(trials.length, 5);
+  for (const tr of trials) {
+    const mine = steps.filter((s) => s.trial_index === tr.trial_index);
+    assert.deepEqual(mine.map((s) => s.step), Array.from({ length: 6 }, (_, i) => i + 1), `trial ${tr.trial_index} steps`);
+    assert.equal(tr.length, 6);
+    assert.equal(tr.hash, mine.at(-1).hash);
+    assert.ok(mine.every((s) => s.participant === "tester01" && s.study === "pilot" && typeof s.rt === "number" && typeof s.time_elapsed === "number"));
+  }
+  // Participant number 1 of the cyclic Latin square (C = E = 4): conditions (1 + t) mod 4,
+  // episodes (1 + c) mod 4 → nopa on test:44, hp_gpn on test:65, hp_rg on test:0, alone on test:22.
+  assert.deepEqual(
+    trials.map((r) => [r.trial_index, r.practice, r.condition, r.helper, r.episode]),
+    [
+      [0, true, "alone", "none", "a0/setup_table/1"],
+      [1, false, "nopa", "nopa", "test:44"],
+      [2, false, "hp_gpn", "hp_gpn", "test:65"],
+      [3, false, "hp_rg", "hp_rg", "test:0"],
+      [4, false, "alone", "none", "test:22"],
+    ],
+  );
+  assert.deepEqual(trials[2].answers, { helpful: 4, in_the_way: 4, comments: 'it said "hi", then, left' });
+  assert.deepEqual(trials[3].answers, { helpful: 5, in_the_way: 5 });
+  // NOPA's rows carry its (hidden) belief and decision time.
+  const nopaSteps = steps.filter((s) => s.condition === "nopa");
+  assert.ok(nopaSteps.some((s) => s.belief_top3.length > 0 && s.belief_top3.length <= 3));
+  assert.ok(nopaSteps.every((s) => typeof s.helper_ms === "number"));
+  // The CSV has the same rows, jsPsych-style columns, and the quoted answer.
+  const head = csv.split("\r\n")[0];
+  assert.match(head, /^trial_type,row_id,study,participant,trial_index,/);
+  assert.match(head, /,q_comments,q_helpful,q_in_the_way$/);
+  assert.equal(csv.trimEnd().split("\r\n").filter((l) => /^nopa-(step|trial),/.test(l)).length, rows.length);
+  assert.ok(csv.includes('"it said ""hi"", then, left"'));
+  // Each trial's recording replays in the worker (the demo's importer), to the same hash.
+  for (const tr of trials) {
+    const hash = await page.evaluate(async (rec) => (await window.nopaClient.call("replay", [rec])).view.hash, tr.recording);
+    assert.equal(hash, tr.hash);
+  }
+  assertClean(page);
+
+  // The researcher page lists this browser's data, exports it and clears it.
+  const data = await newPage(context);
+  await data.goto(new URL("/experiment/data/", server.url).href);
+  await data.waitForFunction(() => window.nopaDataReady === true, null, { timeout: WAIT });
+  assert.deepEqual(await data.$$eval("#sessions tbody td", (tds) => tds.map((td) => td.textContent)), ["pilot", "tester01", "debrief", "5", String(rows.length), "0"]);
+  const all = JSON.parse(await downloadText(data, "#export-json"));
+  assert.deepEqual(all, rows);
+  data.once("dialog", (d) => void d.accept());
+  await data.click("#clear");
+  await data.waitForFunction(() => /^0 participants, 0 rows/.test(document.querySelector("#summary")?.textContent ?? ""), null, { timeout: WAIT });
+  assertClean(data);
+});
+
+/** The pilot with 20-step trials, so a tab can be closed well within one. */
+async function longPilot() {
+  const p = JSON.parse(await readFile(new URL("../examples/protocols/pilot.json", import.meta.url), "utf8"));
+  return { ...p, study_id: "resume-test", max_steps: 20 };
+}
+
+/** Serves `protocol` at /experiment/protocols/NAME.json. */
+function serving(name, protocol) {
+  return (req, res) => {
+    if (new URL(req.url, "http://x").pathname !== `/experiment/protocols/${name}.json`) return false;
+    res.writeHead(200, { "Content-Type": "application/json" });
+    res.end(JSON.stringify(protocol));
+    return true;
+  };
+}
+
+test("a tab closed mid-trial reopens at the same step with the same hash; no row lost or doubled", { timeout: 600_000 }, async (t) => {
+  const url = "/experiment/?protocol=resume-test&PROLIFIC_PID=tester02";
+  const { server, context, page } = await start(t, url, { handle: serving("resume-test", await longPilot()) });
+  const rnd = lcg(2);
+  await visible(page, "s-consent");
+  await page.click("#consent-yes");
+  await page.click("#instr-next");
+  await page.click("#intro-start");
+  await page.waitForFunction(() => window.nopaStudy?.accepting === true, null, { timeout: WAIT });
+  while ((await page.evaluate(() => window.nopaStudy.step)) < 2) await actOnce(page, rnd);
+  const before = await page.evaluate(() => ({ step: window.nopaStudy.step, hash: window.nopaStudy.hash, played: window.nopaStudy.played }));
+  assert.ok(before.step < 20, "the practice ended before the tab was closed");
+  assertClean(page);
+  await page.close();
+
+  const again = await newPage(context);
+  await again.goto(new URL(url, server.url).href);
+  await again.waitForFunction(() => window.nopaStudy?.accepting === true, null, { timeout: WAIT });
+  const after = await again.evaluate(() => ({ stage: window.nopaStudy.stage, trial: window.nopaStudy.trial, step: window.nopaStudy.step, hash: window.nopaStudy.hash, resumed: window.nopaStudy.resumed }));
+  assert.deepEqual(after, { stage: "trial", trial: 0, step: before.step, hash: before.hash, resumed: before.step });
+  assert.equal(await again.textContent("#step"), `Step ${before.step}`);
+  assert.equal(await again.textContent("#progress"), "Practice");
+
+  // Closed again right after a choice, while its walk may still be going on: what was
+  // stored is replayed, and nothing after it is counted twice.
+  const sels = await again.$$eval('#plan [data-kind="room"]', (els) => els.map((e) => `#plan [data-kind="room"][data-id="${e.getAttribute("data-id")}"]`));
+  for (const sel of sels) {
+    await again.focus(sel);
+    await again.keyboard.press("Enter");
+    await again.waitForSelector("#menu:not([hidden]) button.menu-item", { timeout: WAIT });
+    const walk = again.locator("#menu button.menu-item", { hasText: /^Walk to/ });
+    if ((await walk.count()) > 0) {
+      await walk.first().click();
+      break;
+    }
+    await again.locator("#menu button.menu-item.cancel").click();
+  }
+  await again.close();
+  const third = await newPage(context);
+  await third.goto(new URL(url, server.url).href);
+  await third.waitForFunction(() => window.nopaStudy?.accepting === true || window.nopaStudy?.stage === "questions", null, { timeout: WAIT });
+  if ((await third.evaluate(() => window.nopaStudy.stage)) === "trial") await playTrial(third, rnd);
+  await answer(third, 4, "");
+  await visible(third, "s-trial-intro");
+  const rows = await third.evaluate(
+    () =>
+      new Promise((resolve, reject) => {
+        const open = indexedDB.open("nopa-study");
+        open.onerror = () => reject(open.error);
+        open.onsuccess = () => {
+          const q = open.result.transaction("rows").objectStore("rows").getAll();
+          q.onsuccess = () => resolve(q.result);
+        };
+      }),
+  );
+  const steps = rows.filter((r) => r.trial_type === "nopa-step" && r.trial_index === 0).sort((a, b) => a.step - b.step);
+  assert.deepEqual(steps.map((r) => r.step), Array.from({ length: 20 }, (_, i) => i + 1), "the practice's steps, each once");
+  for (const p of before.played) assert.equal(steps[p.step - 1].hash, p.hash, `step ${p.step} changed`);
+  const trial = rows.find((r) => r.trial_type === "nopa-trial" && r.trial_index === 0);
+  assert.equal(trial.hash, steps[19].hash);
+  assertClean(third);
+});
+
+/** The POST protocol: one short trial, rows to /collect. */
+const POST_PROTOCOL = {
+  format: "nopa-protocol/1",
+  study_id: "post-test",
+  consent: "Agree?",
+  debrief: "Thanks.",
+  episodes: [{ test: 0 }],
+  conditions: [{ key: "rg", helper: "hp_rg" }],
+  trials_per_participant: 1,
+  questions: [{ kind: "likert", id: "helpful", text: "How helpful was your partner?" }],
+  sinks: [{ kind: "download" }, { kind: "post", url: "/collect" }],
+  max_steps: 6,
+};
+
+test("a flaky POST endpoint (refusals, dropped connections) receives every row exactly once", { timeout: 600_000 }, async (t) => {
+  const got = new Map();
+  const log = { requests: 0, refused: 0, dropped: 0, repeats: 0, badKeys: 0 };
+  const handle = (req, res) => {
+    const path = new URL(req.url, "http://x").pathname;
+    if (path === "/experiment/protocols/post-test.json") {
+      res.writeHead(200, { "Content-Type": "application/json" });
+      res.end(JSON.stringify(POST_PROTOCOL));
+      return true;
+    }
+    if (path !== "/collect") return false;
+    let body = "";
+    req.on("data", (c) => (body += c));
+    req.on("end", () => {
+      log.requests += 1;
+      if (log.requests <= 3) {
+        log.refused += 1;
+        res.writeHead(503, { "Content-Type": "text/plain" });
+        res.end("busy");
+        return;
+      }
+      const row = JSON.parse(body);
+      const key = req.headers["idempotency-key"];
+      if (key !== row.row_id) log.badKeys += 1;
+      if (got.has(key)) log.repeats += 1;
+      else got.set(key, row);
+      // Every third stored request loses its reply: the page must retry, the key dedupes.
+      if (log.requests % 3 === 0) {
+        log.dropped += 1;
+        req.socket.destroy();
+        return;
+      }
+      res.writeHead(204);
+      res.end();
+    });
+    return true;
+  };
+  const { page } = await start(t, "/experiment/?protocol=post-test&pid=poster1", { handle });
+  await visible(page, "s-consent");
+  await page.click("#consent-yes");
+  await page.click("#intro-start");
+  await playTrial(page, lcg(3));
+  await answer(page, 6, "");
+  await visible(page, "s-debrief");
+  await page.waitForFunction(() => window.nopaStudy.pending === 0 && /All your data are saved/.test(document.querySelector("#saved-note")?.textContent ?? ""), null, {
+    timeout: WAIT,
+  });
+  const rows = JSON.parse(await downloadText(page, "#dl-json"));
+  assert.equal(rows.length, 7, "6 steps and 1 trial");
+  assert.deepEqual([...got.keys()].sort(), rows.map((r) => r.row_id).sort());
+  for (const r of rows) assert.deepEqual(got.get(r.row_id), r);
+  assert.equal(log.badKeys, 0);
+  assert.equal(log.refused, 3);
+  assert.ok(log.dropped >= 2 && log.repeats >= 2, `the endpoint dropped ${log.dropped} replies and saw ${log.repeats} retries of stored rows`);
+  assert.deepEqual(page.problems.pageErrors, []);
+  assert.deepEqual([...new Set([...page.problems.externalRequests, ...page.context().nopaExternal])], []);
+});
+
+test("declining consent stores nothing; a refused participant id or a bad protocol is an error on screen", { timeout: 300_000 }, async (t) => {
+  const { server, page } = await start(t, `${PILOT}&PROLIFIC_PID=decliner`);
+  await visible(page, "s-consent");
+  await page.click("#consent-no");
+  await visible(page, "s-declined");
+  const stored = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const open = indexedDB.open("nopa-study");
+        open.onsuccess = () => {
+          const tx = open.result.transaction(["rows", "progress", "ids", "outbox"]);
+          const counts = ["rows", "progress", "ids", "outbox"].map((s) => tx.objectStore(s).count());
+          tx.oncomplete = () => resolve(counts.map((c) => c.result));
+        };
+      }),
+  );
+  assert.deepEqual(stored, [0, 0, 0, 0]);
+  assertClean(page);
+
+  await page.goto(new URL(`${PILOT}&PROLIFIC_PID=${encodeURIComponent("bad id<1>")}`, server.url).href);
+  await visible(page, "s-error");
+  assert.match(await page.textContent("#error-text"), /participant id .*refused.*only letters, digits/);
+
+  await page.goto(new URL("/experiment/?protocol=nope", server.url).href);
+  await visible(page, "s-error");
+  assert.match(await page.textContent("#error-text"), /protocols\/nope\.json: HTTP 404/);
+});

@@ -1,0 +1,127 @@
+//! The human-study pipeline natively: simulated participants (the built-in planner with
+//! noise: now and then it walks to a random room instead) play the pilot protocol's
+//! Latin-square sequences, their rows are exported as CSV, and `owah analyze` turns them
+//! into the table, analysis.json and the Fig. 4d SVG; `owah protocol check` names a bad field.
+#![cfg(not(target_arch = "wasm32"))]
+
+use nopa::rollout::{MainKind, Rollout, RolloutConfig};
+use nopa::study::{assign, rows, Answer, Protocol, Row, TrialRow};
+use nopa::world::{Action, RoomId, Target};
+use rand::{RngExt, SeedableRng};
+use std::process::Command;
+
+fn pilot() -> (String, Protocol) {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/protocols/pilot.json")).unwrap();
+    let mut p = Protocol::parse(&text).unwrap();
+    // Whole episodes (the pilot's trials stop after 6 steps), so speedups mean something.
+    p.max_steps = 250;
+    (serde_json::to_string(&p).unwrap(), p)
+}
+
+/// Plays one trial as a noisy planner: at each step, with probability 0.15, a walk step
+/// towards a random room instead of the planner's action.
+fn simulate(p: &Protocol, t: &nopa::study::TrialPlan, seed: u64) -> (u32, bool) {
+    let r = &t.episode;
+    let apt = nopa::world::canonical::canonical(r.apartment).unwrap();
+    let ep = nopa::task::Episode::sample(&apt, Some(r.apartment), r.task, r.seed).unwrap();
+    let cfg = RolloutConfig { helper: t.helper, seed: t.rollout_seed, options: t.options.clone(), max_steps: p.max_steps, ..Default::default() };
+    let mut ro = Rollout::new(&ep, MainKind::Planner, cfg).unwrap();
+    let mut rng = rand_pcg::Pcg32::seed_from_u64(seed);
+    let rooms = ep.scene.apartment.rooms().len();
+    while !ro.finished() {
+        if rng.random::<f64>() < 0.15 {
+            ro.set_main(MainKind::External);
+            let room = RoomId(rng.random_range(0..rooms) as _);
+            if ro.choose(Action::Walktowards { target: Target::Room(room) }).is_err() {
+                ro.set_main(MainKind::Planner);
+            }
+        }
+        if ro.step().is_err() {
+            break;
+        }
+        ro.set_main(MainKind::Planner);
+    }
+    (ro.state().step, ro.success())
+}
+
+#[test]
+fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
+    let (text, p) = pilot();
+    let mut trials = Vec::new();
+    // Participants 0–3 of the 4 × 4 Latin square play every (episode, condition) cell once.
+    for n in 0..4u64 {
+        let pid = format!("sim{n}");
+        for t in assign(&p, n).into_iter().filter(|t| !t.practice) {
+            let (length, success) = simulate(&p, &t, 100 * n + t.trial_index as u64);
+            trials.push(Row::Trial(TrialRow {
+                row_id: format!("{}/{pid}/{}/trial", p.study_id, t.trial_index),
+                study: p.study_id.clone(),
+                participant: pid.clone(),
+                trial_index: t.trial_index,
+                practice: false,
+                episode: t.episode.id.clone(),
+                condition: t.condition.clone(),
+                helper: t.helper,
+                length,
+                success,
+                max_steps: p.max_steps,
+                time_elapsed: 1000.0 * length as f64,
+                answers: [("helpful".to_string(), Answer::Rating(1 + (n as i64 + t.trial_index as i64) % 7))].into(),
+                hash: String::new(),
+                recording: String::new(),
+            }));
+        }
+    }
+    assert_eq!(trials.len(), 16);
+    let dir = std::env::temp_dir().join(format!("nopa-analyze-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, json) = (dir.join("a.csv"), dir.join("b.json"));
+    // Half the participants as CSV, half as JSON: both readers, one analysis.
+    std::fs::write(&csv, rows::to_csv(&trials[..8])).unwrap();
+    std::fs::write(&json, serde_json::to_string(&trials[8..]).unwrap()).unwrap();
+    std::fs::write(dir.join("protocol.json"), &text).unwrap();
+    let out = dir.join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_owah"))
+        .args(["analyze", csv.to_str().unwrap(), json.to_str().unwrap(), "--out", out.to_str().unwrap(), "--protocol", dir.join("protocol.json").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "owah analyze failed: {}", String::from_utf8_lossy(&run.stderr));
+    let md = std::fs::read_to_string(out.join("analysis.md")).unwrap();
+    for row in ["| alone | None | 4 |", "| nopa | NOPA | 4 |", "| hp_gpn | HP_GPN | 4 |", "| hp_rg | HP_RG | 4 |"] {
+        assert!(md.contains(row), "no row {row} in\n{md}");
+    }
+    assert!(md.contains("4 participants, 16 test trials, 4 episodes"));
+    let a: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
+    let nopa = &a["conditions"]["nopa"];
+    assert_eq!(nopa["per_episode"].as_object().unwrap().len(), 4);
+    assert_eq!(nopa["planner_per_episode"].as_object().unwrap().len(), 4);
+    // Each rating answer 1 + (n + trial) mod 7: the mean is a plain mean of what was written.
+    assert!(nopa["answers"]["helpful"]["mean"].as_f64().unwrap() >= 1.0);
+    // The paired test has df = episodes − 1 when all 4 episodes have both speedups.
+    if let Some(t) = a["nopa_human_vs_planner"].as_object() {
+        assert_eq!(t["df"], 3);
+        assert!((0.0..=1.0).contains(&t["p"].as_f64().unwrap()));
+        assert!(md.contains("t(3) = "));
+    }
+    let svg = std::fs::read_to_string(out.join("fig4d.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("HP_GPN") && svg.contains("planner main agent"));
+    assert!(svg.matches("<rect").count() >= 6 + 2, "3 conditions × 2 bars + the legend");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn owah_protocol_check_accepts_the_shipped_files_and_names_a_bad_field() {
+    for f in ["paper", "pilot"] {
+        let path = format!("{}/examples/protocols/{f}.json", env!("CARGO_MANIFEST_DIR"));
+        let out = Command::new(env!("CARGO_BIN_EXE_owah")).args(["protocol", "check", &path]).output().unwrap();
+        assert!(out.status.success(), "{f}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(String::from_utf8_lossy(&out.stdout).contains("valid"));
+    }
+    let bad = std::env::temp_dir().join(format!("nopa-bad-protocol-{}.json", std::process::id()));
+    std::fs::write(&bad, r#"{"format":"nopa-protocol/1","study_id":"x","consent":"c","debrief":"d","trials_per_participant":2,"conditions":[{"key":"a","helper":"hp_rg","options":{"k":5}}]}"#).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_owah")).args(["protocol", "check", bad.to_str().unwrap()]).output().unwrap();
+    let _ = std::fs::remove_file(&bad);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("protocol: conditions[0].options:") && err.contains("k"), "{err}");
+}
