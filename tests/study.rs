@@ -87,6 +87,7 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
         .unwrap();
     assert!(run.status.success(), "owah analyze failed: {}", String::from_utf8_lossy(&run.stderr));
     let md = std::fs::read_to_string(out.join("analysis.md")).unwrap();
+    eprintln!("{md}");
     for row in ["| alone | None | 4 |", "| nopa | NOPA | 4 |", "| hp_gpn | HP_GPN | 4 |", "| hp_rg | HP_RG | 4 |"] {
         assert!(md.contains(row), "no row {row} in\n{md}");
     }
@@ -97,12 +98,11 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
     assert_eq!(nopa["planner_per_episode"].as_object().unwrap().len(), 4);
     // Each rating answer 1 + (n + trial) mod 7: the mean is a plain mean of what was written.
     assert!(nopa["answers"]["helpful"]["mean"].as_f64().unwrap() >= 1.0);
-    // The paired test has df = episodes − 1 when all 4 episodes have both speedups.
-    if let Some(t) = a["nopa_human_vs_planner"].as_object() {
-        assert_eq!(t["df"], 3);
-        assert!((0.0..=1.0).contains(&t["p"].as_f64().unwrap()));
-        assert!(md.contains("t(3) = "));
-    }
+    // Every episode has both speedups, so the paired test has df = 4 episodes − 1.
+    let t = a["nopa_human_vs_planner"].as_object().expect("the paired test");
+    assert_eq!(t["df"], 3);
+    assert!((0.0..=1.0).contains(&t["p"].as_f64().unwrap()));
+    assert!(md.contains("t(3) = "));
     let svg = std::fs::read_to_string(out.join("fig4d.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("HP_GPN") && svg.contains("planner main agent"));
     assert!(svg.matches("<rect").count() >= 6 + 2, "3 conditions × 2 bars + the legend");
