@@ -79,9 +79,10 @@ async function downloadText(page, button) {
   return readFile(await dl.path(), "utf8");
 }
 
-async function start(t, pathname, options = {}) {
+async function start(t, pathname, { init, ...options } = {}) {
   const server = await serveDist(options);
   const context = await launch();
+  if (init) await context.addInitScript(init);
   const page = await newPage(context);
   t.after(async () => {
     await context.close();
@@ -92,7 +93,14 @@ async function start(t, pathname, options = {}) {
 }
 
 test("a participant plays the pilot study; the exported rows are what was played, and the screen stays blind", { timeout: 900_000 }, async (t) => {
-  const { server, context, page } = await start(t, `${PILOT}&PROLIFIC_PID=tester01&n=1`);
+  // Main-thread long tasks (> 50 ms) during trials are measured and reported, not asserted.
+  const init = () => {
+    window.nopaLongTasks = [];
+    new PerformanceObserver((l) => {
+      for (const e of l.getEntries()) window.nopaLongTasks.push({ ms: Math.round(e.duration), stage: window.nopaStudy?.stage, step: window.nopaStudy?.step });
+    }).observe({ type: "longtask", buffered: true });
+  };
+  const { server, context, page } = await start(t, `${PILOT}&PROLIFIC_PID=tester01&n=1`, { init });
   const rnd = lcg(1);
   await visible(page, "s-consent");
   assert.match(await page.textContent("#consent-text"), /five-minute/);
@@ -161,6 +169,9 @@ test("a participant plays the pilot study; the exported rows are what was played
     const hash = await page.evaluate(async (rec) => (await window.nopaClient.call("replay", [rec])).view.hash, tr.recording);
     assert.equal(hash, tr.hash);
   }
+  const long = await page.evaluate(() => window.nopaLongTasks);
+  const during = long.filter((x) => x.stage === "trial" && x.step > 0);
+  t.diagnostic(`main-thread long tasks: ${long.length} in all, ${during.length} during trials after the first step (${JSON.stringify(during)})`);
   assertClean(page);
 
   // The researcher page lists this browser's data, exports it and clears it.
@@ -353,4 +364,35 @@ test("declining consent stores nothing; a refused participant id or a bad protoc
   await page.goto(new URL("/experiment/?protocol=nope", server.url).href);
   await visible(page, "s-error");
   assert.match(await page.textContent("#error-text"), /protocols\/nope\.json: HTTP 404/);
+});
+
+test("inside JATOS, each trial is appended to the result and all rows are submitted at the end", { timeout: 300_000 }, async (t) => {
+  const protocol = { ...POST_PROTOCOL, study_id: "jatos-test", sinks: [{ kind: "jatos" }] };
+  // A stand-in for JATOS's jatos.js, recording what the page hands it.
+  const fake = `window.jatos = { appended: [], submitted: null,
+    appendResultData(d) { this.appended.push(d); return Promise.resolve(); },
+    submitResultData(d) { this.submitted = d; return Promise.resolve(); } };`;
+  const protocolRoute = serving("jatos-test", protocol);
+  const handle = (req, res) => {
+    if (new URL(req.url, "http://x").pathname === "/experiment/jatos.js") {
+      res.writeHead(200, { "Content-Type": "text/javascript" });
+      res.end(fake);
+      return true;
+    }
+    return protocolRoute(req, res);
+  };
+  const { page } = await start(t, "/experiment/?protocol=jatos-test&pid=jatos1", { handle });
+  await visible(page, "s-consent");
+  await page.click("#consent-yes");
+  await page.click("#intro-start");
+  await playTrial(page, lcg(4));
+  await answer(page, 3, "");
+  await visible(page, "s-debrief");
+  await page.waitForFunction(() => window.jatos?.submitted !== null, null, { timeout: WAIT });
+  const rows = JSON.parse(await downloadText(page, "#dl-json"));
+  const { appended, submitted } = await page.evaluate(() => ({ appended: window.jatos.appended, submitted: window.jatos.submitted }));
+  assert.equal(appended.length, 1, "one append per trial");
+  assert.deepEqual(appended[0].trimEnd().split("\n").map((l) => JSON.parse(l)), rows);
+  assert.deepEqual(JSON.parse(submitted), rows);
+  assertClean(page);
 });
