@@ -203,7 +203,7 @@ function serving(name, protocol) {
   };
 }
 
-test("a tab closed mid-trial reopens at the same step with the same hash; no row lost or doubled", { timeout: 600_000 }, async (t) => {
+test("a tab closed mid-trial reopens at the same step with the same hash; a second tab waits; no row lost or doubled", { timeout: 600_000 }, async (t) => {
   const url = "/experiment/?protocol=resume-test&PROLIFIC_PID=tester02";
   const { server, context, page } = await start(t, url, { handle: serving("resume-test", await longPilot()) });
   const rnd = lcg(2);
@@ -215,11 +215,14 @@ test("a tab closed mid-trial reopens at the same step with the same hash; no row
   while ((await page.evaluate(() => window.nopaStudy.step)) < 2) await actOnce(page, rnd);
   const before = await page.evaluate(() => ({ step: window.nopaStudy.step, hash: window.nopaStudy.hash, played: window.nopaStudy.played }));
   assert.ok(before.step < 20, "the practice ended before the tab was closed");
-  assertClean(page);
-  await page.close();
-
+  // A second tab of the same participant waits for the first instead of playing along.
   const again = await newPage(context);
   await again.goto(new URL(url, server.url).href);
+  await again.waitForFunction(() => window.nopaStudy?.stage === "waiting", null, { timeout: WAIT });
+  assert.match(await again.textContent("#s-loading"), /open in another tab/);
+  assertClean(page);
+  await page.close();
+  // Closing the first tab lets the second go on: the trial replayed from the stored rows.
   await again.waitForFunction(() => window.nopaStudy?.accepting === true, null, { timeout: WAIT });
   const after = await again.evaluate(() => ({ stage: window.nopaStudy.stage, trial: window.nopaStudy.trial, step: window.nopaStudy.step, hash: window.nopaStudy.hash, resumed: window.nopaStudy.resumed }));
   assert.deepEqual(after, { stage: "trial", trial: 0, step: before.step, hash: before.hash, resumed: before.step });

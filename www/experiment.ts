@@ -159,6 +159,34 @@ function generateId(): string {
   return "g-" + Array.from(b, (x) => x.toString(16).padStart(2, "0")).join("");
 }
 
+/**
+ * Holds this participant's lock for the page's life (Web Locks), so two tabs never play
+ * the same trial: a second tab waits (saying so) until the first one closes, then goes on
+ * from the rows the first one stored.
+ */
+async function holdTabLock(name: string, onWait: () => void): Promise<void> {
+  if (!("locks" in navigator)) return;
+  const forever = new Promise<void>(() => undefined);
+  await new Promise<void>((resolve) => {
+    let got = false;
+    void navigator.locks
+      .request(name, { ifAvailable: true }, async (lock) => {
+        if (!lock) return;
+        got = true;
+        resolve();
+        await forever;
+      })
+      .then(() => {
+        if (got) return;
+        onWait();
+        void navigator.locks.request(name, async () => {
+          resolve();
+          await forever;
+        });
+      });
+  });
+}
+
 async function main(): Promise<void> {
   nw = NopaWorker.start();
   window.nopaClient = nw;
@@ -196,6 +224,13 @@ async function main(): Promise<void> {
   const id = given ?? (await db.generatedId(p.study_id)) ?? null;
   const postUrls = p.sinks.flatMap((s) => (s.kind === "post" ? [new URL(s.url, location.href).href] : []));
   const begin = async (pid: string, progress: Progress | undefined) => {
+    await holdTabLock(`nopa-study/${p.study_id}/${pid}`, () => {
+      byId("s-loading").textContent = "This study is open in another tab or window of this browser. Close it to go on here.";
+      show("s-loading");
+      state.stage = "waiting";
+    });
+    // The other tab may have started or moved on meanwhile.
+    progress = (await db.getProgress(p.study_id, pid)) ?? progress;
     const assigned = await nw.assign(text, pid, number);
     const s: Study = {
       text,
