@@ -364,6 +364,9 @@ test("declining consent stores nothing; a refused participant id or a bad protoc
   await visible(page, "s-error");
   assert.match(await page.textContent("#error-text"), /participant id .*refused.*only letters, digits/);
 
+  // Without the trailing slash the page still finds its protocols.
+  await page.goto(new URL("/experiment?protocol=pilot&pid=noslash", server.url).href);
+  await visible(page, "s-consent");
   await page.goto(new URL("/experiment/?protocol=nope", server.url).href);
   await visible(page, "s-error");
   assert.match(await page.textContent("#error-text"), /protocols\/nope\.json: HTTP 404/);

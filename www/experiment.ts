@@ -136,7 +136,8 @@ async function saveProgress(s: Study, p: Progress): Promise<void> {
 /** `protocol=NAME` (a file in protocols/) or a same-origin path ending in .json. */
 function protocolUrl(v: string | null): URL {
   if (!v) throw new Error("the link has no protocol: add ?protocol=NAME (a file in experiment/protocols/)");
-  if (/^[A-Za-z0-9_-]{1,64}$/.test(v)) return new URL(`protocols/${v}.json`, location.href);
+  // Next to this script's page (/experiment/), with or without the link's trailing slash.
+  if (/^[A-Za-z0-9_-]{1,64}$/.test(v)) return new URL(`experiment/protocols/${v}.json`, new URL("./", import.meta.url));
   const u = new URL(v, location.href);
   if (u.origin !== location.origin || !u.pathname.endsWith(".json")) {
     throw new Error(`protocol=${v}: use a protocol name, or a .json file on this server`);
