@@ -9,7 +9,11 @@
 // Needs a build (npm run build) and /usr/bin/chromium.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { readFile } from "node:fs/promises";
+import { execFileSync } from "node:child_process";
+import { existsSync } from "node:fs";
+import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import path from "node:path";
 import { assertClean, launch, newPage, serveDist, WAIT } from "./harness.mjs";
 
 const PILOT = "/experiment/?protocol=pilot";
@@ -168,6 +172,23 @@ test("a participant plays the pilot study; the exported rows are what was played
   for (const tr of trials) {
     const hash = await page.evaluate(async (rec) => (await window.nopaClient.call("replay", [rec])).view.hash, tr.recording);
     assert.equal(hash, tr.hash);
+  }
+  // The page's exports are what `owah analyze` reads (built by `cargo test`, which npm test runs first).
+  const owah = new URL("../target/debug/owah", import.meta.url).pathname;
+  assert.ok(existsSync(owah), "target/debug/owah is missing: run cargo test (or cargo build --bin owah) first");
+  const dir = await mkdtemp(path.join(tmpdir(), "nopa-export-"));
+  try {
+    await writeFile(path.join(dir, "p.json"), JSON.stringify(rows));
+    await writeFile(path.join(dir, "p.csv"), csv);
+    for (const f of ["p.json", "p.csv"]) {
+      const md = execFileSync(owah, ["analyze", path.join(dir, f), "--no-planner", "--out", path.join(dir, f + "-out")], { encoding: "utf8" });
+      // One participant, 4 test trials (the practice is left out), one per condition.
+      assert.match(md, /1 participants, 4 test trials, 4 episodes/);
+      assert.match(md, /\| nopa \| NOPA \| 1 \| 0% \|/);
+      assert.ok(existsSync(path.join(dir, f + "-out", "fig4d.svg")));
+    }
+  } finally {
+    await rm(dir, { recursive: true, force: true });
   }
   const long = await page.evaluate(() => window.nopaLongTasks);
   const during = long.filter((x) => x.stage === "trial" && x.step > 0);

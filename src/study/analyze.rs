@@ -137,8 +137,9 @@ pub fn analyze(rows: &[TrialRow], options: &BTreeMap<String, HelperOptions>, pla
                 helper,
                 trials: mine.len(),
                 success_rate: mine.iter().filter(|t| t.success).count() as f64 / mine.len() as f64,
-                speedup: helped.then(|| mean_se(&vals(&per_episode))),
-                planner_speedup: (helped && planner.is_some()).then(|| mean_se(&vals(&planner_per_episode))),
+                // None, not 0 ± 0, where no episode has a speedup (no successful alone trial).
+                speedup: helped.then(|| mean_se(&vals(&per_episode))).filter(|m| m.n > 0),
+                planner_speedup: (helped && planner.is_some()).then(|| mean_se(&vals(&planner_per_episode))).filter(|m| m.n > 0),
                 per_episode,
                 planner_per_episode,
                 answers: answers.into_iter().map(|(q, v)| (q, mean_se(&v))).collect(),
@@ -299,6 +300,12 @@ mod tests {
     fn data_without_alone_trials_is_refused() {
         let rows = vec![t("p", "nopa", HelperKind::Nopa, "test:0", 10, true, None)];
         assert!(analyze(&rows, &BTreeMap::new(), None).unwrap_err().contains("alone"));
+        // Alone trials that all failed: no L_alone, so no speedup (not 0 ± 0).
+        let rows = vec![t("p", "alone", HelperKind::None, "test:0", 100, false, None), t("p", "nopa", HelperKind::Nopa, "test:0", 10, true, None)];
+        let a = analyze(&rows, &BTreeMap::new(), None).unwrap();
+        assert_eq!(a.conditions["nopa"].per_episode["test:0"], None);
+        assert!(a.conditions["nopa"].speedup.is_none());
+        assert!(markdown(&a).contains("| nopa | NOPA | 1 | 100% | — | — |"));
     }
 
     #[test]
