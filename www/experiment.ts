@@ -11,7 +11,7 @@ import { chooseLayout, planSize } from "./layout";
 import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Question, Row, StepRow, TrialPlan, TrialRow, View } from "./nopa";
 import { SidePanel, stepMessage } from "./panel";
 import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "./plan-input";
-import { Plan, agentNames } from "./render";
+import { Plan, agentNames, entityKey } from "./render";
 import { StudyDb, type Progress } from "./study-db";
 import { PostSink, download, jatos, loadJatos, rowsJson } from "./study-sinks";
 import { capital, message } from "./text";
@@ -207,7 +207,7 @@ async function main(): Promise<void> {
   }
   const p = checked.protocol;
   const nRaw = q.get("n");
-  const number = nRaw === null ? undefined : Number(nRaw);
+  const number = nRaw === null ? undefined : /^\d{1,10}$/.test(nRaw) ? Number(nRaw) : NaN;
   if (number !== undefined && !(Number.isInteger(number) && number >= 0)) {
     fail(`n=${nRaw}: the participant number must be a whole number ≥ 0`);
     return;
@@ -329,6 +329,9 @@ async function run(s: Study): Promise<void> {
   return debrief(s);
 }
 
+/** The game of the trial just played on this page (its row needs the recording), if any. */
+let finished: { trial: number; game: WorkerGame } | null = null;
+
 /** The trial's game: started fresh, then (after a reload) replayed from its stored steps. */
 async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; replayed: number }> {
   const game = await WorkerGame.forTrial(nw, t);
@@ -352,6 +355,8 @@ async function startTrial(s: Study, t: TrialPlan): Promise<void> {
   byId("partner-name").textContent = capital(t.partner);
   byId("legend-partner").textContent = capital(t.partner);
   let loaded: { game: WorkerGame; replayed: number };
+  byId("s-loading").textContent = "Getting the episode ready…";
+  show("s-loading");
   try {
     loaded = await loadTrial(s, t);
   } catch (e) {
@@ -487,13 +492,15 @@ class TrialRunner {
     ui.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
     if (this.s.progress.stage !== "questions") await saveProgress(this.s, { ...this.s.progress, stage: "questions", trialEndedAt: Date.now() });
     current = null;
+    finished = { trial: this.t.trial_index, game: this.game };
     await new Promise((res) => setTimeout(res, 600));
     await askQuestions(this.s, this.t);
   }
 }
 
-wirePlan(svg, plan, (entity, anchor) => void current?.open(entity, anchor, () => restoreFocus(null, () => null)));
-wireEntityButtons(byId("you-holds"), (entity, anchor) => void current?.open(entity, anchor, () => undefined));
+const back = (e: Entity) => () => restoreFocus(entityKey(e), (k) => findEntity(plan, k, byId("side")));
+wirePlan(svg, plan, (entity, anchor) => void current?.open(entity, anchor, back(entity)));
+wireEntityButtons(byId("you-holds"), (entity, anchor) => void current?.open(entity, anchor, back(entity)));
 
 // ---- questions, trial rows, debrief -----------------------------------------------------------
 
@@ -575,9 +582,10 @@ async function askQuestions(s: Study, t: TrialPlan): Promise<void> {
 }
 
 async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answer>): Promise<void> {
-  // The game is replayed from the stored rows (as after a reload), so the trial row's
-  // recording is exactly what was stored.
-  const { game } = await loadTrial(s, t);
+  // The game just played, or (after a reload at the questions) the trial replayed from
+  // its stored rows.
+  const game = finished?.trial === t.trial_index ? finished.game : (await loadTrial(s, t)).game;
+  finished = null;
   const v = game.lastView;
   const pr = s.progress;
   const row: Row & TrialRow = {
