@@ -153,6 +153,15 @@ impl RawGame {
         Ok(RawGame { s })
     }
 
+    /// What the built-in planner would do next as the main agent: `{entity, choice}` (the
+    /// entity to click and the menu choice there), or `null`. For simulated participants.
+    pub fn suggest(&self, seed: u32) -> Result<JsValue, JsError> {
+        match self.s.suggest(seed as u64) {
+            Some((entity, choice)) => to_js(&serde_json::json!({ "entity": entity, "choice": choice })),
+            None => Ok(JsValue::NULL),
+        }
+    }
+
     /// The helper's decision time at the last step in ms, if timed.
     #[wasm_bindgen(js_name = helperMs)]
     pub fn helper_ms(&self) -> Option<f64> {

@@ -125,3 +125,25 @@ fn owah_protocol_check_accepts_the_shipped_files_and_names_a_bad_field() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("protocol: conditions[0].options:") && err.contains("k"), "{err}");
 }
+
+#[test]
+fn taking_the_planners_suggestions_on_the_menus_finishes_an_episode() {
+    // Test episode 82 (watch_tv, 26 steps for the planner alone): a simulated participant that
+    // always takes the suggested menu choice succeeds, each choice being one the menu offers.
+    let set = nopa::eval::testset::load().unwrap();
+    let ep = set.into_iter().find(|(t, _)| t.id == 82).unwrap().1;
+    let mut s = nopa::session::Session::new(ep).unwrap();
+    let mut choices = 0;
+    while !s.finished() && s.state().step < 250 {
+        if !s.busy() {
+            let (entity, choice) = s.suggest(s.state().step as u64).expect("a suggestion while the episode runs");
+            assert!(s.options(entity).contains(&choice), "{choice:?} is not on the menu of {entity:?}");
+            s.choose(choice.action).unwrap();
+            choices += 1;
+        }
+        s.tick();
+    }
+    assert!(s.success(), "not done after {} steps", s.state().step);
+    assert!(choices < s.state().step, "walks go on by themselves: {choices} choices for {} steps", s.state().step);
+    assert!(s.suggest(0).is_none(), "no suggestion once the episode is over");
+}

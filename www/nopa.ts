@@ -320,6 +320,14 @@ export class Game {
     return call(() => new Game(raw.RawGame.forTrial(JSON.stringify(plan))));
   }
 
+  /**
+   * What the built-in planner would do next as the main agent: the entity to click and the
+   * menu choice to take there, or `null` (a simulated participant's next move).
+   */
+  suggest(seed = 0): { entity: Entity; choice: Choice } | null {
+    return call(() => (this.raw.suggest(seed >>> 0) as { entity: Entity; choice: Choice } | null) ?? null);
+  }
+
   /** The helper's decision time at the last step, ms (games from {@link Game.forTrial} or {@link Game.fromRecording}). */
   helperMs(): number | null {
     return this.raw.helperMs() ?? null;

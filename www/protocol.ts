@@ -141,6 +141,8 @@ export interface Ops {
   protocol: { args: [json: string]; result: CheckedProtocol };
   /** A participant's sequence; fails if the id is refused. */
   assign: { args: [json: string, id: string, number?: number]; result: Assigned };
+  /** What the built-in planner would do next in the worker's current game (simulated participants, tests). */
+  suggest: { args: [seed: number]; result: { entity: Entity; choice: Choice } | null };
   /** Rows (JSON text of a `Row[]`) as CSV. */
   csv: { args: [rowsJson: string]; result: string };
 }

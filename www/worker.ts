@@ -139,6 +139,7 @@ const handlers: Handlers = {
   trial: (req) => adopt(Game.forTrial(req.args[0])),
   protocol: (req) => checkProtocol(req.args[0]),
   assign: (req) => assignParticipant(req.args[0], req.args[1], req.args[2]),
+  suggest: (req) => (game ? game.suggest(req.args[0]) : null),
   csv: (req) => rowsCsv(JSON.parse(req.args[0]) as Row[]),
   diag: () => ({
     inWorker: inWorker(),

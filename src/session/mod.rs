@@ -174,6 +174,28 @@ impl Session {
         v
     }
 
+    /// What the built-in planner would do next as the main agent, as the entity to click
+    /// and the menu choice to take there (a simulated participant drives the page with
+    /// it); `None` when the episode is over or its action is on no menu. `seed` seeds the
+    /// planner (a new one each call: it replans from the state).
+    pub fn suggest(&self, seed: u64) -> Option<(Entity, Choice)> {
+        if self.finished() {
+            return None;
+        }
+        let mut p = crate::agents::PlannerAgent::main(self.goal().clone(), seed);
+        let obs = crate::agents::Observation { scene: self.scene(), state: self.state(), me: AgentId::Main, own_last: None, other_last: None };
+        let a = crate::agents::Policy::act(&mut p, &obs);
+        let e = match a {
+            Action::Walktowards { target: Target::Room(r) } => Entity::Room(r),
+            Action::Walktowards { target: Target::Furniture(f) } => Entity::Furniture(f),
+            Action::Walktowards { target: Target::Object(o) } | Action::Grab { obj: o } => Entity::Object(o),
+            Action::Open { furniture: f } | Action::Close { furniture: f } | Action::Putback { furniture: f, .. } | Action::Putin { furniture: f, .. } => Entity::Furniture(f),
+            _ => return None,
+        };
+        let c = self.options(e).into_iter().find(|c| c.action == a)?;
+        Some((e, c))
+    }
+
     /// Queues the main agent's next action; refused (with the reason) if it cannot be
     /// done now or the planner plays the main agent.
     pub fn choose(&mut self, a: Action) -> Result<(), ChooseError> {
