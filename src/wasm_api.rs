@@ -74,18 +74,18 @@ pub fn raw_tasks() -> Result<JsValue, JsError> {
 }
 
 /// Reads and validates a study protocol (the same code as `owah protocol check`);
-/// returns `{protocol, consent_html, instructions_html, debrief_html}` or throws
+/// returns `{protocol, consent_html, instructions_html, debrief_html}` (the texts as safe
+/// HTML, from Markdown or whitelisted HTML) or throws
 /// "protocol: FIELD: why".
 #[wasm_bindgen(js_name = rawProtocol)]
 pub fn raw_protocol(json: &str) -> Result<JsValue, JsError> {
-    use crate::study::markdown::to_html;
     let p = crate::study::Protocol::parse(json).map_err(|e| JsError::new(&e.to_string()))?;
-    let instructions: Vec<(String, String)> = p.instructions.iter().map(|i| (i.title.clone(), to_html(&i.body))).collect();
+    let instructions: Vec<(String, String)> = p.instructions.iter().map(|i| (i.title.clone(), p.html(&i.body))).collect();
     to_js(&serde_json::json!({
-        "protocol": p,
-        "consent_html": to_html(&p.consent),
+        "consent_html": p.html(&p.consent),
         "instructions_html": instructions,
-        "debrief_html": to_html(&p.debrief),
+        "debrief_html": p.html(&p.debrief),
+        "protocol": p,
     }))
 }
 

@@ -2,7 +2,8 @@
 //! character of the source is HTML-escaped first, so no tag, attribute or script of the
 //! file can reach the page; only the markup below is produced. Headings (`#`, `##`,
 //! `###`), paragraphs (blank-line separated), `- ` / `* ` lists, `**bold**`, `*italic*`.
-//! Raw HTML in the file is shown as text (that is the sanitising).
+//! Raw HTML in the file is shown as text (that is the sanitising). Protocols written in
+//! HTML instead go through [`sanitize_html`]: a whitelist of bare tags, everything else text.
 
 /// Escapes `& < > " '`.
 pub fn escape(s: &str) -> String {
@@ -93,9 +94,75 @@ fn heading(line: &str) -> Option<(usize, &str)> {
     (1..=3).contains(&n).then(|| line[n..].strip_prefix(' ')).flatten().map(|t| (n + 1, t))
 }
 
+/// Tags kept by [`sanitize_html`], always without attributes.
+const TAGS: [&str; 14] = ["p", "h1", "h2", "h3", "ul", "ol", "li", "strong", "em", "b", "i", "br", "hr", "blockquote"];
+
+/// HTML reduced to a whitelist: `<p>`, headings, lists, emphasis, `<br>`, `<hr>`,
+/// `<blockquote>` — each kept only as a bare tag (any attribute makes it text), every
+/// other `<` escaped, character references (`&amp;`, `&#233;`) kept, other `&` escaped.
+/// No script, style, link, image or event handler can survive.
+pub fn sanitize_html(src: &str) -> String {
+    let mut out = String::with_capacity(src.len());
+    let mut rest = src;
+    while let Some(c) = rest.chars().next() {
+        if c == '<' {
+            if let Some((tag, len)) = bare_tag(rest) {
+                out.push_str(&tag);
+                rest = &rest[len..];
+                continue;
+            }
+            out.push_str("&lt;");
+        } else if c == '&' {
+            let entity = rest[1..].find(';').filter(|&j| j > 0 && j <= 10).map(|j| &rest[1..1 + j]);
+            let ok = entity.is_some_and(|e| e.chars().all(|c| c.is_ascii_alphanumeric()) || (e.starts_with('#') && e[1..].chars().all(|c| c.is_ascii_digit()) && e.len() > 1));
+            out.push_str(if ok { "&" } else { "&amp;" });
+        } else {
+            match c {
+                '>' => out.push_str("&gt;"),
+                '"' => out.push_str("&quot;"),
+                '\'' => out.push_str("&#39;"),
+                c => out.push(c),
+            }
+        }
+        rest = &rest[c.len_utf8()..];
+    }
+    out
+}
+
+/// `<p>`, `</p>`, `<br/>` … at the start of `s`: the normalised tag and its length.
+fn bare_tag(s: &str) -> Option<(String, usize)> {
+    let end = s.find('>')?;
+    let inner = s[1..end].trim();
+    let (close, name) = match inner.strip_prefix('/') {
+        Some(n) => (true, n.trim()),
+        None => (false, inner.trim_end_matches('/').trim()),
+    };
+    let name = name.to_ascii_lowercase();
+    TAGS.contains(&name.as_str()).then(|| (if close { format!("</{name}>") } else { format!("<{name}>") }, end + 1))
+}
+
+/// A protocol text in its format.
+pub fn render(text: &str, html: bool) -> String {
+    if html {
+        sanitize_html(text)
+    } else {
+        to_html(text)
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::to_html;
+    use super::{sanitize_html, to_html};
+
+    #[test]
+    fn html_keeps_only_bare_whitelisted_tags() {
+        assert_eq!(sanitize_html("<h2>Consent</h2><P>You <b>may</b> stop.<BR/></P>"), "<h2>Consent</h2><p>You <b>may</b> stop.<br></p>");
+        assert_eq!(sanitize_html("<script>alert(1)</script>"), "&lt;script&gt;alert(1)&lt;/script&gt;");
+        assert_eq!(sanitize_html("<p onclick=\"x()\">a</p>"), "&lt;p onclick=&quot;x()&quot;&gt;a</p>");
+        assert_eq!(sanitize_html("<img src=x onerror=y><a href=\"javascript:z\">l</a>"), "&lt;img src=x onerror=y&gt;&lt;a href=&quot;javascript:z&quot;&gt;l&lt;/a&gt;");
+        assert_eq!(sanitize_html("Fish &amp; chips &#233; & more &bogus stuff"), "Fish &amp; chips &#233; &amp; more &amp;bogus stuff");
+        assert_eq!(sanitize_html("a < b"), "a &lt; b");
+    }
 
     #[test]
     fn html_in_the_source_is_text_not_markup() {

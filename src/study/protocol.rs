@@ -18,7 +18,7 @@ pub struct Protocol {
     pub format: String,
     /// Names the study in every row: letters, digits, `_`, `-`, `.`; 1–64 characters.
     pub study_id: String,
-    /// Consent text, Markdown (rendered safely: raw HTML is shown as text).
+    /// Consent text in [`Protocol::text_format`] (rendered safely either way).
     pub consent: String,
     /// Pages shown after consent, in order.
     #[serde(default)]
@@ -47,6 +47,10 @@ pub struct Protocol {
     /// How the partner is named on screen (never by its method).
     #[serde(default)]
     pub partner: PartnerNames,
+    /// How consent, instructions and debrief are written: Markdown (default) or HTML
+    /// (reduced to a whitelist of bare tags, see [`super::markdown::sanitize_html`]).
+    #[serde(default)]
+    pub text_format: TextFormat,
     /// Step limit of a trial (default [`MAX_STEPS`]).
     #[serde(default = "default_max_steps")]
     pub max_steps: u32,
@@ -163,6 +167,14 @@ pub enum Sink {
     /// `jatos.appendResultData` per trial and `submitResultData` at the end, when the page
     /// runs inside JATOS (jatos.js present).
     Jatos,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(rename_all = "snake_case")]
+pub enum TextFormat {
+    #[default]
+    Markdown,
+    Html,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, ts_rs::TS)]
@@ -337,6 +349,11 @@ impl Protocol {
         self.conditions.iter().enumerate().find(|(_, c)| c.key == key)
     }
 
+    /// A text of the protocol as safe HTML.
+    pub fn html(&self, text: &str) -> String {
+        super::markdown::render(text, self.text_format == TextFormat::Html)
+    }
+
     /// What the participant calls the partner in condition number `i`.
     pub fn partner_name(&self, i: usize) -> String {
         match self.partner {
@@ -454,6 +471,16 @@ mod tests {
         let e = check(v).unwrap_err();
         assert_eq!(e.field, "questions[0]");
         assert!(e.why.contains("colour"));
+    }
+
+    #[test]
+    fn texts_render_safely_in_either_format() {
+        let p = check(minimal()).unwrap();
+        assert_eq!(p.html("**Agree**? <b>x</b>"), "<p><strong>Agree</strong>? &lt;b&gt;x&lt;/b&gt;</p>\n");
+        let mut v = minimal();
+        v["text_format"] = "html".into();
+        let p = check(v).unwrap();
+        assert_eq!(p.html("<p>Agree? <b>x</b></p><script>y</script>"), "<p>Agree? <b>x</b></p>&lt;script&gt;y&lt;/script&gt;");
     }
 
     #[test]

@@ -7,6 +7,7 @@ import type { PartnerNames } from "./PartnerNames";
 import type { Practice } from "./Practice";
 import type { Question } from "./Question";
 import type { Sink } from "./Sink";
+import type { TextFormat } from "./TextFormat";
 
 /**
  * A study's protocol (see `examples/protocols/paper.json` and the README's "Run a study").
@@ -21,7 +22,7 @@ format: string,
  */
 study_id: string, 
 /**
- * Consent text, Markdown (rendered safely: raw HTML is shown as text).
+ * Consent text in [`Protocol::text_format`] (rendered safely either way).
  */
 consent: string, 
 /**
@@ -60,6 +61,11 @@ sinks: Array<Sink>,
  * How the partner is named on screen (never by its method).
  */
 partner: PartnerNames, 
+/**
+ * How consent, instructions and debrief are written: Markdown (default) or HTML
+ * (reduced to a whitelist of bare tags, see [`super::markdown::sanitize_html`]).
+ */
+text_format: TextFormat, 
 /**
  * Step limit of a trial (default [`MAX_STEPS`]).
  */
