@@ -20,11 +20,12 @@ export function planSize(box: HTMLElement): { width: number; height: number } {
   };
 }
 
-/** The width of the panels beside the plan, px (style.css: 19rem + 21rem at ≥ 1280 px, 21rem below), or 0 if they go underneath. */
+/** The width of the panels beside the plan, px (style.css: 19rem + 21rem at ≥ 1280 px, 21rem below or without #mind), or 0 if they go underneath. */
 function panelWidth(): number {
   const rem = parseFloat(getComputedStyle(document.documentElement).fontSize) || 16;
   const w = window.innerWidth;
-  if (w >= 1280) return 40 * rem + 24;
+  // The helper's mind (#mind) is the third column; a page without it (a study) has two.
+  if (w >= 1280 && document.getElementById("mind")) return 40 * rem + 24;
   if (w > 1000) return 21 * rem + 12;
   return 0;
 }

@@ -7,6 +7,7 @@
  * @module
  */
 import type { StepRecord, View } from "./nopa";
+import { agentNames } from "./render";
 import { capital } from "./text";
 
 /** The elements {@link SidePanel} draws into (the page's ids in brackets). */
@@ -63,7 +64,7 @@ export class SidePanel {
     renderLast(el.helperLast, helper?.last ?? null);
     if (el.nowLast) {
       const words = (l: Last) => (l ? `${capital(l.text)}${l.ok ? "" : " (failed)"}` : "—");
-      el.nowLast.textContent = `Step ${v.step} · You: ${words(me?.last ?? null)} · Helper: ${words(helper?.last ?? null)}`;
+      el.nowLast.textContent = `Step ${v.step} · You: ${words(me?.last ?? null)} · ${agentNames.partner}: ${words(helper?.last ?? null)}`;
     }
     el.hash.textContent = v.hash;
     el.failure.hidden = !(v.finished && !v.success);

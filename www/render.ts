@@ -97,7 +97,7 @@ export function openWord(f: FurnitureView): string {
 /** Where an object is, in words: "on the kitchen table", "inside the fridge (closed)", "held by you". */
 export function placeWords(v: View, o: ObjectView): string {
   const p = o.place;
-  if ("held" in p) return p.held[0] === "main" ? "held by you" : "held by the helper";
+  if ("held" in p) return p.held[0] === "main" ? "held by you" : `held by ${agentNames.thePartner}`;
   const where = placeIn(p);
   if (!where) return "";
   const f = v.apartment.furniture[where.furniture];
@@ -105,6 +105,12 @@ export function placeWords(v: View, o: ObjectView): string {
   if (where.rel === "on") return `on the ${f.label}`;
   return `inside the ${f.label}${f.openable ? ` (${openWord(f)})` : ""}`;
 }
+
+/**
+ * What the page calls the other agent: "Helper" on the demo; a study names it as its
+ * protocol says ("Your partner", never by its method). `letter` is drawn in its dot on the plan.
+ */
+export const agentNames = { partner: "Helper", thePartner: "the helper", letter: "H" };
 
 export interface PlanOptions {
   /** Width the plan may use, px. */
@@ -620,7 +626,9 @@ export class Plan {
       if (!ag) {
         ag = el("g", { class: `agent agent-${a.id}`, "data-agent": a.id }, g);
         el("circle", { cx: 0, cy: 0, r, class: "body" }, ag);
-        el("text", { x: 0, y: 0.5, "text-anchor": "middle", class: "agent-letter" }, ag, main ? "Y" : "H");
+        const name = main ? "You" : agentNames.partner;
+        el("title", {}, ag, name);
+        el("text", { x: 0, y: 0.5, "text-anchor": "middle", class: "agent-letter" }, ag, main ? "Y" : agentNames.letter);
         el("g", { class: "hands" }, ag);
         this.agentEls[i] = ag;
       }
