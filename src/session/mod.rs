@@ -78,6 +78,14 @@ impl Session {
             history: Vec::new(),
         })
     }
+    /// Times every helper decision with `clock` (see [`Session::helper_us`]).
+    pub fn set_clock(&mut self, clock: crate::rollout::Clock) {
+        self.now = self.now.clone().with_clock(clock);
+    }
+    /// How long the helper took to decide at the last step, µs (with a clock).
+    pub fn helper_us(&self) -> Option<f64> {
+        self.now.helper_us()
+    }
     /// Watch mode on or off: the built-in planner plays the main agent.
     pub fn set_autopilot(&mut self, on: bool) {
         self.now.set_main(if on { MainKind::Planner } else { MainKind::External });
@@ -164,6 +172,28 @@ impl Session {
             }
         }
         v
+    }
+
+    /// What the built-in planner would do next as the main agent, as the entity to click
+    /// and the menu choice to take there (a simulated participant drives the page with
+    /// it); `None` when the episode is over or its action is on no menu. `seed` seeds the
+    /// planner (a new one each call: it replans from the state).
+    pub fn suggest(&self, seed: u64) -> Option<(Entity, Choice)> {
+        if self.finished() {
+            return None;
+        }
+        let mut p = crate::agents::PlannerAgent::main(self.goal().clone(), seed);
+        let obs = crate::agents::Observation { scene: self.scene(), state: self.state(), me: AgentId::Main, own_last: None, other_last: None };
+        let a = crate::agents::Policy::act(&mut p, &obs);
+        let e = match a {
+            Action::Walktowards { target: Target::Room(r) } => Entity::Room(r),
+            Action::Walktowards { target: Target::Furniture(f) } => Entity::Furniture(f),
+            Action::Walktowards { target: Target::Object(o) } | Action::Grab { obj: o } => Entity::Object(o),
+            Action::Open { furniture: f } | Action::Close { furniture: f } | Action::Putback { furniture: f, .. } | Action::Putin { furniture: f, .. } => Entity::Furniture(f),
+            _ => return None,
+        };
+        let c = self.options(e).into_iter().find(|c| c.action == a)?;
+        Some((e, c))
     }
 
     /// Queues the main agent's next action; refused (with the reason) if it cannot be
