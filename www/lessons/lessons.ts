@@ -100,7 +100,9 @@ async function main(): Promise<void> {
   const lesson = await getJson<Lesson>(`./${encodeURIComponent(id)}.json`);
   const bad = checkLesson(lesson);
   if (bad) throw new Error(`${id}.json: ${bad}`);
-  const rec = await (await fetch(`./${lesson.recording}`)).text();
+  const res = await fetch(`./${lesson.recording}`);
+  if (!res.ok) throw new Error(`${id}.json: its recording ${lesson.recording} could not be loaded (HTTP ${res.status})`);
+  const rec = await res.text();
   ui.title.textContent = lesson.title;
   ui.intro.textContent = lesson.intro;
   ui.parts.textContent = String(lesson.parts.length);
@@ -110,13 +112,21 @@ async function main(): Promise<void> {
   let at = -1;
   let token = 0;
   let drawn = false;
+  /** The game shown now: each part replays into a new one, and the old one is freed. */
+  let shown: WorkerGame | null = null;
   const show = async (i: number) => {
     const t = ++token;
     ui.back.disabled = true;
     ui.next.disabled = true;
     const part = lesson.parts[i]!;
     const g = await WorkerGame.fromRecording(nw, rec, part.step);
-    if (t !== token) return;
+    if (t !== token) {
+      await g.free();
+      return;
+    }
+    const prev = shown;
+    shown = g;
+    if (prev) await prev.free();
     const v = g.lastView;
     if (!drawn) {
       plan.draw(v, { width: ui.planBox.clientWidth, height: Math.max(360, window.innerHeight - 160) });
@@ -140,8 +150,14 @@ async function main(): Promise<void> {
     ui.quiz.hidden = i !== lesson.parts.length - 1;
     window.nopaLessonPart = i;
   };
-  ui.next.addEventListener("click", () => void show(at + 1).catch(fail));
-  ui.back.addEventListener("click", () => void show(at - 1).catch(fail));
+  // A part that cannot be shown says why and leaves the other parts reachable.
+  const failPart = (e: unknown) => {
+    fail(e);
+    ui.back.disabled = at <= 0;
+    ui.next.disabled = at >= lesson.parts.length - 1;
+  };
+  ui.next.addEventListener("click", () => void show(at + 1).catch(failPart));
+  ui.back.addEventListener("click", () => void show(at - 1).catch(failPart));
 
   ui.quizQ.textContent = lesson.question.text;
   ui.quizChoices.replaceChildren(
