@@ -109,7 +109,7 @@ function staticFiles() {
 
 async function buildFrontEnd(force) {
   const entries = ["main.ts", "worker.ts", "experiment.ts", "experiment-data.ts", "lessons/lessons.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
-  const inputs = [WWW, PROTOCOLS, WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF];
+  const inputs = [WWW, PROTOCOLS, path.join(ROOT, "examples", "jspsych"), path.join(ROOT, "scripts", "pack.mjs"), WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF];
   if (!force && existsSync(SIZES) && mtime(SIZES) >= newest(inputs)) {
     log("dist/ up to date (www/, pkg/ unchanged)");
     return false;
@@ -151,6 +151,7 @@ async function buildFrontEnd(force) {
   if (existsSync(path.join(WWW, "experiment"))) cpSync(path.join(WWW, "experiment"), path.join(DIST, "experiment"), { recursive: true });
   if (existsSync(PROTOCOLS)) cpSync(PROTOCOLS, path.join(DIST, "experiment", "protocols"), { recursive: true });
   if (existsSync(path.join(WWW, "examples"))) cpSync(path.join(WWW, "examples"), path.join(DIST, "examples"), { recursive: true });
+  jspsychExample();
   // The guided lessons (/lessons/): their page, and each lesson with its recording as data.
   const lessons = path.join(WWW, "lessons");
   if (existsSync(lessons)) {
@@ -159,6 +160,32 @@ async function buildFrontEnd(force) {
   }
   log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e)).join(", ") || "no entries"}) ${secs(t)}`);
   return true;
+}
+
+/**
+ * examples/jspsych/ -> dist/examples/jspsych/, with jsPsych and the official plugins it
+ * uses copied from node_modules into vendor/ (their source-map comments point at unpkg.com
+ * and are dropped, so nothing can ask a third party for them).
+ */
+function jspsychExample() {
+  const src = path.join(ROOT, "examples", "jspsych");
+  if (!existsSync(src)) return;
+  const out = path.join(DIST, "examples", "jspsych");
+  cpSync(src, out, { recursive: true });
+  mkdirSync(path.join(out, "vendor"), { recursive: true });
+  const nm = path.join(ROOT, "node_modules");
+  const files = {
+    "jspsych.js": "jspsych/dist/index.browser.min.js",
+    "jspsych.css": "jspsych/css/jspsych.css",
+    "plugin-html-button-response.js": "@jspsych/plugin-html-button-response/dist/index.browser.min.js",
+    "plugin-instructions.js": "@jspsych/plugin-instructions/dist/index.browser.min.js",
+    "plugin-survey-likert.js": "@jspsych/plugin-survey-likert/dist/index.browser.min.js",
+  };
+  for (const [name, from] of Object.entries(files)) {
+    const file = path.join(nm, from);
+    if (!existsSync(file)) throw new Error(`${from} missing in node_modules: run \`node scripts/setup.mjs\``);
+    writeFileSync(path.join(out, "vendor", name), readFileSync(file, "utf8").replace(/\n?\/[/*]# sourceMappingURL=\S+(\s*\*\/)?\s*$/, "\n"));
+  }
 }
 
 function gz(buf) {

@@ -44,8 +44,33 @@ export async function pack() {
       },
     ],
   });
+  // The jsPsych plugin (nopa-owah/jspsych): no bare import, so it also loads unbundled;
+  // its worker next to the glue, where nopa.ts finds nopa_bg.wasm; its scoped stylesheet.
+  await esbuild.build({
+    absWorkingDir: ROOT,
+    entryPoints: [path.join(ROOT, "www", "jspsych", "index.ts")],
+    outfile: path.join(NPM, "jspsych.js"),
+    bundle: true,
+    format: "esm",
+    platform: "browser",
+    target: "es2022",
+    logLevel: "warning",
+  });
+  await esbuild.build({
+    absWorkingDir: ROOT,
+    entryPoints: [path.join(ROOT, "www", "worker.ts")],
+    outfile: path.join(NPM, "pkg", "worker.js"),
+    bundle: true,
+    format: "esm",
+    platform: "browser",
+    target: "es2022",
+    minify: true,
+    logLevel: "warning",
+  });
+  writeFileSync(path.join(NPM, "jspsych.css"), await pluginCss());
   run(path.join(ROOT, "node_modules", ".bin", "tsc"), [
     "www/api.ts",
+    "www/jspsych/index.ts",
     "--ignoreConfig",
     "--declaration",
     "--emitDeclarationOnly",
@@ -79,6 +104,36 @@ export async function pack() {
   };
   writeFileSync(path.join(NPM, "package.json"), JSON.stringify(manifest, null, 2) + "\n");
   return NPM;
+}
+
+/** The prefix that scopes the plugin's styles (its root element's class). */
+const SCOPE = ".nopa-owah";
+
+/**
+ * The demo's style.css scoped under `.nopa-owah` (postcss-prefix-selector), so a jsPsych
+ * page keeps its own look: `:root`, `html` and `body` become the plugin's root element,
+ * `body.study …` its `.nopa-owah.study …`. Then www/jspsych/plugin.css.
+ */
+export async function pluginCss() {
+  const postcss = (await import("postcss")).default;
+  const prefixer = (await import("postcss-prefix-selector")).default;
+  const css = readFileSync(path.join(ROOT, "www", "style.css"), "utf8") + "\n" + readFileSync(path.join(ROOT, "www", "jspsych", "plugin.css"), "utf8");
+  const out = postcss()
+    .use(
+      prefixer({
+        prefix: SCOPE,
+        transform(prefix, selector, prefixed) {
+          if (selector.startsWith(SCOPE) || selector.startsWith(".jspsych-")) return selector;
+          if (selector === ":root" || selector === "html" || selector === "body") return prefix;
+          const m = /^body((?:\.[\w-]+)*)(.*)$/.exec(selector);
+          if (m) return `${prefix}${m[1]}${m[2]}`;
+          if (selector === "*") return `${prefix}, ${prefixed}`;
+          return prefixed;
+        },
+      }),
+    )
+    .process(css, { from: undefined }).css;
+  return `/* nopa-owah/jspsych: generated from www/style.css and www/jspsych/plugin.css by scripts/pack.mjs. */\n${out}`;
 }
 
 if (isMain(import.meta.url)) {

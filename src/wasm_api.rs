@@ -110,6 +110,14 @@ pub fn raw_assign(protocol: &str, id: &str, number: Option<f64>) -> Result<JsVal
     to_js(&serde_json::json!({ "participant": participant, "number": n, "trials": crate::study::assign(&p, n) }))
 }
 
+/// A jsPsych trial's parameters (JSON) checked and read into the `TrialPlan` that
+/// `RawGame.forTrial` starts; throws "jsPsychOwah: parameter 'NAME': why".
+#[wasm_bindgen(js_name = rawTrialPlan)]
+pub fn raw_trial_plan(params: &str, trial_index: u32) -> Result<JsValue, JsError> {
+    let plan = crate::study::trial_params::trial_plan(params, trial_index).map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&plan)
+}
+
 /// Rows (a JSON array of `Row`) as CSV with jsPsych-style columns.
 #[wasm_bindgen(js_name = rawRowsCsv)]
 pub fn raw_rows_csv(rows_json: &str) -> Result<String, JsError> {

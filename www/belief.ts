@@ -4,7 +4,6 @@
 // announces the newest event. It only displays what Rust returns (BeliefView, LogEntry):
 // no world rule is computed here.
 import type { BeliefView, CandidateView, LogEntry } from "./nopa";
-import { byId } from "./dom";
 
 function pct(p: number): string {
   return `${Math.round(Math.max(0, Math.min(1, p)) * 100)}%`;
@@ -43,22 +42,83 @@ export function nowWords(b: BeliefView): string {
 /** At most this many log entries are drawn (the newest). */
 const LOG_SHOWN = 60;
 
+/** The panel's markup (one copy: the demo page and the jsPsych plugin's `show_belief`). */
+const BELIEF_HTML = `
+<h2 id="belief-heading">Helper's belief</h2>
+<details id="belief-about" class="about-helper" open>
+  <summary>What is the helper doing?</summary>
+  <p>It never sees your goal. From what your actions change it proposes possible goals (<em>hypotheses</em>), drops those your actions contradict, and helps with what most of the rest agree on: it puts an object where they say, or hands it to you if they disagree on the place.</p>
+</details>
+<p id="helper-live" class="live" role="status" aria-live="polite"></p>
+<p id="belief-none" class="muted" hidden>No belief: this helper does not infer goals.</p>
+<div id="belief-body">
+  <p id="belief-summary" class="muted"></p>
+  <h3 id="posterior-heading">Most likely goal parts</h3>
+  <p class="key muted" id="posterior-key">Each percentage is the <strong>share of the helper's live hypotheses that include this part</strong>. A hypothesis is a whole goal with several parts, so the shares add up to more than 100 %.</p>
+  <ol id="posterior" class="posterior" aria-labelledby="posterior-heading"></ol>
+  <h3>Chosen move</h3>
+  <p id="belief-now" class="belief-now"></p>
+  <div id="chosen" class="chosen"></div>
+  <dl class="terms-key" id="terms-key">
+    <dt>p(e)</dt><dd>share of hypotheses for which this move is part of the goal</dd>
+    <dt>L_M</dt><dd>steps it saves you (the main agent)</dd>
+    <dt>L_H</dt><dd>steps it costs the helper</dd>
+    <dt>V</dt><dd>value of the move: high when likely, saving you much and cheap for the helper</dd>
+  </dl>
+  <figure class="f1">
+    <svg id="f1-chart" class="f1-chart" role="img" aria-label="F1 of the helper's hypotheses against the true goal over the episode" xmlns="http://www.w3.org/2000/svg"></svg>
+    <figcaption id="f1-caption">F1 over the episode: how well the helper's hypotheses match the true goal, which the helper never sees (1 = exactly the goal).<span class="f1-now"></span></figcaption>
+  </figure>
+  <details class="particles-box">
+    <summary>Hypotheses (<span id="particles-count">0</span>)</summary>
+    <ul id="particles" class="particles"></ul>
+  </details>
+</div>
+<h3 id="events-heading">Helper's log <span class="muted">(newest first)</span></h3>
+<ol id="events" class="events" aria-labelledby="events-heading"></ol>`;
+
+/** Fills `root` (a `section.card.belief`) with the belief panel and returns it. */
+export function mountBelief(root: HTMLElement): BeliefPanel {
+  root.innerHTML = BELIEF_HTML;
+  return new BeliefPanel(root);
+}
+
 export class BeliefPanel {
-  private readonly root = byId<HTMLElement>("belief");
-  private readonly none = byId<HTMLElement>("belief-none");
-  private readonly body = byId<HTMLElement>("belief-body");
-  private readonly summary = byId<HTMLElement>("belief-summary");
-  private readonly posterior = byId<HTMLOListElement>("posterior");
-  private readonly chosen = byId<HTMLElement>("chosen");
-  private readonly particlesCount = byId<HTMLElement>("particles-count");
-  private readonly particles = byId<HTMLUListElement>("particles");
-  private readonly events = byId<HTMLOListElement>("events");
-  private readonly live = byId<HTMLElement>("helper-live");
-  private readonly now = byId<HTMLElement>("belief-now");
+  private readonly root: HTMLElement;
+  private readonly none: HTMLElement;
+  private readonly body: HTMLElement;
+  private readonly summary: HTMLElement;
+  private readonly posterior: HTMLOListElement;
+  private readonly chosen: HTMLElement;
+  private readonly particlesCount: HTMLElement;
+  private readonly particles: HTMLUListElement;
+  private readonly events: HTMLOListElement;
+  private readonly live: HTMLElement;
+  private readonly now: HTMLElement;
   private nowText = "";
   private beliefSig = "";
   private logShown = -1;
   private logFirst = "";
+
+  /** Reads the panel's parts inside `root` (see {@link mountBelief}). */
+  constructor(root: HTMLElement) {
+    const q = <T extends HTMLElement>(id: string): T => {
+      const e = root.querySelector<T>(`#${id}`);
+      if (!e) throw new Error(`belief panel: #${id} missing`);
+      return e;
+    };
+    this.root = root;
+    this.none = q("belief-none");
+    this.body = q("belief-body");
+    this.summary = q("belief-summary");
+    this.posterior = q<HTMLOListElement>("posterior");
+    this.chosen = q("chosen");
+    this.particlesCount = q("particles-count");
+    this.particles = q<HTMLUListElement>("particles");
+    this.events = q<HTMLOListElement>("events");
+    this.live = q("helper-live");
+    this.now = q("belief-now");
+  }
 
   /** Forgets what was drawn (a new episode): the next render redraws everything. */
   reset(): void {

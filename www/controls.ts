@@ -27,14 +27,19 @@ export class ActionMenu {
   private req: MenuRequest | null = null;
   private onChoose: (c: Choice) => void;
 
-  constructor(root: HTMLElement, onChoose: (c: Choice) => void) {
+  /** @param signal removes the menu's document listener when aborted (a jsPsych trial's end) */
+  constructor(root: HTMLElement, onChoose: (c: Choice) => void, signal?: AbortSignal) {
     this.root = root;
     this.onChoose = onChoose;
     root.hidden = true;
     root.addEventListener("keydown", (e) => this.key(e));
-    document.addEventListener("pointerdown", (e) => {
-      if (this.req && e.target instanceof Node && !root.contains(e.target)) this.close(false);
-    });
+    document.addEventListener(
+      "pointerdown",
+      (e) => {
+        if (this.req && e.target instanceof Node && !root.contains(e.target)) this.close(false);
+      },
+      { signal },
+    );
   }
 
   get isOpen(): boolean {

@@ -9,12 +9,13 @@ import { ActionMenu, menuHeading } from "./controls";
 import { byId } from "./dom";
 import { chooseLayout, planSize } from "./layout";
 import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Question, Row, StepRow, TrialPlan, TrialRow, View } from "./nopa";
-import { SidePanel, stepMessage } from "./panel";
+import { stepMessage } from "./panel";
 import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "./plan-input";
-import { Plan, agentNames, entityKey } from "./render";
+import { entityKey } from "./render";
 import { StudyDb, type Progress } from "./study-db";
 import { PostSink, download, jatos, loadJatos, rowsJson } from "./study-sinks";
-import { capital, message } from "./text";
+import { message } from "./text";
+import { mountTrial } from "./trial-view";
 import { NopaWorker, WorkerGame } from "./worker-client";
 
 /** What the page exposes for tests and tools (never read by the study itself). */
@@ -63,28 +64,15 @@ function fail(text: string): void {
 /** Milliseconds between the steps of a walk (the plan animates each). */
 const STEP_MS = 180;
 
+const view = mountTrial(byId("s-trial"));
 const ui = {
   progress: byId("progress"),
   saving: byId("saving"),
-  status: byId("status"),
-  planBox: byId<HTMLDivElement>("plan-box"),
+  status: view.status,
+  planBox: view.planBox,
 };
-const svg = document.getElementById("plan") as unknown as SVGSVGElement;
-const plan = new Plan(svg);
+const { svg, plan, panel } = view;
 plan.stepMs = STEP_MS;
-const panel = new SidePanel({
-  step: byId("step"),
-  stepMax: byId("step-max"),
-  taskTitle: byId("task-title"),
-  goalText: byId("goal-text"),
-  goal: byId<HTMLUListElement>("goal"),
-  youHolds: byId("you-holds"),
-  youLast: byId("you-last"),
-  helperHolds: byId("helper-holds"),
-  helperLast: byId("helper-last"),
-  hash: byId("hash"),
-  failure: byId("failure"),
-});
 const menu = new ActionMenu(byId("menu"), (c) => void current?.choose(c));
 
 /** The study as loaded: protocol, its text (for the worker), the participant's sequence, the sinks. */
@@ -350,13 +338,7 @@ async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; re
 }
 
 async function startTrial(s: Study, t: TrialPlan): Promise<void> {
-  agentNames.partner = capital(t.partner);
-  agentNames.thePartner = t.partner;
-  // The letter in its dot: "your partner" → P, "partner B" → B (never H, for helper).
-  agentNames.letter = (t.partner.trim().split(/\s+/).pop() ?? "P").charAt(0).toUpperCase() || "P";
-  byId("legend-letter").textContent = agentNames.letter;
-  byId("partner-name").textContent = capital(t.partner);
-  byId("legend-partner").textContent = capital(t.partner);
+  view.namePartner(t.partner);
   let loaded: { game: WorkerGame; replayed: number };
   byId("s-loading").textContent = "Getting the episode ready…";
   show("s-loading");
@@ -396,7 +378,7 @@ class TrialRunner {
     const key = focusedKey();
     plan.update(v);
     panel.render(v);
-    restoreFocus(key, (k) => findEntity(plan, k, byId("side")));
+    restoreFocus(key, (k) => findEntity(plan, k, view.side));
     state.step = v.step;
     state.hash = v.hash;
     state.trial = this.t.trial_index;
@@ -501,9 +483,9 @@ class TrialRunner {
   }
 }
 
-const back = (e: Entity) => () => restoreFocus(entityKey(e), (k) => findEntity(plan, k, byId("side")));
+const back = (e: Entity) => () => restoreFocus(entityKey(e), (k) => findEntity(plan, k, view.side));
 wirePlan(svg, plan, (entity, anchor) => void current?.open(entity, anchor, back(entity)));
-wireEntityButtons(byId("you-holds"), (entity, anchor) => void current?.open(entity, anchor, back(entity)));
+wireEntityButtons(view.youHolds, (entity, anchor) => void current?.open(entity, anchor, back(entity)));
 
 // ---- questions, trial rows, debrief -----------------------------------------------------------
 

@@ -5,7 +5,7 @@
 // the main thread only draws the View of every reply (panel.ts, belief.ts, f1chart.ts)
 // and never plans. The Teach card (teach.ts) restarts the episode with other NOPA
 // settings; "Compare with" (compare.ts) runs a second game in a second worker.
-import { BeliefPanel } from "./belief";
+import { mountBelief } from "./belief";
 import { Compare } from "./compare";
 import { ActionMenu, menuHeading } from "./controls";
 import { byId } from "./dom";
@@ -94,7 +94,7 @@ const panel = new SidePanel(ui);
 const form = new EpisodeForm(ui);
 const controls = new ModeControls(ui);
 const success = new SuccessDialog(ui);
-const beliefPanel = new BeliefPanel();
+const beliefPanel = mountBelief(byId<HTMLElement>("belief"));
 const f1Chart = new F1Chart(document.getElementById("f1-chart") as unknown as SVGSVGElement, byId<HTMLElement>("f1-caption"));
 const teach = new TeachPanel(() => void start(params, { run: driver?.running ?? false }));
 const compare = new Compare(() => speed);

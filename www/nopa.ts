@@ -146,6 +146,14 @@ export function assignParticipant(protocolJson: string, id: string, number?: num
   return call(() => raw.rawAssign(protocolJson, id, number) as Assigned);
 }
 
+/**
+ * A jsPsych trial's parameters read into the trial the worker starts (Rust checks them:
+ * episode, helper and its options, step limit); throws "jsPsychOwah: parameter 'NAME': why".
+ */
+export function trialPlan(params: Record<string, unknown>, trialIndex: number): TrialPlan {
+  return call(() => raw.rawTrialPlan(JSON.stringify(params), trialIndex >>> 0) as TrialPlan);
+}
+
 /** Rows as CSV with jsPsych-style column names (`trial_type`, `trial_index`, `time_elapsed`, `rt`, …). */
 export function rowsCsv(rows: Row[]): string {
   return call(() => raw.rawRowsCsv(JSON.stringify(rows)));

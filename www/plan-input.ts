@@ -40,8 +40,9 @@ export function nearestInDirection<T extends { x: number; y: number }>(from: { x
  * Wires the plan's `svg`: activating an entity calls `open`; hover and focus highlight
  * furniture; arrow keys move focus to the nearest entity in that direction; `G` (anywhere
  * but in a text field) goes through `goalKeys()` (the goal's objects and furniture).
+ * Aborting `signal` removes the one listener on `document` (the others die with `svg`).
  */
-export function wirePlan(svg: SVGSVGElement, plan: Plan, open: OpenEntity, goalKeys: () => string[] = () => []): void {
+export function wirePlan(svg: SVGSVGElement, plan: Plan, open: OpenEntity, goalKeys: () => string[] = () => [], signal?: AbortSignal): void {
   const focusKey = (key: string) => {
     const e = plan.find(key);
     if (!e) return false;
@@ -76,7 +77,7 @@ export function wirePlan(svg: SVGSVGElement, plan: Plan, open: OpenEntity, goalK
     const now = focusedKey();
     const i = now ? keys.indexOf(now) : -1;
     focusKey(keys[(i + 1) % keys.length]!);
-  });
+  }, { signal });
   svg.addEventListener("click", (e) => {
     let hit = entityOf(e.target as Element);
     if (!hit) return;

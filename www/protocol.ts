@@ -144,6 +144,8 @@ export interface Ops {
   protocol: { args: [json: string]; result: CheckedProtocol };
   /** A participant's sequence; fails if the id is refused. */
   assign: { args: [json: string, id: string, number?: number]; result: Assigned };
+  /** A jsPsych trial's parameters as a checked plan; fails with "jsPsychOwah: parameter 'NAME': why". */
+  trialPlan: { args: [params: Record<string, unknown>, trialIndex: number]; result: TrialPlan };
   /** What the built-in planner would do next in the worker's current game (simulated participants, tests). */
   suggest: { args: [seed: number]; result: { entity: Entity; choice: Choice } | null };
   /** Rows (JSON text of a `Row[]`) as CSV. */
@@ -157,7 +159,7 @@ export type Op = keyof Ops;
 export interface Request<K extends Op = Op> {
   id: number;
   op: K;
-  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `replay`, `trial`, `protocol`, `assign`, `suggest`, `csv`, `bench`, `benchGpn`, `benchNopa`, `diag`). */
+  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `replay`, `trial`, `protocol`, `assign`, `trialPlan`, `suggest`, `csv`, `bench`, `benchGpn`, `benchNopa`, `diag`). */
   game?: number;
   args: Ops[K]["args"];
 }

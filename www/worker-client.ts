@@ -106,6 +106,11 @@ export class NopaWorker {
     return new NopaWorker(new Worker(u, { type: "module", name: "nopa" }));
   }
 
+  /** Talks to a worker started elsewhere (one running `worker.ts`; bundlers need the `new Worker(new URL(…))` written where the file is). */
+  static from(w: Worker): NopaWorker {
+    return new NopaWorker(w);
+  }
+
   /**
    * Sends one request; resolves with its result or rejects with the worker's error.
    * Requests are answered in the order they were sent.
@@ -155,6 +160,16 @@ export class NopaWorker {
   /** A participant's sequence of trials; rejects if the protocol is invalid or the id is refused. */
   assign(json: string, id: string, number?: number): Promise<Assigned> {
     return this.call("assign", number === undefined ? [json, id] : [json, id, number]);
+  }
+
+  /** A jsPsych trial's parameters checked by Rust; rejects with "jsPsychOwah: parameter 'NAME': why". */
+  trialPlan(params: Record<string, unknown>, trialIndex: number): Promise<TrialPlan> {
+    return this.call("trialPlan", [params, trialIndex]);
+  }
+
+  /** What the built-in planner would do next as the main agent in the worker's game, or `null`. */
+  suggest(seed: number): Promise<{ entity: Entity; choice: Choice } | null> {
+    return this.call("suggest", [seed]);
   }
 
   /** Rows as CSV (jsPsych-style columns), made in the worker. */

@@ -21,6 +21,7 @@ import {
   parseTask,
   rowsCsv,
   tasks,
+  trialPlan,
   type HelperId,
   type Row,
   type View,
@@ -141,6 +142,7 @@ const handlers: Handlers = {
   trial: (req) => adopt(Game.forTrial(req.args[0])),
   protocol: (req) => checkProtocol(req.args[0]),
   assign: (req) => assignParticipant(req.args[0], req.args[1], req.args[2]),
+  trialPlan: (req) => trialPlan(req.args[0], req.args[1]),
   suggest: (req) => (game ? game.suggest(req.args[0]) : null),
   csv: (req) => rowsCsv(JSON.parse(req.args[0]) as Row[]),
   diag: () => ({

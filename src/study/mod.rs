@@ -10,6 +10,7 @@ pub mod markdown;
 pub mod protocol;
 pub mod rows;
 pub mod stats;
+pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
 pub use protocol::{Protocol, ProtocolError, PROTOCOL_FORMAT};

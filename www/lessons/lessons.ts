@@ -59,7 +59,8 @@ declare global {
 
 const plan = new Plan(document.getElementById("plan") as unknown as SVGSVGElement);
 plan.stepMs = 0;
-const belief = new BeliefPanel();
+// The lessons mark zones of the panel, so they keep their own markup of it.
+const belief = new BeliefPanel(byId<HTMLElement>("belief"));
 const ZONES = { posterior: "hl-posterior", chosen: "hl-chosen", particles: "hl-particles", log: "hl-log" } as const;
 
 async function getJson<T>(url: string): Promise<T> {

@@ -1,0 +1,261 @@
+// The jsPsych plugin (npm/jspsych.js) with the real jsPsych 8 and its official plugins,
+// in headless Chromium: a timeline played as a participant plays it (clicks on the plan
+// and menus, a Likert answer), the data jsPsych collects, simulation in both modes, bad
+// parameters, on_step awaited before the next input, and what is left after a trial.
+//
+//   node --test e2e/jspsych.test.mjs
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { openDemo, WAIT } from "./harness.mjs";
+
+/** A page next to the example's vendor/ files: jsPsych + plugins as script tags, the O-WAH plugin imported. */
+const PAGE = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>jsPsych test</title>
+<link rel="icon" href="data:,">
+<link rel="stylesheet" href="vendor/jspsych.css">
+<script src="vendor/jspsych.js"></script>
+<script src="vendor/plugin-instructions.js"></script>
+<script src="vendor/plugin-survey-likert.js"></script>
+<script type="module">
+  import jsPsychOwah from "../../npm/jspsych.js";
+  window.jsPsychOwah = jsPsychOwah;
+  window.pluginReady = true;
+</script></head><body></body></html>`;
+
+/** The test page at /examples/jspsych/test.html (same origin as the package's files). */
+async function openPage() {
+  const d = await openDemo({ pathname: "/" });
+  await d.page.route("**/examples/jspsych/test.html", (r) => r.fulfill({ status: 200, contentType: "text/html", body: PAGE }));
+  await d.page.goto(new URL("/examples/jspsych/test.html", d.url).href);
+  await d.page.waitForFunction(() => window.pluginReady === true, null, { timeout: WAIT });
+  return d;
+}
+
+/** Resolves once every worker of the page has closed (Playwright lists a worker until its close event). */
+async function noWorkers(page) {
+  await Promise.all(page.workers().map((w) => new Promise((res) => w.once("close", res))));
+}
+
+/** The fields `info.data` declares. */
+const FIELDS = ["episode", "condition", "helper", "length", "success", "max_steps", "hash", "recording", "steps"];
+
+/** Waits until the O-WAH trial on screen takes input (its root says so) and returns its step. */
+async function accepting(page) {
+  await page.waitForSelector(".nopa-owah[data-accepting=true]", { timeout: WAIT });
+  return Number(await page.getAttribute(".nopa-owah", "data-step"));
+}
+
+/** Plays a short trial as a person: a room on the plan, then the menu's first choice, until that trial ends. */
+async function playToEnd(page) {
+  await accepting(page);
+  const root = await page.$(".nopa-owah");
+  let moves = 0;
+  for (;;) {
+    const state = await page.waitForFunction((r) => (!r.isConnected ? "ended" : r.dataset.accepting === "true" ? "turn" : null), root, { timeout: WAIT });
+    if ((await state.jsonValue()) === "ended") return moves;
+    // Rooms in turn, so each move walks somewhere new.
+    const rooms = await root.$$("#plan [data-kind=room].ent");
+    assert.ok(rooms.length >= 2, "the plan shows its rooms");
+    await rooms[moves % rooms.length].click();
+    await page.waitForSelector("#menu:not([hidden]) .menu-item", { timeout: WAIT });
+    await page.click("#menu .menu-item");
+    moves += 1;
+    assert.ok(moves < 50, "the trial should end within its step limit");
+  }
+}
+
+test("a timeline of instructions, two O-WAH trials and a Likert survey runs to the end as a participant plays it", { timeout: 5 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    const saved = await page.evaluate(() => {
+      window.rows = [];
+      const jsPsych = initJsPsych();
+      window.jsPsych = jsPsych;
+      const trial = (seed, helper) => ({ type: window.jsPsychOwah, apartment: 3, task: "setup_table", seed, helper, max_steps: 4, participant: "p1", study: "s1", on_step: (r) => void window.rows.push(r) });
+      window.finished = jsPsych.run([
+        { type: jsPsychInstructions, pages: ["<p id='instr'>Play two short episodes.</p>"], show_clickable_nav: true },
+        trial(1, "nopa"),
+        trial(2, "hp_gt"),
+        { type: jsPsychSurveyLikert, questions: [{ prompt: "How helpful was your partner?", name: "helpful", labels: ["1", "2", "3", "4", "5"], required: true }] },
+      ]).then(() => "done", (e) => `failed: ${e.message}`);
+      return true;
+    });
+    assert.ok(saved);
+    await page.waitForSelector("#instr", { timeout: WAIT });
+    await page.click("#jspsych-instructions-next");
+    // Blind by default: no belief panel, no method name.
+    await accepting(page);
+    assert.equal(await page.$("#belief"), null, "no belief panel unless show_belief");
+    assert.match(await page.textContent(".nopa-owah .agents"), /Your partner/);
+    assert.doesNotMatch(await page.textContent(".nopa-owah"), /NOPA/);
+    const m1 = await playToEnd(page);
+    const m2 = await playToEnd(page);
+    assert.ok(m1 >= 1 && m2 >= 1);
+    await page.waitForSelector("#jspsych-survey-likert-form", { timeout: WAIT });
+    // The third label ("3"): jsPsych records its index, 2.
+    await page.check("input[name='Q0'][value='2']");
+    await page.click("#jspsych-survey-likert-next");
+    assert.equal(await page.evaluate(() => window.finished), "done");
+
+    const data = await page.evaluate(() => window.jsPsych.data.get().values());
+    const owah = data.filter((d) => d.trial_type === "owah");
+    assert.equal(owah.length, 2);
+    for (const [i, d] of owah.entries()) {
+      assert.deepEqual(FIELDS.filter((f) => !(f in d)), [], `trial ${i} has every declared field`);
+      assert.equal(d.episode, `a3/setup_table/${i + 1}`);
+      assert.equal(d.helper, ["nopa", "hp_gt"][i]);
+      assert.equal(d.condition, d.helper, "the condition defaults to the helper key");
+      assert.equal(d.max_steps, 4);
+      assert.equal(d.length, 4, "a short trial ends at its step limit");
+      assert.equal(d.success, false);
+      assert.match(d.hash, /^[0-9a-f]{16}$/);
+      // One row per step, numbered 1…length, the last one's hash the trial's.
+      assert.deepEqual(d.steps.map((r) => r.step), [1, 2, 3, 4]);
+      assert.equal(d.steps.at(-1).hash, d.hash);
+      assert.equal(d.steps[0].row_id, `s1/p1/${d.trial_index}/1`);
+      assert.equal(d.steps[0].rt > 0, true, "the first step of a move has the participant's think time");
+      const rec = JSON.parse(d.recording);
+      assert.equal(rec.steps.length, 4);
+      assert.equal(rec.steps.at(-1).hash, d.hash);
+    }
+    // on_step got the same rows, in order, each once.
+    const rows = await page.evaluate(() => window.rows);
+    assert.deepEqual(rows.map((r) => r.row_id), owah.flatMap((d) => d.steps.map((r) => r.row_id)));
+    const survey = data.find((d) => d.trial_type === "survey-likert");
+    assert.deepEqual(survey.response, { helpful: 2 });
+    // CSV: a column per declared field, the steps as JSON in their cell.
+    const csv = await page.evaluate(() => window.jsPsych.data.get().filter({ trial_type: "owah" }).csv());
+    const head = csv.split("\r\n")[0].split(",").map((h) => h.replace(/"/g, ""));
+    assert.deepEqual(FIELDS.filter((f) => !head.includes(f)), [], `CSV header: ${head.join(", ")}`);
+    // After the trials: no worker left, no menu left in <body>.
+    await page.waitForFunction(() => document.querySelectorAll(".nopa-owah-menu-host").length === 0, null, { timeout: WAIT });
+    await noWorkers(page); // each trial stops its worker (else this waits for ever)
+  } finally {
+    await close();
+  }
+});
+
+test("simulate: data-only and visual play the same episode to success with the same fields", { timeout: 5 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    const runs = {};
+    for (const mode of ["data-only", "visual"]) {
+      runs[mode] = await page.evaluate(async (mode) => {
+        document.body.replaceChildren();
+        const jsPsych = initJsPsych();
+        await jsPsych.simulate([{ type: window.jsPsychOwah, episode: { test: 0 }, helper: "hp_gt", show_belief: true }], mode);
+        const d = jsPsych.data.get().values()[0];
+        return { keys: Object.keys(d).sort(), ...d, steps: d.steps.length, lastRow: d.steps.at(-1) };
+      }, mode);
+    }
+    const [a, b] = [runs["data-only"], runs.visual];
+    assert.deepEqual(a.keys, b.keys, "the same data fields in both modes");
+    assert.deepEqual(FIELDS.filter((f) => !a.keys.includes(f)), []);
+    assert.equal(a.success, true, "the built-in planner reaches the goal");
+    assert.equal(a.episode, "test:0");
+    assert.equal(a.steps, a.length);
+    // The planner's moves through the real menus give the same trajectory as without a screen.
+    assert.equal(b.hash, a.hash);
+    assert.equal(b.length, a.length);
+    assert.equal(a.lastRow.hash, a.hash);
+    await noWorkers(page); // each trial stops its worker (else this waits for ever)
+  } finally {
+    await close();
+  }
+});
+
+test("a bad parameter fails the trial with a message naming it", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    const cases = [
+      [{ apartment: 3, task: "cook", seed: 1 }, /parameter 'task': unknown task 'cook'/],
+      [{ apartment: 3, task: "setup_table", seed: 1, helper: "nopa2" }, /parameter 'helper': unknown helper 'nopa2'/],
+      [{ apartment: 3, task: "setup_table", seed: 1, helper_options: { k: 0 } }, /parameter 'helper_options': /],
+      [{ apartment: 3, task: "setup_table" }, /parameter 'seed': missing/],
+      [{ episode: { test: 100 } }, /parameter 'episode.test': no test episode 100/],
+      [{ apartment: 3, task: "setup_table", seed: 1, max_steps: 0 }, /parameter 'max_steps': must be 1–250/],
+    ];
+    for (const [params, re] of cases) {
+      const r = await page.evaluate(async (params) => {
+        document.body.replaceChildren();
+        const jsPsych = initJsPsych();
+        try {
+          await jsPsych.run([{ type: window.jsPsychOwah, ...params }]);
+          return { ok: true };
+        } catch (e) {
+          return { ok: false, error: e.message, shown: document.querySelector(".nopa-owah-error")?.textContent ?? "" };
+        }
+      }, params);
+      assert.equal(r.ok, false, `${JSON.stringify(params)} should fail`);
+      assert.match(r.error, re);
+      assert.match(r.shown, re, "and the message is on screen");
+    }
+    await noWorkers(page); // a failed trial stops its worker too
+  } finally {
+    await close();
+  }
+});
+
+test("on_step is awaited before the next input, and a failed save is retried, never lost or doubled", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    await page.evaluate(() => {
+      window.stored = [];
+      window.failNext = 1;
+      window.releases = [];
+      const jsPsych = initJsPsych();
+      window.jsPsych = jsPsych;
+      window.finished = jsPsych.run([
+        {
+          type: window.jsPsychOwah,
+          apartment: 3,
+          task: "setup_table",
+          seed: 1,
+          helper: "none",
+          max_steps: 3,
+          // A slow store that the test releases; its first attempt fails.
+          on_step: (row) =>
+            new Promise((res, rej) => {
+              window.releases.push(() => {
+                if (window.failNext-- > 0) return rej(new Error("network down"));
+                window.stored.push(row.row_id);
+                res();
+              });
+            }),
+        },
+      ]).then(() => "done");
+    });
+    await accepting(page);
+    // A move to another room: a walk of several steps; the first step waits for its store.
+    const rooms = await page.$$(".nopa-owah #plan [data-kind=room].ent");
+    await rooms[1].click();
+    await page.waitForSelector("#menu:not([hidden]) .menu-item", { timeout: WAIT });
+    await page.click("#menu .menu-item");
+    await page.waitForFunction(() => window.releases.length === 1, null, { timeout: WAIT });
+    assert.equal(await page.getAttribute(".nopa-owah", "data-accepting"), "false");
+    assert.equal(await page.getAttribute(".nopa-owah", "data-step"), "1");
+    // The store fails: the trial says so and offers to try again; nothing goes on meanwhile.
+    await page.evaluate(() => window.releases.shift()());
+    await page.waitForSelector(".nopa-owah .status button", { timeout: WAIT });
+    assert.match(await page.textContent(".nopa-owah .status"), /Could not save step 1: network down/);
+    assert.equal(await page.getAttribute(".nopa-owah", "data-step"), "1");
+    await page.click(".nopa-owah .status button");
+    // Each later store succeeds as the test releases it.
+    for (let i = 0; i < 3; i++) {
+      await page.waitForFunction(() => window.releases.length === 1 || document.querySelector(".nopa-owah")?.dataset.accepting === "true", null, { timeout: WAIT });
+      if ((await page.evaluate(() => window.releases.length)) === 0) {
+        // The walk ended before the step limit: another move.
+        await (await page.$$(".nopa-owah #plan [data-kind=room].ent"))[2].click();
+        await page.waitForSelector("#menu:not([hidden]) .menu-item", { timeout: WAIT });
+        await page.click("#menu .menu-item");
+        await page.waitForFunction(() => window.releases.length === 1, null, { timeout: WAIT });
+      }
+      await page.evaluate(() => window.releases.shift()());
+    }
+    await page.waitForFunction(() => window.stored.length === 3, null, { timeout: WAIT });
+    assert.equal(await page.evaluate(() => window.finished), "done");
+    const d = await page.evaluate(() => window.jsPsych.data.get().values()[0]);
+    assert.deepEqual(await page.evaluate(() => window.stored), d.steps.map((r) => r.row_id), "each step stored once, in order");
+  } finally {
+    await close();
+  }
+});

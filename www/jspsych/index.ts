@@ -1,0 +1,140 @@
+/**
+ * **jsPsychOwah**: an Online Watch-And-Help trial as a jsPsych 8 plugin. The participant
+ * is the main agent in a home, a helper (NOPA by default, or any method of the registry)
+ * infers the goal from what the participant does and helps; the trial ends when the goal
+ * is reached or `max_steps` are up.
+ *
+ * ```js
+ * import { initJsPsych } from "jspsych";
+ * import jsPsychOwah from "nopa-owah/jspsych";
+ * const jsPsych = initJsPsych();
+ * await jsPsych.run([{ type: jsPsychOwah, apartment: 3, task: "setup_table", seed: 1, helper: "nopa" }]);
+ * jsPsych.data.get().csv(); // episode, condition, helper, length, success, hash, recording, steps, …
+ * ```
+ *
+ * The episode runs in a Web Worker of the trial's own (`pkg/worker.js` of the package),
+ * stopped with the trial's listeners when it ends. Parameters are checked by the same Rust
+ * code as the experiment mode's protocol files; a wrong one fails the trial with
+ * "jsPsychOwah: parameter 'NAME': why" (shown, and the rejection of `jsPsych.run`).
+ *
+ * `simulate` plays the built-in planner as the participant: in `data-only` mode without a
+ * screen, in `visual` mode by clicking through the real floor plan and menus. Both modes
+ * give the trial's data with the same fields, and the same episode for the same inputs.
+ *
+ * @module
+ */
+import type { JsPsych, JsPsychPlugin, TrialType } from "jspsych";
+import type { Choice, Entity } from "../nopa";
+import { info, PAGE_PARAMETERS } from "./info";
+import { OwahRun, type OwahData, type RunSettings } from "./run";
+
+type Info = typeof info;
+export type OwahTrial = TrialType<Info>;
+export type { OwahData };
+export type { StepRow } from "../gen/StepRow";
+
+type SimulationMode = "visual" | "data-only";
+
+/** Milliseconds between the animated steps of a walk on screen. */
+const STEP_MS = 180;
+
+function planParams(trial: OwahTrial): Record<string, unknown> {
+  const out: Record<string, unknown> = {};
+  for (const k of Object.keys(info.parameters)) {
+    if (!PAGE_PARAMETERS.includes(k)) out[k] = (trial as Record<string, unknown>)[k];
+  }
+  return out;
+}
+
+class OwahPlugin implements JsPsychPlugin<Info> {
+  static info = info;
+
+  constructor(private readonly jsPsych: JsPsych) {}
+
+  private settings(trial: OwahTrial, display: HTMLElement | null, stepMs: number): RunSettings {
+    const t = trial as OwahTrial & Record<string, unknown>;
+    return {
+      display,
+      params: planParams(trial),
+      trialIndex: this.jsPsych.getProgress().current_trial_global,
+      study: String(t.study ?? "jspsych"),
+      participant: String(t.participant ?? ""),
+      showBelief: t.show_belief === true,
+      showHelperName: t.show_helper_name === true,
+      onStep: typeof t.on_step === "function" ? (t.on_step as RunSettings["onStep"]) : () => undefined,
+      stepMs,
+    };
+  }
+
+  async trial(display_element: HTMLElement, trial: OwahTrial, on_load?: () => void): Promise<void> {
+    const run = await OwahRun.start(this.settings(trial, display_element, STEP_MS));
+    on_load?.();
+    await this.finishWith(run);
+  }
+
+  private async finishWith(run: OwahRun, extra?: (d: OwahData) => Record<string, unknown>): Promise<void> {
+    let data: OwahData;
+    try {
+      data = await run.done;
+    } finally {
+      run.destroy();
+    }
+    this.jsPsych.finishTrial(extra ? { ...data, ...extra(data) } : data);
+  }
+
+  simulate(trial: OwahTrial, simulation_mode: SimulationMode, simulation_options: { data?: Record<string, unknown> } & Record<string, unknown>, load_callback?: () => void): Promise<void> {
+    return simulation_mode === "visual" ? this.simulateVisual(trial, simulation_options, load_callback) : this.simulateData(trial, simulation_options, load_callback);
+  }
+
+  /** The planner plays through the worker; nothing is drawn. */
+  private async simulateData(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
+    const run = await OwahRun.start(this.settings(trial, null, 0));
+    load?.();
+    void this.play(run, async (s) => run.choose(s.choice));
+    await this.finishWith(run, () => this.jsPsych.pluginAPI.mergeSimulationData({}, options));
+  }
+
+  /** The planner's moves as clicks on the drawn plan and its menus. */
+  private async simulateVisual(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
+    const display = this.jsPsych.getDisplayElement();
+    const run = await OwahRun.start(this.settings(trial, display, 0));
+    load?.();
+    const api = this.jsPsych.pluginAPI;
+    void this.play(run, async (s) => {
+      const target = run.element(s.entity);
+      if (!target) throw new Error(`jsPsychOwah simulation: ${s.entity.kind} ${s.entity.id} is not on the plan`);
+      const opened = run.whenMenuOpen();
+      api.clickTarget(target);
+      const menu = await opened;
+      const item = [...menu.querySelectorAll<HTMLButtonElement>("button.menu-item")].find((b) => b.textContent === s.choice.label);
+      if (!item) throw new Error(`jsPsychOwah simulation: the menu of ${s.entity.kind} ${s.entity.id} has no "${s.choice.label}"`);
+      api.clickTarget(item);
+    });
+    await this.finishWith(run, () => api.mergeSimulationData({}, options));
+  }
+
+  /** Asks the planner for each move while the trial takes input; a failure ends the trial with it. */
+  private async play(run: OwahRun, move: (s: { entity: Entity; choice: Choice }) => Promise<void>): Promise<void> {
+    try {
+      for (;;) {
+        await Promise.race([run.whenAccepting(), run.done]);
+        if (!run.isAccepting) return;
+        const v = run.lastView;
+        if (v.finished) return;
+        const s = await run.suggest(v.step);
+        if (!s) throw new Error(`jsPsychOwah simulation: the planner has no move at step ${v.step}`);
+        const step = v.step;
+        await move(s);
+        // A refused move leaves the step where it was; it must not repeat for ever.
+        await Promise.race([run.whenAccepting(), run.done]);
+        if (run.isAccepting && run.lastView.step === step) throw new Error(`jsPsychOwah simulation: the move "${s.choice.label}" at step ${step} was refused`);
+      }
+    } catch (e) {
+      run.abandon(e instanceof Error ? e : new Error(String(e)));
+    }
+  }
+}
+
+/** The plugin class, as jsPsych timelines take it: `{ type: jsPsychOwah, … }`. */
+const jsPsychOwah = OwahPlugin;
+export default jsPsychOwah;

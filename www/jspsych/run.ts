@@ -1,0 +1,378 @@
+/**
+ * One O-WAH trial inside jsPsych: a worker of its own (the helper thinks there, never on
+ * the page's thread), the trial screen of the experiment mode mounted into jsPsych's
+ * display element (or nothing, for data-only simulation), the participant's choices, and
+ * one {@link StepRow} per step handed to `on_step` and awaited before the next input.
+ *
+ * @module
+ */
+import { mountBelief, type BeliefPanel } from "../belief";
+import { ActionMenu, menuHeading } from "../controls";
+import { planSize } from "../layout";
+import type { Choice, Entity, StepRecord, StepRow, TrialPlan, View } from "../nopa";
+import { stepMessage } from "../panel";
+import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "../plan-input";
+import { entityKey } from "../render";
+import { message } from "../text";
+import { mountTrial, type TrialView } from "../trial-view";
+import { NopaWorker, WorkerGame } from "../worker-client";
+
+/** What the plugin writes to jsPsych's data for one trial (`info.data`). */
+export interface OwahData {
+  episode: string;
+  condition: string;
+  helper: string;
+  length: number;
+  success: boolean;
+  max_steps: number;
+  hash: string;
+  recording: string;
+  steps: StepRow[];
+}
+
+export interface RunSettings {
+  /** Where to draw; `null` plays without a screen (simulation, data-only). */
+  display: HTMLElement | null;
+  /** The trial's parameters that Rust checks and reads (see `info.ts`). */
+  params: Record<string, unknown>;
+  trialIndex: number;
+  study: string;
+  participant: string;
+  showBelief: boolean;
+  showHelperName: boolean;
+  onStep: (row: StepRow) => void | Promise<void>;
+  /** Milliseconds between the steps of a walk (each is animated); 0 without a screen. */
+  stepMs: number;
+}
+
+/** The worker's script: next to this bundle's `pkg/` (npm/pkg/worker.js). */
+function startWorker(): NopaWorker {
+  // Written out in full so bundlers (Vite, webpack 5) see and bundle the worker.
+  return NopaWorker.from(new Worker(new URL("./pkg/worker.js", import.meta.url), { type: "module", name: "nopa" }));
+}
+
+/** The plugin's stylesheet, linked once per page (a file, so a page with a strict CSP keeps it). */
+function linkStyles(): Promise<void> {
+  const id = "nopa-owah-css";
+  const have = document.getElementById(id) as HTMLLinkElement | null;
+  if (have) return have.dataset.loaded ? Promise.resolve() : new Promise((res) => have.addEventListener("load", () => res(), { once: true }));
+  const link = document.createElement("link");
+  link.id = id;
+  link.rel = "stylesheet";
+  link.href = new URL("./jspsych.css", import.meta.url).href;
+  const loaded = new Promise<void>((res, rej) => {
+    link.addEventListener("load", () => {
+      link.dataset.loaded = "1";
+      res();
+    });
+    link.addEventListener("error", () => rej(new Error(`jsPsychOwah: its stylesheet ${link.href} could not be loaded`)));
+  });
+  document.head.appendChild(link);
+  return loaded;
+}
+
+const pause = (ms: number) => new Promise<void>((res) => setTimeout(res, ms));
+
+/** A running trial. {@link OwahRun.start} it, await {@link done}; always {@link destroy} it. */
+export class OwahRun {
+  /** Resolves with the trial's data once the episode is over; rejects if it cannot go on. */
+  readonly done: Promise<OwahData>;
+  private finish!: (d: OwahData) => void;
+  private fail!: (e: Error) => void;
+  private readonly abort = new AbortController();
+  private screen: (TrialView & { root: HTMLElement; menu: ActionMenu; belief: BeliefPanel | null; menuHost: HTMLElement }) | null = null;
+  private game: WorkerGame | null = null;
+  private plan: TrialPlan | null = null;
+  private view: View | null = null;
+  private readonly steps: StepRow[] = [];
+  private accepting = false;
+  private readyAt = 0;
+  private startedAt = 0;
+  private waiters: (() => void)[] = [];
+  private menuWaiters: ((menu: HTMLElement) => void)[] = [];
+
+  private constructor(
+    private readonly s: RunSettings,
+    private readonly nw: NopaWorker,
+  ) {
+    this.done = new Promise((res, rej) => {
+      this.finish = res;
+      this.fail = rej;
+    });
+    this.done.catch(() => undefined);
+  }
+
+  /**
+   * Checks the parameters (in Rust, in the worker), starts the episode and, with a
+   * display, draws it. Rejects with "jsPsychOwah: parameter 'NAME': why" on a bad one.
+   */
+  static async start(s: RunSettings): Promise<OwahRun> {
+    const run = new OwahRun(s, startWorker());
+    try {
+      if (s.display) {
+        s.display.replaceChildren();
+        const note = document.createElement("p");
+        note.className = "nopa-owah-loading";
+        note.textContent = "Getting the episode ready…";
+        s.display.appendChild(note);
+      }
+      await Promise.all([run.nw.ready, s.display ? linkStyles() : null]);
+      const plan = await run.nw.trialPlan(s.params, s.trialIndex);
+      run.plan = plan;
+      run.game = await WorkerGame.forTrial(run.nw, plan);
+      run.view = run.game.lastView;
+      run.startedAt = Date.now();
+      if (s.display) await run.mount(s.display);
+      run.accept();
+      return run;
+    } catch (e) {
+      run.destroy();
+      if (s.display) {
+        const err = document.createElement("p");
+        err.className = "nopa-owah-error";
+        err.setAttribute("role", "alert");
+        err.textContent = message(e);
+        s.display.replaceChildren(err);
+      }
+      throw e instanceof Error ? e : new Error(message(e));
+    }
+  }
+
+  private async mount(display: HTMLElement): Promise<void> {
+    const s = this.s;
+    const plan = this.plan!;
+    const root = document.createElement("div");
+    root.className = "nopa-owah study";
+    const layout = document.createElement("div");
+    layout.className = "layout";
+    root.appendChild(layout);
+    display.replaceChildren(root);
+    const tv = mountTrial(layout);
+    let belief: BeliefPanel | null = null;
+    if (s.showBelief) {
+      const mind = document.createElement("aside");
+      mind.className = "mind";
+      mind.setAttribute("aria-label", "The helper's mind");
+      const sec = document.createElement("section");
+      sec.id = "belief";
+      sec.className = "card belief";
+      mind.appendChild(sec);
+      layout.appendChild(mind);
+      root.classList.add("with-belief");
+      belief = mountBelief(sec);
+      // The F1 chart needs the true goal: the demo's, not a participant's.
+      sec.querySelector<HTMLElement>("figure.f1")?.setAttribute("hidden", "");
+    }
+    let name = plan.partner;
+    if (s.showHelperName) {
+      const meta = await this.nw.meta();
+      name = meta.helpers.find((h) => h.kind === plan.helper)?.label ?? plan.helper;
+    }
+    tv.namePartner(name);
+    // The menu lives at the end of <body> (it is placed in page coordinates), inside a
+    // scoping element so the plugin's stylesheet reaches it.
+    const menuHost = document.createElement("div");
+    menuHost.className = "nopa-owah nopa-owah-menu-host";
+    const menuEl = document.createElement("div");
+    menuEl.id = "menu";
+    menuEl.className = "menu";
+    menuEl.setAttribute("role", "menu");
+    menuHost.appendChild(menuEl);
+    document.body.appendChild(menuHost);
+    const signal = this.abort.signal;
+    const menu = new ActionMenu(menuEl, (c) => void this.choose(c), signal);
+    this.screen = { ...tv, root, menu, belief, menuHost };
+    tv.plan.stepMs = s.stepMs;
+    const v = this.view!;
+    tv.plan.draw(v, planSize(tv.planBox));
+    this.draw(v);
+    const open = (entity: Entity, anchor: DOMRect) => void this.openMenu(entity, anchor);
+    wirePlan(tv.svg, tv.plan, open, () => [], signal);
+    wireEntityButtons(tv.youHolds, open);
+    tv.status.textContent = "Your turn: click a room, a piece of furniture or an object.";
+  }
+
+  private draw(v: View): void {
+    this.view = v;
+    const sc = this.screen;
+    if (!sc) return;
+    sc.root.dataset.step = String(v.step);
+    const key = focusedKey();
+    sc.plan.update(v);
+    sc.panel.render(v);
+    if (sc.belief && this.game) sc.belief.render(this.game.lastBelief, this.game.lastLog);
+    restoreFocus(key, (k) => findEntity(sc.plan, k, sc.side));
+  }
+
+  /** Says on the root element whether input is taken (`data-accepting`), for tools and tests. */
+  private setAccepting(on: boolean): void {
+    this.accepting = on;
+    if (this.screen) this.screen.root.dataset.accepting = String(on);
+  }
+
+  private accept(): void {
+    this.setAccepting(true);
+    this.readyAt = performance.now();
+    for (const w of this.waiters.splice(0)) w();
+  }
+
+  /** Whether the next input is taken now. */
+  get isAccepting(): boolean {
+    return this.accepting;
+  }
+
+  /** The view as of the last reply. */
+  get lastView(): View {
+    return this.view!;
+  }
+
+  /** Resolves when the trial takes the next input (at once if it does now). */
+  whenAccepting(): Promise<void> {
+    return this.accepting ? Promise.resolve() : new Promise((res) => this.waiters.push(res));
+  }
+
+  /** The built-in planner's next move as the main agent: the entity to click and the menu choice there. */
+  suggest(seed: number): Promise<{ entity: Entity; choice: Choice } | null> {
+    return this.nw.suggest(seed);
+  }
+
+  /** The plan element of an entity (for simulated clicks). */
+  element(entity: Entity): Element | null {
+    const sc = this.screen;
+    return sc ? findEntity(sc.plan, entityKey(entity), sc.side) : null;
+  }
+
+  /** Resolves with the menu's element the next time a menu opens (simulated clicks). */
+  whenMenuOpen(): Promise<HTMLElement> {
+    return new Promise((res) => this.menuWaiters.push(res));
+  }
+
+  /** Ends the trial with an error (a simulated participant that cannot go on). */
+  abandon(e: Error): void {
+    this.setAccepting(false);
+    this.fail(e);
+  }
+
+  private async openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
+    const sc = this.screen;
+    if (!this.accepting || !sc || !this.view) return;
+    const head = menuHeading(this.view, entity);
+    if (!head) return;
+    const choices = await this.game!.options(entity);
+    if (!this.accepting) return;
+    const back = () => restoreFocus(entityKey(entity), (k) => findEntity(sc.plan, k, sc.side));
+    sc.menu.open({ ...head, choices, anchor, restoreFocus: back });
+    for (const w of this.menuWaiters.splice(0)) w(sc.menu.root);
+  }
+
+  /** Plays the choice and the rest of its walk, handing each step's row to `on_step` first. */
+  async choose(c: Choice): Promise<void> {
+    if (!this.accepting || !this.game) return;
+    this.setAccepting(false);
+    const rt = performance.now() - this.readyAt;
+    const status = this.screen?.status;
+    if (status) status.textContent = `${c.label}…`;
+    try {
+      let r = await this.game.exchange([{ kind: "choose", action: c.action }], true);
+      const applied = r.applied[0];
+      if (applied && !applied.ok) {
+        this.draw(r.view);
+        if (status) status.textContent = `Can't ${c.label.toLowerCase()}: ${applied.error}.`;
+        this.accept();
+        return;
+      }
+      let think = rt;
+      while (r.record) {
+        this.draw(r.view);
+        await this.keep(this.row(r.record, think, r.helperMs, r.top3));
+        think = 0;
+        const text = stepMessage(r.record, r.view);
+        if (text !== null && status) status.textContent = text;
+        if (r.view.finished || !r.view.busy) break;
+        if (this.s.stepMs > 0) await pause(this.s.stepMs);
+        r = await this.game.exchange([], true);
+      }
+      if (r.view.finished) return this.end(r.view);
+    } catch (e) {
+      this.fail(e instanceof Error ? e : new Error(message(e)));
+      return;
+    }
+    this.accept();
+  }
+
+  private row(rec: StepRecord, rt: number, helperMs: number | null, top3: [string, number][]): StepRow {
+    const p = this.plan!;
+    return {
+      row_id: `${this.s.study}/${this.s.participant}/${p.trial_index}/${rec.step}`,
+      study: this.s.study,
+      participant: this.s.participant,
+      trial_index: p.trial_index,
+      practice: p.practice,
+      episode: p.episode.id,
+      condition: p.condition,
+      helper: p.helper,
+      step: rec.step,
+      main_action: rec.actions[0],
+      helper_action: rec.actions[1],
+      main_outcome: rec.outcomes[0],
+      helper_outcome: rec.outcomes[1],
+      hash: rec.hash,
+      time_elapsed: Date.now() - this.startedAt,
+      rt: Math.round(rt),
+      helper_ms: helperMs,
+      belief_top3: top3,
+    };
+  }
+
+  /** Hands the row to `on_step` and waits for it; a failure is shown and retried on the participant's click. */
+  private async keep(row: StepRow): Promise<void> {
+    this.steps.push(row);
+    for (;;) {
+      try {
+        await this.s.onStep(row);
+        return;
+      } catch (e) {
+        const status = this.screen?.status;
+        if (!status) throw new Error(`jsPsychOwah: on_step failed at step ${row.step}: ${message(e)}`);
+        status.replaceChildren(`Could not save step ${row.step}: ${message(e)}. `);
+        const retry = document.createElement("button");
+        retry.type = "button";
+        retry.textContent = "Try again";
+        status.appendChild(retry);
+        await new Promise<void>((res) => retry.addEventListener("click", () => res(), { once: true }));
+        status.textContent = "Saving…";
+      }
+    }
+  }
+
+  private async end(v: View): Promise<void> {
+    this.setAccepting(false);
+    this.screen?.menu.close(false);
+    const p = this.plan!;
+    const data: OwahData = {
+      episode: p.episode.id,
+      condition: p.condition,
+      helper: p.helper,
+      length: v.step,
+      success: v.success,
+      max_steps: p.max_steps,
+      hash: v.hash,
+      recording: await this.game!.recordingJson(),
+      steps: this.steps.slice(),
+    };
+    if (this.screen) {
+      this.screen.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
+      await pause(800);
+    }
+    this.finish(data);
+  }
+
+  /** Removes the menu and the document listeners and stops the worker (idempotent). */
+  destroy(): void {
+    this.accepting = false;
+    this.abort.abort();
+    this.screen?.menuHost.remove();
+    this.screen = null;
+    this.nw.terminate();
+  }
+}
