@@ -103,14 +103,16 @@ function buildWasm(force) {
 function staticFiles() {
   if (!existsSync(WWW)) return [];
   return readdirSync(WWW, { withFileTypes: true })
-    .filter((e) => e.isFile() && !e.name.startsWith(".") && !TS_RE.test(e.name))
+    // package-readme.md is the npm package's README (pack.mjs), not a page of the site.
+    .filter((e) => e.isFile() && !e.name.startsWith(".") && !TS_RE.test(e.name) && e.name !== "package-readme.md")
     .map((e) => e.name);
 }
 
 async function buildFrontEnd(force) {
   const entries = ["main.ts", "worker.ts", "experiment.ts", "experiment-data.ts", "lessons/lessons.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
-  const inputs = [WWW, PROTOCOLS, WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF];
-  if (!force && existsSync(SIZES) && mtime(SIZES) >= newest(inputs)) {
+  // pack.mjs writes npm/ (its manifest and entries live there, not in www/).
+  const inputs = [WWW, PROTOCOLS, WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF, path.join(ROOT, "scripts", "pack.mjs")];
+  if (!force && existsSync(SIZES) && existsSync(path.join(NPM, "package.json")) && mtime(SIZES) >= newest(inputs)) {
     log("dist/ up to date (www/, pkg/ unchanged)");
     return false;
   }

@@ -5,14 +5,23 @@
 //   npm/pkg/            nopa.js, nopa_bg.wasm, nopa.d.ts
 //   npm/types/          api.d.ts (+ the facade types it uses), by tsc
 //   npm/package.json    "exports" with types; `npm publish npm/` or `npm pack npm/`
+//   npm/README.md       www/package-readme.md (npm shows it on the package's page)
+// and, from the jsPsych plugin www/jspsych/ (when it is built): npm/jspsych.js, npm/jspsych.css,
+// npm/pkg/worker.js, npm/types/jspsych/index.d.ts. The manifest lists them in any case.
+//
+//   node scripts/pack.mjs             # npm/
+//   node scripts/pack.mjs --tarball   # npm/, then `npm pack` it to ./nopa-owah-VERSION.tgz (git-ignored):
+//                                     # prints its path and size in bytes (= npm run pack)
 // Vite resolves `new URL("nopa_bg.wasm", import.meta.url)` in the glue, so the same files
 // work bundled or served as they are (www/examples/ loads them with no bundler).
-import { copyFileSync, mkdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { spawnSync } from "node:child_process";
+import { copyFileSync, existsSync, mkdirSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { ROOT, isMain, run } from "./setup.mjs";
 
 export const NPM = path.join(ROOT, "npm");
 const PKG = path.join(ROOT, "pkg");
+const README = path.join(ROOT, "www", "package-readme.md");
 
 export async function pack() {
   for (const f of ["nopa.js", "nopa_bg.wasm", "nopa.d.ts"]) {
@@ -24,7 +33,11 @@ export async function pack() {
   }
   rmSync(NPM, { recursive: true, force: true });
   mkdirSync(path.join(NPM, "pkg"), { recursive: true });
-  for (const f of ["nopa.js", "nopa_bg.wasm", "nopa.d.ts"]) copyFileSync(path.join(PKG, f), path.join(NPM, "pkg", f));
+  for (const f of ["nopa.js", "nopa_bg.wasm"]) copyFileSync(path.join(PKG, f), path.join(NPM, "pkg", f));
+  // wasm-bindgen declares `[Symbol.dispose]()` on every class, which is an error in a project
+  // whose `lib` stops at ES2022 and checks libraries (skipLibCheck false): ask for that lib here.
+  const dts = readFileSync(path.join(PKG, "nopa.d.ts"), "utf8");
+  writeFileSync(path.join(NPM, "pkg", "nopa.d.ts"), (dts.includes("Symbol.dispose") ? '/// <reference lib="esnext.disposable" />\n' : "") + dts);
   const esbuild = await import("esbuild");
   await esbuild.build({
     absWorkingDir: ROOT,
@@ -65,25 +78,63 @@ export async function pack() {
     "",
   ]);
   const root = JSON.parse(readFileSync(path.join(ROOT, "package.json"), "utf8"));
+  // Cargo.toml's license; no repository/homepage: the repository has no public URL yet
+  // (Cargo.toml's is a placeholder).
   const manifest = {
     name: "nopa-owah",
     version: root.version,
-    description: "NOPA online goal inference and helping (Puig et al., ICRA 2023) in WebAssembly: the O-WAH world, the helpers, the built-in planner",
+    description: "NOPA online goal inference and helping (Puig et al., ICRA 2023) in WebAssembly: the O-WAH world, the helpers, the built-in planner, a jsPsych plugin",
     license: "MIT",
     type: "module",
     main: "./api.js",
     types: "./types/api.d.ts",
-    exports: { ".": { types: "./types/api.d.ts", import: "./api.js" }, "./pkg/nopa_bg.wasm": "./pkg/nopa_bg.wasm" },
-    files: ["api.js", "pkg/", "types/"],
+    // Only these paths can be imported by name ("nopa-owah/..."): the API, the plugin, its
+    // stylesheet, and the two files a bundler or a page may have to locate on their own.
+    exports: {
+      ".": { types: "./types/api.d.ts", import: "./api.js" },
+      "./jspsych": { types: "./types/jspsych/index.d.ts", import: "./jspsych.js" },
+      "./jspsych.css": "./jspsych.css",
+      "./pkg/nopa_bg.wasm": "./pkg/nopa_bg.wasm",
+      "./pkg/worker.js": "./pkg/worker.js",
+      "./package.json": "./package.json",
+    },
+    // npm adds package.json itself; names missing from npm/ are skipped, not an error.
+    files: ["api.js", "jspsych.js", "jspsych.css", "pkg/", "types/", "README.md"],
     sideEffects: false,
+    // Only the plugin needs jsPsych, and it imports nothing from it at run time (the
+    // trial's jsPsych instance is handed to it); the scripting API needs nothing.
+    peerDependencies: { jspsych: "^8.3.0" },
+    peerDependenciesMeta: { jspsych: { optional: true } },
   };
   writeFileSync(path.join(NPM, "package.json"), JSON.stringify(manifest, null, 2) + "\n");
+  copyFileSync(README, path.join(NPM, "README.md"));
   return NPM;
+}
+
+/**
+ * `npm pack` of npm/ (as built by {@link pack}) into `outDir`; returns the .tgz path.
+ * npm applies the manifest's `files`, so the tarball holds what `npm install` would.
+ */
+export function tarball(outDir = ROOT) {
+  if (!existsSync(path.join(NPM, "package.json"))) throw new Error("npm/package.json missing: run `npm run build` first");
+  mkdirSync(outDir, { recursive: true });
+  const res = spawnSync("npm", ["pack", "--json", "--pack-destination", path.resolve(outDir)], { cwd: NPM, encoding: "utf8" });
+  if (res.error || res.status !== 0) throw new Error(`npm pack in ${path.relative(ROOT, NPM)}/ failed: ${res.error?.message ?? res.stderr.trim()}`);
+  const [{ filename }] = JSON.parse(res.stdout);
+  const file = path.join(path.resolve(outDir), filename);
+  if (!existsSync(file)) throw new Error(`npm pack reported ${filename} but ${file} does not exist`);
+  return file;
 }
 
 if (isMain(import.meta.url)) {
   pack()
-    .then((d) => console.log(`pack: ${path.relative(ROOT, d)}/ ready (npm pack ${path.relative(ROOT, d)})`))
+    .then((d) => {
+      console.log(`pack: ${path.relative(ROOT, d)}/ ready (npm pack ${path.relative(ROOT, d)})`);
+      if (process.argv.includes("--tarball")) {
+        const file = tarball();
+        console.log(`pack: ${path.relative(ROOT, file)} ${statSync(file).size} bytes`);
+      }
+    })
     .catch((e) => {
       console.error(`pack: FAILED: ${e.message}`);
       process.exit(1);
