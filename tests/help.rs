@@ -380,6 +380,11 @@ fn the_whole_goal_keeps_what_a_share_tau_of_the_particles_agree_on() {
     want.sort();
     assert_eq!(all, want);
     assert!(consensus_goal(&[], 0.5).preds.is_empty(), "no particle, no goal");
+    // A predicate asked for with count 0 (already-satisfied parts of a goal file) is no
+    // part of the whole goal, however many particles carry it.
+    let zero = [with_goal(&[pl(0)]), with_goal(&[pl(0)])];
+    let zrefs: Vec<&Particle> = zero.iter().collect();
+    assert!(consensus_goal(&zrefs, 0.5).preds.is_empty(), "a count of 0 asks for nothing");
 }
 
 /// Issue 11: Empowerment's candidates came only from the main agent's predicted plans,

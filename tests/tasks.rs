@@ -158,6 +158,31 @@ fn task_text_reads_like_the_issue() {
 }
 
 #[test]
+fn task_text_groups_by_place_and_numbers_furniture_that_looks_alike() {
+    // Two places with the same relation stay apart (grouping needs relation and place).
+    let sc = common::scene();
+    let goal = Goal {
+        preds: vec![
+            GoalPred { rel: Rel::On, obj: GoalClass::Plate, container: common::TABLE, count: 1 },
+            GoalPred { rel: Rel::On, obj: GoalClass::Remotecontrol, container: common::SOFA, count: 1 },
+            GoalPred { rel: Rel::Inside, obj: GoalClass::Apple, container: common::FRIDGE, count: 2 },
+        ],
+    };
+    assert_eq!(describe(&sc, &goal), "Put 1 plate on the kitchen table, 1 remote control on the sofa and 2 apples in the fridge");
+    // Two kitchen tables: the text says which one (by its id); a unique fridge gets no number.
+    let mut spec = sc.apartment.spec().clone();
+    spec.furniture.push(common::furniture("kitchentable", 1, Rect::new(5.5, 0.5, 6.5, 1.2), true, false, false));
+    let twin = Scene::new(Apartment::new(spec).unwrap(), sc.objects().to_vec(), [AgentSpec::default(); 2]).unwrap();
+    let goal = Goal {
+        preds: vec![
+            GoalPred { rel: Rel::On, obj: GoalClass::Plate, container: FurnId(5), count: 1 },
+            GoalPred { rel: Rel::Inside, obj: GoalClass::Apple, container: common::FRIDGE, count: 1 },
+        ],
+    };
+    assert_eq!(describe(&twin, &goal), "Put 1 plate on the kitchen table #5 and 1 apple in the fridge");
+}
+
+#[test]
 fn generator_is_seeded_and_always_valid() {
     for seed in 0..60 {
         let a = gen::generate(seed, None);

@@ -63,9 +63,6 @@ impl Goal {
     pub fn progress(&self, scene: &Scene, state: &State) -> u32 {
         (0..self.preds.len()).map(|k| self.satisfied_count(scene, state, k).min(self.preds[k].count) as u32).sum()
     }
-    pub fn total(&self) -> u32 {
-        self.preds.iter().map(|p| p.count as u32).sum()
-    }
     /// All predicates hold at once (spec §2.4, success).
     pub fn is_satisfied(&self, scene: &Scene, state: &State) -> bool {
         (0..self.preds.len()).all(|k| self.satisfied_count(scene, state, k) >= self.preds[k].count)
