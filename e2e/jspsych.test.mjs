@@ -259,3 +259,32 @@ test("on_step is awaited before the next input, and a failed save is retried, ne
     await close();
   }
 });
+
+test("the example study runs to its data download, helpers counterbalanced, every step kept as it was played", { timeout: 8 * 60_000 }, async () => {
+  const { page, close } = await openDemo({ pathname: "/examples/jspsych/?n=1&participant=p7&simulate=visual" });
+  try {
+    await page.waitForSelector("#download", { timeout: 6 * 60_000 });
+    const data = await page.evaluate(() => JSON.parse(JSON.stringify(window.jsPsychExample.data.get().values())));
+    const owah = data.filter((d) => d.trial_type === "owah");
+    // Row 1 of the 3 × 3 Latin square: HP_GPN, alone, NOPA on test episodes 0, 1, 2.
+    assert.deepEqual(owah.map((d) => [d.episode, d.condition, d.helper]), [
+      ["test:0", "hp_gpn", "hp_gpn"],
+      ["test:1", "alone", "none"],
+      ["test:2", "nopa", "nopa"],
+    ]);
+    for (const d of owah) assert.equal(d.success, true, `${d.episode}: the simulated participant finishes`);
+    assert.equal(data.filter((d) => d.trial_type === "survey-likert").length, 3, "a question after each episode");
+    // Every step row was stored as it was played, once, in order.
+    const kept = await page.evaluate(() => JSON.parse(localStorage.getItem("owah-example-steps")));
+    assert.deepEqual(kept.map((r) => r.row_id), owah.flatMap((d) => d.steps.map((r) => r.row_id)));
+    assert.ok(kept.every((r) => r.participant === "p7" && r.study === "owah-example"));
+    // The download: one CSV row per trial of the timeline.
+    const [dl] = await Promise.all([page.waitForEvent("download"), page.click("#download")]);
+    const csv = await (await import("node:fs/promises")).readFile(await dl.path(), "utf8");
+    const lines = csv.trim().split(/\r?\n/);
+    assert.equal(lines.length - 1, data.length);
+    assert.equal(lines.filter((l) => l.includes('"owah"')).length, 3);
+  } finally {
+    await close();
+  }
+});

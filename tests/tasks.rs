@@ -208,3 +208,22 @@ fn canonical_apartments_are_distinct_and_split_like_the_original() {
     assert_eq!(canonical::TEST, [3, 6]);
     assert!(canonical::canonical(7).unwrap_err().contains("0–6"));
 }
+
+#[test]
+fn task_names_are_read_as_the_paper_and_the_page_write_them() {
+    // The original's keys and the paper's words (any case, spaces or dashes), nothing else.
+    for (s, t) in [
+        ("setup_table", TaskType::SetupTable),
+        ("Set table", TaskType::SetupTable),
+        ("put dishwasher", TaskType::PutDishwasher),
+        ("stock-fridge", TaskType::PutFridge),
+        ("PREPARE MEAL", TaskType::PrepareFood),
+        (" get snacks ", TaskType::WatchTv),
+        ("watch_tv", TaskType::WatchTv),
+    ] {
+        assert_eq!(TaskType::parse(s), Some(t), "{s}");
+    }
+    for s in ["xyzzy", "", "set", "fridge"] {
+        assert_eq!(TaskType::parse(s), None, "{s}");
+    }
+}

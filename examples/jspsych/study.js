@@ -6,7 +6,9 @@
 //   import { initJsPsych } from "jspsych"; import jsPsychOwah from "nopa-owah/jspsych";
 //
 // Link parameters: ?n=0|1|2… picks the row of the Latin square (default: a random one);
-// ?participant=ID is written into every row.
+// ?participant=ID is written into every row; ?simulate=visual or data-only runs the whole
+// study with jsPsych's simulated participant (the O-WAH trials are played by the built-in
+// planner), to try the study out.
 import jsPsychOwah from "../../npm/jspsych.js";
 
 const q = new URLSearchParams(location.search);
@@ -20,6 +22,8 @@ const CONDITIONS = [
 const EPISODES = [{ test: 0 }, { test: 1 }, { test: 2 }];
 
 const jsPsych = initJsPsych({ on_finish: showData });
+// For tools and tests: the running study.
+window.jsPsychExample = jsPsych;
 const n = /^\d{1,9}$/.test(q.get("n") ?? "") ? Number(q.get("n")) : jsPsych.randomization.randomInt(0, 2);
 jsPsych.data.addProperties({ participant, latin_row: n % 3 });
 
@@ -58,6 +62,9 @@ const trials = EPISODES.map((episode, i) => {
       {
         type: jsPsychSurveyLikert,
         questions: [{ prompt: "How well did this episode go?", name: "went_well", labels: ["1 badly", "2", "3", "4", "5 very well"], required: true }],
+        // survey-likert 2.2.0's visual simulation looks for radios by the question's name,
+        // which its trial does not use: simulate this one without a screen.
+        simulation_options: { mode: "data-only" },
       },
     ],
   };
@@ -81,4 +88,7 @@ function showData() {
   document.body.dataset.rows = String(csv.split("\n").length - 1);
 }
 
-jsPsych.run([consent, instructions, ...trials]);
+const timeline = [consent, instructions, ...trials];
+const simulate = q.get("simulate");
+if (simulate === "visual" || simulate === "data-only") jsPsych.simulate(timeline, simulate);
+else jsPsych.run(timeline);

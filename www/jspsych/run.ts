@@ -65,7 +65,11 @@ function linkStyles(): Promise<void> {
       link.dataset.loaded = "1";
       res();
     });
-    link.addEventListener("error", () => rej(new Error(`jsPsychOwah: its stylesheet ${link.href} could not be loaded`)));
+    link.addEventListener("error", () => {
+      // Gone again, so the next trial tries anew instead of waiting on a dead link.
+      link.remove();
+      rej(new Error(`jsPsychOwah: its stylesheet ${link.href} could not be loaded`));
+    });
   });
   document.head.appendChild(link);
   return loaded;
@@ -294,6 +298,7 @@ export class OwahRun {
       }
       if (r.view.finished) return this.end(r.view);
     } catch (e) {
+      if (status) status.textContent = `The trial cannot go on: ${message(e)}`;
       this.fail(e instanceof Error ? e : new Error(message(e)));
       return;
     }
