@@ -6,7 +6,7 @@
 //   node --test e2e/jspsych.test.mjs
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { openDemo, WAIT } from "./harness.mjs";
+import { assertClean, openDemo, WAIT } from "./harness.mjs";
 
 /** A page next to the example's vendor/ files: jsPsych + plugins as script tags, the O-WAH plugin imported. */
 const PAGE = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>jsPsych test</title>
@@ -31,12 +31,14 @@ async function openPage() {
 }
 
 /** Resolves once every worker of the page has closed (Playwright lists a worker until its close event). */
-async function noWorkers(page) {
-  await Promise.all(page.workers().map((w) => new Promise((res) => w.once("close", res))));
+async function noWorkers(page, what = "each trial stops its worker") {
+  const closed = Promise.all(page.workers().map((w) => new Promise((res) => w.once("close", res))));
+  await Promise.race([closed, new Promise((res) => setTimeout(res, 30_000))]);
+  assert.equal(page.workers().length, 0, what);
 }
 
 /** The fields `info.data` declares. */
-const FIELDS = ["episode", "condition", "helper", "length", "success", "max_steps", "hash", "recording", "steps"];
+const FIELDS = ["episode", "condition", "helper", "length", "success", "max_steps", "hash", "recording", "steps", "error"];
 
 /** Waits until the O-WAH trial on screen takes input (its root says so) and returns its step. */
 async function accepting(page) {
@@ -86,6 +88,7 @@ test("a timeline of instructions, two O-WAH trials and a Likert survey runs to t
     await accepting(page);
     assert.equal(await page.$("#belief"), null, "no belief panel unless show_belief");
     assert.match(await page.textContent(".nopa-owah .agents"), /Your partner/);
+    assert.equal(await page.isVisible(".nopa-owah #plan .agent-helper"), true, "the partner's dot is drawn");
     assert.doesNotMatch(await page.textContent(".nopa-owah"), /NOPA/);
     const m1 = await playToEnd(page);
     const m2 = await playToEnd(page);
@@ -128,7 +131,7 @@ test("a timeline of instructions, two O-WAH trials and a Likert survey runs to t
     assert.deepEqual(FIELDS.filter((f) => !head.includes(f)), [], `CSV header: ${head.join(", ")}`);
     // After the trials: no worker left, no menu left in <body>.
     await page.waitForFunction(() => document.querySelectorAll(".nopa-owah-menu-host").length === 0, null, { timeout: WAIT });
-    await noWorkers(page); // each trial stops its worker (else this waits for ever)
+    await noWorkers(page);
   } finally {
     await close();
   }
@@ -157,7 +160,7 @@ test("simulate: data-only and visual play the same episode to success with the s
     assert.equal(b.hash, a.hash);
     assert.equal(b.length, a.length);
     assert.equal(a.lastRow.hash, a.hash);
-    await noWorkers(page); // each trial stops its worker (else this waits for ever)
+    await noWorkers(page);
   } finally {
     await close();
   }
@@ -173,6 +176,10 @@ test("a bad parameter fails the trial with a message naming it", { timeout: 3 * 
       [{ apartment: 3, task: "setup_table" }, /parameter 'seed': missing/],
       [{ episode: { test: 100 } }, /parameter 'episode.test': no test episode 100/],
       [{ apartment: 3, task: "setup_table", seed: 1, max_steps: 0 }, /parameter 'max_steps': must be 1–250/],
+      [{ apartment: 3, task: "setup_table", seed: 1, helper_option: { k: 5 } }, /parameter 'helper_option': unknown parameter/],
+      [{ apartment: 3, task: "setup_table", seed: 1, on_step: "save" }, /parameter 'on_step': is not a function/],
+      [{ apartment: 3, task: "setup_table", seed: 1, show_belief: "yes" }, /parameter 'show_belief': "yes" is not true or false/],
+      [{ apartment: 3, task: "setup_table", seed: 1, participant: "a b" }, /parameter 'participant': /],
     ];
     for (const [params, re] of cases) {
       const r = await page.evaluate(async (params) => {
@@ -189,7 +196,7 @@ test("a bad parameter fails the trial with a message naming it", { timeout: 3 * 
       assert.match(r.error, re);
       assert.match(r.shown, re, "and the message is on screen");
     }
-    await noWorkers(page); // a failed trial stops its worker too
+    await noWorkers(page, "a failed trial stops its worker too");
   } finally {
     await close();
   }
@@ -225,6 +232,11 @@ test("on_step is awaited before the next input, and a failed save is retried, ne
       ]).then(() => "done");
     });
     await accepting(page);
+    // Working alone (helper "none"): no partner on the plan, in the legend or the agents card.
+    assert.equal(await page.isVisible(".nopa-owah #plan .agent-main"), true);
+    assert.equal(await page.isVisible(".nopa-owah #plan .agent-helper"), false);
+    assert.equal(await page.isVisible(".nopa-owah [data-part=partner-name]"), false);
+    assert.equal(await page.isVisible(".nopa-owah [data-part=legend-partner]"), false);
     // A move to another room: a walk of several steps; the first step waits for its store.
     const rooms = await page.$$(".nopa-owah #plan [data-kind=room].ent");
     await rooms[1].click();
@@ -234,6 +246,9 @@ test("on_step is awaited before the next input, and a failed save is retried, ne
     assert.equal(await page.getAttribute(".nopa-owah", "data-accepting"), "false");
     assert.equal(await page.getAttribute(".nopa-owah", "data-step"), "1");
     // The store fails: the trial says so and offers to try again; nothing goes on meanwhile.
+    // Input is not taken while the row is being stored: a click opens no menu.
+    await (await page.$$(".nopa-owah #plan [data-kind=room].ent"))[0].click();
+    assert.equal(await page.isVisible("#menu"), false, "no menu while a row is being stored");
     await page.evaluate(() => window.releases.shift()());
     await page.waitForSelector(".nopa-owah .status button", { timeout: WAIT });
     assert.match(await page.textContent(".nopa-owah .status"), /Could not save step 1: network down/);
@@ -286,5 +301,65 @@ test("the example study runs to its data download, helpers counterbalanced, ever
     assert.equal(lines.filter((l) => l.includes('"owah"')).length, 3);
   } finally {
     await close();
+  }
+});
+
+test("a trial jsPsych ends itself stops at once: no more steps, rows, worker or listeners", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    const out = await page.evaluate(async () => {
+      const rows = [];
+      const jsPsych = initJsPsych();
+      await jsPsych.simulate(
+        [
+          {
+            type: window.jsPsychOwah,
+            apartment: 3,
+            task: "setup_table",
+            seed: 1,
+            helper: "nopa",
+            on_step: (r) => {
+              rows.push(r.step);
+              if (rows.length === 2) jsPsych.abortExperiment("Stopped by the test.");
+            },
+          },
+        ],
+        "visual",
+      );
+      return { rows, shown: document.body.textContent, data: jsPsych.data.get().values() };
+    });
+    assert.match(out.shown, /Stopped by the test\./);
+    await noWorkers(page, "the ended trial stopped its worker");
+    const later = await page.evaluate(() => document.querySelectorAll(".nopa-owah-menu-host, .nopa-owah").length);
+    assert.equal(later, 0, "nothing of the trial is left on the page");
+    assert.deepEqual(out.rows, [1, 2], "no row after the end");
+    assert.ok(out.data.every((d) => !("hash" in d)), "the ended trial finished with jsPsych's data only, never ours on top");
+  } finally {
+    await close();
+  }
+});
+
+test("a trial that cannot go on mid-way is finished with its steps so far and the reason, and the timeline goes on", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    const d = await page.evaluate(async () => {
+      const jsPsych = initJsPsych();
+      const failing = (r) => {
+        if (r.step === 3) throw new Error("disk full");
+      };
+      await jsPsych.simulate([{ type: window.jsPsychOwah, apartment: 3, task: "setup_table", seed: 1, helper: "hp_gt", on_step: failing }, { type: window.jsPsychOwah, apartment: 3, task: "setup_table", seed: 2, helper: "none", max_steps: 2 }], "data-only");
+      return jsPsych.data.get().values();
+    });
+    assert.equal(d.length, 2, "the second trial ran");
+    assert.match(d[0].error, /on_step failed at step 3: disk full/);
+    assert.equal(d[0].success, false);
+    assert.deepEqual(d[0].steps.map((r) => r.step), [1, 2, 3]);
+    assert.equal(d[0].length, 3);
+    assert.equal(d[1].error, null);
+    assert.equal(d[1].length, 2);
+    // The reason also goes to the console, for the researcher piloting the study.
+    assertClean(page, { allowConsoleErrors: [/on_step failed at step 3: disk full/] });
+  } finally {
+    await close({ check: false });
   }
 });

@@ -16,10 +16,6 @@ import { launch, newPage, assertClean, serveDist, WAIT } from "./harness.mjs";
 import { NPM, tarball } from "../scripts/pack.mjs";
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
-// The plugin's files (the lead's build entries); their cases are skipped until they exist.
-const PLUGIN_FILES = ["jspsych.js", "jspsych.css", "pkg/worker.js", "types/jspsych/index.d.ts"];
-const PLUGIN = existsSync(path.join(NPM, "jspsych.js"));
-const NO_PLUGIN = !PLUGIN && "the plugin is not built yet (npm/jspsych.js)";
 const HEX16 = /^[0-9a-f]{16}$/;
 
 let tmp, tgz, app, out, files, browser, appServer, outServer;
@@ -44,7 +40,7 @@ try {
   window.nopaResult = { success: r.success(), length: r.length(), hash: r.trajectoryHash() };
   [r, ep].forEach((x) => x.free());
 } catch (e) {
-  window.nopaResult = { error: String(e?.stack ?? e) };
+  window.nopaResult = { pageError: String(e?.stack ?? e) };
 }`;
 
 // One plugin trial, simulated (data-only); jsPsych comes from `jspsychImport` or the global.
@@ -54,9 +50,9 @@ import jsPsychOwah from "${plugin}";
 try {
   const jsPsych = initJsPsych({ display_element: document.getElementById("jspsych") });
   await jsPsych.simulate([{ type: jsPsychOwah, apartment: 3, task: "setup_table", seed: 2, helper: "nopa" }], "data-only");
-  window.nopaResult = jsPsych.data.get().values()[0] ?? { error: "no data" };
+  window.nopaResult = jsPsych.data.get().values()[0] ?? { pageError: "no data" };
 } catch (e) {
-  window.nopaResult = { error: String(e?.stack ?? e) };
+  window.nopaResult = { pageError: String(e?.stack ?? e) };
 }`;
 
 const html = (body) => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>nopa-owah</title></head><body>${body}</body></html>\n`;
@@ -101,7 +97,7 @@ let vite;
 function viteServer() {
   vite ??= (async () => {
     const { build } = await import("vite");
-    const input = { index: path.join(app, "index.html"), ...(PLUGIN ? { jspsych: path.join(app, "jspsych.html") } : {}) };
+    const input = { index: path.join(app, "index.html"), jspsych: path.join(app, "jspsych.html") };
     await build({ root: app, configFile: false, logLevel: "warn", build: { outDir: out, emptyOutDir: true, rollupOptions: { input } } });
     return (outServer = await serveDist({ root: out }));
   })();
@@ -116,20 +112,19 @@ after(async () => {
 });
 
 /** Opens `url`, waits for the page's `window.nopaResult`, asserts the page is clean. A page
- * error (e.g. a module that fails to load, so the script never sets a result) fails at once. */
+ * error or a failed request (e.g. a module that fails to load, so the script never sets a
+ * result) fails at once. */
 async function result(url) {
   const page = await newPage(browser);
   try {
     await page.goto(url);
-    const deadline = Date.now() + WAIT;
-    while (!(await page.evaluate(() => window.nopaResult !== undefined))) {
-      const p = page.problems;
-      if (p.pageErrors.length || p.consoleErrors.length || p.failedRequests.length) assertClean(page);
-      assert.ok(Date.now() < deadline, `${url}: no result after ${WAIT} ms`);
-      await new Promise((r) => setTimeout(r, 100));
-    }
+    let failed;
+    const error = new Promise((_, rej) => (failed = rej));
+    page.on("pageerror", (e) => failed(e));
+    page.on("requestfailed", (r) => failed(new Error(`${r.url()}: ${r.failure()?.errorText}`)));
+    await Promise.race([page.waitForFunction(() => window.nopaResult !== undefined, null, { timeout: WAIT }), error]);
     const r = await page.evaluate(() => window.nopaResult);
-    assert.equal(r.error, undefined, `${url} failed: ${r.error}`);
+    assert.equal(r.pageError, undefined, `${url} failed: ${r.pageError}`);
     assertClean(page);
     return r;
   } finally {
@@ -143,10 +138,10 @@ test("the tarball holds exactly the package's files", () => {
   assert.ok(files.every((f) => f.startsWith("package/")), `entries outside package/: ${files.filter((f) => !f.startsWith("package/"))}`);
   const rel = files.map((f) => f.slice("package/".length));
   const top = [...new Set(rel.map((f) => f.split("/")[0]))].sort();
-  const expectTop = ["README.md", "api.js", "package.json", "pkg", "types", ...(PLUGIN ? ["jspsych.css", "jspsych.js"] : [])].sort();
+  const expectTop = ["README.md", "api.js", "package.json", "pkg", "types", "jspsych.css", "jspsych.js"].sort();
   assert.deepEqual(top, expectTop, "top-level entries");
   const pkg = rel.filter((f) => f.startsWith("pkg/")).sort();
-  assert.deepEqual(pkg, ["pkg/nopa.d.ts", "pkg/nopa.js", "pkg/nopa_bg.wasm", ...(PLUGIN ? ["pkg/worker.js"] : [])].sort(), "pkg/");
+  assert.deepEqual(pkg, ["pkg/nopa.d.ts", "pkg/nopa.js", "pkg/nopa_bg.wasm", "pkg/worker.js"].sort(), "pkg/");
   const stray = rel.filter((f) => f.startsWith("types/") && !f.endsWith(".d.ts"));
   assert.deepEqual(stray, [], "types/ holds only declarations");
   assert.deepEqual(rel.filter((f) => f.endsWith(".map")), [], "no source maps");
@@ -156,10 +151,9 @@ test("the tarball holds exactly the package's files", () => {
   assert.deepEqual(Object.keys(manifest.exports).sort(), [".", "./jspsych", "./jspsych.css", "./package.json", "./pkg/nopa_bg.wasm", "./pkg/worker.js"]);
   assert.equal(manifest.dependencies, undefined, "no dependencies");
   assert.deepEqual(manifest.peerDependenciesMeta, { jspsych: { optional: true } });
-  // Every "exports" target is in the tarball (the plugin's once it is built).
+  // Every "exports" target is in the tarball.
   const targets = Object.values(manifest.exports).flatMap((v) => (typeof v === "string" ? [v] : Object.values(v)));
   for (const t of targets.map((t) => t.replace(/^\.\//, ""))) {
-    if (!PLUGIN && PLUGIN_FILES.includes(t)) continue;
     assert.ok(rel.includes(t), `exports target ./${t} is not in the tarball`);
   }
   assert.ok(bytes < 4 * 1024 * 1024, `tarball ${bytes} bytes: something big got in`);
@@ -208,7 +202,7 @@ console.log(steps, end);
   );
 });
 
-test("the plugin's types resolve from the installed package", { skip: NO_PLUGIN, timeout: 2 * 60_000 }, async () => {
+test("the plugin's types resolve from the installed package", { timeout: 2 * 60_000 }, async () => {
   await typecheck(
     "check-jspsych.ts",
     `import { initJsPsych } from "jspsych";
@@ -240,12 +234,12 @@ function checkTrial(d) {
 
 let pluginVite;
 
-test("installed, the jsPsych plugin runs a trial bundled by Vite", { skip: NO_PLUGIN, timeout: 5 * 60_000 }, async () => {
+test("installed, the jsPsych plugin runs a trial bundled by Vite", { timeout: 5 * 60_000 }, async () => {
   pluginVite = await result(new URL("jspsych.html", (await viteServer()).url).href);
   checkTrial(pluginVite);
 });
 
-test("installed, the jsPsych plugin runs a trial unbundled, next to jsPsych's browser build", { skip: NO_PLUGIN, timeout: 5 * 60_000 }, async () => {
+test("installed, the jsPsych plugin runs a trial unbundled, next to jsPsych's browser build", { timeout: 5 * 60_000 }, async () => {
   const d = await result(new URL("jspsych-plain.html", appServer.url).href);
   checkTrial(d);
   assert.ok(pluginVite, "the Vite case did not run");

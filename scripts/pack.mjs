@@ -125,10 +125,12 @@ export async function pack() {
     },
     // npm adds package.json itself; names missing from npm/ are skipped, not an error.
     files: ["api.js", "jspsych.js", "jspsych.css", "pkg/", "types/", "README.md"],
-    sideEffects: false,
+    // Only the stylesheet has an effect when imported (a bundler must keep `import "nopa-owah/jspsych.css"`).
+    sideEffects: ["*.css"],
     // Only the plugin needs jsPsych, and it imports nothing from it at run time (the
     // trial's jsPsych instance is handed to it); the scripting API needs nothing.
-    peerDependencies: { jspsych: "^8.3.0" },
+    // 8.3.x: the plugin writes out jsPsych's ParameterType values (checked against 8.3's types).
+    peerDependencies: { jspsych: "~8.3.0" },
     peerDependenciesMeta: { jspsych: { optional: true } },
   };
   writeFileSync(path.join(NPM, "package.json"), JSON.stringify(manifest, null, 2) + "\n");

@@ -15,6 +15,7 @@ import { entityKey } from "./render";
 import { StudyDb, type Progress } from "./study-db";
 import { PostSink, download, jatos, loadJatos, rowsJson } from "./study-sinks";
 import { message } from "./text";
+import { stepRow } from "./step-row";
 import { mountTrial } from "./trial-view";
 import { NopaWorker, WorkerGame } from "./worker-client";
 
@@ -339,6 +340,7 @@ async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; re
 
 async function startTrial(s: Study, t: TrialPlan): Promise<void> {
   view.namePartner(t.partner);
+  view.setAlone(t.helper === "none");
   let loaded: { game: WorkerGame; replayed: number };
   byId("s-loading").textContent = "Getting the episode ready…";
   show("s-loading");
@@ -446,24 +448,7 @@ class TrialRunner {
     const pr = s.progress;
     const row: Row = {
       trial_type: "nopa-step",
-      row_id: `${pr.study}/${pr.participant}/${this.t.trial_index}/${rec.step}`,
-      study: pr.study,
-      participant: pr.participant,
-      trial_index: this.t.trial_index,
-      practice: this.t.practice,
-      episode: this.t.episode.id,
-      condition: this.t.condition,
-      helper: this.t.helper,
-      step: rec.step,
-      main_action: rec.actions[0],
-      helper_action: rec.actions[1],
-      main_outcome: rec.outcomes[0],
-      helper_outcome: rec.outcomes[1],
-      hash: rec.hash,
-      time_elapsed: Date.now() - pr.trialStartedAt,
-      rt: Math.round(rt),
-      helper_ms: helperMs,
-      belief_top3: top3,
+      ...stepRow({ study: pr.study, participant: pr.participant, trial: this.t }, rec, Date.now() - pr.trialStartedAt, rt, helperMs, top3),
     };
     // The last step moves the participant on to the questions in the same transaction.
     await store(s, row, v.finished ? { ...pr, stage: "questions", trialEndedAt: Date.now() } : undefined);

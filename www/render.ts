@@ -122,6 +122,8 @@ export interface PlanOptions {
 /** The SVG floor plan of one episode. */
 export class Plan {
   readonly svg: SVGSVGElement;
+  /** Whether the helper's dot is drawn: not in a study's trial where the participant works alone. */
+  showPartner = true;
   private view: View | null = null;
   private scale = 50;
   private font = FONT;
@@ -619,7 +621,7 @@ export class Plan {
     const r = AGENT_R;
     const pos = v.agents.map((a) => [this.x(a.pos[0]), this.y(a.pos[1])] as const);
     // Both on one spot: side by side, so neither hides the other.
-    const close = pos.length === 2 && Math.hypot(pos[0]![0] - pos[1]![0], pos[0]![1] - pos[1]![1]) < 2 * r + 2;
+    const close = this.showPartner && pos.length === 2 && Math.hypot(pos[0]![0] - pos[1]![0], pos[0]![1] - pos[1]![1]) < 2 * r + 2;
     v.agents.forEach((a: AgentView, i) => {
       let ag = this.agentEls[i];
       const main = a.id === "main";
@@ -647,6 +649,7 @@ export class Plan {
       }
       let [x, y] = pos[i]!;
       if (close) x += main ? -r - 1 : r + 1;
+      if (!main) ag.setAttribute("visibility", this.showPartner ? "visible" : "hidden");
       ag.dataset.x = x.toFixed(1);
       ag.dataset.y = y.toFixed(1);
       ag.style.transitionDuration = `${Math.round(this.stepMs)}ms`;

@@ -18,7 +18,7 @@ const HTML = `
   </div>
   <p class="legend" aria-hidden="true">
     <span class="lg lg-you">Y</span> You
-    <span class="lg lg-helper" data-part="legend-letter">P</span> <span data-part="legend-partner">Your partner</span> (by a dot: what it holds)
+    <span data-part="legend-partner-item"><span class="lg lg-helper" data-part="legend-letter">P</span> <span data-part="legend-partner">Your partner</span> (by a dot: what it holds)</span>
     <span class="lg lg-on"></span> on
     <span class="lg lg-in"></span> inside
     <span class="lg lg-closed"></span> closed
@@ -45,11 +45,11 @@ const HTML = `
       <dd id="you-holds" data-part="you-holds">nothing</dd>
       <dt class="sub">Last action</dt>
       <dd class="last" data-part="you-last">—</dd>
-      <dt class="whole"><span class="dot dot-helper" aria-hidden="true"></span><span data-part="partner-name">Your partner</span></dt>
-      <dt class="sub">Holds</dt>
-      <dd data-part="helper-holds">nothing</dd>
-      <dt class="sub">Last action</dt>
-      <dd class="last" data-part="helper-last">—</dd>
+      <dt class="whole" data-partner><span class="dot dot-helper" aria-hidden="true"></span><span data-part="partner-name">Your partner</span></dt>
+      <dt class="sub" data-partner>Holds</dt>
+      <dd data-part="helper-holds" data-partner>nothing</dd>
+      <dt class="sub" data-partner>Last action</dt>
+      <dd class="last" data-part="helper-last" data-partner>—</dd>
     </dl>
   </section>
 </aside>`;
@@ -65,6 +65,8 @@ export interface TrialView {
   youHolds: HTMLElement;
   /** Names the partner everywhere it is shown (dot letter, legend, agents card, texts). */
   namePartner(name: string): void;
+  /** Hides the partner (dot, legend, agents card) for a trial the participant plays alone. */
+  setAlone(alone: boolean): void;
 }
 
 /** Fills `root` (a `.layout` container) with the trial screen. */
@@ -89,9 +91,10 @@ export function mountTrial(root: HTMLElement): TrialView {
     hash: part("hash"),
     failure: part("failure"),
   });
+  const plan = new Plan(svg);
   return {
     svg,
-    plan: new Plan(svg),
+    plan,
     panel,
     planBox: root.querySelector<HTMLElement>("#plan-box")!,
     side: root.querySelector<HTMLElement>("#side")!,
@@ -105,6 +108,11 @@ export function mountTrial(root: HTMLElement): TrialView {
       part("legend-letter").textContent = agentNames.letter;
       part("partner-name").textContent = capital(name);
       part("legend-partner").textContent = capital(name);
+    },
+    setAlone(alone: boolean) {
+      plan.showPartner = !alone;
+      part("legend-partner-item").hidden = alone;
+      for (const e of root.querySelectorAll<HTMLElement>("[data-partner]")) e.hidden = alone;
     },
   };
 }

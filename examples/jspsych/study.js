@@ -12,7 +12,8 @@
 import jsPsychOwah from "../../npm/jspsych.js";
 
 const q = new URLSearchParams(location.search);
-const participant = /^[\w.-]{1,64}$/.test(q.get("participant") ?? "") ? q.get("participant") : "";
+// The plugin refuses a bad id with a message; none given: it makes one for this page load.
+const participant = q.get("participant") ?? "";
 const CONDITIONS = [
   { key: "nopa", helper: "nopa" },
   { key: "hp_gpn", helper: "hp_gpn" },
@@ -29,11 +30,13 @@ jsPsych.data.addProperties({ participant, latin_row: n % 3 });
 
 // Every step row is kept as soon as it is played (before the next input is taken): here in
 // this browser's storage; a real study sends it to its server, e.g. jatos.appendResultData.
+// on_step is called again only after a failed save, so appending stores each row once; a
+// reload plays the trials anew under a new "anon-…" id (or the same ?participant=).
 const KEY = "owah-example-steps";
 function keepStep(row) {
   const rows = JSON.parse(localStorage.getItem(KEY) ?? "[]");
-  if (!rows.some((r) => r.row_id === row.row_id)) rows.push(row);
-  localStorage.setItem(KEY, JSON.stringify(rows));
+  rows.push(row);
+  localStorage.setItem(KEY, JSON.stringify(rows)); // throws when full: the trial offers a retry
 }
 
 const consent = {

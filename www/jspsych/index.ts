@@ -26,7 +26,7 @@
 import type { JsPsych, JsPsychPlugin, TrialType } from "jspsych";
 import type { Choice, Entity } from "../nopa";
 import { info, PAGE_PARAMETERS } from "./info";
-import { OwahRun, type OwahData, type RunSettings } from "./run";
+import { OwahRun, TrialEnded, showError, type OwahData, type RunSettings } from "./run";
 
 type Info = typeof info;
 export type OwahTrial = TrialType<Info>;
@@ -37,6 +37,41 @@ type SimulationMode = "visual" | "data-only";
 
 /** Milliseconds between the animated steps of a walk on screen. */
 const STEP_MS = 180;
+
+/**
+ * jsPsych 8.3's own keys of a trial or timeline description (its docs: "Plugins",
+ * "Timelines", "Simulation"); with `info.parameters` they are all a trial may have here,
+ * so a misspelled parameter is an error, not a silent default.
+ */
+const JSPSYCH_KEYS: readonly string[] = [
+  "type", "data", "on_start", "on_finish", "on_load", "css_classes", "post_trial_gap", "save_trial_parameters",
+  "save_timeline_variables", "record_data", "simulation_options", "simulate", "extensions", "timeline",
+  "timeline_variables", "conditional_function", "loop_function", "repetitions", "randomize_order", "sample",
+  "on_timeline_start", "on_timeline_finish",
+];
+
+/** A participant id for this page load, when the timeline gives none (row ids stay unique across loads). */
+let pageParticipant: string | null = null;
+function anonymous(): string {
+  if (!pageParticipant) {
+    const b = crypto.getRandomValues(new Uint8Array(6));
+    pageParticipant = "anon-" + Array.from(b, (x) => x.toString(16).padStart(2, "0")).join("");
+  }
+  return pageParticipant;
+}
+
+const bad = (name: string, why: string) => new Error(`jsPsychOwah: parameter '${name}': ${why}`);
+
+/** Checks what Rust does not see: the page's own parameters, and keys no one knows. */
+function checkPageParams(trial: Record<string, unknown>, description: Record<string, unknown> | undefined): void {
+  for (const k of Object.keys(description ?? {})) {
+    if (!(k in info.parameters) && !JSPSYCH_KEYS.includes(k)) throw bad(k, `unknown parameter (known: ${Object.keys(info.parameters).join(", ")})`);
+  }
+  for (const k of ["show_belief", "show_helper_name"]) if (typeof trial[k] !== "boolean") throw bad(k, `${JSON.stringify(trial[k])} is not true or false`);
+  if (typeof trial.on_step !== "function") throw bad("on_step", "is not a function");
+  if (typeof trial.study !== "string" || !/^[\w.-]{1,64}$/.test(trial.study)) throw bad("study", "use 1–64 letters, digits, '_', '-' or '.'");
+  if (typeof trial.participant !== "string" || !/^[\w.-]{0,64}$/.test(trial.participant)) throw bad("participant", "use up to 64 letters, digits, '_', '-' or '.' (empty: an id for this page load)");
+}
 
 function planParams(trial: OwahTrial): Record<string, unknown> {
   const out: Record<string, unknown> = {};
@@ -51,31 +86,51 @@ class OwahPlugin implements JsPsychPlugin<Info> {
 
   constructor(private readonly jsPsych: JsPsych) {}
 
-  private settings(trial: OwahTrial, display: HTMLElement | null, stepMs: number): RunSettings {
+  /** The run's settings; throws "jsPsychOwah: parameter 'NAME': why" (shown in `display`). */
+  private settings(trial: OwahTrial, display: HTMLElement | null, stepMs: number, retry: boolean): RunSettings {
     const t = trial as OwahTrial & Record<string, unknown>;
+    try {
+      checkPageParams(t, this.jsPsych.getCurrentTrial() as Record<string, unknown> | undefined);
+    } catch (e) {
+      if (display) showError(display, e);
+      throw e;
+    }
     return {
       display,
       params: planParams(trial),
       trialIndex: this.jsPsych.getProgress().current_trial_global,
-      study: String(t.study ?? "jspsych"),
-      participant: String(t.participant ?? ""),
-      showBelief: t.show_belief === true,
-      showHelperName: t.show_helper_name === true,
-      onStep: typeof t.on_step === "function" ? (t.on_step as RunSettings["onStep"]) : () => undefined,
+      study: t.study as string,
+      participant: (t.participant as string) || anonymous(),
+      showBelief: t.show_belief as boolean,
+      showHelperName: t.show_helper_name as boolean,
+      onStep: t.on_step as RunSettings["onStep"],
       stepMs,
+      retry,
     };
   }
 
   async trial(display_element: HTMLElement, trial: OwahTrial, on_load?: () => void): Promise<void> {
-    const run = await OwahRun.start(this.settings(trial, display_element, STEP_MS));
+    const run = await OwahRun.start(this.settings(trial, display_element, STEP_MS, true)).catch(ignoreEnded);
+    if (!run) return;
     on_load?.();
     await this.finishWith(run);
   }
 
+  /**
+   * Waits for the run's end and finishes the trial with its data. A trial jsPsych ended
+   * itself gets nothing more; one whose worker failed mid-way is finished with the steps
+   * played so far and `error` set, so the study (and its data) goes on.
+   */
   private async finishWith(run: OwahRun, extra?: (d: OwahData) => Record<string, unknown>): Promise<void> {
     let data: OwahData;
     try {
       data = await run.done;
+    } catch (e) {
+      if (e instanceof TrialEnded) return;
+      const partial = run.failedData(e);
+      if (!partial) throw e;
+      console.error(e);
+      data = partial;
     } finally {
       run.destroy();
     }
@@ -88,7 +143,8 @@ class OwahPlugin implements JsPsychPlugin<Info> {
 
   /** The planner plays through the worker; nothing is drawn. */
   private async simulateData(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
-    const run = await OwahRun.start(this.settings(trial, null, 0));
+    const run = await OwahRun.start(this.settings(trial, null, 0, false)).catch(ignoreEnded);
+    if (!run) return;
     load?.();
     void this.play(run, async (s) => run.choose(s.choice));
     await this.finishWith(run, () => this.jsPsych.pluginAPI.mergeSimulationData({}, options));
@@ -97,7 +153,8 @@ class OwahPlugin implements JsPsychPlugin<Info> {
   /** The planner's moves as clicks on the drawn plan and its menus. */
   private async simulateVisual(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
     const display = this.jsPsych.getDisplayElement();
-    const run = await OwahRun.start(this.settings(trial, display, 0));
+    const run = await OwahRun.start(this.settings(trial, display, 0, false)).catch(ignoreEnded);
+    if (!run) return;
     load?.();
     const api = this.jsPsych.pluginAPI;
     void this.play(run, async (s) => {
@@ -106,6 +163,7 @@ class OwahPlugin implements JsPsychPlugin<Info> {
       const opened = run.whenMenuOpen();
       api.clickTarget(target);
       const menu = await opened;
+      if (!menu) throw new Error(`jsPsychOwah simulation: a click on ${s.entity.kind} ${s.entity.id} opened no menu`);
       const item = [...menu.querySelectorAll<HTMLButtonElement>("button.menu-item")].find((b) => b.textContent === s.choice.label);
       if (!item) throw new Error(`jsPsychOwah simulation: the menu of ${s.entity.kind} ${s.entity.id} has no "${s.choice.label}"`);
       api.clickTarget(item);
@@ -133,6 +191,12 @@ class OwahPlugin implements JsPsychPlugin<Info> {
       run.abandon(e instanceof Error ? e : new Error(String(e)));
     }
   }
+}
+
+/** A start that jsPsych cut short (it ended the trial meanwhile) is no error: nothing to do. */
+function ignoreEnded(e: unknown): null {
+  if (e instanceof TrialEnded) return null;
+  throw e;
 }
 
 /** The plugin class, as jsPsych timelines take it: `{ type: jsPsychOwah, … }`. */

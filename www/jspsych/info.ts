@@ -60,7 +60,11 @@ export const info = {
     rollout_seed: { type: T.INT, default: 0 },
     /** The study's id in each step row (`row_id` = study/participant/trial_index/step). */
     study: { type: T.STRING, default: "jspsych" },
-    /** The participant's id in each step row (jsPsych's `data.addProperties` does not reach `on_step`). */
+    /**
+     * The participant's id in each step row (jsPsych's `data.addProperties` does not reach
+     * `on_step`). Empty: an id made for this page load ("anon-…"), so a reload's rows never
+     * share ids with the first load's.
+     */
     participant: { type: T.STRING, default: "" },
     /**
      * Called with each step's row as soon as the step is played; a returned Promise is
@@ -88,6 +92,8 @@ export const info = {
     recording: { type: T.STRING },
     /** One row per step, the experiment mode's `StepRow` schema. */
     steps: { type: T.OBJECT, array: true },
+    /** `null`, or why the trial stopped early (its worker failed; `recording` is then empty). */
+    error: { type: T.STRING },
   },
 } as const;
 

@@ -14,6 +14,7 @@ import { stepMessage } from "../panel";
 import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "../plan-input";
 import { entityKey } from "../render";
 import { message } from "../text";
+import { stepRow } from "../step-row";
 import { mountTrial, type TrialView } from "../trial-view";
 import { NopaWorker, WorkerGame } from "../worker-client";
 
@@ -28,6 +29,15 @@ export interface OwahData {
   hash: string;
   recording: string;
   steps: StepRow[];
+  /** Why the trial stopped before its end (the worker failed), else `null`. */
+  error: string | null;
+}
+
+/** The trial was ended from outside (jsPsych's `finishTrial`, `abortExperiment`): nothing more is played or stored. */
+export class TrialEnded extends Error {
+  constructor() {
+    super("jsPsychOwah: the trial was ended by jsPsych");
+  }
 }
 
 export interface RunSettings {
@@ -43,6 +53,17 @@ export interface RunSettings {
   onStep: (row: StepRow) => void | Promise<void>;
   /** Milliseconds between the steps of a walk (each is animated); 0 without a screen. */
   stepMs: number;
+  /** Whether a failed `on_step` offers the participant a retry (else the trial fails: simulation). */
+  retry: boolean;
+}
+
+/** Shows `e` in `display` as the trial's error. */
+export function showError(display: HTMLElement, e: unknown): void {
+  const err = document.createElement("p");
+  err.className = "nopa-owah-error";
+  err.setAttribute("role", "alert");
+  err.textContent = message(e);
+  display.replaceChildren(err);
 }
 
 /** The worker's script: next to this bundle's `pkg/` (npm/pkg/worker.js). */
@@ -55,7 +76,13 @@ function startWorker(): NopaWorker {
 function linkStyles(): Promise<void> {
   const id = "nopa-owah-css";
   const have = document.getElementById(id) as HTMLLinkElement | null;
-  if (have) return have.dataset.loaded ? Promise.resolve() : new Promise((res) => have.addEventListener("load", () => res(), { once: true }));
+  if (have) {
+    if (have.dataset.loaded) return Promise.resolve();
+    return new Promise((res, rej) => {
+      have.addEventListener("load", () => res(), { once: true });
+      have.addEventListener("error", () => rej(new Error(`jsPsychOwah: its stylesheet ${have.href} could not be loaded`)), { once: true });
+    });
+  }
   const link = document.createElement("link");
   link.id = id;
   link.rel = "stylesheet";
@@ -93,7 +120,11 @@ export class OwahRun {
   private readyAt = 0;
   private startedAt = 0;
   private waiters: (() => void)[] = [];
-  private menuWaiters: ((menu: HTMLElement) => void)[] = [];
+  private menuWaiters: ((menu: HTMLElement | null) => void)[] = [];
+  private destroyed = false;
+  private observer: MutationObserver | null = null;
+  /** What this run last put into the display element (while it is there, the trial is on). */
+  private mine: Element | null = null;
 
   private constructor(
     private readonly s: RunSettings,
@@ -120,26 +151,41 @@ export class OwahRun {
         note.textContent = "Getting the episode ready…";
         s.display.appendChild(note);
       }
+      if (s.display) run.watch(s.display);
       await Promise.all([run.nw.ready, s.display ? linkStyles() : null]);
+      run.check();
       const plan = await run.nw.trialPlan(s.params, s.trialIndex);
+      run.check();
       run.plan = plan;
       run.game = await WorkerGame.forTrial(run.nw, plan);
+      run.check();
       run.view = run.game.lastView;
       run.startedAt = Date.now();
       if (s.display) await run.mount(s.display);
+      run.check();
       run.accept();
       return run;
     } catch (e) {
+      const ended = run.destroyed;
       run.destroy();
-      if (s.display) {
-        const err = document.createElement("p");
-        err.className = "nopa-owah-error";
-        err.setAttribute("role", "alert");
-        err.textContent = message(e);
-        s.display.replaceChildren(err);
-      }
+      if (ended) throw new TrialEnded();
+      if (s.display) showError(s.display, e);
       throw e instanceof Error ? e : new Error(message(e));
     }
+  }
+
+  /** Ends this run if jsPsych empties its display element (the trial was ended from outside). */
+  private watch(display: HTMLElement): void {
+    this.mine = display.firstElementChild;
+    this.observer = new MutationObserver(() => {
+      if (this.mine && !this.mine.isConnected) this.destroy();
+    });
+    this.observer.observe(display, { childList: true });
+  }
+
+  /** Throws {@link TrialEnded} once the run is destroyed (checked after each await). */
+  private check(): void {
+    if (this.destroyed) throw new TrialEnded();
   }
 
   private async mount(display: HTMLElement): Promise<void> {
@@ -150,6 +196,7 @@ export class OwahRun {
     const layout = document.createElement("div");
     layout.className = "layout";
     root.appendChild(layout);
+    this.mine = root;
     display.replaceChildren(root);
     const tv = mountTrial(layout);
     let belief: BeliefPanel | null = null;
@@ -170,9 +217,11 @@ export class OwahRun {
     let name = plan.partner;
     if (s.showHelperName) {
       const meta = await this.nw.meta();
+      this.check();
       name = meta.helpers.find((h) => h.kind === plan.helper)?.label ?? plan.helper;
     }
     tv.namePartner(name);
+    tv.setAlone(plan.helper === "none");
     // The menu lives at the end of <body> (it is placed in page coordinates), inside a
     // scoping element so the plugin's stylesheet reaches it.
     const menuHost = document.createElement("div");
@@ -246,8 +295,8 @@ export class OwahRun {
     return sc ? findEntity(sc.plan, entityKey(entity), sc.side) : null;
   }
 
-  /** Resolves with the menu's element the next time a menu opens (simulated clicks). */
-  whenMenuOpen(): Promise<HTMLElement> {
+  /** Resolves with the menu's element after the next click on an entity (`null`: no menu opened). */
+  whenMenuOpen(): Promise<HTMLElement | null> {
     return new Promise((res) => this.menuWaiters.push(res));
   }
 
@@ -258,15 +307,21 @@ export class OwahRun {
   }
 
   private async openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
-    const sc = this.screen;
-    if (!this.accepting || !sc || !this.view) return;
-    const head = menuHeading(this.view, entity);
-    if (!head) return;
-    const choices = await this.game!.options(entity);
-    if (!this.accepting) return;
-    const back = () => restoreFocus(entityKey(entity), (k) => findEntity(sc.plan, k, sc.side));
-    sc.menu.open({ ...head, choices, anchor, restoreFocus: back });
-    for (const w of this.menuWaiters.splice(0)) w(sc.menu.root);
+    let opened: HTMLElement | null = null;
+    try {
+      const sc = this.screen;
+      if (!this.accepting || !sc || !this.view) return;
+      const head = menuHeading(this.view, entity);
+      if (!head) return;
+      const choices = await this.game!.options(entity);
+      if (!this.accepting || this.destroyed) return;
+      const back = () => restoreFocus(entityKey(entity), (k) => findEntity(sc.plan, k, sc.side));
+      sc.menu.open({ ...head, choices, anchor, restoreFocus: back });
+      opened = sc.menu.root;
+    } finally {
+      // A simulated click waits for this: it learns at once whether a menu opened.
+      for (const w of this.menuWaiters.splice(0)) w(opened);
+    }
   }
 
   /** Plays the choice and the rest of its walk, handing each step's row to `on_step` first. */
@@ -287,17 +342,22 @@ export class OwahRun {
       }
       let think = rt;
       while (r.record) {
+        if (this.destroyed) return;
         this.draw(r.view);
-        await this.keep(this.row(r.record, think, r.helperMs, r.top3));
+        await this.keep(stepRow({ study: this.s.study, participant: this.s.participant, trial: this.plan! }, r.record, Date.now() - this.startedAt, think, r.helperMs, r.top3));
+        if (this.destroyed) return;
         think = 0;
         const text = stepMessage(r.record, r.view);
         if (text !== null && status) status.textContent = text;
         if (r.view.finished || !r.view.busy) break;
         if (this.s.stepMs > 0) await pause(this.s.stepMs);
+        if (this.destroyed) return;
         r = await this.game.exchange([], true);
       }
+      if (this.destroyed) return;
       if (r.view.finished) return this.end(r.view);
     } catch (e) {
+      if (this.destroyed) return;
       if (status) status.textContent = `The trial cannot go on: ${message(e)}`;
       this.fail(e instanceof Error ? e : new Error(message(e)));
       return;
@@ -305,40 +365,28 @@ export class OwahRun {
     this.accept();
   }
 
-  private row(rec: StepRecord, rt: number, helperMs: number | null, top3: [string, number][]): StepRow {
-    const p = this.plan!;
-    return {
-      row_id: `${this.s.study}/${this.s.participant}/${p.trial_index}/${rec.step}`,
-      study: this.s.study,
-      participant: this.s.participant,
-      trial_index: p.trial_index,
-      practice: p.practice,
-      episode: p.episode.id,
-      condition: p.condition,
-      helper: p.helper,
-      step: rec.step,
-      main_action: rec.actions[0],
-      helper_action: rec.actions[1],
-      main_outcome: rec.outcomes[0],
-      helper_outcome: rec.outcomes[1],
-      hash: rec.hash,
-      time_elapsed: Date.now() - this.startedAt,
-      rt: Math.round(rt),
-      helper_ms: helperMs,
-      belief_top3: top3,
-    };
+  /**
+   * The data of a trial that stopped early (its worker failed): the steps played and
+   * stored so far, the state they reached, and why; no recording (the worker is gone).
+   */
+  failedData(e: unknown): OwahData | null {
+    const p = this.plan;
+    const v = this.view;
+    if (!p || !v) return null;
+    return { episode: p.episode.id, condition: p.condition, helper: p.helper, length: v.step, success: false, max_steps: p.max_steps, hash: v.hash, recording: "", steps: this.steps.slice(), error: message(e) };
   }
 
   /** Hands the row to `on_step` and waits for it; a failure is shown and retried on the participant's click. */
   private async keep(row: StepRow): Promise<void> {
     this.steps.push(row);
     for (;;) {
+      if (this.destroyed) return;
       try {
         await this.s.onStep(row);
         return;
       } catch (e) {
         const status = this.screen?.status;
-        if (!status) throw new Error(`jsPsychOwah: on_step failed at step ${row.step}: ${message(e)}`);
+        if (!status || !this.s.retry) throw new Error(`jsPsychOwah: on_step failed at step ${row.step}: ${message(e)}`);
         status.replaceChildren(`Could not save step ${row.step}: ${message(e)}. `);
         const retry = document.createElement("button");
         retry.type = "button";
@@ -364,16 +412,30 @@ export class OwahRun {
       hash: v.hash,
       recording: await this.game!.recordingJson(),
       steps: this.steps.slice(),
+      error: null,
     };
+    if (this.destroyed) return;
     if (this.screen) {
       this.screen.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
       await pause(800);
     }
-    this.finish(data);
+    if (!this.destroyed) this.finish(data);
   }
 
-  /** Removes the menu and the document listeners and stops the worker (idempotent). */
+  /** Whether this run was stopped (by its end, or by jsPsych ending the trial). */
+  get isDestroyed(): boolean {
+    return this.destroyed;
+  }
+
+  /**
+   * Removes the menu and the document listeners and stops the worker (idempotent). Before
+   * the trial's end (jsPsych ended it) `done` rejects with {@link TrialEnded}.
+   */
   destroy(): void {
+    if (!this.destroyed) this.fail(new TrialEnded());
+    this.destroyed = true;
+    this.observer?.disconnect();
+    for (const w of this.menuWaiters.splice(0)) w(null);
     this.accepting = false;
     this.abort.abort();
     this.screen?.menuHost.remove();
