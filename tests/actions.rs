@@ -194,3 +194,56 @@ fn both_agents_act_in_one_step() {
     assert_eq!(n.objects[REMOTE.index()], Placement::Held(H, Hand::Right));
     assert_eq!(n.step, 1);
 }
+
+/// Give (the handover, spec §2.2): the giver holds the object, both stand in the same room
+/// within REACH metres, and the other has a free hand; otherwise nothing changes.
+#[test]
+fn give_needs_the_same_room_reach_and_a_free_hand() {
+    let sc = scene();
+    let holding = |main: Vec2, main_room: RoomId, helper: Vec2, helper_room: RoomId| {
+        let mut s = state(&sc);
+        s.objects[PLATE.index()] = Placement::Held(M, Hand::Right);
+        s.agents[M.index()] = AgentState { pos: main, room: main_room, near: None };
+        s.agents[H.index()] = AgentState { pos: helper, room: helper_room, near: None };
+        s
+    };
+    let give = Action::Give { obj: PLATE };
+    // 1 m apart in the kitchen: handed over, into the helper's first free hand.
+    let s = holding(Vec2::new(1.0, 3.0), KITCHEN, Vec2::new(2.0, 3.0), KITCHEN);
+    let (n, out) = run(&sc, &s, give);
+    assert_eq!(out, Ok(Effect::Given));
+    assert_eq!(n.objects[PLATE.index()], Placement::Held(H, Hand::Right));
+    // 3 m apart in the same room: too far.
+    let s = holding(Vec2::new(1.0, 3.0), KITCHEN, Vec2::new(4.0, 3.0), KITCHEN);
+    let (n, out) = run(&sc, &s, give);
+    assert_eq!(out, Err(Failure::TooFar));
+    assert_unchanged(&s, &n);
+    // 0.4 m apart but on either side of the kitchen/living-room wall: too far as well.
+    let s = holding(Vec2::new(4.8, 1.0), KITCHEN, Vec2::new(5.2, 1.0), LIVING);
+    let (n, out) = run(&sc, &s, give);
+    assert_eq!(out, Err(Failure::TooFar));
+    assert_unchanged(&s, &n);
+    // Close, but the helper's hands are full.
+    let mut s = holding(Vec2::new(1.0, 3.0), KITCHEN, Vec2::new(2.0, 3.0), KITCHEN);
+    s.objects[APPLE.index()] = Placement::Held(H, Hand::Right);
+    s.objects[FORK.index()] = Placement::Held(H, Hand::Left);
+    let (n, out) = run(&sc, &s, give);
+    assert_eq!(out, Err(Failure::OtherHandsFull));
+    assert_unchanged(&s, &n);
+    // Close, but nothing in hand.
+    let mut s = holding(Vec2::new(1.0, 3.0), KITCHEN, Vec2::new(2.0, 3.0), KITCHEN);
+    s.objects[PLATE.index()] = Placement::On(TABLE);
+    let (n, out) = run(&sc, &s, give);
+    assert_eq!(out, Err(Failure::NotHolding));
+    assert_unchanged(&s, &n);
+}
+
+/// A walk to the furniture the agent already stands at arrives at once, and moves nothing.
+#[test]
+fn a_walk_to_where_the_agent_already_stands_arrives_at_once() {
+    let sc = scene();
+    let s = at(&sc, state(&sc), M, TABLE);
+    let (n, out) = run(&sc, &s, Action::Walktowards { target: Target::Furniture(TABLE) });
+    assert_eq!(out, Ok(Effect::Arrived));
+    assert_eq!(n.agents[M.index()], s.agents[M.index()]);
+}

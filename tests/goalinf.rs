@@ -238,3 +238,39 @@ fn a_grab_rejects_particles_whose_goal_does_not_name_the_class() {
     assert_eq!(rejected, vec![None, Some(grab)], "the fork goal does not name the grabbed plate");
     assert_eq!(gi.rounds, 0);
 }
+
+/// The posterior (the belief panel's bars, a step row's `belief_top3`): per class-level
+/// predicate and count, the share of live particles with that count; rejected particles
+/// and counts of 0 are left out (worked by hand over 4 particles, 3 alive).
+#[test]
+fn the_posterior_is_the_share_of_live_particles_per_predicate_and_count() {
+    let sc = scene();
+    let part = |preds: &[(GoalClass, FurnId, Rel, u8)], rejected: bool| Particle {
+        goal: Goal { preds: preds.iter().map(|&(obj, container, rel, count)| GoalPred { rel, obj, container, count }).collect() },
+        plan: Prediction::default(),
+        rejected_by: rejected.then_some(Action::Noop),
+    };
+    let plates = |n| (GoalClass::Plate, DISHWASHER, Rel::Inside, n);
+    let fork = (GoalClass::Cutleryfork, TABLE, Rel::On, 1);
+    let apple = (GoalClass::Apple, FRIDGE, Rel::Inside, 3);
+    let mut gi = GoalInf::new(GoalInfConfig::default(), 0);
+    gi.particles = vec![part(&[plates(2)], false), part(&[plates(2), fork], false), part(&[plates(1)], false), part(&[apple], true)];
+    let post = gi.posterior(&sc);
+    let plate_dw = pred_index(GoalClass::Plate, ContainerClass::Dishwasher);
+    let fork_table = pred_index(GoalClass::Cutleryfork, ContainerClass::Kitchentable);
+    // Best first: 2 plates in the dishwasher (2 of 3 live particles), then the two 1-of-3 rows.
+    assert_eq!(post[0].0, plate_dw);
+    assert_eq!(post[0].1, 2);
+    assert!((post[0].2 - 2.0 / 3.0).abs() < 1e-12, "{post:?}");
+    let mut rest: Vec<(usize, u8)> = post[1..].iter().map(|r| (r.0, r.1)).collect();
+    rest.sort();
+    let mut want = vec![(plate_dw, 1), (fork_table, 1)];
+    want.sort();
+    assert_eq!(rest, want, "the rejected particle's apples are not in it");
+    assert!(post[1..].iter().all(|r| (r.2 - 1.0 / 3.0).abs() < 1e-12), "{post:?}");
+    // No live particle: no posterior.
+    for p in &mut gi.particles {
+        p.rejected_by = Some(Action::Noop);
+    }
+    assert!(gi.posterior(&sc).is_empty());
+}
