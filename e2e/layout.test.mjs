@@ -102,6 +102,9 @@ test("desktop 1366×768: plan, goal card and belief in view at once; favicon and
     const csp = await page.$eval('meta[http-equiv="Content-Security-Policy"]', (m) => m.content);
     for (const want of ["default-src 'self'", "'wasm-unsafe-eval'", "worker-src 'self'"]) assert.ok(csp.includes(want), `CSP has ${want}: ${csp}`);
     assert.deepEqual(await page.evaluate(() => window.cspViolations), [], "nothing the page does breaks its CSP");
+    // The worker has a policy of its own (a <meta> tag does not reach it), and works under it.
+    const workerCsp = (await page.request.get(new URL("/worker.js", url).href)).headers()["content-security-policy"] ?? "";
+    for (const want of ["default-src 'self'", "'wasm-unsafe-eval'", "connect-src 'self'"]) assert.ok(workerCsp.includes(want), `worker CSP has ${want}: ${workerCsp}`);
 
     // How to play: dismissed, it stays dismissed after a reload; the footer link brings it back.
     await page.click("#howto-close");

@@ -59,6 +59,9 @@ function resolveFile(root, urlPath) {
   return null;
 }
 
+/** The nopa worker's policy: its own scripts, the wasm module, requests to this origin only. */
+export const WORKER_CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; connect-src 'self'; object-src 'none'";
+
 /**
  * Start serving `root` (default dist/). port 0 picks a free port. `handle(req, res)`, if given,
  * sees every request first and returns true when it answered it.
@@ -84,6 +87,8 @@ export function startServer({ port = 8080, root = DIST, host = "127.0.0.1", quie
       "Content-Length": size,
       "Cache-Control": "no-cache",
       "X-Content-Type-Options": "nosniff",
+      // A worker gets its policy from its own response, not from the page's <meta> tag.
+      ...(path.basename(file) === "worker.js" ? { "Content-Security-Policy": WORKER_CSP } : {}),
     });
     if (req.method === "HEAD") return res.end();
     createReadStream(file)

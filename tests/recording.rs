@@ -76,3 +76,33 @@ fn the_event_log_says_what_the_helper_did_and_how_many_hypotheses_back_it() {
     assert!(b.posterior.windows(2).all(|w| w[0].p >= w[1].p), "best first");
     assert!(b.particles.iter().filter(|p| !p.alive).all(|p| p.rejected_by.is_some()), "rejected ones say by what");
 }
+
+/// The view's goal parts list the objects still missing (what the page's G key visits):
+/// the objects of the part's class that are not in place. Worked on the fridge episode, in
+/// which no object starts in the fridge: at first every object of a goal class is missing;
+/// one put in the fridge leaves the list.
+#[test]
+fn goal_parts_list_the_objects_not_in_place() {
+    use nopa::world::{Action, Placement};
+    let apt = canonical::canonical(3).unwrap();
+    let ep = Episode::sample(&apt, Some(3), TaskType::PutFridge, 10056).unwrap();
+    let mut s = Session::with_options(ep.clone(), HelperKind::None, 1, Default::default()).unwrap();
+    let v = s.view();
+    for g in &v.goal {
+        let of_class: Vec<u16> = v.objects.iter().filter(|o| o.class == g.class).map(|o| o.id).collect();
+        assert!(!of_class.is_empty());
+        assert_eq!(g.missing, of_class, "{}: nothing is in the fridge yet", g.text);
+    }
+    // Carry one object of the first part into the fridge, through the session as a player would.
+    let (obj, fridge) = (v.goal[0].missing[0], v.goal[0].furniture);
+    let o = nopa::world::ObjId(obj);
+    let f = nopa::world::FurnId(fridge);
+    for a in [Action::Walktowards { target: nopa::world::Target::Object(o) }, Action::Grab { obj: o }, Action::Walktowards { target: nopa::world::Target::Furniture(f) }, Action::Open { furniture: f }, Action::Putin { obj: o, furniture: f }] {
+        s.choose(a).unwrap();
+        while s.tick().is_some() && s.view().busy {}
+    }
+    assert_eq!(s.state().objects[obj as usize], Placement::In(f), "the object is in the fridge");
+    let v = s.view();
+    assert!(!v.goal[0].missing.contains(&obj), "{:?}", v.goal[0].missing);
+    assert_eq!(v.goal[0].missing.len() + 1, v.objects.iter().filter(|o| o.class == v.goal[0].class).count());
+}

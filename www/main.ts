@@ -441,7 +441,7 @@ async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
 
 /**
  * What the `G` key goes through: for each goal part not done yet, the objects of its
- * class that are not there yet, then its furniture.
+ * class that are not there yet (Rust's `GoalView::missing`), then its furniture.
  */
 function goalKeys(): string[] {
   const v = view;
@@ -449,11 +449,10 @@ function goalKeys(): string[] {
   const keys: string[] = [];
   for (const g of v.goal) {
     if (g.have >= g.need) continue;
-    const rel = g.rel === "on" ? "on" : "in";
-    for (const o of v.objects) {
-      if (o.class !== g.class) continue;
+    for (const id of g.missing) {
+      const o = v.objects[id];
+      if (!o) continue;
       const p = o.place as Record<string, unknown>;
-      if (p[rel] === g.furniture) continue;
       // G visits a closed container before what is in it (so Enter can open it).
       const box = typeof p["in"] === "number" ? v.apartment.furniture[p["in"]] : undefined;
       if (box?.openable && !box.open) keys.push(`furniture:${box.id}`);

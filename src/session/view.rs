@@ -34,6 +34,11 @@ impl Session {
                         class: p.obj.name().into(),
                         furniture: p.container.0,
                         rel: p.rel,
+                        missing: (0..s.objects.len())
+                            .map(|i| crate::world::ObjId(i as u16))
+                            .filter(|&o| sc.goal_class(o) == Some(p.obj) && !p.rel.holds(s.objects[o.index()], p.container))
+                            .map(|o| o.0)
+                            .collect(),
                     }
                 })
                 .collect(),
@@ -119,6 +124,9 @@ pub struct GoalView {
     /// The goal's furniture.
     pub furniture: u16,
     pub rel: crate::task::Rel,
+    /// The objects of the goal's class that are not where this part wants them (ids): what
+    /// the page's `G` key visits.
+    pub missing: Vec<u16>,
 }
 #[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct ApartmentView {

@@ -9,4 +9,9 @@ class: string,
 /**
  * The goal's furniture.
  */
-furniture: number, rel: Rel, };
+furniture: number, rel: Rel, 
+/**
+ * The objects of the goal's class that are not where this part wants them (ids): what
+ * the page's `G` key visits.
+ */
+missing: Array<number>, };
