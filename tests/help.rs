@@ -216,6 +216,23 @@ fn carrying_one_object_the_helper_fetches_a_second_for_the_same_trip() {
     let c = candidates(&cfg, &PlannerConfig::helper(), &inp);
     let chosen = choose(&c, &cfg, None).expect("still worth carrying");
     assert_eq!(second_object(&sc, &full, AgentId::Helper, &c, chosen, cfg.threshold), None);
+    // A fork shut in the fridge is no second object: the helper's hands would be full at a
+    // closed door. (The fridge is as near as the table: only the rule keeps it out.)
+    let mut shut = st.clone();
+    shut.objects[FORK.index()] = Placement::In(FRIDGE);
+    assert!(!shut.is_open(FRIDGE));
+    let inp = HelpInput { st: &shut, ..inp };
+    let c = candidates(&cfg, &PlannerConfig::helper(), &inp);
+    let chosen = choose(&c, &cfg, None).expect("still worth carrying");
+    assert!(c.iter().any(|x| x.edge.obj() == FORK && x.value > cfg.threshold), "the fork is a candidate: {c:?}");
+    assert_eq!(second_object(&sc, &shut, AgentId::Helper, &c, chosen, cfg.threshold), None);
+    // Open, the same fork is worth the detour.
+    let mut open = shut.clone();
+    open.open[FRIDGE.index()] = true;
+    let inp = HelpInput { st: &open, ..inp };
+    let c = candidates(&cfg, &PlannerConfig::helper(), &inp);
+    let chosen = choose(&c, &cfg, None).expect("still worth carrying");
+    assert_eq!(second_object(&sc, &open, AgentId::Helper, &c, chosen, cfg.threshold), Some(FORK));
 }
 
 /// One straight kitchen, 12 m × 4 m, with three surfaces whose stands lie on the line
@@ -436,4 +453,27 @@ fn the_main_view_hides_the_helpers_own_moves_until_the_main_agent_takes_over() {
     assert_eq!(v.view(&s0, &st).objects[PLATE.index()], Placement::On(TABLE));
     v.observe(None, Some((Action::Putin { obj: PLATE, furniture: DISHWASHER }, Ok(Effect::Put))));
     assert_eq!(v.view(&s0, &st).objects[PLATE.index()], Placement::In(DISHWASHER));
+}
+
+/// A handover's walk to the main agent counts both agents closing in (the main agent comes
+/// for the object too): its steps are the gap over the sum of their speeds, rounded, at
+/// least 1; then one step to give.
+#[test]
+fn a_handover_walk_counts_both_agents_closing_in() {
+    use nopa::nopa::offer::offer_plan;
+    use nopa::planner::sim::walk_distance;
+    let sc = scene();
+    let mut st = state(&sc);
+    // The main agent at the far end of the living room, the helper in the kitchen.
+    st.agents[AgentId::Main.index()] = AgentState { pos: Vec2::new(9.5, 0.5), room: LIVING, near: None };
+    st.agents[AgentId::Helper.index()] = AgentState { pos: Vec2::new(0.5, 3.5), room: KITCHEN, near: None };
+    st.objects[PLATE.index()] = Placement::Held(AgentId::Helper, Hand::Right);
+    let (first, steps, _, meet) = offer_plan(&sc, &st, AgentId::Helper, PLATE, &PlannerConfig::helper()).expect("a handover plan");
+    assert_eq!(first, Action::Walktowards { target: Target::Agent(AgentId::Main) });
+    let gap = walk_distance(&sc, &st, AgentId::Helper, Target::Agent(AgentId::Main));
+    let both = sc.agents[0].speed + sc.agents[1].speed;
+    assert!(gap > 2.0 * both, "a gap of several steps: {gap} m");
+    assert_eq!(meet, (gap / both).round().max(1.0));
+    assert_eq!(steps, meet + 1.0, "the walk, then the give");
+    assert!(meet < (gap / sc.agents[1].speed).round(), "fewer steps than the helper walking alone");
 }
