@@ -64,3 +64,20 @@ fn two_shards_merged_give_the_tables_of_one_run() {
     let other = play(Split::Validation, set, &helpers, 1, &cfg, Some((2, 2)), &|| ()).unwrap();
     assert!(merge(&[a, other]).unwrap_err().contains("another set"));
 }
+
+/// The evaluation checks each helper's setup before playing (so a bad option or speed is
+/// one clear error, not 300 failed runs), and the splits are named as `--set` reads them.
+#[test]
+fn a_helper_that_cannot_be_set_up_is_refused_before_the_runs() {
+    use nopa::eval::runner::check_helper;
+    let apt = canonical::canonical(3).unwrap();
+    let ep = nopa::task::Episode::sample(&apt, Some(3), nopa::task::TaskType::SetupTable, 1).unwrap();
+    assert!(check_helper(&ep, HelperKind::Nopa, &RunConfig::default()).is_ok());
+    let slow = RunConfig { helper_speed: 0.0, ..Default::default() };
+    let e = check_helper(&ep, HelperKind::Nopa, &slow).expect_err("a helper that cannot walk");
+    assert!(e.to_string().contains("speed"), "{e}");
+    let mut bad = RunConfig::default();
+    bad.options.k = Some(0);
+    assert!(check_helper(&ep, HelperKind::Nopa, &bad).is_err(), "k = 0 is out of range");
+    assert_eq!((Split::Test.name(), Split::Validation.name()), ("test", "validation"));
+}

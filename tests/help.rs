@@ -477,3 +477,36 @@ fn a_handover_walk_counts_both_agents_closing_in() {
     assert_eq!(steps, meet + 1.0, "the walk, then the give");
     assert!(meet < (gap / sc.agents[1].speed).round(), "fewer steps than the helper walking alone");
 }
+
+/// An offer (the handover) is valued by Eq. 1 like any edge, with p below 1 here so every
+/// term counts: V = w_r·min(L_M − L_H, cap)·p − w_c·L_back·(1 − p) − w_m·(1 − p)·D, where
+/// L_H is the helper's handover plus the main agent's walk on from the meeting point and
+/// its put (the mean over the particles needing an apple), and D = 2 (the original's).
+#[test]
+fn an_offer_is_valued_by_eq_1_with_the_main_agents_walk_on() {
+    use nopa::nopa::offer::offer_plan;
+    use nopa::planner::sim::walk_distance;
+    let sc = scene();
+    let s0 = state(&sc);
+    let cfg = HelpConfig::default();
+    let pc = PlannerConfig::helper();
+    // 3 of 4 particles need an apple, each in another place; the fourth only a plate.
+    let mut ps: Vec<Particle> = [DISHWASHER, SOFA, TABLE]
+        .into_iter()
+        .map(|f| particle(GoalClass::Apple, f, if f == DISHWASHER { Rel::Inside } else { Rel::On }))
+        .collect();
+    ps.push(particle(GoalClass::Plate, DISHWASHER, Rel::Inside));
+    let refs: Vec<&Particle> = ps.iter().collect();
+    let c = candidates(&cfg, &pc, &HelpInput { scene: &sc, s0: &s0, st: &s0, me: AgentId::Helper, particles: &refs, moved: &[] });
+    let offer = c.iter().find(|x| x.edge == HelpEdge::Offer(APPLE)).expect("an offer of the apple");
+    assert_eq!((offer.p, offer.disturbance, offer.l_m), (0.75, 2.0, 100.0), "3 of 4 need it; never predicted: L_max");
+    let (_, handover, back, meet) = offer_plan(&sc, &s0, AgentId::Helper, APPLE, &pc).expect("a handover plan");
+    assert!(back > 0.0 && meet >= 1.0);
+    // The main agent's walk on, per needing particle: its walk to the place (whole steps,
+    // at least 1) and the put; the mean, plus the walk to meet the helper.
+    let on = |f: FurnId| (walk_distance(&sc, &s0, AgentId::Main, Target::Furniture(f)) / sc.agents[0].speed).round().max(1.0) + 1.0;
+    let rest = (on(DISHWASHER) + on(SOFA) + on(TABLE)) / 3.0 + meet;
+    assert!((offer.l_h - (handover + rest)).abs() < 1e-9, "L_H {} = {handover} + {rest}", offer.l_h);
+    let v = cfg.w_r * (offer.l_m - offer.l_h).min(cfg.benefit_cap) * 0.75 - cfg.w_c * back * 0.25 - cfg.w_m * 0.25 * 2.0;
+    assert!((offer.value - v).abs() < 1e-9, "V {} by Eq. 1: {v}", offer.value);
+}

@@ -85,3 +85,18 @@ fn defaults_are_the_papers_settings_of_each_variant() {
     assert_eq!((af.k, af.w_m), (Some(20), None), "AF_GPN lists only what it takes");
     assert_eq!(defaults(HelperKind::HpGt), HelperOptions::default());
 }
+
+/// `HelperKind::ALL` is the registry's kinds, in its order, each once: the lists that run
+/// "every helper" (no_peeking, the goldens, `owah eval`) rest on it.
+#[test]
+fn all_helper_kinds_are_the_registry_s_in_order() {
+    let kinds: Vec<HelperKind> = REGISTRY.iter().map(|h| h.kind).collect();
+    assert_eq!(HelperKind::ALL.to_vec(), kinds);
+    let mut keys: Vec<&str> = HelperKind::ALL.iter().map(|k| k.key()).collect();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), 12, "12 distinct helpers: {keys:?}");
+    for k in ["none", "hp_gt", "nopa", "hp_gpn", "af_gpn", "empowerment"] {
+        assert!(keys.contains(&k), "{k}");
+    }
+}
