@@ -381,9 +381,6 @@ mod tests {
         decided_at: Arc<Mutex<Vec<u32>>>,
     }
     impl Policy for Script {
-        fn name(&self) -> &'static str {
-            "script"
-        }
         fn act(&mut self, obs: &Observation<'_>) -> Action {
             self.decided_at.lock().unwrap().push(obs.state.step);
             if self.plan.is_empty() {

@@ -56,9 +56,6 @@ fn main_target(o: &Observation<'_>) -> Vec<ObjId> {
 }
 
 impl Policy for AfGpn {
-    fn name(&self) -> &'static str {
-        "af_gpn"
-    }
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.replace(o.state.clone()).unwrap_or_else(|| o.state.clone());
         self.main_view.observe(o.own_last, o.other_last);
@@ -97,9 +94,6 @@ impl Empowerment {
 }
 
 impl Policy for Empowerment {
-    fn name(&self) -> &'static str {
-        "empowerment"
-    }
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.replace(o.state.clone()).unwrap_or_else(|| o.state.clone());
         self.goalinf.observe(&crate::gpn::Uniform, o.scene, &self.s0, &before, o.state, o.other_last);

@@ -40,7 +40,6 @@ pub struct Observation<'a> {
 /// Policies are plain data that can be cloned, so a whole episode can be snapshotted
 /// (the page's exact Step back).
 pub trait Policy: Send + dyn_clone::DynClone {
-    fn name(&self) -> &'static str;
     fn act(&mut self, obs: &Observation<'_>) -> Action;
     /// What the helper believes after its last decision (NOPA-family helpers only).
     fn belief(&self, _scene: &Scene) -> Option<Belief> {
@@ -82,9 +81,6 @@ pub struct OracleGoal(pub Goal);
 pub struct Idle;
 
 impl Policy for Idle {
-    fn name(&self) -> &'static str {
-        "none"
-    }
     fn act(&mut self, _: &Observation<'_>) -> Action {
         Action::Noop
     }
@@ -291,8 +287,8 @@ pub fn make_helper_with(
     opts.check_for(kind).map_err(BuildError::Options)?;
     Ok(match kind {
         HelperKind::None => Box::new(Idle),
-        HelperKind::HpGt => Box::new(PlannerAgent::helper(oracle.0.clone(), seed).named("hp_gt")),
-        HelperKind::HpRg => Box::new(PlannerAgent::helper(random_goal(scene, init, seed), seed).named("hp_rg")),
+        HelperKind::HpGt => Box::new(PlannerAgent::helper(oracle.0.clone(), seed)),
+        HelperKind::HpRg => Box::new(PlannerAgent::helper(random_goal(scene, init, seed), seed)),
         HelperKind::Empowerment => Box::new(baselines::Empowerment::new(init, seed)),
         HelperKind::AfGpn => {
             let (gi, _) = configs(kind, opts);

@@ -78,10 +78,6 @@ impl NopaHelper {
 }
 
 impl Policy for NopaHelper {
-    fn name(&self) -> &'static str {
-        "nopa"
-    }
-
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.take().unwrap_or_else(|| o.state.clone());
         if let Some((Action::Grab { obj }, Ok(Effect::Grabbed))) = o.own_last {

@@ -13,7 +13,6 @@ use std::collections::VecDeque;
 
 #[derive(Clone)]
 pub struct PlannerAgent {
-    name: &'static str,
     goal: Goal,
     pub cfg: PlannerConfig,
     rng: Pcg32,
@@ -29,14 +28,13 @@ pub struct PlannerAgent {
 
 impl PlannerAgent {
     pub fn main(goal: Goal, seed: u64) -> Self {
-        PlannerAgent::new("main", goal, PlannerConfig::main(), seed, false)
+        PlannerAgent::new(goal, PlannerConfig::main(), seed, false)
     }
     pub fn helper(goal: Goal, seed: u64) -> Self {
-        PlannerAgent::new("helper", goal, PlannerConfig::helper(), seed, true)
+        PlannerAgent::new(goal, PlannerConfig::helper(), seed, true)
     }
-    pub fn new(name: &'static str, goal: Goal, cfg: PlannerConfig, seed: u64, avoid_other_target: bool) -> Self {
+    pub fn new(goal: Goal, cfg: PlannerConfig, seed: u64, avoid_other_target: bool) -> Self {
         PlannerAgent {
-            name,
             goal,
             cfg,
             rng: Pcg32::seed_from_u64(seed),
@@ -45,10 +43,6 @@ impl PlannerAgent {
             must_replan: false,
             calls: 0,
         }
-    }
-    pub fn named(mut self, name: &'static str) -> Self {
-        self.name = name;
-        self
     }
     pub fn goal(&self) -> &Goal {
         &self.goal
@@ -110,10 +104,6 @@ fn other_target(o: &Observation<'_>) -> Option<ObjId> {
 }
 
 impl Policy for PlannerAgent {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let (sc, st, me) = (o.scene, o.state, o.me);
         if self.goal.is_satisfied(sc, st) {
