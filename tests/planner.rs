@@ -86,3 +86,31 @@ fn helpers_make_the_main_agent_faster_on_average() {
     println!("mean length alone {alone:.1}, with HP_GT {gt:.1}");
     assert!(gt < alone * 0.9, "HP_GT {gt} vs alone {alone}");
 }
+
+/// The planner agent's replanning rule (spec §4.5): it plans anew when its own last action
+/// failed, or when the other agent changed an object or a container; not when the other
+/// only walked, and not when its own last action worked (it keeps its plan).
+#[test]
+fn the_planner_replans_on_its_own_failure_and_on_the_others_changes_only() {
+    use nopa::agents::{Observation, PlannerAgent, Policy};
+    let ep = nopa::task::Episode::sample(&canonical::canonical(3).unwrap(), Some(3), nopa::task::TaskType::SetupTable, 1).unwrap();
+    let (sc, st) = (&ep.scene, &ep.init);
+    let mut p = PlannerAgent::main(ep.goal.clone(), 1);
+    let obs = |own: Option<(Action, Outcome)>, other: Option<(Action, Outcome)>| Observation { scene: sc, state: st, me: AgentId::Main, own_last: own, other_last: other };
+    let first = p.act(&obs(None, None));
+    assert!(first.is_walk(), "{first:?}");
+    assert_eq!(p.calls, 1);
+    // Its walk went on; the other agent walked too: the same plan.
+    assert_eq!(p.act(&obs(Some((first, Ok(Effect::Walking))), Some((Action::Walktowards { target: Target::Agent(AgentId::Main) }, Ok(Effect::Walking))))), first);
+    assert_eq!(p.calls, 1, "no replanning for walks");
+    // Its own action failed: a new plan, although the next action is still possible.
+    p.act(&obs(Some((Action::Grab { obj: ObjId(0) }, Err(Failure::TooFar))), None));
+    assert_eq!(p.calls, 2, "its own failure");
+    // The other agent opened something: a new plan.
+    p.act(&obs(Some((first, Ok(Effect::Walking))), Some((Action::Open { furniture: FurnId(0) }, Ok(Effect::Opened)))));
+    assert_eq!(p.calls, 3, "the other's change");
+    // The other agent's failed or empty action changes nothing: the same plan.
+    p.act(&obs(Some((first, Ok(Effect::Walking))), Some((Action::Grab { obj: ObjId(0) }, Err(Failure::TooFar)))));
+    p.act(&obs(Some((first, Ok(Effect::Walking))), Some((Action::Noop, Ok(Effect::Nothing)))));
+    assert_eq!(p.calls, 3);
+}
