@@ -166,3 +166,55 @@ fn the_evaluation_table_of_a_hand_built_set_of_runs() {
     assert_close(fr.success_rate, 0.5, "stock fridge success rate: 1 of 2 runs");
     assert_close(fr.mean_length, 175.0, "stock fridge mean length: (100 + 250) / 2");
 }
+
+/// Fig. 4b's F1 curve: per bin of t / L_alone (20 bins), the mean over runs of each run's
+/// F1 at its latest report in or before the bin (its first report before that); runs
+/// without a belief give no curve. Worked by hand on episode 0 (L_alone = 50, bin = 2.5
+/// steps): run A reports 0.2 at t = 1 (bin 0), 0.6 at t = 10 (bin 4), 1.0 at t = 20 (bin
+/// 8); run B 0.5 at t = 5 (bin 2). Bins 0–3: (0.2 + 0.5)/2, 4–7: (0.6 + 0.5)/2, 8–19:
+/// (1 + 0.5)/2.
+#[test]
+fn the_f1_curve_of_hand_built_reports() {
+    let base = summarise_runs(&hand_built_runs()).unwrap();
+    assert!(base.f1_curves.is_empty(), "no run reported an F1: no curve ({:?})", base.f1_curves);
+    let mut raw = hand_built_runs();
+    for c in raw.cells.iter_mut().filter(|c| c.helper == HelperKind::HpGt && c.episode == 0) {
+        c.stats.f1 = if c.run == 0 { vec![(1, 0.2), (10, 0.6), (20, 1.0)] } else { vec![(5, 0.5)] };
+    }
+    let res = summarise_runs(&raw).unwrap();
+    let curve = &res.f1_curves["hp_gt"];
+    assert_eq!(curve.len(), 20);
+    for (b, &f) in curve.iter().enumerate() {
+        let want = if b < 4 { 0.35 } else if b < 8 { 0.55 } else { 0.75 };
+        assert_close(f, want, &format!("bin {b}"));
+    }
+}
+
+/// The paired table's verdicts, NOPA − method over the same episodes (2 SE): by hand over
+/// 3 episodes, each run alone in 100 steps. NOPA takes 50 (speedup 1); HP_GT 100 (0):
+/// +1 ± 0, "yes"; HP_RG 25 (3): −2 ± 0, "it beats NOPA"; HP_GPN 40, 60, 50 (1.5, 2/3, 1):
+/// differences −0.5, 1/3, 0, mean −0.056 ± 0.198 (np.std over √3), "a tie".
+#[test]
+fn the_paired_table_says_who_beats_whom() {
+    use nopa::eval::evaluate::markdown;
+    let helpers = [HelperKind::None, HelperKind::Nopa, HelperKind::HpGt, HelperKind::HpRg, HelperKind::HpGpn];
+    let lengths: [[u32; 3]; 5] = [[100; 3], [50; 3], [100; 3], [25; 3], [40, 60, 50]];
+    let mut cells = Vec::new();
+    for (h, ls) in helpers.iter().zip(&lengths) {
+        for (episode, &l) in ls.iter().enumerate() {
+            cells.push(Cell { helper: *h, episode, run: 0, stats: run(l, true, 0, 0) });
+        }
+    }
+    let entries = (0..3).map(|i| TestEntry { id: i, apartment: 3, task: TaskType::SetupTable, seed: i as u64, hash: String::new() }).collect();
+    let raw = RawRuns { set: Split::Test, entries, helpers: helpers.to_vec(), runs: 1, helper_speed: 1.0, options: HelperOptions::default(), shard: None, cells, seconds: 0.0 };
+    let res = summarise_runs(&raw).unwrap();
+    assert!(!res.paired_vs_nopa.contains_key("nopa"), "NOPA is not compared with itself");
+    let gpn = &res.paired_vs_nopa["hp_gpn"];
+    assert_close(gpn.mean, (-0.5 + 1.0 / 3.0 + 0.0) / 3.0, "HP_GPN: mean difference");
+    let md = markdown(&res);
+    let row = |k: &str| md.lines().find(|l| l.starts_with(&format!("| {k} | ")) && l.contains(" | 3 | ")).unwrap_or_else(|| panic!("no paired row for {k}:\n{md}")).to_string();
+    assert!(row("hp_gt").ends_with("| yes |"), "{}", row("hp_gt"));
+    assert!(row("hp_rg").ends_with("| no: it beats NOPA |"), "{}", row("hp_rg"));
+    assert!(row("hp_gpn").ends_with("| no: a tie |"), "{}", row("hp_gpn"));
+    assert!(row("hp_gt").starts_with("| hp_gt | +1.000 ± 0.000 |"), "{}", row("hp_gt"));
+}
