@@ -141,3 +141,27 @@ fn truncated_weights_are_an_error_at_load() {
         }
     }
 }
+
+/// The GPN's training episodes (spec §5): even ids cycle through the canonical training
+/// apartments 0, 1, 2, 4, 5 (never 3 or 6), odd ids use generated apartments seeded from
+/// 1 000 000 + id / 2, and the task cycles through the five task types with the id.
+#[test]
+fn training_episodes_cycle_apartments_and_tasks_as_specified() {
+    use nopa::eval::gpn_data::record_episode;
+    let want = [
+        (0, "canonical-0", TaskType::ALL[0]),
+        (2, "canonical-1", TaskType::ALL[2]),
+        (8, "canonical-5", TaskType::ALL[3]),
+        (10, "canonical-0", TaskType::ALL[0]),
+        (1, "generated-1000000", TaskType::ALL[1]),
+        (7, "generated-1000003", TaskType::ALL[2]),
+    ];
+    let mut recorded = 0;
+    for (id, apartment, task) in want {
+        // None: no episode of that task fits the apartment (some generated ones lack a container).
+        let Some(r) = record_episode(id).unwrap() else { continue };
+        assert_eq!((r.id, r.apartment.as_str(), r.task), (id, apartment, task), "episode {id}");
+        recorded += 1;
+    }
+    assert!(recorded >= 5, "only {recorded} of 6 recorded");
+}
