@@ -81,3 +81,15 @@ fn a_helper_that_cannot_be_set_up_is_refused_before_the_runs() {
     assert!(check_helper(&ep, HelperKind::Nopa, &bad).is_err(), "k = 0 is out of range");
     assert_eq!((Split::Test.name(), Split::Validation.name()), ("test", "validation"));
 }
+
+/// `owah eval --k 5` over several helpers: each gets only the options it takes (HP_GT has
+/// no particles, so `k` is not its option and must not reach it, or its runs could not start).
+#[test]
+fn options_reach_only_the_helpers_that_take_them() {
+    let set = load_split(Split::Validation).unwrap();
+    let set = &set[..1];
+    let mut cfg = RunConfig::default();
+    cfg.options.k = Some(5);
+    let raw = play(Split::Validation, set, &[HelperKind::HpGt], 1, &cfg, None, &|| ()).expect("k is simply not HP_GT's option");
+    assert_eq!(raw.cells.len(), 2, "alone and HP_GT");
+}
