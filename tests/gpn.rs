@@ -165,3 +165,32 @@ fn training_episodes_cycle_apartments_and_tasks_as_specified() {
     }
     assert!(recorded >= 5, "only {recorded} of 6 recorded");
 }
+
+/// `owah gpn-eval`'s 20 time bins by hand: step t of an episode of `len` steps falls in bin
+/// ⌊20·t/len⌋; a bin's value is the mean over its steps (none: no value); the table's is
+/// the mean over the episodes that have the bin.
+#[test]
+fn gpn_eval_bins_steps_by_normalized_time_and_averages_them() {
+    use nopa::eval::gpn_eval::{add_to, bin_means, bin_of, mean_over_episodes, BINS};
+    use nopa::gpn::metrics::Prf;
+    assert_eq!(BINS, 20);
+    // 40 steps: two per bin; 10 steps: every other bin; step 39 of 40 is in the last bin.
+    assert_eq!((bin_of(0, 40), bin_of(1, 40), bin_of(2, 40), bin_of(39, 40)), (0, 0, 1, 19));
+    assert_eq!((bin_of(1, 10), bin_of(5, 10), bin_of(9, 10)), (2, 10, 18));
+    let prf = |p, r, f| Prf { precision: p, recall: r, f1: f };
+    let mut sums = vec![(Prf::default(), 0); BINS];
+    add_to(&mut sums[3], prf(0.5, 1.0, 0.6));
+    add_to(&mut sums[3], prf(1.0, 0.0, 0.2));
+    add_to(&mut sums[4], prf(0.25, 0.75, 0.5));
+    let m = bin_means(&sums);
+    assert_eq!(m[3], Some(prf(0.75, 0.5, 0.4)));
+    assert_eq!(m[4], Some(prf(0.25, 0.75, 0.5)));
+    assert_eq!(m[0], None, "no step in bin 0");
+    // Two episodes: bin 3 in both (mean), bin 4 in one only (its value), bin 0 in none (0).
+    let mut other = vec![None; BINS];
+    other[3] = Some(prf(0.25, 0.5, 0.2));
+    let t = mean_over_episodes(&[m, other]);
+    assert_eq!(t[3], prf(0.5, 0.5, 0.30000000000000004));
+    assert_eq!(t[4], prf(0.25, 0.75, 0.5));
+    assert_eq!(t[0], Prf::default());
+}

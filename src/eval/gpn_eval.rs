@@ -39,13 +39,7 @@ fn episode_bins(ep: &Episode, model: &dyn ProposalModel, k: usize, seed: u64) ->
     for (t, rec) in traj.steps.iter().enumerate() {
         let props = propose(model, &ep.scene, &ep.init, &s, &grabbed, k, &mut rng);
         let pc: Vec<_> = props.iter().map(|g| goal_counts(ep, g)).collect();
-        let m = mean_prf(&pc, &gt);
-        let b = (t * BINS / len).min(BINS - 1);
-        let e = &mut sums[b];
-        e.0.precision += m.precision;
-        e.0.recall += m.recall;
-        e.0.f1 += m.f1;
-        e.1 += 1;
+        add_to(&mut sums[bin_of(t, len)], mean_prf(&pc, &gt));
         if let (Action::Grab { obj }, Ok(Effect::Grabbed)) = (rec.actions[0], rec.outcomes[0]) {
             if let Some(g) = ep.scene.goal_class(obj) {
                 if !grabbed.contains(&g) {
@@ -55,10 +49,36 @@ fn episode_bins(ep: &Episode, model: &dyn ProposalModel, k: usize, seed: u64) ->
         }
         s = step(&ep.scene, &s, rec.actions).0;
     }
-    Ok(sums
-        .into_iter()
-        .map(|(p, n)| (n > 0).then(|| Prf { precision: p.precision / n as f64, recall: p.recall / n as f64, f1: p.f1 / n as f64 }))
-        .collect())
+    Ok(bin_means(&sums))
+}
+
+/// The time bin of step `t` of an episode of `len` steps: ⌊t · BINS / len⌋.
+pub fn bin_of(t: usize, len: usize) -> usize {
+    (t * BINS / len).min(BINS - 1)
+}
+
+/// Adds one step's P/R/F1 to a bin's (sum, count).
+pub fn add_to(bin: &mut (Prf, usize), m: Prf) {
+    bin.0.precision += m.precision;
+    bin.0.recall += m.recall;
+    bin.0.f1 += m.f1;
+    bin.1 += 1;
+}
+
+/// Each bin's mean over its steps; `None` for a bin no step fell in (a short episode).
+pub fn bin_means(sums: &[(Prf, usize)]) -> Vec<Option<Prf>> {
+    sums.iter().map(|&(p, n)| (n > 0).then(|| Prf { precision: p.precision / n as f64, recall: p.recall / n as f64, f1: p.f1 / n as f64 })).collect()
+}
+
+/// Per bin, the mean over the episodes that have that bin.
+pub fn mean_over_episodes(per_ep: &[Vec<Option<Prf>>]) -> Vec<Prf> {
+    (0..BINS)
+        .map(|b| {
+            let v: Vec<Prf> = per_ep.iter().filter_map(|e| e[b]).collect();
+            let n = v.len().max(1) as f64;
+            Prf { precision: v.iter().map(|x| x.precision).sum::<f64>() / n, recall: v.iter().map(|x| x.recall).sum::<f64>() / n, f1: v.iter().map(|x| x.f1).sum::<f64>() / n }
+        })
+        .collect()
 }
 
 pub fn f1_over_time(
@@ -71,18 +91,7 @@ pub fn f1_over_time(
     for (name, m) in models {
         let per_ep: Vec<Vec<Option<Prf>>> =
             set.par_iter().map(|(t, ep)| episode_bins(ep, m.as_ref(), k, seed ^ t.id as u64)).collect::<Result<_, _>>()?;
-        let bins = (0..BINS)
-            .map(|b| {
-                let v: Vec<Prf> = per_ep.iter().filter_map(|e| e[b]).collect();
-                let n = v.len().max(1) as f64;
-                Prf {
-                    precision: v.iter().map(|x| x.precision).sum::<f64>() / n,
-                    recall: v.iter().map(|x| x.recall).sum::<f64>() / n,
-                    f1: v.iter().map(|x| x.f1).sum::<f64>() / n,
-                }
-            })
-            .collect();
-        out.insert(name.clone(), bins);
+        out.insert(name.clone(), mean_over_episodes(&per_ep));
     }
     Ok(Table { episodes: set.len(), k, models: out })
 }
