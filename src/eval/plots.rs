@@ -10,23 +10,23 @@ pub fn speedup_bars(r: &Results) -> String {
         r.methods.iter().filter(|(k, _)| k.as_str() != "none").map(|(k, m)| (k, m.all.speedup_mean, m.all.speedup_se)).collect();
     rows.sort_by(|a, b| b.1.total_cmp(&a.1));
     let (lo, hi) = rows.iter().fold((0.0f64, 0.0f64), |(lo, hi), r| (lo.min(r.1 - r.2), hi.max(r.1 + r.2)));
-    let (lo, hi) = ((lo * 10.0).floor() / 10.0, (hi * 10.0).ceil() / 10.0);
+    // The axis in whole tenths, so that ticks are exact (no "-0.0" from adding 0.1s up).
+    let (lo_t, hi_t) = ((lo * 10.0).floor() as i64, (hi * 10.0).ceil() as i64);
+    let (lo, hi) = (lo_t as f64 / 10.0, hi_t as f64 / 10.0);
     let (w, bar, l, top, r_pad) = (640.0, 24.0, 130.0, 20.0, 20.0);
     let h = top + bar * rows.len() as f64 + 40.0;
     let pw = w - l - r_pad;
     let x = |v: f64| l + pw * (v - lo) / (hi - lo).max(1e-9);
     let mut s = format!(r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"##);
-    let ticks = ((hi - lo) / 0.1).round() as i32;
-    let step = if ticks > 12 { 0.2 } else { 0.1 };
-    let mut v = lo;
-    while v <= hi + 1e-9 {
+    let step = if hi_t - lo_t > 12 { 2 } else { 1 };
+    for t in (lo_t..=hi_t).step_by(step) {
+        let v = t as f64 / 10.0;
         s += &format!(
             r##"<line x1="{0:.1}" x2="{0:.1}" y1="{top}" y2="{1:.1}" stroke="#ddd"/><text x="{0:.1}" y="{2:.1}" text-anchor="middle">{v:.1}</text>"##,
             x(v),
             h - 35.0,
             h - 20.0
         );
-        v += step;
     }
     s += &format!(r##"<line x1="{0:.1}" x2="{0:.1}" y1="{top}" y2="{1:.1}" stroke="black"/>"##, x(0.0), h - 35.0);
     s += &format!(r##"<text x="{:.1}" y="{:.1}" text-anchor="middle">speedup (± SE)</text>"##, l + pw / 2.0, h - 4.0);
