@@ -11,7 +11,7 @@ use crate::nopa::help::{edges, helper_plan, Edge};
 use crate::nopa::main_view::MainView;
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::{plan, PlannerConfig, Problem};
-use crate::world::{Action, ObjId, State, Target};
+use crate::world::{Action, ObjId, State};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
 use std::collections::BTreeMap;
@@ -47,21 +47,13 @@ impl AfGpn {
     }
 }
 
-/// The object the main agent is heading for or handling (left alone by helpers).
-fn main_target(o: &Observation<'_>) -> Vec<ObjId> {
-    match o.other_last.map(|l| l.0) {
-        Some(Action::Walktowards { target: Target::Object(x) }) | Some(Action::Grab { obj: x }) => vec![x],
-        _ => Vec::new(),
-    }
-}
-
 impl Policy for AfGpn {
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.replace(o.state.clone()).unwrap_or_else(|| o.state.clone());
         self.main_view.observe(o.own_last, o.other_last);
         let view = if self.goalinf.cfg.main_view { self.main_view.view(&self.s0, o.state) } else { o.state.clone() };
         self.goalinf.observe_view(self.model.as_ref(), o.scene, &self.s0, &before, o.state, &view, o.other_last);
-        let exclude = main_target(o);
+        let exclude: Vec<ObjId> = o.other_target().into_iter().collect();
         let mut votes: Vec<(Action, usize)> = Vec::new();
         for p in self.goalinf.alive() {
             let prob = Problem { scene: o.scene, goal: &p.goal, agent: o.me, exclude: &exclude };

@@ -16,7 +16,7 @@ use crate::gpn::propose::ProposalModel;
 use crate::nopa::{GoalInfConfig, HelpConfig};
 use crate::task::Goal;
 use std::sync::Arc;
-use crate::world::{Action, AgentId, Outcome, Scene, State};
+use crate::world::{Action, AgentId, ObjId, Outcome, Scene, State, Target};
 
 /// What a policy observes each step: the world and the last actions, never the goal.
 /// A helper cannot get at the goal through it:
@@ -35,6 +35,17 @@ pub struct Observation<'a> {
     pub own_last: Option<(Action, Outcome)>,
     /// The other agent's last action and its outcome.
     pub other_last: Option<(Action, Outcome)>,
+}
+
+impl Observation<'_> {
+    /// The object the other agent last walked to or grabbed: the one it is after, which
+    /// helpers leave alone (AF_GPN, HP_GT's planner with `avoid_other_target`).
+    pub fn other_target(&self) -> Option<ObjId> {
+        match self.other_last?.0 {
+            Action::Walktowards { target: Target::Object(x) } | Action::Grab { obj: x } => Some(x),
+            _ => None,
+        }
+    }
 }
 
 /// Policies are plain data that can be cloned, so a whole episode can be snapshotted

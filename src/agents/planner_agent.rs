@@ -95,14 +95,6 @@ fn fetch_from_other(goal: &Goal, sc: &Scene, st: &State, me: AgentId) -> Action 
     }
 }
 
-/// The object the other agent is walking to or handling, if any.
-fn other_target(o: &Observation<'_>) -> Option<ObjId> {
-    match o.other_last?.0 {
-        Action::Walktowards { target: Target::Object(x) } | Action::Grab { obj: x } => Some(x),
-        _ => None,
-    }
-}
-
 impl Policy for PlannerAgent {
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let (sc, st, me) = (o.scene, o.state, o.me);
@@ -111,7 +103,7 @@ impl Policy for PlannerAgent {
             return Action::Noop;
         }
         let exclude: Vec<ObjId> = if self.avoid_other_target {
-            other_target(o).into_iter().filter(|x| st.objects.get(x.index()).map(|p| p.holder()) != Some(Some(me))).collect()
+            o.other_target().into_iter().filter(|x| st.objects.get(x.index()).map(|p| p.holder()) != Some(Some(me))).collect()
         } else {
             Vec::new()
         };
