@@ -128,6 +128,40 @@ pub struct HelperOptions {
     pub main_view: Option<bool>,
 }
 
+/// Calls `$m!(args; field, …)` with every field of [`HelperOptions`] in [`OPTIONS`] order:
+/// the one list `values`, `over` and `restricted_to` are written from. A field missing
+/// here fails to compile in `over`; a different order fails `options_are_listed_once`.
+macro_rules! option_fields {
+    ($m:ident!($($args:tt)*)) => {
+        $m!($($args)*; k, t_prop, w_r, w_c, w_m, sims, threshold, inverse_planning, return_edges, offer_edges, uniform, whole_goal, main_view)
+    };
+}
+
+/// An option's value as the number its range is checked on (booleans as 0 and 1).
+trait AsNumber {
+    fn number(self) -> f64;
+}
+impl AsNumber for usize {
+    fn number(self) -> f64 {
+        self as f64
+    }
+}
+impl AsNumber for u32 {
+    fn number(self) -> f64 {
+        self as f64
+    }
+}
+impl AsNumber for f64 {
+    fn number(self) -> f64 {
+        self
+    }
+}
+impl AsNumber for bool {
+    fn number(self) -> f64 {
+        self as u8 as f64
+    }
+}
+
 impl HelperOptions {
     /// Parses and range-checks options; the error names the bad field.
     pub fn from_json(s: &str) -> Result<Self, String> {
@@ -136,42 +170,15 @@ impl HelperOptions {
         Ok(o)
     }
     /// Each set option with its value as a number (booleans as 0/1), in [`OPTIONS`] order.
-    fn values(&self) -> [(&'static str, Option<f64>); 13] {
-        let b = |v: Option<bool>| v.map(|x| x as u8 as f64);
-        [
-            ("k", self.k.map(|x| x as f64)),
-            ("t_prop", self.t_prop.map(|x| x as f64)),
-            ("w_r", self.w_r),
-            ("w_c", self.w_c),
-            ("w_m", self.w_m),
-            ("sims", self.sims.map(|x| x as f64)),
-            ("threshold", self.threshold),
-            ("inverse_planning", b(self.inverse_planning)),
-            ("return_edges", b(self.return_edges)),
-            ("offer_edges", b(self.offer_edges)),
-            ("uniform", b(self.uniform)),
-            ("whole_goal", self.whole_goal),
-            ("main_view", b(self.main_view)),
-        ]
+    fn values(&self) -> [(&'static str, Option<f64>); OPTIONS.len()] {
+        macro_rules! values { ($o:expr; $($f:ident),*) => { [$((stringify!($f), $o.$f.map(AsNumber::number))),*] } }
+        option_fields!(values!(self))
     }
     /// These options laid over `base`: what is set here wins, the rest comes from `base`
     /// (a recording stores a helper's full settings, so it replays after a default changes).
     pub fn over(&self, base: &HelperOptions) -> HelperOptions {
-        HelperOptions {
-            k: self.k.or(base.k),
-            t_prop: self.t_prop.or(base.t_prop),
-            w_r: self.w_r.or(base.w_r),
-            w_c: self.w_c.or(base.w_c),
-            w_m: self.w_m.or(base.w_m),
-            sims: self.sims.or(base.sims),
-            threshold: self.threshold.or(base.threshold),
-            inverse_planning: self.inverse_planning.or(base.inverse_planning),
-            return_edges: self.return_edges.or(base.return_edges),
-            offer_edges: self.offer_edges.or(base.offer_edges),
-            uniform: self.uniform.or(base.uniform),
-            whole_goal: self.whole_goal.or(base.whole_goal),
-            main_view: self.main_view.or(base.main_view),
-        }
+        macro_rules! over { ($o:expr, $b:expr; $($f:ident),*) => { HelperOptions { $($f: $o.$f.or($b.$f)),* } } }
+        option_fields!(over!(self, base))
     }
     /// The keys of the options that are set.
     pub fn set_keys(&self) -> Vec<&'static str> {
@@ -180,7 +187,6 @@ impl HelperOptions {
     /// Checks every set option against its range in [`OPTIONS`]; the error names it.
     pub fn validate(&self) -> Result<(), String> {
         for ((key, v), spec) in self.values().into_iter().zip(OPTIONS.iter()) {
-            debug_assert_eq!(key, spec.key);
             let Some(x) = v else { continue };
             let ok = match spec.range {
                 OptionRange::Int { min, max } => x >= min as f64 && x <= max as f64,
@@ -212,20 +218,8 @@ impl HelperOptions {
     /// The options that `kind` takes, the others left unset (`owah eval` over several helpers).
     pub fn restricted_to(&self, kind: HelperKind) -> HelperOptions {
         let mut o = self.clone();
-        let keep = |k: &str| kind.takes(k);
-        if !keep("k") { o.k = None }
-        if !keep("t_prop") { o.t_prop = None }
-        if !keep("w_r") { o.w_r = None }
-        if !keep("w_c") { o.w_c = None }
-        if !keep("w_m") { o.w_m = None }
-        if !keep("sims") { o.sims = None }
-        if !keep("threshold") { o.threshold = None }
-        if !keep("inverse_planning") { o.inverse_planning = None }
-        if !keep("return_edges") { o.return_edges = None }
-        if !keep("offer_edges") { o.offer_edges = None }
-        if !keep("uniform") { o.uniform = None }
-        if !keep("whole_goal") { o.whole_goal = None }
-        if !keep("main_view") { o.main_view = None }
+        macro_rules! restrict { ($o:expr; $($f:ident),*) => { $(if !kind.takes(stringify!($f)) { $o.$f = None })* } }
+        option_fields!(restrict!(o));
         o
     }
     fn apply(&self, gi: &mut GoalInfConfig, help: &mut HelpConfig) {
@@ -376,4 +370,51 @@ pub fn defaults(kind: HelperKind) -> HelperOptions {
         main_view: Some(gi.main_view),
     };
     all.restricted_to(kind)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One option set by its JSON key, with a value inside its range.
+    fn only(key: &str) -> HelperOptions {
+        let spec = OPTIONS.iter().find(|o| o.key == key).unwrap();
+        let v = match spec.range {
+            OptionRange::Int { min, .. } => serde_json::json!(min + 1),
+            OptionRange::Float { max, .. } => serde_json::json!(max / 2.0),
+            OptionRange::Bool => serde_json::json!(true),
+        };
+        HelperOptions::from_json(&serde_json::json!({ key: v }).to_string()).unwrap()
+    }
+
+    #[test]
+    fn options_are_listed_once() {
+        // Every field, by its serialized name, is an option of the range table, in its order.
+        let json = serde_json::to_value(defaults(HelperKind::Nopa)).unwrap();
+        let mut fields: Vec<&str> = json.as_object().unwrap().keys().map(String::as_str).collect();
+        fields.sort();
+        let mut keys: Vec<&str> = OPTIONS.iter().map(|o| o.key).collect();
+        let listed: Vec<&str> = defaults(HelperKind::Nopa).values().iter().map(|v| v.0).collect();
+        assert_eq!(listed, keys, "values() in OPTIONS order");
+        keys.sort();
+        assert_eq!(fields, keys, "a field per option");
+    }
+
+    #[test]
+    fn each_option_is_set_laid_over_and_restricted_on_its_own() {
+        let base = defaults(HelperKind::Nopa);
+        for spec in OPTIONS.iter() {
+            let o = only(spec.key);
+            assert_eq!(o.set_keys(), [spec.key]);
+            let over = o.over(&base);
+            assert_eq!(over.set_keys().len(), OPTIONS.len(), "{}: the rest from the base", spec.key);
+            assert_eq!(over.values().iter().find(|v| v.0 == spec.key).unwrap().1, o.values().iter().find(|v| v.0 == spec.key).unwrap().1, "{} wins over the base", spec.key);
+            assert_eq!(HelperOptions::default().over(&base), base);
+            // AF_GPN takes the GoalInf options only.
+            let kept = o.restricted_to(HelperKind::AfGpn).set_keys();
+            let goalinf = ["k", "t_prop", "sims", "inverse_planning", "main_view"].contains(&spec.key);
+            assert_eq!(kept.len(), goalinf as usize, "{} for AF_GPN", spec.key);
+            assert!(o.restricted_to(HelperKind::HpGt).set_keys().is_empty(), "HP_GT takes no option");
+        }
+    }
 }

@@ -51,7 +51,16 @@ pub struct HelperInfo {
     pub options: &'static [&'static str],
 }
 
-const ALL_OPTS: &[&str] = &["k", "t_prop", "w_r", "w_c", "w_m", "sims", "threshold", "inverse_planning", "return_edges", "offer_edges", "uniform", "whole_goal", "main_view"];
+/// Every option's key, from [`OPTIONS`].
+const ALL_OPTS: &[&str] = &{
+    let mut keys = [""; OPTIONS.len()];
+    let mut i = 0;
+    while i < keys.len() {
+        keys[i] = OPTIONS[i].key;
+        i += 1;
+    }
+    keys
+};
 /// AF_GPN has GoalInf but no value function.
 const GOALINF_OPTS: &[&str] = &["k", "t_prop", "sims", "inverse_planning", "main_view"];
 
