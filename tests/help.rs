@@ -453,6 +453,13 @@ fn the_main_view_hides_the_helpers_own_moves_until_the_main_agent_takes_over() {
     assert_eq!(v.view(&s0, &st).objects[PLATE.index()], Placement::On(TABLE));
     v.observe(None, Some((Action::Putin { obj: PLATE, furniture: DISHWASHER }, Ok(Effect::Put))));
     assert_eq!(v.view(&s0, &st).objects[PLATE.index()], Placement::In(DISHWASHER));
+    // What the helper may put back is everything it ever grabbed, the main agent's take
+    // or not; once each, in order, and not what only the main agent or a failed grab touched.
+    assert_eq!(v.grabbed(), [PLATE]);
+    v.observe(Some((Action::Grab { obj: FORK }, Err(Failure::HeldBy { holder: AgentId::Main }))), None);
+    v.observe(grabbed(PLATE), None);
+    v.observe(grabbed(APPLE), None);
+    assert_eq!(v.grabbed(), [PLATE, APPLE]);
 }
 
 /// A handover's walk to the main agent counts both agents closing in (the main agent comes

@@ -9,7 +9,7 @@ use crate::nopa::main_view::MainView;
 use crate::nopa::help::{choose, second_object, Candidate, HelpConfig, HelpEdge, HelpInput};
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::PlannerConfig;
-use crate::world::{Action, Effect, ObjId, State};
+use crate::world::{Action, ObjId, State};
 use std::sync::Arc;
 
 #[derive(Clone)]
@@ -26,11 +26,10 @@ pub struct NopaHelper {
     pub last_chosen: Option<Candidate>,
     /// The edge the helper is working on.
     pub committed: Option<HelpEdge>,
-    /// Objects this helper has grabbed (the only ones it may put back).
-    pub moved: Vec<ObjId>,
     /// A second object to fetch before carrying the first one to its container.
     pub detour: Option<ObjId>,
-    /// The GPN's input: what the main agent alone changed.
+    /// The GPN's input (what the main agent alone changed) and the objects this helper
+    /// has grabbed (the only ones it may put back).
     main_view: MainView,
     /// The helper's planner on the belief's whole goal (`HelpConfig::whole_goal`).
     whole: Option<PlannerAgent>,
@@ -48,7 +47,6 @@ impl NopaHelper {
             last_candidates: Vec::new(),
             last_chosen: None,
             committed: None,
-            moved: Vec::new(),
             detour: None,
             main_view: MainView::default(),
             whole: help.whole_goal.map(|_| PlannerAgent::helper(crate::task::Goal::default(), seed ^ 0x5e11)),
@@ -80,16 +78,11 @@ impl NopaHelper {
 impl Policy for NopaHelper {
     fn act(&mut self, o: &Observation<'_>) -> Action {
         let before = self.prev.take().unwrap_or_else(|| o.state.clone());
-        if let Some((Action::Grab { obj }, Ok(Effect::Grabbed))) = o.own_last {
-            if !self.moved.contains(&obj) {
-                self.moved.push(obj);
-            }
-        }
         self.main_view.observe(o.own_last, o.other_last);
         let view = if self.goalinf.cfg.main_view { self.main_view.view(&self.s0, o.state) } else { o.state.clone() };
         self.goalinf.observe_view(self.model.as_ref(), o.scene, &self.s0, &before, o.state, &view, o.other_last);
         let alive: Vec<_> = self.goalinf.alive().collect();
-        let inp = HelpInput { scene: o.scene, s0: &self.s0, st: o.state, me: o.me, particles: &alive, moved: &self.moved };
+        let inp = HelpInput { scene: o.scene, s0: &self.s0, st: o.state, me: o.me, particles: &alive, moved: self.main_view.grabbed() };
         self.last_candidates = candidates(&self.help, &self.planner, &inp);
         self.prev = Some(o.state.clone());
         if let (Some(tau), Some(pa)) = (self.help.whole_goal, self.whole.as_mut()) {

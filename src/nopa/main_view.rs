@@ -6,9 +6,12 @@
 
 use crate::world::{Action, Effect, ObjId, Outcome, State};
 
-/// Objects whose last grab was the helper's (the main agent has not touched them since).
+/// What the helper's own grabs did: the objects it has ever grabbed (the only ones it may
+/// put back, Alg. 3's return edges) and those whose last grab was its own (the main agent
+/// has not touched them since), which the GPN's view puts back where they started.
 #[derive(Clone, Debug, Default)]
 pub struct MainView {
+    grabbed: Vec<ObjId>,
     helper_moved: Vec<ObjId>,
 }
 
@@ -19,11 +22,19 @@ impl MainView {
             if !self.helper_moved.contains(&obj) {
                 self.helper_moved.push(obj);
             }
+            if !self.grabbed.contains(&obj) {
+                self.grabbed.push(obj);
+            }
         }
         // The main agent's grab, or its put of what it was handed, makes the object its own.
         if let Some((Action::Grab { obj } | Action::Putback { obj, .. } | Action::Putin { obj, .. }, Ok(_))) = main_last {
             self.helper_moved.retain(|x| *x != obj);
         }
+    }
+
+    /// Every object the helper has grabbed, in the order of its first grab.
+    pub fn grabbed(&self) -> &[ObjId] {
+        &self.grabbed
     }
 
     /// `st` with every object the helper moved last back where it started.
