@@ -8,8 +8,7 @@
 import { ActionMenu, menuHeading } from "./controls";
 import { byId } from "./dom";
 import { chooseLayout, planSize } from "./layout";
-import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Question, Row, StepRow, TrialPlan, TrialRow, View } from "./nopa";
-import { stepMessage } from "./panel";
+import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Question, Row, StepRecord, StepRow, TrialPlan, TrialRow, View } from "./nopa";
 import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "./plan-input";
 import { entityKey } from "./render";
 import { StudyDb, type Progress } from "./study-db";
@@ -17,6 +16,7 @@ import { PostSink, download, jatos, loadJatos, rowsJson } from "./study-sinks";
 import { message } from "./text";
 import { stepRow } from "./step-row";
 import { mountTrial } from "./trial-view";
+import { playChoice } from "./trial-walk";
 import { NopaWorker, WorkerGame } from "./worker-client";
 
 /** What the page exposes for tests and tools (never read by the study itself). */
@@ -408,29 +408,14 @@ class TrialRunner {
   async choose(c: Choice): Promise<void> {
     if (!state.accepting) return;
     state.accepting = false;
-    const rt = performance.now() - this.readyAt;
-    ui.status.textContent = `${c.label}…`;
     try {
-      let r = await this.game.exchange([{ kind: "choose", action: c.action }], true);
-      const applied = r.applied[0];
-      if (applied && !applied.ok) {
-        this.drawReply(r.view);
-        ui.status.textContent = `Can't ${c.label.toLowerCase()}: ${applied.error}.`;
-        this.accept();
-        return;
-      }
-      let think = rt;
-      while (r.record) {
-        this.drawReply(r.view);
-        await this.storeStep(r.record, think, r.helperMs, r.top3, r.view);
-        think = 0;
-        const text = stepMessage(r.record, r.view);
-        if (text !== null) ui.status.textContent = text;
-        if (r.view.finished || !r.view.busy) break;
-        await new Promise((res) => setTimeout(res, STEP_MS));
-        r = await this.game.exchange([], true);
-      }
-      if (r.view.finished) return this.end();
+      const walk = await playChoice(this.game, c, performance.now() - this.readyAt, {
+        draw: (v) => this.drawReply(v),
+        store: (rec, think, helperMs, top3, v) => this.storeStep(rec, think, helperMs, top3, v),
+        status: (text) => (ui.status.textContent = text),
+        stepMs: STEP_MS,
+      });
+      if (walk.end === "finished") return this.end();
     } catch (e) {
       ui.status.textContent = `Something went wrong: ${message(e)}. Reload the page to go on where you stopped.`;
       return;
@@ -443,7 +428,7 @@ class TrialRunner {
     this.draw(v);
   }
 
-  private async storeStep(rec: NonNullable<Awaited<ReturnType<WorkerGame["exchange"]>>["record"]>, rt: number, helperMs: number | null, top3: [string, number][], v: View): Promise<void> {
+  private async storeStep(rec: StepRecord, rt: number, helperMs: number | null, top3: [string, number][], v: View): Promise<void> {
     const s = this.s;
     const pr = s.progress;
     const row: Row = {

@@ -9,13 +9,13 @@
 import { mountBelief, type BeliefPanel } from "../belief";
 import { ActionMenu, menuHeading } from "../controls";
 import { planSize } from "../layout";
-import type { Choice, Entity, StepRecord, StepRow, TrialPlan, View } from "../nopa";
-import { stepMessage } from "../panel";
+import type { Choice, Entity, StepRow, TrialPlan, View } from "../nopa";
 import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "../plan-input";
 import { entityKey } from "../render";
 import { message } from "../text";
 import { stepRow } from "../step-row";
 import { mountTrial, type TrialView } from "../trial-view";
+import { playChoice } from "../trial-walk";
 import { NopaWorker, WorkerGame } from "../worker-client";
 
 /** What the plugin writes to jsPsych's data for one trial (`info.data`). */
@@ -328,34 +328,20 @@ export class OwahRun {
   async choose(c: Choice): Promise<void> {
     if (!this.accepting || !this.game) return;
     this.setAccepting(false);
-    const rt = performance.now() - this.readyAt;
     const status = this.screen?.status;
-    if (status) status.textContent = `${c.label}…`;
     try {
-      let r = await this.game.exchange([{ kind: "choose", action: c.action }], true);
-      const applied = r.applied[0];
-      if (applied && !applied.ok) {
-        this.draw(r.view);
-        if (status) status.textContent = `Can't ${c.label.toLowerCase()}: ${applied.error}.`;
-        this.accept();
-        return;
-      }
-      let think = rt;
-      while (r.record) {
-        if (this.destroyed) return;
-        this.draw(r.view);
-        await this.keep(stepRow({ study: this.s.study, participant: this.s.participant, trial: this.plan! }, r.record, Date.now() - this.startedAt, think, r.helperMs, r.top3));
-        if (this.destroyed) return;
-        think = 0;
-        const text = stepMessage(r.record, r.view);
-        if (text !== null && status) status.textContent = text;
-        if (r.view.finished || !r.view.busy) break;
-        if (this.s.stepMs > 0) await pause(this.s.stepMs);
-        if (this.destroyed) return;
-        r = await this.game.exchange([], true);
-      }
-      if (this.destroyed) return;
-      if (r.view.finished) return this.end(r.view);
+      const walk = await playChoice(this.game, c, performance.now() - this.readyAt, {
+        draw: (v) => this.draw(v),
+        store: (rec, think, helperMs, top3) =>
+          this.keep(stepRow({ study: this.s.study, participant: this.s.participant, trial: this.plan! }, rec, Date.now() - this.startedAt, think, helperMs, top3)),
+        status: (text) => {
+          if (status) status.textContent = text;
+        },
+        stepMs: this.s.stepMs,
+        stopped: () => this.destroyed,
+      });
+      if (walk.end === "stopped") return;
+      if (walk.end === "finished") return this.end(walk.view);
     } catch (e) {
       if (this.destroyed) return;
       if (status) status.textContent = `The trial cannot go on: ${message(e)}`;
