@@ -24,7 +24,9 @@ impl ProposalModel for super::model::Gpn {
         "gpn"
     }
     fn probs(&self, delta: &Counts) -> Vec<[f32; N_COUNT]> {
-        super::model::Gpn::probs(self, delta).unwrap_or_else(|_| Uniform.probs(delta))
+        // `Gpn::load` ran this forward pass on the same shapes, so it cannot fail here; if it
+        // ever did, stopping beats proposing from a silent uniform stand-in.
+        super::model::Gpn::probs(self, delta).expect("the GPN's forward pass was checked when its weights were loaded")
     }
 }
 
