@@ -160,6 +160,17 @@ test("simulate: data-only and visual play the same episode to success with the s
     assert.equal(b.hash, a.hash);
     assert.equal(b.length, a.length);
     assert.equal(a.lastRow.hash, a.hash);
+    // The episode as a file (here the one the recording carries) plays the same trajectory.
+    const file = await page.evaluate(async (recording) => {
+      document.body.replaceChildren();
+      const jsPsych = initJsPsych();
+      const episode_json = JSON.parse(recording).episode_json;
+      await jsPsych.simulate([{ type: window.jsPsychOwah, episode_json, helper: "hp_gt" }], "data-only");
+      return jsPsych.data.get().values()[0];
+    }, a.recording);
+    assert.match(file.episode, /^file:[0-9a-f]{16}$/);
+    assert.equal(file.hash, a.hash, "the file's episode is the test episode it was exported from");
+    assert.equal(file.length, a.length);
     await noWorkers(page);
   } finally {
     await close();
@@ -180,6 +191,8 @@ test("a bad parameter fails the trial with a message naming it", { timeout: 3 * 
       [{ apartment: 3, task: "setup_table", seed: 1, on_step: "save" }, /parameter 'on_step': is not a function/],
       [{ apartment: 3, task: "setup_table", seed: 1, show_belief: "yes" }, /parameter 'show_belief': "yes" is not true or false/],
       [{ apartment: 3, task: "setup_table", seed: 1, participant: "a b" }, /parameter 'participant': /],
+      [{ episode_json: '{"task": "setup_table"}' }, /parameter 'episode_json': not a valid episode: missing field/],
+      [{ episode_json: "{}", seed: 1 }, /parameter 'episode_json': give either episode_json or apartment \+ task \+ seed/],
     ];
     for (const [params, re] of cases) {
       const r = await page.evaluate(async (params) => {

@@ -161,7 +161,7 @@ impl RawGame {
     #[wasm_bindgen(js_name = forTrial)]
     pub fn for_trial(plan: &str) -> Result<RawGame, JsError> {
         let t: crate::study::TrialPlan = serde_json::from_str(plan).map_err(|e| JsError::new(&format!("trial: {e}")))?;
-        let ep = crate::wasm_raw::sample_episode(t.episode.apartment, t.episode.task.name(), t.episode.seed as u32).map_err(|e| JsError::new(&e))?;
+        let ep = t.episode.episode().map_err(|e| JsError::new(&format!("trial: {e}")))?;
         let cfg = crate::rollout::RolloutConfig { helper: t.helper, seed: t.rollout_seed, options: t.options, max_steps: t.max_steps, ..Default::default() };
         let mut s = Session::start(&ep, cfg, crate::rollout::MainKind::External).map_err(|e| JsError::new(&e.to_string()))?;
         s.set_clock(now_us);

@@ -64,8 +64,7 @@ pub type PlannerRun<'a> = &'a dyn Fn(&str, HelperKind, &HelperOptions) -> Result
 /// The native planner run (rollout seed 0, as the page's trials).
 pub fn planner_run(id: &str, helper: HelperKind, options: &HelperOptions) -> Result<(u32, bool), String> {
     let r = resolve(&episode_ref(id)?, id).map_err(|e| e.to_string())?;
-    let apt = crate::world::canonical::canonical(r.apartment)?;
-    let ep = crate::task::Episode::sample(&apt, Some(r.apartment), r.task, r.seed).map_err(|e| e.to_string())?;
+    let ep = r.episode()?;
     let cfg = crate::eval::RunConfig { options: options.clone(), ..Default::default() };
     let t = crate::eval::run_episode(&ep, helper, 0, &cfg).map_err(|e| e.to_string())?;
     Ok((t.length, t.success))

@@ -90,14 +90,41 @@ pub struct EpisodeRef {
     pub seed: Option<u64>,
 }
 
-/// An episode as the page starts it.
+/// An episode as the page starts it: sampled (a test-set id or apartment + task + seed), or
+/// a whole episode file (the jsPsych plugin's `episode_json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 pub struct ResolvedEpisode {
-    /// "test:3", or "a3/setup_table/7".
+    /// "test:3", "a3/setup_table/7", or "file:" and the FNV-1a of the file's episode.
     pub id: String,
-    pub apartment: u32,
+    /// The canonical apartment (a file's `apartment_id`: none for an apartment of its own).
+    pub apartment: Option<u32>,
     pub task: TaskType,
     pub seed: u64,
+    /// The whole episode (as `Game.episodeJson` and the demo's Export write it), for a file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub json: Option<String>,
+}
+
+impl ResolvedEpisode {
+    /// A checked episode file (scene, initial state, goal), its id the FNV-1a of its
+    /// canonical JSON, so the same episode has the same id however it was written.
+    pub fn from_file(json: &str) -> Result<ResolvedEpisode, String> {
+        let ep: crate::task::Episode = serde_json::from_str(json).map_err(|e| e.to_string())?;
+        let json = serde_json::to_string(&ep).map_err(|e| e.to_string())?;
+        let id = format!("file:{:016x}", super::assign::fnv1a64(&json));
+        Ok(ResolvedEpisode { id, apartment: ep.apartment_id, task: ep.task, seed: ep.seed, json: Some(json) })
+    }
+
+    /// The episode to play: the file's, or sampled as the page samples it.
+    pub fn episode(&self) -> Result<crate::task::Episode, String> {
+        if let Some(j) = &self.json {
+            return serde_json::from_str(j).map_err(|e| format!("episode file: {e}"));
+        }
+        let a = self.apartment.ok_or_else(|| format!("episode {}: no apartment and no episode file", self.id))?;
+        let apt = crate::world::canonical::canonical(a)?;
+        crate::task::Episode::sample(&apt, Some(a), self.task, self.seed).map_err(|e| e.to_string())
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
@@ -385,7 +412,7 @@ pub fn resolve(e: &EpisodeRef, field: &str) -> Result<ResolvedEpisode, ProtocolE
         (Some(id), None, None, None) => {
             let set: Vec<crate::eval::testset::TestEntry> = serde_json::from_str(crate::eval::testset::Split::Test.data()).map_err(|x| bad(field, x.to_string()))?;
             let t = set.into_iter().find(|t| t.id == id).ok_or_else(|| bad(format!("{field}.test"), format!("no test episode {id}: ids are 0–99")))?;
-            Ok(ResolvedEpisode { id: format!("test:{id}"), apartment: t.apartment, task: t.task, seed: t.seed })
+            Ok(ResolvedEpisode { id: format!("test:{id}"), apartment: Some(t.apartment), task: t.task, seed: t.seed, json: None })
         }
         (None, Some(a), Some(task), Some(seed)) => {
             if a >= crate::world::canonical::COUNT {
@@ -394,7 +421,7 @@ pub fn resolve(e: &EpisodeRef, field: &str) -> Result<ResolvedEpisode, ProtocolE
             if seed > u32::MAX as u64 {
                 return Err(bad(format!("{field}.seed"), "must fit in 32 bits (as on the page)"));
             }
-            Ok(ResolvedEpisode { id: format!("a{a}/{}/{seed}", task.name()), apartment: a, task, seed })
+            Ok(ResolvedEpisode { id: format!("a{a}/{}/{seed}", task.name()), apartment: Some(a), task, seed, json: None })
         }
         _ => Err(bad(field, "give either {\"test\": id} or {\"apartment\", \"task\", \"seed\"}")),
     }

@@ -5,7 +5,7 @@
 //! plugin parameter that is wrong.
 
 use super::assign::TrialPlan;
-use super::protocol::{resolve, EpisodeRef};
+use super::protocol::{resolve, EpisodeRef, ResolvedEpisode};
 use crate::agents::{HelperKind, HelperOptions};
 use crate::task::{TaskType, MAX_STEPS};
 use serde_json::{Map, Value};
@@ -16,6 +16,7 @@ pub const PARAMETERS: &[&str] = &[
     "task",
     "seed",
     "episode",
+    "episode_json",
     "helper",
     "helper_options",
     "max_steps",
@@ -105,6 +106,30 @@ fn episode(m: &Map<String, Value>) -> Result<EpisodeRef, ParamError> {
     }
 }
 
+/// `episode_json`: a whole episode, as text or as the parsed object, instead of a reference.
+fn episode_file(m: &Map<String, Value>, v: &Value) -> Result<ResolvedEpisode, ParamError> {
+    if let Some(k) = ["episode", "apartment", "task", "seed"].into_iter().find(|k| !matches!(m.get(*k), None | Some(Value::Null))) {
+        return Err(bad("episode_json", format!("give either episode_json or {}, not both", if k == "episode" { "episode" } else { "apartment + task + seed" })));
+    }
+    let text = match v {
+        Value::String(s) => s.clone(),
+        Value::Object(_) => v.to_string(),
+        _ => return Err(bad("episode_json", format!("{} is not an episode: give the JSON text (as the demo's Export writes it) or its object", kind(v)))),
+    };
+    ResolvedEpisode::from_file(&text).map_err(|e| bad("episode_json", format!("not a valid episode: {e}")))
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
 /// Reads the plugin's parameters (a JSON object) into the trial the worker starts.
 /// `trial_index` is jsPsych's position of the trial in the timeline.
 pub fn trial_plan(json: &str, trial_index: u32) -> Result<TrialPlan, ParamError> {
@@ -113,10 +138,15 @@ pub fn trial_plan(json: &str, trial_index: u32) -> Result<TrialPlan, ParamError>
     if let Some(k) = m.keys().find(|k| !PARAMETERS.contains(&k.as_str())) {
         return Err(bad(k, format!("unknown parameter (known: {})", PARAMETERS.join(", "))));
     }
-    let ep = episode(&m)?;
-    // resolve() names "episode.apartment"; given at the top level, the parameter is "apartment".
-    let nested = matches!(m.get("episode"), Some(Value::Object(_)));
-    let episode = resolve(&ep, "episode").map_err(|e| bad(if nested { &e.field } else { e.field.trim_start_matches("episode.") }, e.why))?;
+    let episode = match m.get("episode_json") {
+        None | Some(Value::Null) => {
+            let ep = episode(&m)?;
+            // resolve() names "episode.apartment"; given at the top level, the parameter is "apartment".
+            let nested = matches!(m.get("episode"), Some(Value::Object(_)));
+            resolve(&ep, "episode").map_err(|e| bad(if nested { &e.field } else { e.field.trim_start_matches("episode.") }, e.why))?
+        }
+        Some(v) => episode_file(&m, v)?,
+    };
     let key = string(&m, "helper")?.unwrap_or("nopa");
     let helper = HelperKind::parse(key).ok_or_else(|| bad("helper", HelperKind::unknown(key)))?;
     let options = match m.get("helper_options") {
@@ -218,6 +248,46 @@ mod tests {
         assert_eq!(fails_on(serde_json::json!({"episode": {"test": 1, "seed": 2}})), "episode");
         assert_eq!(fails_on(serde_json::json!({"episode": {"apartment": 3, "task": "x", "seed": 2}})), "episode.task");
         assert_eq!(fails_on(serde_json::json!({"episode": "test:3"})), "episode");
+    }
+
+    /// An episode file as the demo exports it: the page's a3/setup_table/7.
+    fn file() -> String {
+        let apt = crate::world::canonical::canonical(3).unwrap();
+        let ep = crate::task::Episode::sample(&apt, Some(3), TaskType::SetupTable, 7).unwrap();
+        serde_json::to_string_pretty(&ep).unwrap()
+    }
+
+    #[test]
+    fn an_episode_file_is_played_as_given_with_an_id_of_its_own() {
+        let p = plan(serde_json::json!({"episode_json": file(), "helper": "hp_gt"})).unwrap();
+        assert!(p.episode.id.starts_with("file:") && p.episode.id.len() == 5 + 16, "{}", p.episode.id);
+        assert_eq!((p.episode.apartment, p.episode.task, p.episode.seed), (Some(3), TaskType::SetupTable, 7));
+        // The same episode as the reference samples, however the file was written (text or object).
+        let sampled = plan(serde_json::json!({"apartment": 3, "task": "setup_table", "seed": 7})).unwrap().episode.episode().unwrap();
+        assert_eq!(p.episode.episode().unwrap(), sampled);
+        let as_object: Value = serde_json::from_str(&file()).unwrap();
+        assert_eq!(plan(serde_json::json!({"episode_json": as_object})).unwrap().episode.id, p.episode.id);
+        // Another episode, another id.
+        let apt = crate::world::canonical::canonical(3).unwrap();
+        let other = serde_json::to_string(&crate::task::Episode::sample(&apt, Some(3), TaskType::SetupTable, 8).unwrap()).unwrap();
+        assert_ne!(plan(serde_json::json!({"episode_json": other})).unwrap().episode.id, p.episode.id);
+    }
+
+    #[test]
+    fn a_bad_episode_file_is_named_with_what_is_wrong() {
+        let why = |v: Value| plan(v).unwrap_err();
+        let e = why(serde_json::json!({"episode_json": "{\"task\": \"setup_table\"}"}));
+        assert_eq!(e.parameter, "episode_json");
+        assert!(e.why.starts_with("not a valid episode: missing field"), "{}", e.why);
+        // A goal the apartment cannot hold is refused by the episode's own check.
+        let mut bad: Value = serde_json::from_str(&file()).unwrap();
+        bad["goal"]["preds"][0]["count"] = serde_json::json!(0);
+        let e = why(serde_json::json!({"episode_json": bad}));
+        assert!(e.why.contains("count 0"), "{}", e.why);
+        assert_eq!(why(serde_json::json!({"episode_json": 3})).why, "a number is not an episode: give the JSON text (as the demo's Export writes it) or its object");
+        let both = why(serde_json::json!({"episode_json": file(), "seed": 7}));
+        assert_eq!((both.parameter.as_str(), both.why.as_str()), ("episode_json", "give either episode_json or apartment + task + seed, not both"));
+        assert_eq!(why(serde_json::json!({"episode_json": file(), "episode": {"test": 0}})).why, "give either episode_json or episode, not both");
     }
 
     #[test]

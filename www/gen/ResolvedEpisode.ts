@@ -2,10 +2,19 @@
 import type { TaskType } from "./TaskType";
 
 /**
- * An episode as the page starts it.
+ * An episode as the page starts it: sampled (a test-set id or apartment + task + seed), or
+ * a whole episode file (the jsPsych plugin's `episode_json`).
  */
 export type ResolvedEpisode = { 
 /**
- * "test:3", or "a3/setup_table/7".
+ * "test:3", "a3/setup_table/7", or "file:" and the FNV-1a of the file's episode.
  */
-id: string, apartment: number, task: TaskType, seed: number, };
+id: string, 
+/**
+ * The canonical apartment (a file's `apartment_id`: none for an apartment of its own).
+ */
+apartment: number | null, task: TaskType, seed: number, 
+/**
+ * The whole episode (as `Game.episodeJson` and the demo's Export write it), for a file.
+ */
+json?: string, };

@@ -42,6 +42,12 @@ export const info = {
     seed: { type: T.INT, default: null as number | null },
     /** Instead of the three above: `{test: 0–99}` (an episode of the test set) or `{apartment, task, seed}`. */
     episode: { type: T.OBJECT, default: null as { test?: number; apartment?: number; task?: string; seed?: number } | null },
+    /**
+     * Instead of a reference: a whole episode (apartment, objects, start state, goal), as
+     * the demo's Export and `Game.episodeJson()` write it, as JSON text or its parsed object.
+     * Checked like any episode file; the data's `episode` is "file:" and a hash of it.
+     */
+    episode_json: { type: T.STRING, default: null as string | object | null },
     /** The helper by method key (`nopa`, `hp_gt`, `hp_gpn`, `none`, …: the registry's keys). */
     helper: { type: T.STRING, default: "nopa" },
     /** The helper's settings (`k`, `t_prop`, `w_r`, …), checked against the ranges of the registry; unset ones are the helper's defaults. */
