@@ -43,7 +43,7 @@ pub struct StepRow {
     /// Position in the participant's sequence (the practice is 0 when there is one).
     pub trial_index: u32,
     pub practice: bool,
-    /// "test:3", or "a3/setup_table/7".
+    /// "test:3", "a3/setup_table/7", or "file:" and a hash of an episode file.
     pub episode: String,
     /// The condition's key; the helper's method key is in `helper`. Never shown.
     pub condition: String,

@@ -19,7 +19,7 @@ participant: string,
  */
 trial_index: number, practice: boolean, 
 /**
- * "test:3", or "a3/setup_table/7".
+ * "test:3", "a3/setup_table/7", or "file:" and a hash of an episode file.
  */
 episode: string, 
 /**
