@@ -193,6 +193,7 @@ test("a bad parameter fails the trial with a message naming it", { timeout: 3 * 
       [{ apartment: 3, task: "setup_table", seed: 1, participant: "a b" }, /parameter 'participant': /],
       [{ episode_json: '{"task": "setup_table"}' }, /parameter 'episode_json': not a valid episode: missing field/],
       [{ episode_json: "{}", seed: 1 }, /parameter 'episode_json': give either episode_json or apartment \+ task \+ seed/],
+      [{ episode_json: { task: "setup_table" } }, /parameter 'episode_json': give the episode file's text, not a parsed object/],
     ];
     for (const [params, re] of cases) {
       const r = await page.evaluate(async (params) => {

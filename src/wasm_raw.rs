@@ -6,7 +6,7 @@
 use crate::agents::{make_helper_with, HelperKind, HelperOptions, Observation, OracleGoal, PlannerAgent, Policy};
 use crate::rollout::{seeds, MainKind, Rollout, RolloutConfig};
 use crate::task::{describe, Episode, TaskType};
-use crate::world::{canonical, check, step_mut, Action, AgentId, Outcome, State};
+use crate::world::{check, step_mut, Action, AgentId, Outcome, State};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -189,8 +189,7 @@ impl RawPlanner {
 /// the bad value and what is accepted.
 pub(crate) fn sample_episode(apartment: u32, task: &str, seed: u32) -> Result<Episode, String> {
     let t = TaskType::parse(task).ok_or_else(|| TaskType::unknown(task))?;
-    let apt = canonical::canonical(apartment)?;
-    Episode::sample(&apt, Some(apartment), t, seed as u64).map_err(|e| e.to_string())
+    Episode::canonical(apartment, t, seed as u64)
 }
 
 /// A whole episode played by the one episode loop (the same as `owah run` and the page

@@ -159,6 +159,23 @@ fn a_negative_speedup_is_a_bar_left_of_zero_and_small_ranges_tick_every_tenth() 
     at(num(hp_gt_whisker, "y1"), 32.0, "HP_GT whisker y");
 }
 
+/// Beyond 12 tenths the ticks are every 0.2 on even tenths, 0 among them, wherever the axis
+/// starts: alone 100 steps; NOPA 40 (1.5), HP_GT 130 (100/130 − 1 = −0.231). The axis is
+/// −0.3 … 1.5 (18 tenths), ticks −0.2, 0.0, …, 1.4; x(v) = 130 + 490 · (v + 0.3) / 1.8.
+#[test]
+fn wide_axes_tick_every_0_2_on_even_tenths_through_zero() {
+    use HelperKind::*;
+    let r = results(&[(None, &[100]), (Nopa, &[40]), (HpGt, &[130])]);
+    let s = speedup_bars(&r);
+    let ticks: Vec<_> = elements(&s, "text").into_iter().filter(|t| t["text-anchor"] == "middle" && t["text"] != "speedup (± SE)").collect();
+    let labels: Vec<&str> = ticks.iter().map(|t| t["text"].as_str()).collect();
+    assert_eq!(labels, ["-0.2", "0.0", "0.2", "0.4", "0.6", "0.8", "1.0", "1.2", "1.4"]);
+    at(num(&ticks[1], "x"), 130.0 + 490.0 * 0.3 / 1.8, "the 0.0 tick");
+    let bars = elements(&s, "rect");
+    at(num(&bars[0], "width"), 490.0 * 1.5 / 1.8, "NOPA's bar reaches the axis' end");
+    at(num(&bars[1], "x"), 130.0 + 490.0 * (0.3 - 0.23077) / 1.8, "HP_GT's bar starts at −0.231");
+}
+
 fn flat(f1: f64) -> Vec<Prf> {
     vec![Prf { precision: 0.0, recall: 0.0, f1 }; BINS]
 }

@@ -22,8 +22,7 @@ fn pilot() -> (String, Protocol) {
 /// towards a random room instead of the planner's action.
 fn simulate(p: &Protocol, t: &nopa::study::TrialPlan, seed: u64) -> (u32, bool) {
     let r = &t.episode;
-    let apt = nopa::world::canonical::canonical(r.apartment).unwrap();
-    let ep = nopa::task::Episode::sample(&apt, Some(r.apartment), r.task, r.seed).unwrap();
+    let ep = r.episode().unwrap();
     let cfg = RolloutConfig { helper: t.helper, seed: t.rollout_seed, options: t.options.clone(), max_steps: p.max_steps, ..Default::default() };
     let mut ro = Rollout::new(&ep, MainKind::Planner, cfg).unwrap();
     let mut rng = rand_pcg::Pcg32::seed_from_u64(seed);

@@ -376,13 +376,14 @@ pub fn defaults(kind: HelperKind) -> HelperOptions {
 mod tests {
     use super::*;
 
-    /// One option set by its JSON key, with a value inside its range.
+    /// One option set by its JSON key, inside its range and unlike NOPA's own value.
     fn only(key: &str) -> HelperOptions {
         let spec = OPTIONS.iter().find(|o| o.key == key).unwrap();
+        let base = defaults(HelperKind::Nopa).values().iter().find(|v| v.0 == key).unwrap().1.unwrap();
         let v = match spec.range {
-            OptionRange::Int { min, .. } => serde_json::json!(min + 1),
-            OptionRange::Float { max, .. } => serde_json::json!(max / 2.0),
-            OptionRange::Bool => serde_json::json!(true),
+            OptionRange::Int { min, .. } => serde_json::json!(if (min + 1) as f64 == base { min + 2 } else { min + 1 }),
+            OptionRange::Float { max, .. } => serde_json::json!(if max / 2.0 == base { max / 4.0 } else { max / 2.0 }),
+            OptionRange::Bool => serde_json::json!(base == 0.0),
         };
         HelperOptions::from_json(&serde_json::json!({ key: v }).to_string()).unwrap()
     }
@@ -403,13 +404,18 @@ mod tests {
     #[test]
     fn each_option_is_set_laid_over_and_restricted_on_its_own() {
         let base = defaults(HelperKind::Nopa);
+        assert_eq!(HelperOptions::default().over(&base), base, "nothing set: the base");
+        let value = |o: &HelperOptions, key: &str| o.values().iter().find(|v| v.0 == key).unwrap().1;
         for spec in OPTIONS.iter() {
             let o = only(spec.key);
             assert_eq!(o.set_keys(), [spec.key]);
+            assert_ne!(value(&o, spec.key), value(&base, spec.key), "{}: a value unlike the base's", spec.key);
             let over = o.over(&base);
             assert_eq!(over.set_keys().len(), OPTIONS.len(), "{}: the rest from the base", spec.key);
-            assert_eq!(over.values().iter().find(|v| v.0 == spec.key).unwrap().1, o.values().iter().find(|v| v.0 == spec.key).unwrap().1, "{} wins over the base", spec.key);
-            assert_eq!(HelperOptions::default().over(&base), base);
+            assert_eq!(value(&over, spec.key), value(&o, spec.key), "{} wins over the base", spec.key);
+            for other in OPTIONS.iter().filter(|x| x.key != spec.key) {
+                assert_eq!(value(&over, other.key), value(&base, other.key), "{} keeps the base's {}", spec.key, other.key);
+            }
             // AF_GPN takes the GoalInf options only.
             let kept = o.restricted_to(HelperKind::AfGpn).set_keys();
             let goalinf = ["k", "t_prop", "sims", "inverse_planning", "main_view"].contains(&spec.key);

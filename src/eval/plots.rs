@@ -18,8 +18,10 @@ pub fn speedup_bars(r: &Results) -> String {
     let pw = w - l - r_pad;
     let x = |v: f64| l + pw * (v - lo) / (hi - lo).max(1e-9);
     let mut s = format!(r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"##);
-    let step = if hi_t - lo_t > 12 { 2 } else { 1 };
-    for t in (lo_t..=hi_t).step_by(step) {
+    let step: i64 = if hi_t - lo_t > 12 { 2 } else { 1 };
+    // Ticks on multiples of the step, so that 0 is always one of them.
+    let first = lo_t + (step - lo_t.rem_euclid(step)) % step;
+    for t in (first..=hi_t).step_by(step as usize) {
         let v = t as f64 / 10.0;
         s += &format!(
             r##"<line x1="{0:.1}" x2="{0:.1}" y1="{top}" y2="{1:.1}" stroke="#ddd"/><text x="{0:.1}" y="{2:.1}" text-anchor="middle">{v:.1}</text>"##,

@@ -95,8 +95,7 @@ pub fn build_split(split: Split) -> Vec<TestEntry> {
 }
 
 fn episode_of(apartment: u32, task: TaskType, seed: u64) -> Result<Episode, String> {
-    let apt = canonical::canonical(apartment)?;
-    Episode::sample(&apt, Some(apartment), task, seed).map_err(|e| e.to_string())
+    Episode::canonical(apartment, task, seed)
 }
 
 /// The committed test set, each entry's episode regenerated and checked against its hash.

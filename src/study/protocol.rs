@@ -96,34 +96,25 @@ pub struct EpisodeRef {
 pub struct ResolvedEpisode {
     /// "test:3", "a3/setup_table/7", or "file:" and the FNV-1a of the file's episode.
     pub id: String,
-    /// The canonical apartment (a file's `apartment_id`: none for an apartment of its own).
+    /// The canonical apartment; for a file, the file's own label (`apartment_id`, not
+    /// checked against its scene; none for an apartment of its own).
     pub apartment: Option<u32>,
     pub task: TaskType,
     pub seed: u64,
-    /// The whole episode (as `Game.episodeJson` and the demo's Export write it), for a file.
+    /// The whole episode (as `Game.episodeJson` and the demo's Download episode write it), for a file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[ts(optional)]
     pub json: Option<String>,
 }
 
 impl ResolvedEpisode {
-    /// A checked episode file (scene, initial state, goal), its id the FNV-1a of its
-    /// canonical JSON, so the same episode has the same id however it was written.
-    pub fn from_file(json: &str) -> Result<ResolvedEpisode, String> {
-        let ep: crate::task::Episode = serde_json::from_str(json).map_err(|e| e.to_string())?;
-        let json = serde_json::to_string(&ep).map_err(|e| e.to_string())?;
-        let id = format!("file:{:016x}", super::assign::fnv1a64(&json));
-        Ok(ResolvedEpisode { id, apartment: ep.apartment_id, task: ep.task, seed: ep.seed, json: Some(json) })
-    }
-
     /// The episode to play: the file's, or sampled as the page samples it.
     pub fn episode(&self) -> Result<crate::task::Episode, String> {
         if let Some(j) = &self.json {
             return serde_json::from_str(j).map_err(|e| format!("episode file: {e}"));
         }
         let a = self.apartment.ok_or_else(|| format!("episode {}: no apartment and no episode file", self.id))?;
-        let apt = crate::world::canonical::canonical(a)?;
-        crate::task::Episode::sample(&apt, Some(a), self.task, self.seed).map_err(|e| e.to_string())
+        crate::task::Episode::canonical(a, self.task, self.seed)
     }
 }
 

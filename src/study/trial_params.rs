@@ -106,17 +106,35 @@ fn episode(m: &Map<String, Value>) -> Result<EpisodeRef, ParamError> {
     }
 }
 
-/// `episode_json`: a whole episode, as text or as the parsed object, instead of a reference.
+/// `episode_json`: a whole episode file as text (the demo's "Download episode",
+/// `Game.episodeJson()`, `owah episode-sample`) instead of a reference. Its id is the
+/// FNV-1a of its canonical JSON, so the same episode has the same id however it was written.
 fn episode_file(m: &Map<String, Value>, v: &Value) -> Result<ResolvedEpisode, ParamError> {
+    let why = |w: String| bad("episode_json", w);
     if let Some(k) = ["episode", "apartment", "task", "seed"].into_iter().find(|k| !matches!(m.get(*k), None | Some(Value::Null))) {
-        return Err(bad("episode_json", format!("give either episode_json or {}, not both", if k == "episode" { "episode" } else { "apartment + task + seed" })));
+        return Err(why(format!("give either episode_json or {}, not both", if k == "episode" { "episode" } else { "apartment + task + seed" })));
     }
     let text = match v {
-        Value::String(s) => s.clone(),
-        Value::Object(_) => v.to_string(),
-        _ => return Err(bad("episode_json", format!("{} is not an episode: give the JSON text (as the demo's Export writes it) or its object", kind(v)))),
+        Value::String(s) => s,
+        // JSON.parse rounds the 64-bit words of the start state's random generator: the
+        // episode would change without a word.
+        Value::Object(_) => return Err(why("give the episode file's text, not a parsed object: JavaScript numbers cannot carry its 64-bit random state".into())),
+        _ => return Err(why(format!("{} is not an episode file's text", kind(v)))),
     };
-    ResolvedEpisode::from_file(&text).map_err(|e| bad("episode_json", format!("not a valid episode: {e}")))
+    let ep: crate::task::Episode = serde_json::from_str(text).map_err(|e| {
+        let recording = serde_json::from_str::<Value>(text).is_ok_and(|v| v.get("episode_json").is_some() && v.get("steps").is_some());
+        if recording {
+            why("this is a recording (the demo's Export episode): give its episode_json, or the demo's Download episode file".into())
+        } else {
+            why(format!("not a valid episode: {e}"))
+        }
+    })?;
+    if ep.seed > u32::MAX as u64 {
+        return Err(why(format!("the episode's seed {} does not fit in 32 bits (as on the page)", ep.seed)));
+    }
+    let json = serde_json::to_string(&ep).map_err(|e| why(format!("the episode does not serialise: {e}")))?;
+    let id = format!("file:{:016x}", super::assign::fnv1a64(&json));
+    Ok(ResolvedEpisode { id, apartment: ep.apartment_id, task: ep.task, seed: ep.seed, json: Some(json) })
 }
 
 fn kind(v: &Value) -> &'static str {
@@ -250,27 +268,24 @@ mod tests {
         assert_eq!(fails_on(serde_json::json!({"episode": "test:3"})), "episode");
     }
 
-    /// An episode file as the demo exports it: the page's a3/setup_table/7.
-    fn file() -> String {
-        let apt = crate::world::canonical::canonical(3).unwrap();
-        let ep = crate::task::Episode::sample(&apt, Some(3), TaskType::SetupTable, 7).unwrap();
-        serde_json::to_string_pretty(&ep).unwrap()
+    /// An episode file as the demo's Download episode writes it: the page's a3/setup_table/7.
+    fn file(seed: u64) -> String {
+        serde_json::to_string_pretty(&crate::task::Episode::canonical(3, TaskType::SetupTable, seed).unwrap()).unwrap()
     }
 
     #[test]
     fn an_episode_file_is_played_as_given_with_an_id_of_its_own() {
-        let p = plan(serde_json::json!({"episode_json": file(), "helper": "hp_gt"})).unwrap();
+        let p = plan(serde_json::json!({"episode_json": file(7), "helper": "hp_gt"})).unwrap();
         assert!(p.episode.id.starts_with("file:") && p.episode.id.len() == 5 + 16, "{}", p.episode.id);
         assert_eq!((p.episode.apartment, p.episode.task, p.episode.seed), (Some(3), TaskType::SetupTable, 7));
-        // The same episode as the reference samples, however the file was written (text or object).
+        // The same episode as the reference samples, however the file was written.
         let sampled = plan(serde_json::json!({"apartment": 3, "task": "setup_table", "seed": 7})).unwrap().episode.episode().unwrap();
         assert_eq!(p.episode.episode().unwrap(), sampled);
-        let as_object: Value = serde_json::from_str(&file()).unwrap();
-        assert_eq!(plan(serde_json::json!({"episode_json": as_object})).unwrap().episode.id, p.episode.id);
+        let compact = serde_json::to_string(&sampled).unwrap();
+        assert_ne!(compact, file(7));
+        assert_eq!(plan(serde_json::json!({"episode_json": compact})).unwrap().episode.id, p.episode.id);
         // Another episode, another id.
-        let apt = crate::world::canonical::canonical(3).unwrap();
-        let other = serde_json::to_string(&crate::task::Episode::sample(&apt, Some(3), TaskType::SetupTable, 8).unwrap()).unwrap();
-        assert_ne!(plan(serde_json::json!({"episode_json": other})).unwrap().episode.id, p.episode.id);
+        assert_ne!(plan(serde_json::json!({"episode_json": file(8)})).unwrap().episode.id, p.episode.id);
     }
 
     #[test]
@@ -279,15 +294,24 @@ mod tests {
         let e = why(serde_json::json!({"episode_json": "{\"task\": \"setup_table\"}"}));
         assert_eq!(e.parameter, "episode_json");
         assert!(e.why.starts_with("not a valid episode: missing field"), "{}", e.why);
-        // A goal the apartment cannot hold is refused by the episode's own check.
-        let mut bad: Value = serde_json::from_str(&file()).unwrap();
+        // A goal predicate of count 0 is refused by the episode's own check.
+        let mut bad: Value = serde_json::from_str(&file(7)).unwrap();
         bad["goal"]["preds"][0]["count"] = serde_json::json!(0);
-        let e = why(serde_json::json!({"episode_json": bad}));
+        let e = why(serde_json::json!({"episode_json": bad.to_string()}));
         assert!(e.why.contains("count 0"), "{}", e.why);
-        assert_eq!(why(serde_json::json!({"episode_json": 3})).why, "a number is not an episode: give the JSON text (as the demo's Export writes it) or its object");
-        let both = why(serde_json::json!({"episode_json": file(), "seed": 7}));
+        // A parsed object has lost its random state's low bits: refused, with the reason.
+        let as_object: Value = serde_json::from_str(&file(7)).unwrap();
+        assert!(why(serde_json::json!({"episode_json": as_object})).why.starts_with("give the episode file's text, not a parsed object"));
+        assert_eq!(why(serde_json::json!({"episode_json": 3})).why, "a number is not an episode file's text");
+        // A recording is not an episode file, and the message says which part to give.
+        let rec = serde_json::json!({"format": "nopa-recording/1", "episode_json": file(7), "steps": []}).to_string();
+        assert!(why(serde_json::json!({"episode_json": rec})).why.starts_with("this is a recording"));
+        let mut big: Value = serde_json::from_str(&file(7)).unwrap();
+        big["seed"] = serde_json::json!(1u64 << 40);
+        assert_eq!(why(serde_json::json!({"episode_json": big.to_string()})).why, "the episode's seed 1099511627776 does not fit in 32 bits (as on the page)");
+        let both = why(serde_json::json!({"episode_json": file(7), "seed": 7}));
         assert_eq!((both.parameter.as_str(), both.why.as_str()), ("episode_json", "give either episode_json or apartment + task + seed, not both"));
-        assert_eq!(why(serde_json::json!({"episode_json": file(), "episode": {"test": 0}})).why, "give either episode_json or episode, not both");
+        assert_eq!(why(serde_json::json!({"episode_json": file(7), "episode": {"test": 0}})).why, "give either episode_json or episode, not both");
     }
 
     #[test]

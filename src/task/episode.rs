@@ -148,6 +148,13 @@ impl Episode {
         &self.0
     }
 
+    /// The page's episode (and `owah run`'s, and a protocol's): canonical apartment
+    /// `apartment` (0–6), sampled with `seed`. The one way an episode is named by numbers.
+    pub fn canonical(apartment: u32, task: TaskType, seed: u64) -> Result<Episode, String> {
+        let apt = crate::world::canonical::canonical(apartment)?;
+        Episode::sample(&apt, Some(apartment), task, seed).map_err(|e| e.to_string())
+    }
+
     /// Samples an episode. `apartment_id` only labels it (and salts the seed).
     pub fn sample(apt: &Apartment, apartment_id: Option<u32>, task: TaskType, seed: u64) -> Result<Episode, EpisodeError> {
         let mut rng = Pcg32::seed_from_u64(mix(seed, apartment_id.unwrap_or(u32::MAX), task));

@@ -11,10 +11,11 @@ export type ResolvedEpisode = {
  */
 id: string, 
 /**
- * The canonical apartment (a file's `apartment_id`: none for an apartment of its own).
+ * The canonical apartment; for a file, the file's own label (`apartment_id`, not
+ * checked against its scene; none for an apartment of its own).
  */
 apartment: number | null, task: TaskType, seed: number, 
 /**
- * The whole episode (as `Game.episodeJson` and the demo's Export write it), for a file.
+ * The whole episode (as `Game.episodeJson` and the demo's Download episode write it), for a file.
  */
 json?: string, };

@@ -43,11 +43,12 @@ export const info = {
     /** Instead of the three above: `{test: 0–99}` (an episode of the test set) or `{apartment, task, seed}`. */
     episode: { type: T.OBJECT, default: null as { test?: number; apartment?: number; task?: string; seed?: number } | null },
     /**
-     * Instead of a reference: a whole episode (apartment, objects, start state, goal), as
-     * the demo's Export and `Game.episodeJson()` write it, as JSON text or its parsed object.
-     * Checked like any episode file; the data's `episode` is "file:" and a hash of it.
+     * Instead of a reference: a whole episode file's text (apartment, objects, start state,
+     * goal), as the demo's "Download episode", `Game.episodeJson()` and `owah episode-sample`
+     * write it. Text, not a parsed object: JavaScript numbers cannot carry its 64-bit random
+     * state. Checked like any episode file; the data's `episode` is "file:" and a hash of it.
      */
-    episode_json: { type: T.STRING, default: null as string | object | null },
+    episode_json: { type: T.STRING, default: null as string | null },
     /** The helper by method key (`nopa`, `hp_gt`, `hp_gpn`, `none`, …: the registry's keys). */
     helper: { type: T.STRING, default: "nopa" },
     /** The helper's settings (`k`, `t_prop`, `w_r`, …), checked against the ranges of the registry; unset ones are the helper's defaults. */
@@ -80,7 +81,7 @@ export const info = {
     on_step: { type: T.FUNCTION, default: (() => undefined) as (row: import("../gen/StepRow").StepRow) => void | Promise<void> },
   },
   data: {
-    /** "a3/setup_table/7" or "test:3". */
+    /** "a3/setup_table/7", "test:3", or "file:" and a hash of the `episode_json` given. */
     episode: { type: T.STRING },
     /** The condition's name (the helper key unless given). */
     condition: { type: T.STRING },

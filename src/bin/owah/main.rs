@@ -368,11 +368,7 @@ mod cli {
                 ExitCode::SUCCESS
             }
             Cmd::EpisodeSample { apartment, task: t, seed } => {
-                let apt = match canonical::canonical(apartment) {
-                    Ok(a) => a,
-                    Err(e) => return fail(e),
-                };
-                match Episode::sample(&apt, Some(apartment), t, seed) {
+                match Episode::canonical(apartment, t, seed) {
                     Ok(ep) => {
                         println!("{}", serde_json::to_string_pretty(&ep).unwrap_or_default());
                         ExitCode::SUCCESS
@@ -485,7 +481,7 @@ mod cli {
                         (serde_json::to_value(&entry).unwrap_or_default(), ep)
                     }
                     (None, Some(a), Some(t)) => {
-                        let ep = match canonical::canonical(a).and_then(|apt| Episode::sample(&apt, Some(a), t, seed).map_err(|e| e.to_string())) {
+                        let ep = match Episode::canonical(a, t, seed) {
                             Ok(ep) => ep,
                             Err(e) => return fail(e),
                         };
