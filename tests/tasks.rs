@@ -226,4 +226,9 @@ fn task_names_are_read_as_the_paper_and_the_page_write_them() {
     for s in ["xyzzy", "", "set", "fridge"] {
         assert_eq!(TaskType::parse(s), None, "{s}");
     }
+    // What a wrong name is told (the CLI, protocol files and the jsPsych plugin say it).
+    assert_eq!(
+        TaskType::unknown("cook"),
+        "unknown task 'cook': use setup_table (Set table), put_dishwasher (Put dishwasher), put_fridge (Stock fridge), prepare_food (Prepare meal), watch_tv (Get snacks)"
+    );
 }
