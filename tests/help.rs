@@ -78,6 +78,20 @@ fn a_moved_object_no_longer_needed_is_put_back() {
     let chosen = choose(&c, &cfg, None).expect("putting back is worth it");
     assert!(chosen.back);
     assert_eq!(chosen.first, Action::Putback { obj: PLATE, furniture: TABLE });
+    // "Put back" off (the Teach card's toggle, `return_edges: false`): no return edge at all.
+    let off = HelpConfig { return_edges: false, ..HelpConfig::default() };
+    assert!(off.w_m > 0.0, "w_m alone does not bring return edges back");
+    assert!(candidates(&off, &PlannerConfig::helper(), &inp).iter().all(|c| !c.back));
+    // Only what this helper moved goes back: the plate the main agent put on the sofa stays
+    // there, though no particle wants it (the original offered every initial edge back).
+    let mut by_main = s0.clone();
+    by_main.objects[PLATE.index()] = Placement::On(SOFA);
+    let backs = |moved: &[ObjId]| {
+        let inp = HelpInput { scene: &sc, s0: &s0, st: &by_main, me: AgentId::Helper, particles: &[], moved };
+        candidates(&cfg, &PlannerConfig::helper(), &inp).into_iter().filter(|c| c.back).count()
+    };
+    assert_eq!(backs(&[]), 0, "the main agent's move is not undone");
+    assert_eq!(backs(&[PLATE]), 1, "the same move by the helper is");
 }
 
 /// A long house for the paper's Fig. 1: the fridge (with the apple) at the west end of
