@@ -531,3 +531,26 @@ fn an_offer_is_valued_by_eq_1_with_the_main_agents_walk_on() {
     let v = cfg.w_r * (offer.l_m - offer.l_h).min(cfg.benefit_cap) * 0.75 - cfg.w_c * back * 0.25 - cfg.w_m * 0.25 * 2.0;
     assert!((offer.value - v).abs() < 1e-9, "V {} by Eq. 1: {v}", offer.value);
 }
+
+/// The belief panel's "chosen" is the scored edge the helper's action works on: a put of x
+/// into f names x going to f, whether the whole-goal plan or Alg. 3's choice made it.
+/// Played with NOPA and the planner as the main agent on the page's a0/setup_table/1.
+#[test]
+fn the_panel_names_the_edge_each_put_of_the_helper_works_on() {
+    use nopa::agents::HelperKind;
+    use nopa::rollout::{MainKind, Rollout, RolloutConfig};
+    let ep = nopa::task::Episode::canonical(0, nopa::task::TaskType::SetupTable, 1).unwrap();
+    let mut ro = Rollout::new(&ep, MainKind::Planner, RolloutConfig { helper: HelperKind::Nopa, seed: 1, ..Default::default() }).unwrap();
+    let mut named = 0;
+    while !ro.finished() {
+        let rec = ro.step().expect("a step");
+        let (Action::Putin { obj, furniture } | Action::Putback { obj, furniture }) = rec.actions[1] else { continue };
+        let chosen = ro.belief().expect("NOPA has a belief").chosen;
+        if let Some(c) = chosen {
+            let HelpEdge::Place(e) = c.edge else { panic!("step {}: a put, but the panel names {:?}", rec.step, c.edge) };
+            assert_eq!((e.obj, e.furniture), (obj, furniture), "step {}: the panel names another edge than the put's", rec.step);
+            named += 1;
+        }
+    }
+    assert!(named >= 2, "the helper's puts were named ({named})");
+}

@@ -64,9 +64,9 @@ impl Policy for AfGpn {
                 }
             }
         }
-        // Most frequent first action; the earliest among equals.
+        // Most frequent first action; the earliest among equals (no votes: wait).
         let best = votes.iter().map(|v| v.1).max().unwrap_or(0);
-        votes.into_iter().find(|v| v.1 == best && best > 0).map_or(Action::Noop, |v| v.0)
+        votes.into_iter().find(|v| v.1 == best).map_or(Action::Noop, |v| v.0)
     }
 }
 
