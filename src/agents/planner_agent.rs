@@ -151,3 +151,52 @@ impl Policy for PlannerAgent {
 fn grabs(a: &Action, x: ObjId, st: &State) -> bool {
     matches!(*a, Action::Grab { obj } if obj == x) && !matches!(st.objects.get(x.index()), Some(Placement::Held(..)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::{Episode, GoalPred, Rel, TaskType};
+    use crate::world::{ContainerClass, FurnId, GoalClass, Hand, Placement, RoomId};
+
+    /// The page's a0/setup_table/1, with one plate on the kitchen table and another in the
+    /// helper's hand; the agents apart.
+    fn plates() -> (Episode, State, FurnId) {
+        let ep = Episode::canonical(0, TaskType::SetupTable, 1).unwrap();
+        let table = ep.scene.apartment.furniture_of(ContainerClass::Kitchentable)[0];
+        let ps: Vec<ObjId> = ep.scene.object_ids().filter(|&o| ep.scene.goal_class(o) == Some(GoalClass::Plate)).collect();
+        let mut st = ep.init.clone();
+        st.objects[ps[0].index()] = Placement::On(table);
+        st.objects[ps[1].index()] = Placement::Held(AgentId::Helper, Hand::Right);
+        // The helper in the middle of another room than the main agent's.
+        let main_room = st.agent(AgentId::Main).room;
+        let (r, room) = ep.scene.apartment.rooms().iter().enumerate().find(|(i, _)| RoomId(*i as u16) != main_room).unwrap();
+        st.agents[AgentId::Helper.index()] = crate::world::AgentState { pos: room.rect.center(), room: RoomId(r as u16), near: None };
+        assert!(!within_reach(&st, AgentId::Main, AgentId::Helper), "the agents start apart");
+        (ep, st, table)
+    }
+
+    #[test]
+    fn the_main_agent_comes_for_what_the_helper_holds_only_while_the_goal_needs_its_class() {
+        let (ep, st, table) = plates();
+        let on_table = |count| Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Plate, container: table, count }] };
+        // One plate wanted and one there: the helper's plate is not needed.
+        assert_eq!(fetch_from_other(&on_table(1), &ep.scene, &st, AgentId::Main), Action::Noop);
+        // Two wanted: the main agent goes to take it.
+        assert_eq!(fetch_from_other(&on_table(2), &ep.scene, &st, AgentId::Main), Action::Walktowards { target: Target::Agent(AgentId::Helper) });
+    }
+
+    #[test]
+    fn a_plan_used_up_by_arriving_is_replanned_in_the_same_step() {
+        let (ep, _, _) = plates();
+        let st = ep.init.clone();
+        let mut p = PlannerAgent::main(ep.goal.clone(), 1);
+        // A plan whose last step was a walk to where the agent already is.
+        let here = st.agent(AgentId::Main).room;
+        assert!(st.agent(AgentId::Main).near.is_none());
+        p.plan = [Action::Walktowards { target: Target::Room(here) }].into();
+        let o = Observation { scene: &ep.scene, state: &st, me: AgentId::Main, own_last: None, other_last: None };
+        let a = p.act(&o);
+        assert_ne!(a, Action::Noop, "the goal is not reached: the agent acts on a new plan, not a wasted step");
+        assert_eq!(p.calls, 1, "one replan");
+    }
+}
