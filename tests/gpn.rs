@@ -194,3 +194,62 @@ fn gpn_eval_bins_steps_by_normalized_time_and_averages_them() {
     assert_eq!(t[4], prf(0.25, 0.75, 0.5));
     assert_eq!(t[0], Prf::default());
 }
+
+/// The classes proposals must cover are those the main agent grabbed: each once, in order,
+/// not from a failed grab or an object of no goal class.
+#[test]
+fn grabbed_classes_are_noted_once_from_the_main_agents_successful_grabs() {
+    use nopa::gpn::propose::note_grab;
+    use nopa::world::{Action, Effect, Failure, ObjId};
+    let ep = Episode::canonical(0, TaskType::SetupTable, 1).unwrap();
+    let of = |c: GoalClass| ep.scene.object_ids().find(|&o| ep.scene.goal_class(o) == Some(c)).unwrap();
+    let (plate, fork) = (of(GoalClass::Plate), of(GoalClass::Cutleryfork));
+    let plain = ep.scene.object_ids().find(|&o| ep.scene.goal_class(o).is_none());
+    let grab = |o: ObjId| Some((Action::Grab { obj: o }, Ok(Effect::Grabbed)));
+    let mut g = Vec::new();
+    note_grab(&mut g, &ep.scene, grab(plate));
+    note_grab(&mut g, &ep.scene, grab(plate));
+    note_grab(&mut g, &ep.scene, Some((Action::Grab { obj: fork }, Err(Failure::HandsFull))));
+    note_grab(&mut g, &ep.scene, None);
+    if let Some(o) = plain {
+        note_grab(&mut g, &ep.scene, grab(o));
+    }
+    assert_eq!(g, [GoalClass::Plate]);
+    note_grab(&mut g, &ep.scene, grab(fork));
+    assert_eq!(g, [GoalClass::Plate, GoalClass::Cutleryfork]);
+}
+
+/// `owah gpn-eval` (paper Fig. 4b's measure) on one test episode played alone: a model that
+/// always proposes the true goal's counts scores precision = recall = F1 = 1 in each of the
+/// 20 time bins; one that proposes nothing (every count 0, so no goal) scores 0 in each.
+#[test]
+fn gpn_eval_scores_the_true_goal_one_and_no_goal_zero_in_every_bin() {
+    use nopa::eval::gpn_eval::{f1_over_time, BINS};
+    use nopa::gpn::model::N_COUNT;
+    use nopa::gpn::propose::ProposalModel;
+    use nopa::task::Counts;
+    struct Fixed(Counts);
+    impl ProposalModel for Fixed {
+        fn name(&self) -> &'static str {
+            "fixed"
+        }
+        fn probs(&self, _: &Counts) -> Vec<[f32; N_COUNT]> {
+            self.0.iter().map(|&c| std::array::from_fn(|i| if i == c as usize { 1.0 } else { 0.0 })).collect()
+        }
+    }
+    let set: Vec<_> = nopa::eval::testset::load().unwrap().into_iter().take(1).collect();
+    let ep = &set[0].1;
+    let alone = run_episode(ep, HelperKind::None, 0, &RunConfig::default()).unwrap();
+    assert!(alone.length as usize >= BINS, "every bin has a step ({} steps)", alone.length);
+    let truth = ep.goal.counts(&ep.scene);
+    let models: Vec<(String, Box<dyn ProposalModel + Sync>)> = vec![("nothing".into(), Box::new(Fixed([0; nopa::task::N_PRED]))), ("truth".into(), Box::new(Fixed(truth)))];
+    let t = f1_over_time(&set, &models, 10, 1).unwrap();
+    assert_eq!(t.episodes, 1);
+    for (name, want) in [("truth", 1.0), ("nothing", 0.0)] {
+        let bins = &t.models[name];
+        assert_eq!(bins.len(), BINS);
+        for (b, p) in bins.iter().enumerate() {
+            assert_eq!((p.precision, p.recall, p.f1), (want, want, want), "{name}, bin {b}");
+        }
+    }
+}

@@ -402,6 +402,20 @@ mod tests {
     }
 
     #[test]
+    fn each_option_reaches_the_setting_it_names() {
+        let of = |o: &HelperOptions| serde_json::to_value(configs(HelperKind::Nopa, o)).unwrap();
+        let base = of(&HelperOptions::default());
+        for spec in OPTIONS.iter().filter(|s| s.key != "uniform") {
+            // `uniform` picks the proposal model, not a setting (`uses_uniform`).
+            assert_ne!(of(&only(spec.key)), base, "{} changes NOPA's settings", spec.key);
+        }
+        assert!(uses_uniform(HelperKind::Nopa, &only("uniform")) && !uses_uniform(HelperKind::Nopa, &HelperOptions::default()));
+        // whole_goal: a share in (0, 1] plans for the whole goal at that share; 0 turns it off.
+        let whole = |x: f64| configs(HelperKind::Nopa, &HelperOptions { whole_goal: Some(x), ..Default::default() }).1.whole_goal;
+        assert_eq!((whole(0.7), whole(0.0), whole(1.0)), (Some(0.7), None, Some(1.0)));
+    }
+
+    #[test]
     fn each_option_is_set_laid_over_and_restricted_on_its_own() {
         let base = defaults(HelperKind::Nopa);
         assert_eq!(HelperOptions::default().over(&base), base, "nothing set: the base");

@@ -5,9 +5,9 @@ use super::testset::TestEntry;
 use super::{run_episode, RunConfig};
 use crate::agents::HelperKind;
 use crate::gpn::metrics::{mean_prf, Prf};
-use crate::gpn::propose::{propose, ProposalModel};
+use crate::gpn::propose::{note_grab, propose, ProposalModel};
 use crate::task::{Episode, Goal};
-use crate::world::{step, Action, Effect, GoalClass};
+use crate::world::{step, GoalClass};
 use rand::SeedableRng;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -40,13 +40,7 @@ fn episode_bins(ep: &Episode, model: &dyn ProposalModel, k: usize, seed: u64) ->
         let props = propose(model, &ep.scene, &ep.init, &s, &grabbed, k, &mut rng);
         let pc: Vec<_> = props.iter().map(|g| goal_counts(ep, g)).collect();
         add_to(&mut sums[bin_of(t, len)], mean_prf(&pc, &gt));
-        if let (Action::Grab { obj }, Ok(Effect::Grabbed)) = (rec.actions[0], rec.outcomes[0]) {
-            if let Some(g) = ep.scene.goal_class(obj) {
-                if !grabbed.contains(&g) {
-                    grabbed.push(g);
-                }
-            }
-        }
+        note_grab(&mut grabbed, &ep.scene, Some((rec.actions[0], rec.outcomes[0])));
         s = step(&ep.scene, &s, rec.actions).0;
     }
     Ok(bin_means(&sums))

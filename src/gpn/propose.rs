@@ -9,7 +9,7 @@
 use super::data::increase;
 use super::model::N_COUNT;
 use crate::task::{counts, pred_pair, Counts, Goal, GoalPred, Rel, N_PRED};
-use crate::world::{ContainerClass, FurnId, GoalClass, Scene, State};
+use crate::world::{Action, ContainerClass, Effect, FurnId, GoalClass, Outcome, Scene, State};
 use rand::{Rng, RngExt};
 
 /// A distribution over final count increases, per predicate.
@@ -140,6 +140,18 @@ pub fn to_goal(scene: &Scene, s0: &State, st: &State, c: &Counts, rng: &mut impl
         preds.push(GoalPred { rel, obj, container, count: n });
     }
     Goal { preds }
+}
+
+/// Notes the class of what the main agent just grabbed (its last action and outcome):
+/// proposals must then cover it (`covers`). Each class once, in the order first grabbed.
+pub fn note_grab(grabbed: &mut Vec<GoalClass>, scene: &Scene, main_last: Option<(Action, Outcome)>) {
+    if let Some((Action::Grab { obj }, Ok(Effect::Grabbed))) = main_last {
+        if let Some(g) = scene.goal_class(obj) {
+            if !grabbed.contains(&g) {
+                grabbed.push(g);
+            }
+        }
+    }
 }
 
 /// Whether the goal mentions every class in `grabbed`.

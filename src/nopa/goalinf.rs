@@ -9,7 +9,7 @@ use super::contains::contains;
 use crate::gpn::propose::{propose, ProposalModel};
 use crate::planner::{predict, PlannerConfig, Prediction, Problem};
 use crate::task::{Goal, N_PRED};
-use crate::world::{Action, AgentId, Effect, GoalClass, Outcome, Scene, State};
+use crate::world::{Action, AgentId, GoalClass, Outcome, Scene, State};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
 use serde::Serialize;
@@ -100,13 +100,7 @@ impl GoalInf {
         gpn_now: &State,
         main_last: Option<(Action, Outcome)>,
     ) {
-        if let Some((Action::Grab { obj }, Ok(Effect::Grabbed))) = main_last {
-            if let Some(g) = scene.goal_class(obj) {
-                if !self.grabbed.contains(&g) {
-                    self.grabbed.push(g);
-                }
-            }
-        }
+        crate::gpn::propose::note_grab(&mut self.grabbed, scene, main_last);
         // Rejected particles stay listed (for the UI) only until the next round.
         let filter = self.cfg.inverse_planning && !self.particles.is_empty() && self.steps_since < self.cfg.t_prop;
         if filter {
