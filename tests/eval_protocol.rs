@@ -24,6 +24,8 @@ fn the_validation_set_never_uses_the_test_apartments_and_reproduces() {
     }
     let entries: Vec<_> = v.iter().map(|(e, _)| e.clone()).collect();
     assert_eq!(build_split(Split::Validation), entries, "the committed list is what build_split makes");
+    let entries: Vec<_> = t.iter().map(|(e, _)| e.clone()).collect();
+    assert_eq!(build_split(Split::Test), entries, "and the test list too");
 }
 
 #[test]
@@ -58,6 +60,15 @@ fn two_shards_merged_give_the_tables_of_one_run() {
         v
     };
     assert_eq!(strip(&summarise_runs(&merged).unwrap()), strip(&summarise_runs(&whole).unwrap()));
+    // The wall time is the parts' sum.
+    let (mut a2, mut b2) = (a.clone(), b.clone());
+    (a2.seconds, b2.seconds) = (2.5, 4.0);
+    assert_eq!(merge(&[a2, b2]).unwrap().seconds, 6.5);
+    // A shard is i/n with 1 ≤ i ≤ n.
+    for bad in [(0, 2), (3, 2), (1, 0)] {
+        let e = play(Split::Validation, set, &helpers, 1, &cfg, Some(bad), &|| ()).unwrap_err();
+        assert_eq!(e, format!("--shard {}/{}: use i/n with 1 ≤ i ≤ n", bad.0, bad.1));
+    }
     // A shard missing, or one given twice, is an error that says so.
     assert!(merge(&[a.clone()]).unwrap_err().contains("missing"));
     assert!(merge(&[a.clone(), a.clone(), b.clone()]).unwrap_err().contains("two parts"));

@@ -219,6 +219,34 @@ fn grabbed_classes_are_noted_once_from_the_main_agents_successful_grabs() {
     assert_eq!(g, [GoalClass::Plate, GoalClass::Cutleryfork]);
 }
 
+/// The helper's F1 over an episode (Fig. 4b): one entry per decision after the warm-up, at
+/// the 0-based step it was made: 2, 3, …, length − 1 (the last step's decision counts).
+#[test]
+fn a_runs_f1_is_scored_from_the_first_decision_after_the_warm_up_to_the_last() {
+    let set: Vec<_> = nopa::eval::testset::load().unwrap().into_iter().take(1).collect();
+    let t = run_episode(&set[0].1, HelperKind::HpGpn, 0, &RunConfig::default()).unwrap();
+    let at: Vec<u32> = t.f1.iter().map(|x| x.0).collect();
+    let want: Vec<u32> = (nopa::task::WARMUP..t.length).collect();
+    assert_eq!(at, want);
+    assert!(t.f1.iter().all(|x| (0.0..=1.0).contains(&x.1)));
+}
+
+/// `owah gpn-eval`'s table: the mean F1 over the 20 bins, then every fourth bin at its
+/// middle (t = 0.025, 0.225, …). F1 k/20 in bin k: mean (0 + 1 + … + 19)/400 = 0.475.
+#[test]
+fn the_gpn_eval_table_lists_the_mean_and_every_fourth_bin() {
+    use nopa::eval::gpn_eval::{markdown, Table, BINS};
+    use nopa::gpn::metrics::Prf;
+    let bins: Vec<Prf> = (0..BINS).map(|k| Prf { precision: 0.0, recall: 0.0, f1: k as f64 / 20.0 }).collect();
+    let t = Table { episodes: 3, k: 20, models: [("gpn".to_string(), bins)].into_iter().collect() };
+    assert_eq!(
+        markdown(&t),
+        "F1 of 20 proposals over normalized time, 3 test episodes (main agent alone)\n\n\
+         | model | mean F1 | t=0.025 | t=0.225 | t=0.425 | t=0.625 | t=0.825 |\n|---|---|---|---|---|---|---|\n\
+         | gpn | 0.475 | 0.000 | 0.200 | 0.400 | 0.600 | 0.800 |\n"
+    );
+}
+
 /// `owah gpn-eval` (paper Fig. 4b's measure) on one test episode played alone: a model that
 /// always proposes the true goal's counts scores precision = recall = F1 = 1 in each of the
 /// 20 time bins; one that proposes nothing (every count 0, so no goal) scores 0 in each.

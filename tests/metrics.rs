@@ -188,6 +188,10 @@ fn the_f1_curve_of_hand_built_reports() {
         let want = if b < 4 { 0.35 } else if b < 8 { 0.55 } else { 0.75 };
         assert_close(f, want, &format!("bin {b}"));
     }
+    // The report's row: the mean over the 20 bins, (4·0.35 + 4·0.55 + 12·0.75) / 20 = 0.63,
+    // then bins 2, 6, 10, 14, 18 (t = 0.1, 0.3, …, 0.9).
+    let md = nopa::eval::evaluate::markdown(&res);
+    assert!(md.contains("\n| hp_gt | 0.630 | 0.350 | 0.550 | 0.750 | 0.750 | 0.750 |\n"), "{md}");
 }
 
 /// The paired table's verdicts, NOPA − method over the same episodes (2 SE): by hand over
@@ -217,4 +221,13 @@ fn the_paired_table_says_who_beats_whom() {
     assert!(row("hp_rg").ends_with("| no: it beats NOPA |"), "{}", row("hp_rg"));
     assert!(row("hp_gpn").ends_with("| no: a tie |"), "{}", row("hp_gpn"));
     assert!(row("hp_gt").starts_with("| hp_gt | +1.000 ± 0.000 |"), "{}", row("hp_gt"));
+    // "Beats" is strictly beyond 2 SE: exactly 2 SE either way is a tie.
+    let mut edge = res.clone();
+    use nopa::eval::evaluate::Paired;
+    edge.paired_vs_nopa = [("hp_gt", 0.2), ("hp_rg", -0.2), ("hp_gpn", 0.2000001)].into_iter().map(|(k, mean)| (k.to_string(), Paired { mean, se: 0.1, episodes: 3 })).collect();
+    let md = markdown(&edge);
+    let row = |k: &str| md.lines().find(|l| l.starts_with(&format!("| {k} | ")) && l.contains(" | 3 | ")).unwrap().to_string();
+    assert!(row("hp_gt").ends_with("| no: a tie |"), "{}", row("hp_gt"));
+    assert!(row("hp_rg").ends_with("| no: a tie |"), "{}", row("hp_rg"));
+    assert!(row("hp_gpn").ends_with("| yes |"), "{}", row("hp_gpn"));
 }

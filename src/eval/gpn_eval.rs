@@ -93,7 +93,7 @@ pub fn f1_over_time(
 pub fn markdown(t: &Table) -> String {
     let mut s = format!("F1 of {} proposals over normalized time, {} test episodes (main agent alone)\n\n| model | mean F1 |", t.k, t.episodes);
     for b in (0..BINS).step_by(4) {
-        s += &format!(" t={:.2} |", (b as f64 + 0.5) / BINS as f64);
+        s += &format!(" t={:.3} |", (b as f64 + 0.5) / BINS as f64);
     }
     s += "\n|---|---|";
     s += &"---|".repeat(BINS.div_ceil(4));

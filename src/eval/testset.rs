@@ -73,11 +73,6 @@ impl Split {
     }
 }
 
-/// Builds the test list (used once to write the data file; tests check it reproduces).
-pub fn build() -> Vec<TestEntry> {
-    build_split(Split::Test)
-}
-
 /// Builds a set's list: per task type in turn, apartments round robin, seeds counting up.
 pub fn build_split(split: Split) -> Vec<TestEntry> {
     let apts = split.apartments();
