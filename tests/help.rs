@@ -362,6 +362,10 @@ fn the_helper_keeps_last_steps_edge_while_it_is_within_the_margin() {
     assert_eq!(pick(&[(a, 10.0), (b, 8.0)], Some(other)), Some(a), "the previous edge is no longer a candidate");
     assert_eq!(pick(&[(a, 5.0), (b, 2.5)], Some(b)), Some(a), "within 3 of the best but not above the threshold 3");
     assert_eq!(pick(&[(a, 2.5), (b, 2.0)], Some(b)), None, "nothing above the threshold: wait");
+    // "Above" is strict for the kept edge too: worth exactly 3 it is dropped, 3.01 kept.
+    assert_eq!(pick(&[(a, 5.0), (b, 3.0)], Some(b)), Some(a), "b at the threshold, not above it");
+    assert_eq!(pick(&[(a, 5.0), (b, 3.01)], Some(b)), Some(b), "b just above it, within 3 of the best");
+    assert_eq!(pick(&[(a, 3.0), (b, 3.0)], None), None, "the best at the threshold: wait");
 }
 
 #[test]
