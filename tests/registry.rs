@@ -96,6 +96,8 @@ fn all_helper_kinds_are_the_registry_s_in_order() {
     keys.sort();
     keys.dedup();
     assert_eq!(keys.len(), 12, "12 distinct helpers: {keys:?}");
+    // Messages name a helper by its key ("runs: helper nopa is not in the list").
+    assert_eq!(format!("{} {}", HelperKind::Nopa, HelperKind::HpGpnGpns), "nopa hp_gpn_gpns");
     for k in ["none", "hp_gt", "nopa", "hp_gpn", "af_gpn", "empowerment"] {
         assert!(keys.contains(&k), "{k}");
     }

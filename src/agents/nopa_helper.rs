@@ -140,3 +140,36 @@ fn serving(o: &Observation<'_>, goal: &crate::task::Goal, a: &Action) -> Option<
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nopa::Edge;
+    use crate::task::{Episode, Goal, GoalPred, Rel, TaskType};
+    use crate::world::{AgentId, ContainerClass, GoalClass, Hand, Placement, Target};
+
+    /// Which goal edge each kind of action works on, for the panel: a plate goes on the
+    /// kitchen table (a0/setup_table/1's furniture).
+    #[test]
+    fn serving_names_the_goal_edge_an_action_works_on() {
+        let ep = Episode::canonical(0, TaskType::SetupTable, 1).unwrap();
+        let table = ep.scene.apartment.furniture_of(ContainerClass::Kitchentable)[0];
+        let sofa = ep.scene.apartment.furniture_of(ContainerClass::Sofa)[0];
+        let plate = ep.scene.object_ids().find(|&o| ep.scene.goal_class(o) == Some(GoalClass::Plate)).unwrap();
+        let fork = ep.scene.object_ids().find(|&o| ep.scene.goal_class(o) == Some(GoalClass::Cutleryfork)).unwrap();
+        let goal = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Plate, container: table, count: 2 }] };
+        let mut st = ep.init.clone();
+        st.objects[plate.index()] = Placement::Held(AgentId::Helper, Hand::Left);
+        let o = Observation { scene: &ep.scene, state: &st, me: AgentId::Helper, own_last: None, other_last: None };
+        let edge = Some(Edge { obj: plate, furniture: table, rel: Rel::On });
+        let serves = |a: Action| serving(&o, &goal, &a);
+        assert_eq!(serves(Action::Walktowards { target: Target::Object(plate) }), edge, "walking to the plate");
+        assert_eq!(serves(Action::Grab { obj: plate }), edge, "grabbing it");
+        assert_eq!(serves(Action::Putback { obj: plate, furniture: table }), edge, "putting it on the table");
+        assert_eq!(serves(Action::Walktowards { target: Target::Furniture(table) }), edge, "carrying it to the table");
+        assert_eq!(serves(Action::Putback { obj: plate, furniture: sofa }), None, "the sofa is not in the goal");
+        assert_eq!(serves(Action::Walktowards { target: Target::Furniture(sofa) }), None);
+        assert_eq!(serves(Action::Grab { obj: fork }), None, "forks are not in the goal");
+        assert_eq!(serves(Action::Noop), None);
+    }
+}

@@ -44,9 +44,6 @@ impl PlannerAgent {
             calls: 0,
         }
     }
-    pub fn goal(&self) -> &Goal {
-        &self.goal
-    }
     /// Plans for `goal` from now on; a different goal drops the plan under way.
     pub fn set_goal(&mut self, goal: Goal) {
         if goal != self.goal {
@@ -183,6 +180,19 @@ mod tests {
         assert_eq!(fetch_from_other(&on_table(1), &ep.scene, &st, AgentId::Main), Action::Noop);
         // Two wanted: the main agent goes to take it.
         assert_eq!(fetch_from_other(&on_table(2), &ep.scene, &st, AgentId::Main), Action::Walktowards { target: Target::Agent(AgentId::Helper) });
+    }
+
+    #[test]
+    fn a_walk_to_a_room_has_arrived_in_that_room_away_from_furniture() {
+        let (ep, mut st, table) = plates();
+        let me = *st.agent(AgentId::Main);
+        let other = RoomId(if me.room.0 == 0 { 1 } else { 0 });
+        assert!(me.near.is_none());
+        assert!(arrived(&st, AgentId::Main, Target::Room(me.room)));
+        assert!(!arrived(&st, AgentId::Main, Target::Room(other)), "another room is not reached by standing free");
+        st.agents[AgentId::Main.index()].near = Some(table);
+        assert!(!arrived(&st, AgentId::Main, Target::Room(me.room)), "at furniture, not yet in the room's open space");
+        let _ = ep;
     }
 
     #[test]
