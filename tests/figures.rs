@@ -10,13 +10,13 @@
 //!   bin k of 20 at x = 60 + 430 · (k + ½) / 20 and F1 f at y = 350 − 330 · f.
 #![cfg(not(target_arch = "wasm32"))]
 
-use nopa::agents::{HelperKind, HelperOptions};
-use nopa::eval::evaluate::{summarise_runs, Cell, RawRuns, Results, RunStats};
+mod common;
+
+use nopa::agents::HelperKind;
+use nopa::eval::evaluate::{summarise_runs, Results};
 use nopa::eval::gpn_eval::{svg, Table, BINS};
 use nopa::eval::plots::{f1_lines, speedup_bars};
-use nopa::eval::testset::{Split, TestEntry};
 use nopa::gpn::metrics::Prf;
-use nopa::task::TaskType;
 use std::collections::BTreeMap;
 
 /// Every element named `tag`, as attribute maps (plus its text under the key "text").
@@ -49,20 +49,8 @@ fn at(got: f64, want: f64, what: &str) {
     assert!((got - want).abs() <= 0.051, "{what}: got {got}, want {want}");
 }
 
-/// Each helper's lengths on the episodes, one successful run each, as the runner reports them.
 fn results(lengths: &[(HelperKind, &[u32])]) -> Results {
-    let n = lengths[0].1.len();
-    let mut cells = Vec::new();
-    for (h, ls) in lengths {
-        for (episode, &length) in ls.iter().enumerate() {
-            let stats = RunStats { length, success: true, unnecessary: 0, undone: 0, helper_actions: 0, f1: Vec::new() };
-            cells.push(Cell { helper: *h, episode, run: 0, stats });
-        }
-    }
-    let entries = (0..n).map(|i| TestEntry { id: i as u32, apartment: 3, task: TaskType::SetupTable, seed: i as u64, hash: String::new() }).collect();
-    let helpers = lengths.iter().map(|(h, _)| *h).collect();
-    let raw = RawRuns { set: Split::Test, entries, helpers, runs: 1, helper_speed: 1.0, options: HelperOptions::default(), shard: None, cells, seconds: 0.0 };
-    summarise_runs(&raw).unwrap()
+    summarise_runs(&common::runs::one_run_each(lengths)).unwrap()
 }
 
 /// The paired table's set (tests/metrics.rs): alone 100 steps on 3 episodes; NOPA 50

@@ -5,6 +5,8 @@
 //! (ddof 0) over √N.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use nopa::agents::{HelperKind, HelperOptions};
 use nopa::eval::evaluate::{summarise_runs, Cell, RawRuns, RunStats};
 use nopa::eval::metrics::{alone_length, mean_se, speedup};
@@ -201,16 +203,8 @@ fn the_f1_curve_of_hand_built_reports() {
 #[test]
 fn the_paired_table_says_who_beats_whom() {
     use nopa::eval::evaluate::markdown;
-    let helpers = [HelperKind::None, HelperKind::Nopa, HelperKind::HpGt, HelperKind::HpRg, HelperKind::HpGpn];
-    let lengths: [[u32; 3]; 5] = [[100; 3], [50; 3], [100; 3], [25; 3], [40, 60, 50]];
-    let mut cells = Vec::new();
-    for (h, ls) in helpers.iter().zip(&lengths) {
-        for (episode, &l) in ls.iter().enumerate() {
-            cells.push(Cell { helper: *h, episode, run: 0, stats: run(l, true, 0, 0) });
-        }
-    }
-    let entries = (0..3).map(|i| TestEntry { id: i, apartment: 3, task: TaskType::SetupTable, seed: i as u64, hash: String::new() }).collect();
-    let raw = RawRuns { set: Split::Test, entries, helpers: helpers.to_vec(), runs: 1, helper_speed: 1.0, options: HelperOptions::default(), shard: None, cells, seconds: 0.0 };
+    use HelperKind::*;
+    let raw = common::runs::one_run_each(&[(None, &[100; 3]), (Nopa, &[50; 3]), (HpGt, &[100; 3]), (HpRg, &[25; 3]), (HpGpn, &[40, 60, 50])]);
     let res = summarise_runs(&raw).unwrap();
     assert!(!res.paired_vs_nopa.contains_key("nopa"), "NOPA is not compared with itself");
     let gpn = &res.paired_vs_nopa["hp_gpn"];

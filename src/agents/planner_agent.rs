@@ -184,7 +184,7 @@ mod tests {
 
     #[test]
     fn a_walk_to_a_room_has_arrived_in_that_room_away_from_furniture() {
-        let (ep, mut st, table) = plates();
+        let (_, mut st, table) = plates();
         let me = *st.agent(AgentId::Main);
         let other = RoomId(if me.room.0 == 0 { 1 } else { 0 });
         assert!(me.near.is_none());
@@ -192,7 +192,6 @@ mod tests {
         assert!(!arrived(&st, AgentId::Main, Target::Room(other)), "another room is not reached by standing free");
         st.agents[AgentId::Main.index()].near = Some(table);
         assert!(!arrived(&st, AgentId::Main, Target::Room(me.room)), "at furniture, not yet in the room's open space");
-        let _ = ep;
     }
 
     #[test]

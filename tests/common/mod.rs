@@ -4,6 +4,8 @@
 
 use nopa::world::*;
 
+pub mod runs;
+
 pub const FRIDGE: FurnId = FurnId(0);
 pub const TABLE: FurnId = FurnId(1);
 pub const DISHWASHER: FurnId = FurnId(2);
