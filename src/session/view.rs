@@ -34,8 +34,8 @@ impl Session {
                         class: p.obj.name().into(),
                         furniture: p.container.0,
                         rel: p.rel,
-                        missing: (0..s.objects.len())
-                            .map(|i| crate::world::ObjId(i as u16))
+                        missing: sc
+                            .object_ids()
                             .filter(|&o| sc.goal_class(o) == Some(p.obj) && !p.rel.holds(s.objects[o.index()], p.container))
                             .map(|o| o.0)
                             .collect(),
