@@ -3,11 +3,11 @@
 //   1. cargo build --lib --release --target wasm32-unknown-unknown
 //      wasm-bindgen --target web --out-dir pkg      (root pkg/, never committed)
 //      wasm-opt -Oz (npm binaryen) in place
-//   2. esbuild www/main.ts, www/worker.ts, www/experiment.ts, www/experiment-data.ts,
-//      www/lessons/lessons.ts -> dist/ (ESM, bundled, minified, sourcemaps); copy www/index.html,
-//      www/*.css and other static top-level www files, pkg/nopa_bg.wasm -> dist/; www/experiment/
-//      (the study pages) -> dist/experiment/ and examples/protocols/ -> dist/experiment/protocols/;
-//      the lessons' html and json files -> dist/lessons/
+//   2. esbuild each page's entry (ENTRIES: www/demo/main.ts -> dist/main.js, …; ESM, bundled,
+//      minified, sourcemaps); www/demo/index.html, www/style.css, www/favicon.svg,
+//      pkg/nopa_bg.wasm -> dist/; www/experiment/ (the study pages) -> dist/experiment/ and
+//      examples/protocols/ -> dist/experiment/protocols/; the lessons' html and json files ->
+//      dist/lessons/. A missing input is an error naming it.
 //   3. print + write dist/sizes.json (wasm bytes/gzip, dist total gzip)
 // Each step is skipped when its inputs (src/, data/, Cargo.*; www/, pkg/) are older than its outputs
 // (use --force to rebuild).
@@ -100,16 +100,33 @@ function buildWasm(force) {
   return true;
 }
 
+/** The site's shared static files at the top of www/ (the stylesheet, the icon). */
 function staticFiles() {
-  if (!existsSync(WWW)) return [];
   return readdirSync(WWW, { withFileTypes: true })
-    // package-readme.md is the npm package's README (pack.mjs), not a page of the site.
-    .filter((e) => e.isFile() && !e.name.startsWith(".") && !TS_RE.test(e.name) && e.name !== "package-readme.md")
+    .filter((e) => e.isFile() && !e.name.startsWith(".") && !TS_RE.test(e.name))
     .map((e) => e.name);
 }
 
+/** A file or folder the build needs; its absence is an error naming it, never a skipped step. */
+function need(p) {
+  if (!existsSync(p)) throw new Error(`${path.relative(ROOT, p)} missing (the build needs it)`);
+  return p;
+}
+
+/**
+ * The pages' bundles: where each lives in www/ and the name it has in dist/ (the pages'
+ * HTML loads these names, so a file moved within www/ changes no URL).
+ */
+const ENTRIES = {
+  main: "demo/main.ts",
+  worker: "worker/worker.ts",
+  experiment: "experiment/main.ts",
+  "experiment-data": "experiment/data/main.ts",
+  "lessons/lessons": "lessons/lessons.ts",
+};
+
 async function buildFrontEnd(force) {
-  const entries = ["main.ts", "worker.ts", "experiment.ts", "experiment-data.ts", "lessons/lessons.ts"].map((f) => path.join(WWW, f)).filter((f) => existsSync(f));
+  const entries = Object.entries(ENTRIES).map(([out, src]) => ({ out, in: need(path.join(WWW, src)) }));
   // pack.mjs writes npm/ (its manifest and entries live there, not in www/).
   const inputs = [WWW, PROTOCOLS, path.join(ROOT, "examples", "jspsych"), WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF, path.join(ROOT, "scripts", "pack.mjs")];
   if (!force && existsSync(SIZES) && existsSync(path.join(NPM, "package.json")) && mtime(SIZES) >= newest(inputs)) {
@@ -120,47 +137,39 @@ async function buildFrontEnd(force) {
   rmSync(DIST, { recursive: true, force: true });
   mkdirSync(DIST, { recursive: true });
 
-  if (entries.length === 0) {
-    log("www/main.ts not found: no bundle, dist/ has only the static files");
-  } else {
-    let esbuild;
-    try {
-      esbuild = await import("esbuild");
-    } catch {
-      throw new Error("esbuild not installed: run `node scripts/setup.mjs`");
-    }
-    await esbuild.build({
-      absWorkingDir: ROOT,
-      entryPoints: entries,
-      outdir: DIST,
-      outbase: WWW,
-      bundle: true,
-      format: "esm",
-      platform: "browser",
-      target: "es2022",
-      minify: true,
-      sourcemap: true,
-      logLevel: "warning",
-    });
+  let esbuild;
+  try {
+    esbuild = await import("esbuild");
+  } catch {
+    throw new Error("esbuild not installed: run `node scripts/setup.mjs`");
   }
+  await esbuild.build({
+    absWorkingDir: ROOT,
+    entryPoints: entries,
+    outdir: DIST,
+    bundle: true,
+    format: "esm",
+    platform: "browser",
+    target: "es2022",
+    minify: true,
+    sourcemap: true,
+    logLevel: "warning",
+  });
   for (const f of staticFiles()) copyFileSync(path.join(WWW, f), path.join(DIST, f));
-  if (!existsSync(path.join(WWW, "index.html"))) log("warning: www/index.html not found");
+  copyFileSync(need(path.join(WWW, "demo", "index.html")), path.join(DIST, "index.html"));
   copyFileSync(WASM_OUT, path.join(DIST, "nopa_bg.wasm"));
   // The npm package, and the example page that loads it with no bundler.
   await pack();
   cpSync(NPM, path.join(DIST, "npm"), { recursive: true });
-  // The study pages and the shipped protocols (/experiment/?protocol=paper).
-  if (existsSync(path.join(WWW, "experiment"))) cpSync(path.join(WWW, "experiment"), path.join(DIST, "experiment"), { recursive: true });
-  if (existsSync(PROTOCOLS)) cpSync(PROTOCOLS, path.join(DIST, "experiment", "protocols"), { recursive: true });
-  if (existsSync(path.join(WWW, "examples"))) cpSync(path.join(WWW, "examples"), path.join(DIST, "examples"), { recursive: true });
+  // The study pages (the TypeScript is bundled above) and the shipped protocols (/experiment/?protocol=paper).
+  cpSync(need(path.join(WWW, "experiment")), path.join(DIST, "experiment"), { recursive: true, filter: (f) => !TS_RE.test(f) });
+  cpSync(need(PROTOCOLS), path.join(DIST, "experiment", "protocols"), { recursive: true });
+  cpSync(need(path.join(WWW, "package", "examples")), path.join(DIST, "examples"), { recursive: true });
   jspsychExample();
   // The guided lessons (/lessons/): their page, and each lesson with its recording as data.
-  const lessons = path.join(WWW, "lessons");
-  if (existsSync(lessons)) {
-    mkdirSync(path.join(DIST, "lessons"), { recursive: true });
-    for (const f of readdirSync(lessons)) if (!TS_RE.test(f)) copyFileSync(path.join(lessons, f), path.join(DIST, "lessons", f));
-  }
-  log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e)).join(", ") || "no entries"}) ${secs(t)}`);
+  const lessons = need(path.join(WWW, "lessons"));
+  for (const f of readdirSync(lessons)) if (!TS_RE.test(f)) copyFileSync(path.join(lessons, f), path.join(DIST, "lessons", f));
+  log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e.in)).join(", ")}) ${secs(t)}`);
   return true;
 }
 
@@ -170,8 +179,7 @@ async function buildFrontEnd(force) {
  * and are dropped, so nothing can ask a third party for them).
  */
 function jspsychExample() {
-  const src = path.join(ROOT, "examples", "jspsych");
-  if (!existsSync(src)) return;
+  const src = need(path.join(ROOT, "examples", "jspsych"));
   const out = path.join(DIST, "examples", "jspsych");
   cpSync(src, out, { recursive: true });
   mkdirSync(path.join(out, "vendor"), { recursive: true });

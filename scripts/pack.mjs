@@ -1,11 +1,11 @@
 #!/usr/bin/env node
 // The npm package in npm/ (never committed), from pkg/ (wasm-bindgen output) and the
-// scripting facade www/api.ts:
-//   npm/api.js          www/api.ts as ESM, importing ./pkg/nopa.js (no bundler needed)
+// scripting facade www/package/api.ts:
+//   npm/api.js          www/package/api.ts as ESM, importing ./pkg/nopa.js (no bundler needed)
 //   npm/pkg/            nopa.js, nopa_bg.wasm, nopa.d.ts
 //   npm/types/          api.d.ts (+ the facade types it uses), by tsc
 //   npm/package.json    "exports" with types; `npm publish npm/` or `npm pack npm/`
-//   npm/README.md       www/package-readme.md (npm shows it on the package's page)
+//   npm/README.md       www/package/README.md (npm shows it on the package's page)
 // and, from the jsPsych plugin www/jspsych/ (when it is built): npm/jspsych.js, npm/jspsych.css,
 // npm/pkg/worker.js, npm/types/jspsych/index.d.ts. The manifest lists them in any case.
 //
@@ -13,7 +13,7 @@
 //   node scripts/pack.mjs --tarball   # npm/, then `npm pack` it to ./nopa-owah-VERSION.tgz (git-ignored):
 //                                     # prints its path and size in bytes (= npm run pack)
 // Vite resolves `new URL("nopa_bg.wasm", import.meta.url)` in the glue, so the same files
-// work bundled or served as they are (www/examples/ loads them with no bundler).
+// work bundled or served as they are (www/package/examples/ loads them with no bundler).
 import { spawnSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
 import path from "node:path";
@@ -21,7 +21,7 @@ import { ROOT, isMain, run } from "./setup.mjs";
 
 export const NPM = path.join(ROOT, "npm");
 const PKG = path.join(ROOT, "pkg");
-const README = path.join(ROOT, "www", "package-readme.md");
+const README = path.join(ROOT, "www", "package", "README.md");
 
 export async function pack() {
   for (const f of ["nopa.js", "nopa_bg.wasm", "nopa.d.ts"]) {
@@ -41,7 +41,7 @@ export async function pack() {
   const esbuild = await import("esbuild");
   await esbuild.build({
     absWorkingDir: ROOT,
-    entryPoints: [path.join(ROOT, "www", "api.ts")],
+    entryPoints: [path.join(ROOT, "www", "package", "api.ts")],
     outfile: path.join(NPM, "api.js"),
     bundle: true,
     format: "esm",
@@ -58,7 +58,7 @@ export async function pack() {
     ],
   });
   // The jsPsych plugin (nopa-owah/jspsych): no bare import, so it also loads unbundled;
-  // its worker next to the glue, where nopa.ts finds nopa_bg.wasm; its scoped stylesheet.
+  // its worker next to the glue, where core/nopa.ts finds nopa_bg.wasm; its scoped stylesheet.
   await esbuild.build({
     absWorkingDir: ROOT,
     entryPoints: [path.join(ROOT, "www", "jspsych", "index.ts")],
@@ -71,7 +71,7 @@ export async function pack() {
   });
   await esbuild.build({
     absWorkingDir: ROOT,
-    entryPoints: [path.join(ROOT, "www", "worker.ts")],
+    entryPoints: [path.join(ROOT, "www", "worker", "worker.ts")],
     outfile: path.join(NPM, "pkg", "worker.js"),
     bundle: true,
     format: "esm",
@@ -81,27 +81,7 @@ export async function pack() {
     logLevel: "warning",
   });
   writeFileSync(path.join(NPM, "jspsych.css"), await pluginCss());
-  run(path.join(ROOT, "node_modules", ".bin", "tsc"), [
-    "www/api.ts",
-    "www/jspsych/index.ts",
-    "--ignoreConfig",
-    "--declaration",
-    "--emitDeclarationOnly",
-    "--outDir",
-    "npm/types",
-    "--target",
-    "ES2022",
-    "--module",
-    "ESNext",
-    "--moduleResolution",
-    "bundler",
-    "--skipLibCheck",
-    "--strict",
-    "--lib",
-    "ES2022,DOM",
-    "--types",
-    "",
-  ]);
+  await publicTypes();
   const root = JSON.parse(readFileSync(path.join(ROOT, "package.json"), "utf8"));
   // Cargo.toml's license; no repository/homepage: the repository has no public URL yet
   // (Cargo.toml's is a placeholder).
@@ -117,7 +97,7 @@ export async function pack() {
     // stylesheet, and the two files a bundler or a page may have to locate on their own.
     exports: {
       ".": { types: "./types/api.d.ts", import: "./api.js" },
-      "./jspsych": { types: "./types/jspsych/index.d.ts", import: "./jspsych.js" },
+      "./jspsych": { types: "./types/jspsych.d.ts", import: "./jspsych.js" },
       "./jspsych.css": "./jspsych.css",
       "./pkg/nopa_bg.wasm": "./pkg/nopa_bg.wasm",
       "./pkg/worker.js": "./pkg/worker.js",
@@ -136,6 +116,97 @@ export async function pack() {
   writeFileSync(path.join(NPM, "package.json"), JSON.stringify(manifest, null, 2) + "\n");
   copyFileSync(README, path.join(NPM, "README.md"));
   return NPM;
+}
+
+/** The package's entry points: the source, the rolled-up types in npm/types/, the committed API report. */
+export const ENTRY_POINTS = [
+  { src: "www/package/api.ts", types: "api.d.ts", report: "nopa-owah.api.md" },
+  { src: "www/jspsych/index.ts", types: "jspsych.d.ts", report: "nopa-owah-jspsych.api.md" },
+];
+/** Where the committed API reports live, and where each build writes the fresh ones. */
+export const API_REPORTS = path.join(ROOT, "www", "package", "api");
+export const API_REPORTS_NEW = path.join(ROOT, "target", "api-report");
+
+/**
+ * The package's types, one file per entry point with only what it exports (api-extractor's
+ * d.ts rollup: the page modules an entry imports stay out, `@internal` items are trimmed),
+ * and the API report of each (target/api-report/), which the tests hold against the
+ * committed one in www/package/api/.
+ */
+async function publicTypes() {
+  const tmp = path.join(NPM, ".dts");
+  run(path.join(ROOT, "node_modules", ".bin", "tsc"), [
+    ...ENTRY_POINTS.map((e) => e.src),
+    "--ignoreConfig",
+    "--declaration",
+    "--emitDeclarationOnly",
+    "--rootDir",
+    "www",
+    "--outDir",
+    path.relative(ROOT, tmp),
+    "--target",
+    "ES2022",
+    "--module",
+    "ESNext",
+    "--moduleResolution",
+    "bundler",
+    "--skipLibCheck",
+    "--strict",
+    "--lib",
+    "ES2022,DOM",
+    "--types",
+    "",
+  ]);
+  const { Extractor, ExtractorConfig } = await import("@microsoft/api-extractor");
+  mkdirSync(API_REPORTS_NEW, { recursive: true });
+  for (const e of ENTRY_POINTS) {
+    const entry = path.join(tmp, e.src.replace(/^www\//, "").replace(/\.ts$/, ".d.ts"));
+    const config = ExtractorConfig.prepare({
+      configObjectFullPath: path.join(ROOT, "api-extractor.json"),
+      packageJsonFullPath: path.join(NPM, "package.json"),
+      packageJson: { name: "nopa-owah", version: JSON.parse(readFileSync(path.join(ROOT, "package.json"), "utf8")).version },
+      configObject: {
+        projectFolder: ROOT,
+        mainEntryPointFilePath: entry,
+        compiler: {
+          overrideTsconfig: {
+            compilerOptions: { target: "ES2022", module: "ESNext", moduleResolution: "bundler", lib: ["ES2022", "DOM"], strict: true, skipLibCheck: true, types: [] },
+            files: [entry],
+          },
+        },
+        apiReport: { enabled: true, reportFileName: e.report, reportFolder: API_REPORTS, reportTempFolder: API_REPORTS_NEW },
+        docModel: { enabled: false },
+        tsdocMetadata: { enabled: false },
+        dtsRollup: { enabled: true, untrimmedFilePath: "", publicTrimmedFilePath: path.join(NPM, "types", e.types) },
+        messages: {
+          compilerMessageReporting: { default: { logLevel: "error" } },
+          extractorMessageReporting: {
+            default: { logLevel: "error" },
+            // Every export is public unless tagged; the report shows the surface either way.
+            "ae-missing-release-tag": { logLevel: "none" },
+            // Members are documented where a reader needs it (README.md), not each getter.
+            "ae-undocumented": { logLevel: "none" },
+            // The raw wasm class a wrapper holds (its `@internal` field, trimmed from the
+            // types) is not exported: noted in the report, so a new such leak shows in review.
+            "ae-forgotten-export": { logLevel: "none", addToApiReportFile: true },
+            "ae-internal-missing-underscore": { logLevel: "none" },
+          },
+          tsdocMessageReporting: { default: { logLevel: "none" } },
+        },
+      },
+    });
+    // localBuild: never rewrite the committed report here (`npm run api:accept` does, on purpose).
+    const result = Extractor.invoke(config, {
+      localBuild: false,
+      messageCallback: (m) => {
+        // A changed surface fails the test against the committed report (www/test/api-report.test.ts), not the build.
+        if (m.messageId === "console-api-report-not-copied") m.handled = true;
+      },
+    });
+    if (result.errorCount > 0) throw new Error(`api-extractor: ${result.errorCount} error(s) in the types of ${e.src}`);
+    if (result.apiReportChanged) console.log(`pack: the public API of ${e.src} differs from www/package/api/${e.report} (see the API report test; \`npm run api:accept\` takes it)`);
+  }
+  rmSync(tmp, { recursive: true, force: true });
 }
 
 /** The prefix that scopes the plugin's styles (its root element's class). */

@@ -1,8 +1,8 @@
 #!/usr/bin/env node
-// npm test: setup (with browser) -> build -> cargo test -> wasm tests -> tsc -> e2e.
+// npm test: setup (with browser) -> build -> cargo test -> wasm tests -> tsc -> ts unit (vitest) -> e2e.
 // Stops at the first failing stage (exit 1). Every child's output streams to the terminal.
 import { spawn } from "node:child_process";
-import { existsSync, readdirSync } from "node:fs";
+import { existsSync, readFileSync, readdirSync } from "node:fs";
 import path from "node:path";
 import { ROOT, WASM_TARGET, setup } from "./setup.mjs";
 import { build } from "./build.mjs";
@@ -116,6 +116,16 @@ await stage("tsc", async () => {
   const tsc = path.join(ROOT, "node_modules", ".bin", "tsc");
   await runStage(tsc, ["--noEmit", "-p", "."]);
   return "no type errors";
+});
+
+await stage("ts unit", async () => {
+  // vitest's "Tests  N passed (N)" line is not one the scanner reads: count from its JSON.
+  const out = path.join(ROOT, "target", "vitest.json");
+  await runStage(path.join(ROOT, "node_modules", ".bin", "vitest"), ["run", "--reporter=default", "--reporter=json", `--outputFile.json=${out}`]);
+  const r = JSON.parse(readFileSync(out, "utf8"));
+  totals.passed += r.numPassedTests;
+  totals.failed += r.numFailedTests;
+  return `${r.numPassedTests} passed, ${r.numFailedTests} failed`;
 });
 
 await stage("e2e", async () => {

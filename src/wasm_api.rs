@@ -1,6 +1,6 @@
 //! The thin wasm-bindgen layer (`Raw*`, as in rapier.js). Values cross as plain JSON-
 //! compatible objects; errors as JS `Error`s whose message names what is wrong. The
-//! typed, documented TypeScript facade over this lives in `www/nopa.ts`.
+//! typed, documented TypeScript facade over this lives in `www/core/nopa.ts`.
 
 use crate::agents::{defaults, HelperEntry, HelperKind, OPTIONS, REGISTRY};
 use crate::session::{Entity, Session};

@@ -1,4 +1,4 @@
-//! The `Raw*` classes behind the npm package's facade (`www/api.ts`: `Episode`, `World`,
+//! The `Raw*` classes behind the npm package's facade (`www/package/api.ts`: `Episode`, `World`,
 //! `Helper`, `Planner`, as rapier.js mirrors its raw layer): the world as a plain step
 //! function a script drives, with any helper and the built-in planner as policies. Each
 //! class owns wasm memory until its `free()`; errors are JS `Error`s naming what is wrong.

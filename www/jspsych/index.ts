@@ -24,19 +24,23 @@
  * @module
  */
 import type { JsPsych, JsPsychPlugin, TrialType } from "jspsych";
-import type { Choice, Entity } from "../nopa";
+import type { Choice, Entity } from "../core/nopa";
 import { info, PAGE_PARAMETERS } from "./info";
+import { STEP_MS } from "../trial/runner";
 import { OwahRun, TrialEnded, showError, type OwahData, type RunSettings } from "./run";
 
-type Info = typeof info;
-export type OwahTrial = TrialType<Info>;
-export type { OwahData };
+/** The plugin's `info`: its name, version, parameters and data. */
+export type OwahInfo = typeof info;
+/** One trial's parameters as a timeline gives them. */
+export type OwahTrial = TrialType<OwahInfo>;
+export type { OwahData, OwahPlugin };
 export type { StepRow } from "../gen/StepRow";
+// The types a StepRow names.
+export type { Action, Effect, Failure, HelperKind } from "../core/nopa";
 
-type SimulationMode = "visual" | "data-only";
+/** How jsPsych simulates a trial: drawn and clicked, or data alone. */
+export type SimulationMode = "visual" | "data-only";
 
-/** Milliseconds between the animated steps of a walk on screen. */
-const STEP_MS = 180;
 
 /**
  * jsPsych 8.3's own keys of a trial or timeline description (its docs: "Plugins",
@@ -81,7 +85,7 @@ function planParams(trial: OwahTrial): Record<string, unknown> {
   return out;
 }
 
-class OwahPlugin implements JsPsychPlugin<Info> {
+class OwahPlugin implements JsPsychPlugin<OwahInfo> {
   static info = info;
 
   constructor(private readonly jsPsych: JsPsych) {}

@@ -6,17 +6,15 @@
  *
  * @module
  */
-import { mountBelief, type BeliefPanel } from "../belief";
-import { ActionMenu, menuHeading } from "../controls";
-import { planSize } from "../layout";
-import type { Choice, Entity, StepRow, TrialPlan, View } from "../nopa";
-import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "../plan-input";
-import { entityKey } from "../render";
-import { message } from "../text";
-import { stepRow } from "../step-row";
-import { mountTrial, type TrialView } from "../trial-view";
-import { playChoice } from "../trial-walk";
-import { NopaWorker, WorkerGame } from "../worker-client";
+import { mountBelief, type BeliefPanel } from "../plan/belief";
+import { ActionMenu } from "../plan/menu";
+import { planSize } from "../plan/layout";
+import type { Choice, Entity, StepRow, TrialPlan, View } from "../core/nopa";
+import { wireEntityButtons, wirePlan } from "../plan/input";
+import { message } from "../core/text";
+import { TrialRunner, type TrialScreen } from "../trial/runner";
+import { mountTrial } from "../trial/view";
+import { NopaWorker, WorkerGame } from "../worker/client";
 
 /** What the plugin writes to jsPsych's data for one trial (`info.data`). */
 export interface OwahData {
@@ -111,15 +109,11 @@ export class OwahRun {
   private finish!: (d: OwahData) => void;
   private fail!: (e: Error) => void;
   private readonly abort = new AbortController();
-  private screen: (TrialView & { root: HTMLElement; menu: ActionMenu; belief: BeliefPanel | null; menuHost: HTMLElement }) | null = null;
+  private screen: { root: HTMLElement; trial: TrialScreen; menuHost: HTMLElement } | null = null;
   private game: WorkerGame | null = null;
   private plan: TrialPlan | null = null;
-  private view: View | null = null;
+  private runner: TrialRunner | null = null;
   private readonly steps: StepRow[] = [];
-  private accepting = false;
-  private readyAt = 0;
-  private startedAt = 0;
-  private waiters: (() => void)[] = [];
   private menuWaiters: ((menu: HTMLElement | null) => void)[] = [];
   private destroyed = false;
   private observer: MutationObserver | null = null;
@@ -159,11 +153,26 @@ export class OwahRun {
       run.plan = plan;
       run.game = await WorkerGame.forTrial(run.nw, plan);
       run.check();
-      run.view = run.game.lastView;
-      run.startedAt = Date.now();
       if (s.display) await run.mount(s.display);
       run.check();
-      run.accept();
+      run.runner = new TrialRunner({
+        game: run.game,
+        owner: { study: s.study, participant: s.participant },
+        trial: plan,
+        startedAt: Date.now(),
+        screen: run.screen?.trial ?? null,
+        stepMs: s.stepMs,
+        store: (row) => run.keep(row),
+        onAccepting: (on) => {
+          if (run.screen) run.screen.root.dataset.accepting = String(on);
+        },
+        onDraw: (v) => {
+          if (run.screen) run.screen.root.dataset.step = String(v.step);
+        },
+        stopped: () => run.destroyed,
+      });
+      run.runner.draw(run.game.lastView);
+      run.runner.accept();
       return run;
     } catch (e) {
       const ended = run.destroyed;
@@ -234,54 +243,28 @@ export class OwahRun {
     document.body.appendChild(menuHost);
     const signal = this.abort.signal;
     const menu = new ActionMenu(menuEl, (c) => void this.choose(c), signal);
-    this.screen = { ...tv, root, menu, belief, menuHost };
+    this.screen = { root, trial: { view: tv, menu, belief }, menuHost };
     tv.plan.stepMs = s.stepMs;
-    const v = this.view!;
-    tv.plan.draw(v, planSize(tv.planBox));
-    this.draw(v);
+    tv.plan.draw(this.game!.lastView, planSize(tv.planBox));
     const open = (entity: Entity, anchor: DOMRect) => void this.openMenu(entity, anchor);
     wirePlan(tv.svg, tv.plan, open, () => [], signal);
     wireEntityButtons(tv.youHolds, open);
     tv.status.textContent = "Your turn: click a room, a piece of furniture or an object.";
   }
 
-  private draw(v: View): void {
-    this.view = v;
-    const sc = this.screen;
-    if (!sc) return;
-    sc.root.dataset.step = String(v.step);
-    const key = focusedKey();
-    sc.plan.update(v);
-    sc.panel.render(v);
-    if (sc.belief && this.game) sc.belief.render(this.game.lastBelief, this.game.lastLog);
-    restoreFocus(key, (k) => findEntity(sc.plan, k, sc.side));
-  }
-
-  /** Says on the root element whether input is taken (`data-accepting`), for tools and tests. */
-  private setAccepting(on: boolean): void {
-    this.accepting = on;
-    if (this.screen) this.screen.root.dataset.accepting = String(on);
-  }
-
-  private accept(): void {
-    this.setAccepting(true);
-    this.readyAt = performance.now();
-    for (const w of this.waiters.splice(0)) w();
-  }
-
   /** Whether the next input is taken now. */
   get isAccepting(): boolean {
-    return this.accepting;
+    return this.runner?.accepting ?? false;
   }
 
   /** The view as of the last reply. */
   get lastView(): View {
-    return this.view!;
+    return this.runner?.view ?? this.game!.lastView;
   }
 
   /** Resolves when the trial takes the next input (at once if it does now). */
   whenAccepting(): Promise<void> {
-    return this.accepting ? Promise.resolve() : new Promise((res) => this.waiters.push(res));
+    return this.runner!.whenAccepting();
   }
 
   /** The built-in planner's next move as the main agent: the entity to click and the menu choice there. */
@@ -291,8 +274,7 @@ export class OwahRun {
 
   /** The plan element of an entity (for simulated clicks). */
   element(entity: Entity): Element | null {
-    const sc = this.screen;
-    return sc ? findEntity(sc.plan, entityKey(entity), sc.side) : null;
+    return this.runner?.element(entity) ?? null;
   }
 
   /** Resolves with the menu's element after the next click on an entity (`null`: no menu opened). */
@@ -302,22 +284,14 @@ export class OwahRun {
 
   /** Ends the trial with an error (a simulated participant that cannot go on). */
   abandon(e: Error): void {
-    this.setAccepting(false);
+    this.runner?.stop();
     this.fail(e);
   }
 
   private async openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
     let opened: HTMLElement | null = null;
     try {
-      const sc = this.screen;
-      if (!this.accepting || !sc || !this.view) return;
-      const head = menuHeading(this.view, entity);
-      if (!head) return;
-      const choices = await this.game!.options(entity);
-      if (!this.accepting || this.destroyed) return;
-      const back = () => restoreFocus(entityKey(entity), (k) => findEntity(sc.plan, k, sc.side));
-      sc.menu.open({ ...head, choices, anchor, restoreFocus: back });
-      opened = sc.menu.root;
+      if (this.runner && !this.destroyed) opened = await this.runner.open(entity, anchor);
     } finally {
       // A simulated click waits for this: it learns at once whether a menu opened.
       for (const w of this.menuWaiters.splice(0)) w(opened);
@@ -326,29 +300,17 @@ export class OwahRun {
 
   /** Plays the choice and the rest of its walk, handing each step's row to `on_step` first. */
   async choose(c: Choice): Promise<void> {
-    if (!this.accepting || !this.game) return;
-    this.setAccepting(false);
-    const status = this.screen?.status;
+    const runner = this.runner;
+    if (!runner) return;
     try {
-      const walk = await playChoice(this.game, c, performance.now() - this.readyAt, {
-        draw: (v) => this.draw(v),
-        store: (rec, think, helperMs, top3) =>
-          this.keep(stepRow({ study: this.s.study, participant: this.s.participant, trial: this.plan! }, rec, Date.now() - this.startedAt, think, helperMs, top3)),
-        status: (text) => {
-          if (status) status.textContent = text;
-        },
-        stepMs: this.s.stepMs,
-        stopped: () => this.destroyed,
-      });
-      if (walk.end === "stopped") return;
-      if (walk.end === "finished") return this.end(walk.view);
+      const walk = await runner.choose(c);
+      if (walk?.end === "finished") return this.end(walk.view);
     } catch (e) {
       if (this.destroyed) return;
+      const status = this.screen?.trial.view.status;
       if (status) status.textContent = `The trial cannot go on: ${message(e)}`;
       this.fail(e instanceof Error ? e : new Error(message(e)));
-      return;
     }
-    this.accept();
   }
 
   /**
@@ -357,8 +319,8 @@ export class OwahRun {
    */
   failedData(e: unknown): OwahData | null {
     const p = this.plan;
-    const v = this.view;
-    if (!p || !v) return null;
+    if (!p || !this.game) return null;
+    const v = this.lastView;
     return { episode: p.episode.id, condition: p.condition, helper: p.helper, length: v.step, success: false, max_steps: p.max_steps, hash: v.hash, recording: "", steps: this.steps.slice(), error: message(e) };
   }
 
@@ -371,7 +333,7 @@ export class OwahRun {
         await this.s.onStep(row);
         return;
       } catch (e) {
-        const status = this.screen?.status;
+        const status = this.screen?.trial.view.status;
         if (!status || !this.s.retry) throw new Error(`jsPsychOwah: on_step failed at step ${row.step}: ${message(e)}`);
         status.replaceChildren(`Could not save step ${row.step}: ${message(e)}. `);
         const retry = document.createElement("button");
@@ -385,8 +347,6 @@ export class OwahRun {
   }
 
   private async end(v: View): Promise<void> {
-    this.setAccepting(false);
-    this.screen?.menu.close(false);
     const p = this.plan!;
     const data: OwahData = {
       episode: p.episode.id,
@@ -402,7 +362,7 @@ export class OwahRun {
     };
     if (this.destroyed) return;
     if (this.screen) {
-      this.screen.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
+      this.screen.trial.view.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
       await pause(800);
     }
     if (!this.destroyed) this.finish(data);
@@ -422,7 +382,7 @@ export class OwahRun {
     this.destroyed = true;
     this.observer?.disconnect();
     for (const w of this.menuWaiters.splice(0)) w(null);
-    this.accepting = false;
+    this.runner?.stop();
     this.abort.abort();
     this.screen?.menuHost.remove();
     this.screen = null;

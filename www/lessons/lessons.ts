@@ -5,11 +5,11 @@
 // exported from the demo ("Export episode"). Each part replays the recording up to its
 // step in the worker (every state hash is checked there), so what is shown is the real
 // helper, not a picture of it.
-import { BeliefPanel } from "../belief";
-import { byId } from "../dom";
-import { Plan } from "../render";
-import { capital, message } from "../text";
-import { NopaWorker, WorkerGame } from "../worker-client";
+import { BeliefPanel } from "../plan/belief";
+import { byId } from "../core/dom";
+import { Plan } from "../plan/plan";
+import { capital, message } from "../core/text";
+import { NopaWorker, WorkerGame } from "../worker/client";
 
 /** One part of a lesson: show the episode after `step` steps, say `text`, highlight a zone of the panel. */
 export interface LessonPart {

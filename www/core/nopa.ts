@@ -1,0 +1,452 @@
+/**
+ * A typed facade over nopa's raw wasm-bindgen exports (`pkg/nopa.js`), in the style of
+ * rapier.js: the raw layer passes plain JSON-compatible values, this module gives them
+ * TypeScript types that mirror the Rust serde shapes and turns errors into `Error`s.
+ *
+ * The page talks only to this module:
+ *
+ * ```ts
+ * await initNopa();
+ * const game = Game.create(0, "setup_table", 1, "hp_gt");
+ * const v = game.view();
+ * const choices = game.options({ kind: "furniture", id: 3 });
+ * game.choose(choices[0].action);
+ * while (game.busy) game.tick();
+ * game.free();
+ * ```
+ *
+ * Planning (the helper's, and the main agent's in watch mode) can take tens of
+ * milliseconds a step, so the page runs this module in a Web Worker (`www/worker/worker.ts`) and
+ * talks to it through `www/worker/client.ts`; nothing here depends on the DOM.
+ *
+ * Coordinates are metres; a rect is `[x0, y0, x1, y1]` and y grows downwards on screen.
+ *
+ * @module
+ */
+import init, * as raw from "../../pkg/nopa.js";
+
+import type { Action } from "../gen/Action";
+import type { AgentId } from "../gen/AgentId";
+import type { AgentView } from "../gen/AgentView";
+import type { ApartmentInfo } from "../gen/ApartmentInfo";
+import type { ApartmentView } from "../gen/ApartmentView";
+import type { BeliefView } from "../gen/BeliefView";
+import type { CandidateView } from "../gen/CandidateView";
+import type { Choice } from "../gen/Choice";
+import type { Effect } from "../gen/Effect";
+import type { Entity } from "../gen/Entity";
+import type { Failure } from "../gen/Failure";
+import type { FurnId } from "../gen/FurnId";
+import type { FurnitureView } from "../gen/FurnitureView";
+import type { GoalView } from "../gen/GoalView";
+import type { Hand } from "../gen/Hand";
+import type { HelperEntry } from "../gen/HelperEntry";
+import type { HelperKind } from "../gen/HelperKind";
+import type { HelperOptions } from "../gen/HelperOptions";
+import type { LastView } from "../gen/LastView";
+import type { LogEntry } from "../gen/LogEntry";
+import type { ObjId } from "../gen/ObjId";
+import type { ObjectView } from "../gen/ObjectView";
+import type { OptionSpec } from "../gen/OptionSpec";
+import type { ParticleView } from "../gen/ParticleView";
+import type { Placement } from "../gen/Placement";
+import type { PosteriorRow } from "../gen/PosteriorRow";
+import type { RoomId } from "../gen/RoomId";
+import type { RoomView } from "../gen/RoomView";
+import type { StepRecord } from "../gen/StepRecord";
+import type { Target } from "../gen/Target";
+import type { TaskInfo } from "../gen/TaskInfo";
+import type { TaskType } from "../gen/TaskType";
+import type { View } from "../gen/View";
+import type { Protocol } from "../gen/Protocol";
+import type { Question } from "../gen/Question";
+import type { Row } from "../gen/Row";
+import type { StepRow } from "../gen/StepRow";
+import type { TrialRow } from "../gen/TrialRow";
+import type { TrialPlan } from "../gen/TrialPlan";
+import type { Answer } from "../gen/Answer";
+
+// The boundary types are generated from the Rust types by ts-rs (`cargo test --test
+// ts_types` writes www/gen/); none is written again by hand here.
+export type {
+  Action,
+  AgentId,
+  AgentView,
+  ApartmentInfo,
+  ApartmentView,
+  BeliefView,
+  CandidateView,
+  Choice,
+  Effect,
+  Entity,
+  Failure,
+  FurnId,
+  FurnitureView,
+  GoalView,
+  Hand,
+  HelperEntry,
+  HelperKind,
+  HelperOptions,
+  LastView,
+  LogEntry,
+  ObjId,
+  ObjectView,
+  OptionSpec,
+  ParticleView,
+  Placement,
+  PosteriorRow,
+  RoomId,
+  RoomView,
+  StepRecord,
+  Target,
+  TaskInfo,
+  TaskType,
+  View,
+  Protocol,
+  Question,
+  Row,
+  StepRow,
+  TrialRow,
+  TrialPlan,
+  Answer,
+};
+
+/** A validated study protocol with its texts rendered to safe HTML (raw HTML in the file is shown as text). */
+export interface CheckedProtocol {
+  protocol: Protocol;
+  consent_html: string;
+  /** `[title, body as HTML]` per instructions page. */
+  instructions_html: [string, string][];
+  debrief_html: string;
+}
+
+/** A participant's sequence: the id as accepted, the number its assignment is indexed by, and the trials (practice first). */
+export interface Assigned {
+  participant: string;
+  number: number;
+  trials: TrialPlan[];
+}
+
+/**
+ * Reads and validates a study protocol (the same Rust code as `owah protocol check`).
+ *
+ * @throws Error "protocol: FIELD: why"
+ */
+export function checkProtocol(json: string): CheckedProtocol {
+  return call(() => raw.rawProtocol(json) as CheckedProtocol);
+}
+
+/**
+ * A participant's sequence of trials (pure: the same id always gets the same one).
+ *
+ * @param number the participant number to index the Latin square by; default: derived from the id
+ * @throws Error if the protocol is invalid or the id is refused (it says why)
+ */
+export function assignParticipant(protocolJson: string, id: string, number?: number): Assigned {
+  return call(() => raw.rawAssign(protocolJson, id, number) as Assigned);
+}
+
+/**
+ * A jsPsych trial's parameters read into the trial the worker starts (Rust checks them:
+ * episode, helper and its options, step limit); throws "jsPsychOwah: parameter 'NAME': why".
+ */
+export function trialPlan(params: Record<string, unknown>, trialIndex: number): TrialPlan {
+  return call(() => raw.rawTrialPlan(JSON.stringify(params), trialIndex >>> 0) as TrialPlan);
+}
+
+/** Rows as CSV with jsPsych-style column names (`trial_type`, `trial_index`, `time_elapsed`, `rt`, …). */
+export function rowsCsv(rows: Row[]): string {
+  return call(() => raw.rawRowsCsv(JSON.stringify(rows)));
+}
+
+/** The result of one action in one step: `{Ok: effect}` or `{Err: failure}` (serde's `Result`). */
+export type Outcome = StepRecord["outcomes"][number];
+/** Why an action failed (the `reason` tag of the Rust `Failure` enum). */
+export type FailureReason = Failure["reason"];
+
+/**
+ * Planner latency samples, microseconds per planner call, one per sampled state
+ * (`main_us`: the main agent's planner; `helper_us`: the helper's, with fewer simulations).
+ */
+export interface PlannerSamples {
+  main_us: number[];
+  helper_us: number[];
+}
+
+let ready: Promise<void> | null = null;
+
+/**
+ * Loads and instantiates the wasm module; call (and await) once before anything else.
+ * Later calls return the same promise.
+ *
+ * @param wasmUrl where `nopa_bg.wasm` is; defaults to next to the bundled script.
+ */
+export function initNopa(wasmUrl?: string | URL): Promise<void> {
+  if (!ready) {
+    const url = wasmUrl ?? new URL("./nopa_bg.wasm", import.meta.url);
+    ready = init({ module_or_path: url }).then(
+      () => undefined,
+      (e: unknown) => {
+        ready = null;
+        throw asError(e);
+      },
+    );
+  }
+  return ready;
+}
+
+/** The canonical apartments (ids 0–6), with their train/test split. */
+export function apartments(): ApartmentInfo[] {
+  return call(() => raw.rawApartments() as ApartmentInfo[]);
+}
+
+/** The five task types, in the order of the original benchmark. */
+export function tasks(): TaskInfo[] {
+  return call(() => raw.rawTasks() as TaskInfo[]);
+}
+
+/**
+ * The task id `name` stands for, read by Rust's `TaskType::parse` (as the CLI reads it:
+ * the code names and the paper's, any case, spaces or hyphens for underscores), or `null`.
+ */
+export function parseTask(name: string): TaskType | null {
+  return call(() => (raw.rawParseTask(name) ?? null) as TaskType | null);
+}
+
+/** The helper registry, in menu order (NOPA, the page's default, first). */
+export function helpers(): HelperEntry[] {
+  return call(() => raw.rawHelpers() as HelperEntry[]);
+}
+
+/** Every helper option with its label, description and accepted range (the Rust `OPTIONS`). */
+export function helperOptions(): OptionSpec[] {
+  return call(() => raw.rawOptions() as OptionSpec[]);
+}
+
+/**
+ * GPN latency in this wasm instance: microseconds per forward pass plus sampling of
+ * `k` goals, over the states of the first `episodes` test episodes. Slow; benchmarks only.
+ */
+export function benchGpn(episodes: number, k = 20): number[] {
+  return call(() => raw.rawBenchGpn(Math.max(0, Math.trunc(episodes)) >>> 0, Math.max(1, Math.trunc(k)) >>> 0) as number[]);
+}
+
+/**
+ * Times the planners in this wasm instance over states of the first `episodes` test
+ * episodes (each sample averages a few calls). Slow (seconds to minutes): run it in a
+ * worker. For benchmarks only; never assert on the figures.
+ */
+export function benchPlanner(episodes: number): PlannerSamples {
+  return call(() => raw.rawBenchPlanner(Math.max(0, Math.trunc(episodes)) >>> 0) as PlannerSamples);
+}
+
+/**
+ * NOPA decision latency in this wasm instance: microseconds per helper decision over the
+ * first `episodes` test episodes. Slow; benchmarks only, never assert on the figures.
+ */
+export function benchNopa(episodes: number): number[] {
+  return call(() => Array.from(raw.rawBenchNopa(Math.max(0, Math.trunc(episodes)) >>> 0) as ArrayLike<number>));
+}
+
+/** Turns anything thrown by the raw layer into an `Error` with a readable message. */
+function asError(e: unknown): Error {
+  if (e instanceof Error) return e;
+  return new Error(typeof e === "string" ? e : String(e));
+}
+
+function call<T>(f: () => T): T {
+  try {
+    return f();
+  } catch (e) {
+    throw asError(e);
+  }
+}
+
+/**
+ * One interactive episode. The visitor chooses the main agent's actions; a walk goes on
+ * by itself, one step per {@link Game.tick}, until it arrives; the world waits (no steps)
+ * while nothing is queued. The helper (if any) acts in every step that is played. In watch
+ * mode ({@link Game.setAutopilot}) the built-in planner plays the main agent instead, and
+ * every tick plays a step until the episode ends. Call {@link Game.free} when done with it.
+ */
+export class Game {
+  private g: raw.RawGame | null;
+
+  private constructor(g: raw.RawGame) {
+    this.g = g;
+  }
+
+  private get raw(): raw.RawGame {
+    if (!this.g) throw new Error("this game was freed");
+    return this.g;
+  }
+
+  /**
+   * Samples an episode and starts it.
+   *
+   * @param apartment canonical apartment id (0–6)
+   * @param task task type
+   * @param seed episode seed (u32): same apartment, task and seed give the same episode
+   *   (and, with the same helper, the same helper behaviour)
+   * @param helper helper policy, see {@link HelperKind}; default `"none"` (use
+   *   {@link Game.withOptions} for NOPA settings)
+   * @throws Error if the apartment, task or helper is unknown or no episode could be sampled
+   */
+  static create(apartment: number, task: TaskType | string, seed: number, helper: HelperKind | string = "none"): Game {
+    return call(() => new Game(raw.RawGame.withHelper(apartment, task, seed >>> 0, helper)));
+  }
+
+  /**
+   * As {@link Game.create}, with settings for a NOPA-family helper.
+   *
+   * @param options overrides of the helper's settings; `{}` keeps the method's own
+   * @throws Error if the apartment, task or helper is unknown, an option is out of range
+   *   (the message names it) or no episode could be sampled
+   */
+  static withOptions(
+    apartment: number,
+    task: TaskType | string,
+    seed: number,
+    helper: HelperKind | string = "nopa",
+    options: HelperOptions = {},
+  ): Game {
+    return call(() => new Game(raw.RawGame.withOptions(apartment, task, seed >>> 0, helper, JSON.stringify(options))));
+  }
+
+  /**
+   * Replays an exported recording ({@link Game.recordingJson}): the main agent's actions
+   * come from it, the helper decides again, and every state hash must match.
+   *
+   * @param upto stop after this many steps (default: all of them)
+   * @throws Error naming the first step that differs, or saying why the JSON is not a recording
+   */
+  static fromRecording(json: string, upto?: number): Game {
+    const n = upto === undefined ? undefined : Math.max(0, Math.trunc(upto)) >>> 0;
+    return call(() => new Game(raw.RawGame.fromRecording(json, n)));
+  }
+
+  /** A study trial: its episode, helper, options, rollout seed and step limit; helper decisions are timed. */
+  static forTrial(plan: TrialPlan): Game {
+    return call(() => new Game(raw.RawGame.forTrial(JSON.stringify(plan))));
+  }
+
+  /**
+   * What the built-in planner would do next as the main agent: the entity to click and the
+   * menu choice to take there, or `null` (a simulated participant's next move).
+   */
+  suggest(seed = 0): { entity: Entity; choice: Choice } | null {
+    return call(() => (this.raw.suggest(seed >>> 0) as { entity: Entity; choice: Choice } | null) ?? null);
+  }
+
+  /** The helper's decision time at the last step, ms (games from {@link Game.forTrial} or {@link Game.fromRecording}). */
+  helperMs(): number | null {
+    return this.raw.helperMs() ?? null;
+  }
+
+  /** The helper's three most supported goal predicates after the last step, `[text, share]`, best first. */
+  beliefTop3(): [string, number][] {
+    return call(() => this.raw.beliefTop3() as [string, number][]);
+  }
+
+  /**
+   * Starts an episode from its JSON, as {@link Game.episodeJson} writes it.
+   *
+   * @throws Error if the JSON is not an episode
+   */
+  static fromEpisodeJson(json: string): Game {
+    return call(() => new Game(raw.RawGame.fromEpisodeJson(json)));
+  }
+
+  /** Everything to draw, now. */
+  view(): View {
+    return call(() => this.raw.view() as View);
+  }
+
+  /** The actions that make sense for the main agent at `entity` right now (may be empty). */
+  options(entity: Entity): Choice[] {
+    return call(() => this.raw.options(entity.kind, entity.id) as Choice[]);
+  }
+
+  /**
+   * Queues an action for the main agent (replacing a walk in progress).
+   *
+   * @throws Error whose message says why it cannot be done now ("the agent is not close enough; walk there first")
+   */
+  choose(a: Action): void {
+    call(() => this.raw.choose(a));
+  }
+
+  /**
+   * Watch mode on or off. On: the built-in planner plays the main agent, {@link Game.busy}
+   * stays true until the episode ends and each {@link Game.tick} plays one step. Off: the
+   * visitor has control again (nothing queued). Either way a queued action is dropped.
+   */
+  setAutopilot(on: boolean): void {
+    this.raw.setAutopilot(on);
+  }
+
+  /** Cancels the queued action (e.g. stops a walk). */
+  cancel(): void {
+    this.raw.cancel();
+  }
+
+  /** Plays one step if an action is queued; returns its record, or `null` if the world waited. */
+  tick(): StepRecord | null {
+    return call(() => (this.raw.tick() as StepRecord | null) ?? null);
+  }
+
+  /** Whether a chosen action is still being carried out (ticking would play a step). */
+  get busy(): boolean {
+    return this.raw.busy();
+  }
+
+  /** Hex hash of the current world state (identical natively and in wasm). */
+  hash(): string {
+    return this.raw.hash();
+  }
+
+  /** The episode (scene, initial state, goal) as JSON, to replay it with {@link Game.fromEpisodeJson}. */
+  episodeJson(): string {
+    return this.raw.episodeJson();
+  }
+
+  /** The helper's belief (posterior, particles, chosen move), or `null` for helpers that infer no goal. */
+  belief(): BeliefView | null {
+    return call(() => (this.raw.belief() as BeliefView | null) ?? null);
+  }
+
+  /** The helper's event log from entry `from` on (oldest first); `log(0)` is all of it. */
+  log(from = 0): LogEntry[] {
+    return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
+  }
+
+  /** The belief's F1 against the true goal after each step (a teacher's view; empty without a belief). */
+  f1(): Float64Array {
+    return call(() => this.raw.f1());
+  }
+
+  /**
+   * The episode so far as a replayable recording (episode, helper, seed, options, the joint
+   * actions, state hashes and belief summaries per step), for {@link Game.fromRecording}.
+   */
+  recordingJson(): string {
+    return call(() => this.raw.recordingJson());
+  }
+
+  /**
+   * Undoes the last step exactly (the world, both agents' planners and the helper's
+   * belief are as they were before it, so stepping again repeats it); watch mode stays
+   * as it is; in play mode a walk under way stops.
+   *
+   * @returns the step count now
+   */
+  stepBack(): number {
+    return call(() => this.raw.stepBack());
+  }
+
+  /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */
+  free(): void {
+    this.g?.free();
+    this.g = null;
+  }
+}

@@ -1,0 +1,569 @@
+// The nopa page's wiring: pick an episode (kept in the URL so a link reproduces it:
+// url-state.ts), click things on the floor plan (plan/plan.ts) to choose what "You" do in the
+// action menu (plan/menu.ts), or switch to Watch mode and let the built-in planner play.
+// The game lives in a Web Worker (worker/client.ts), driven by a GameDriver (driver.ts):
+// the main thread only draws the View of every reply (plan/panel.ts, plan/belief.ts, plan/f1chart.ts)
+// and never plans. The Teach card (teach.ts) restarts the episode with other NOPA
+// settings; "Compare with" (compare.ts) runs a second game in a second worker.
+import { mountBelief } from "../plan/belief";
+import { Compare } from "./compare";
+import { ActionMenu, menuHeading } from "../plan/menu";
+import { byId } from "../core/dom";
+import { GameDriver, type DriverHooks } from "./driver";
+import { EpisodeForm, helperTitle } from "./episode-form";
+import { F1Chart } from "../plan/f1chart";
+import { chooseLayout, planSize } from "../plan/layout";
+import { ModeControls } from "./mode-controls";
+import type { Choice, Entity, HelperKind, View } from "../core/nopa";
+import { SidePanel, stepMessage } from "../plan/panel";
+import { SuccessDialog } from "./success";
+import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "../plan/input";
+import { entityKey } from "../plan/entity";
+import { Plan } from "../plan/plan";
+import { copyLink, recordingOptions, recordingParams, wireFiles } from "./share";
+import { TeachPanel } from "./teach";
+import { message, steps } from "../core/text";
+import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params } from "./url-state";
+import { NopaWorker, WorkerGame } from "../worker/client";
+
+declare global {
+  interface Window {
+    /** True once the first episode is drawn (for tests). */
+    nopaReady?: boolean;
+    /** True once the worker answered from inside a WorkerGlobalScope (for tests). */
+    nopaWorker?: boolean;
+    /** The worker connection (for tests and `npm run bench:wasm`). */
+    nopaClient?: NopaWorker;
+    /** How many replies of the worker the game's driver has drawn, steps and step backs alike (for tests and tools). */
+    nopaReplies?: number;
+  }
+}
+
+const ui = {
+  form: byId<HTMLFormElement>("episode"),
+  apartment: byId<HTMLSelectElement>("apartment"),
+  task: byId<HTMLSelectElement>("task"),
+  seed: byId<HTMLInputElement>("seed"),
+  helper: byId<HTMLSelectElement>("helper"),
+  planBox: byId<HTMLDivElement>("plan-box"),
+  taskTitle: byId<HTMLElement>("task-title"),
+  goalText: byId<HTMLElement>("goal-text"),
+  goal: byId<HTMLUListElement>("goal"),
+  step: byId<HTMLElement>("step"),
+  stepMax: byId<HTMLElement>("step-max"),
+  failure: byId<HTMLElement>("failure"),
+  youHolds: byId<HTMLElement>("you-holds"),
+  youLast: byId<HTMLElement>("you-last"),
+  helperHolds: byId<HTMLElement>("helper-holds"),
+  helperLast: byId<HTMLElement>("helper-last"),
+  modePlay: byId<HTMLButtonElement>("mode-play"),
+  modeWatch: byId<HTMLButtonElement>("mode-watch"),
+  transport: byId<HTMLElement>("transport"),
+  watchPlay: byId<HTMLButtonElement>("watch-play"),
+  watchPause: byId<HTMLButtonElement>("watch-pause"),
+  watchStep: byId<HTMLButtonElement>("watch-step"),
+  youWho: byId<HTMLElement>("you-who"),
+  engine: byId<HTMLElement>("engine"),
+  speed: byId<HTMLInputElement>("speed"),
+  speedOut: byId<HTMLOutputElement>("speed-out"),
+  stop: byId<HTMLButtonElement>("stop"),
+  status: byId<HTMLElement>("status"),
+  hash: byId<HTMLElement>("hash"),
+  download: byId<HTMLButtonElement>("download"),
+  stepBack: byId<HTMLButtonElement>("step-back"),
+  exportRec: byId<HTMLButtonElement>("export"),
+  importRec: byId<HTMLInputElement>("import"),
+  importError: byId<HTMLElement>("import-error"),
+  success: byId<HTMLDialogElement>("success"),
+  successSteps: byId<HTMLElement>("success-steps"),
+  playAgain: byId<HTMLButtonElement>("play-again"),
+  nextSeed: byId<HTMLButtonElement>("next-seed"),
+  successClose: byId<HTMLButtonElement>("success-close"),
+  compareWith: byId<HTMLSelectElement>("compare-with"),
+  copyLink: byId<HTMLButtonElement>("copy-link"),
+  linkField: byId<HTMLInputElement>("link-field"),
+  linkNote: byId<HTMLElement>("link-note"),
+  nowLast: byId<HTMLElement>("now-last"),
+  notice: byId<HTMLElement>("notice"),
+  howto: byId<HTMLElement>("howto"),
+};
+
+const svg = document.getElementById("plan") as unknown as SVGSVGElement;
+const plan = new Plan(svg);
+const menu = new ActionMenu(byId<HTMLElement>("menu"), (c) => choose(c));
+const panel = new SidePanel(ui);
+const form = new EpisodeForm(ui);
+const controls = new ModeControls(ui);
+const success = new SuccessDialog(ui);
+const beliefPanel = mountBelief(byId<HTMLElement>("belief"));
+const f1Chart = new F1Chart(document.getElementById("f1-chart") as unknown as SVGSVGElement, byId<HTMLElement>("f1-caption"));
+const teach = new TeachPanel(() => void start(params, { run: driver?.running ?? false }));
+const compare = new Compare(() => speed);
+/** The helper of the side-by-side game ("Compare with"), or null. */
+let compareWith: HelperKind | null = null;
+
+let nw: NopaWorker | null = null;
+/** The current game's driver; null while an episode starts. */
+let driver: GameDriver | null = null;
+let view: View | null = null;
+let params: Params = { ...DEFAULTS };
+let mode: Mode = "play";
+let speed = 4;
+let drawnWidth = 0;
+let catalog: Catalog = { apartmentCount: 7, tasks: [], helpers: ["nopa"] };
+/** Bumped by every start(), so replies for an older episode are dropped. */
+let startToken = 0;
+/** Bumped by every click that opens a menu, so a slow options reply cannot open a stale menu. */
+let menuToken = 0;
+let episodeJson: Promise<string> | null = null;
+
+const hooks: DriverHooks = {
+  mode: () => mode,
+  speed: () => speed,
+  onView: (v, back) => {
+    window.nopaReplies = (window.nopaReplies ?? 0) + 1;
+    if (back && !v.success) success.reset();
+    refresh(v);
+  },
+  onBelief: (g) => {
+    renderBelief(g);
+    compare.follow(g.lastView);
+  },
+  onRecord: (rec, v) => {
+    const text = stepMessage(rec, v);
+    if (text !== null) setStatus(text);
+  },
+  onStatus: setStatus,
+  onControls: renderTransport,
+};
+
+/** The belief panel and the F1 chart, from the game's last reply. */
+function renderBelief(g: WorkerGame): void {
+  beliefPanel.render(g.lastBelief, g.lastLog);
+  f1Chart.render(g.lastF1, g.lastView.step);
+}
+
+/** The notice under the header (bad link or form values), or none for "". */
+function showNotice(text: string): void {
+  ui.notice.textContent = text;
+  ui.notice.hidden = text === "";
+}
+
+/** How to play: shown until dismissed; the choice is remembered in this browser. */
+const HOWTO_KEY = "nopa.howto.dismissed";
+function wireHowto(): void {
+  let dismissed = false;
+  try {
+    dismissed = localStorage.getItem(HOWTO_KEY) === "1";
+  } catch {
+    // Storage may be off: show it.
+  }
+  ui.howto.hidden = dismissed;
+  // A returning visitor has read it: the belief's explanation starts folded too.
+  if (dismissed) byId<HTMLDetailsElement>("belief-about").open = false;
+  byId<HTMLButtonElement>("howto-close").addEventListener("click", () => {
+    ui.howto.hidden = true;
+    try {
+      localStorage.setItem(HOWTO_KEY, "1");
+    } catch {
+      // Not remembered; it is still closed for now.
+    }
+    if (view) redrawPlan();
+  });
+  byId<HTMLButtonElement>("howto-show").addEventListener("click", () => {
+    ui.howto.hidden = false;
+    try {
+      localStorage.removeItem(HOWTO_KEY);
+    } catch {
+      // ignore
+    }
+    ui.howto.scrollIntoView({ block: "nearest" });
+  });
+}
+
+/** Draws the plan again at the size its box has now (the layout around it changed). */
+function redrawPlan(): void {
+  if (!view) return;
+  chooseLayout(view);
+  const size = planSize(ui.planBox);
+  const key = focusedKey();
+  drawnWidth = size.width;
+  plan.draw(view, size);
+  keepFocus(key);
+}
+
+function setStatus(text: string): void {
+  if (ui.status.textContent !== text) ui.status.textContent = text;
+}
+
+// ---- URL ---------------------------------------------------------------------------
+
+function writeUrl(): void {
+  const u = new URL(location.href);
+  writeUrlState(u.searchParams, { params, mode, compare: compareWith });
+  teach.writeUrl(u.searchParams);
+  history.replaceState(null, "", u);
+}
+
+// ---- episode -----------------------------------------------------------------------
+
+/**
+ * Starts an episode in the worker (replacing the current one) and draws it. In Watch mode
+ * it starts paused, unless `run`. `notices` (about the link) and `formNotices` (about the
+ * form's values) go into the status line and the notice under the header.
+ */
+async function start(p: Params, { run = false, notices = [] as string[], formNotices = [] as string[] } = {}): Promise<void> {
+  const token = ++startToken;
+  menu.close(false);
+  success.reset();
+  params = p;
+  form.show(p);
+  teach.setHelper(p.helper);
+  writeUrl();
+  // Anything queued was meant for the old episode; its driver drops the replies.
+  forget();
+  if (!nw) return;
+  let g: WorkerGame;
+  let v: View;
+  try {
+    g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper, teach.options());
+    v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
+  } catch (e) {
+    if (token === startToken) setStatus(`Could not start this episode: ${message(e)}`);
+    return;
+  }
+  if (token !== startToken) return;
+  // The second game starts again first, so it follows the new game from step 0.
+  void compare.reset(p, compareWith);
+  const d = show(g, v);
+  if (mode === "watch") {
+    setStatus("Watch mode: press Play to let the planner play, or Step for one step.");
+    if (run) d.play();
+  } else {
+    setStatus("Your turn: click a room, a piece of furniture or an object.");
+  }
+  const unused = [...notices, ...teach.rejected];
+  if (unused.length) setStatus(`Not used from the link: ${unused.join("; ")}.`);
+  const said = [
+    ...(unused.length ? [`Not used from the link: ${unused.join("; ")}.`] : []),
+    ...(formNotices.length ? [`Not used from the form: ${formNotices.join("; ")}.`] : []),
+  ].join(" ");
+  if (formNotices.length) setStatus(said);
+  showNotice(said);
+  form.noticesShown();
+  // Said once: a restart later uses the values shown.
+  teach.rejected = [];
+}
+
+/** Drops the current game on the page's side (its driver, the belief panel). */
+function forget(): void {
+  driver?.dispose();
+  driver = null;
+  episodeJson = null;
+  beliefPanel.reset();
+  f1Chart.reset();
+  renderTransport();
+}
+
+/** Makes `g` (with its view `v`) the page's game and draws it. */
+function show(g: WorkerGame, v: View): GameDriver {
+  const d = new GameDriver(g, hooks);
+  driver = d;
+  view = v;
+  episodeJson = g.episodeJson();
+  episodeJson.catch(() => undefined);
+  chooseLayout(v);
+  const size = planSize(ui.planBox);
+  drawnWidth = size.width;
+  plan.draw(v, size);
+  renderSide(v);
+  renderBelief(g);
+  compare.follow(v);
+  renderTransport();
+  return d;
+}
+
+/**
+ * Replays an exported recording in the worker (every state hash is checked there) and
+ * makes it the current episode; shows the worker's message in the page if it fails.
+ */
+async function importRecording(json: string, name: string): Promise<void> {
+  if (!nw) return;
+  const token = ++startToken;
+  driver?.stopTimer();
+  menu.close(false);
+  success.close();
+  ui.importError.hidden = true;
+  setStatus(`Replaying ${name}…`);
+  let g: WorkerGame;
+  let v: View;
+  try {
+    g = await WorkerGame.fromRecording(nw, json);
+    v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
+  } catch (e) {
+    if (token !== startToken) return;
+    ui.importError.textContent = `Could not import ${name}: ${message(e)}`;
+    ui.importError.hidden = false;
+    setStatus(`Could not import ${name}.`);
+    // The current episode goes on as before.
+    driver?.pump();
+    return;
+  }
+  if (token !== startToken) return;
+  forget();
+  // The episode's apartment, task and seed go into the selectors and the URL.
+  const p = recordingParams(json, v, catalog);
+  if (p) {
+    params = p;
+    form.show(p);
+    teach.adopt(p.helper, recordingOptions(json));
+    writeUrl();
+  }
+  success.reset(v.success);
+  if (p) void compare.reset(p, compareWith);
+  show(g, v);
+  setStatus(`Imported ${name}: ${steps(v.step)} replayed, every state hash matches.`);
+}
+
+function refresh(v: View): void {
+  view = v;
+  const focusKey = focusedKey();
+  plan.update(v);
+  renderSide(v);
+  keepFocus(focusKey);
+}
+
+/** The side panel, the Stop button, the plan's state attributes and (once) the success dialog. */
+function renderSide(v: View): void {
+  panel.render(v);
+  // A choice still waiting in the queue (sent with the next tick) can be stopped too: an
+  // older reply that comes back meanwhile must not disable Stop under it.
+  ui.stop.disabled = v.autopilot || !(v.busy || (driver?.choicePending() ?? false));
+  svg.dataset.helper = v.helper;
+  svg.dataset.autopilot = String(v.autopilot);
+  svg.dataset.busy = String(v.busy);
+  if (success.show(v)) menu.close(false);
+}
+
+function choose(c: Choice): void {
+  // A walk can be stopped before its first step has come back (the Stop goes with the next tick).
+  if (driver?.choose(c)) ui.stop.disabled = false;
+}
+
+function stop(): void {
+  driver?.stop();
+}
+
+// ---- modes ---------------------------------------------------------------------------
+
+/** Switches between Play (the visitor) and Watch (the planner plays the main agent); the episode goes on. */
+function setMode(m: Mode): void {
+  if (m === mode) return;
+  mode = m;
+  writeUrl();
+  menu.close(false);
+  driver?.setAutopilot(m === "watch");
+  renderMode();
+  if (!driver || view?.finished) return;
+  setStatus(
+    m === "watch"
+      ? "Watch mode: press Play to let the planner play, or Step for one step."
+      : "Your turn: click a room, a piece of furniture or an object.",
+  );
+}
+
+function renderMode(): void {
+  const watch = mode === "watch";
+  controls.showMode(mode);
+  document.body.classList.toggle("watching", watch);
+  ui.youWho.textContent = watch ? "the main agent: the planner plays it (watch mode)" : "the main agent: you choose its actions";
+  ui.playAgain.textContent = watch ? "Watch again" : "Play again";
+  renderTransport();
+}
+
+function renderTransport(): void {
+  controls.showTransport({ game: !!driver, over: !!view?.finished, running: driver?.running ?? false, step: view?.step ?? 0 });
+  ui.exportRec.disabled = !driver;
+}
+
+// ---- focus -------------------------------------------------------------------------
+
+const side = byId<HTMLElement>("side");
+const find = (key: string) => findEntity(plan, key, side);
+
+/** After a redraw, puts focus back on the same entity if it was lost (not while a menu or dialog has it). */
+function keepFocus(key: string | null): void {
+  if (!menu.isOpen && !success.open) restoreFocus(key, find);
+}
+
+// ---- menu --------------------------------------------------------------------------
+
+async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
+  const d = driver;
+  if (!d || !view) return;
+  const token = ++menuToken;
+  const v = view;
+  const key = entityKey(entity);
+  const h = menuHeading(v, entity, plan.names);
+  if (!h) return;
+  let empty = h.empty;
+  let choices: Choice[] = [];
+  let extra: { label: string; run: () => void }[] = [];
+  if (mode === "watch") {
+    empty = "Watch mode is on: the planner plays You. Switch to Play mode to take over.";
+    extra = [{ label: "Switch to Play mode", run: () => setMode("play") }];
+  } else if (v.finished) {
+    empty = v.success ? "The task is done." : "The episode is over (out of steps).";
+  } else {
+    try {
+      choices = await d.game.options(entity);
+    } catch (e) {
+      if (d === driver) setStatus(`Error: ${message(e)}`);
+      return;
+    }
+    // Another click, a new episode or a mode switch came first: this menu is stale.
+    if (token !== menuToken || d !== driver || mode !== "play") return;
+    if (view?.finished) {
+      choices = [];
+      empty = view.success ? "The task is done." : "The episode is over (out of steps).";
+    }
+    if (!ui.stop.disabled) extra = [{ label: "Stop walking", run: () => stop() }];
+  }
+  menu.open({
+    title: h.title,
+    detail: h.detail,
+    choices,
+    empty,
+    extra,
+    anchor,
+    restoreFocus: () => find(key)?.focus({ preventScroll: true }),
+  });
+}
+
+/**
+ * What the `G` key goes through: for each goal part not done yet, the objects of its
+ * class that are not there yet (Rust's `GoalView::missing`), then its furniture.
+ */
+function goalKeys(): string[] {
+  const v = view;
+  if (!v) return [];
+  const keys: string[] = [];
+  for (const g of v.goal) {
+    if (g.have >= g.need) continue;
+    for (const id of g.missing) {
+      const o = v.objects[id];
+      if (!o) continue;
+      const p = o.place as Record<string, unknown>;
+      // G visits a closed container before what is in it (so Enter can open it).
+      const box = typeof p["in"] === "number" ? v.apartment.furniture[p["in"]] : undefined;
+      if (box?.openable && !box.open) keys.push(`furniture:${box.id}`);
+      keys.push(`object:${o.id}`);
+    }
+    keys.push(`furniture:${g.furniture}`);
+  }
+  return [...new Set(keys)];
+}
+
+// ---- wiring ------------------------------------------------------------------------
+
+function wire(): void {
+  const open = (entity: Entity, anchor: DOMRect) => void openMenu(entity, anchor);
+  wirePlan(svg, plan, open, goalKeys);
+  wireEntityButtons(ui.youHolds, open);
+  form.listen(() => {
+    const { params: p, notices } = form.readChecked();
+    void start(p, { formNotices: notices });
+  });
+  controls.listen({
+    setMode,
+    play: () => driver?.play(),
+    pause: () => driver?.pause(),
+    stepOnce: () => driver?.stepOnce(),
+    stop,
+    stepBack: () => driver?.stepBack(),
+    setSpeed: (s) => {
+      speed = s;
+      plan.stepMs = Math.min(400, 1000 / s);
+    },
+  });
+  ui.playAgain.addEventListener("click", () => void start(params, { run: mode === "watch" }));
+  ui.nextSeed.addEventListener("click", () => void start({ ...params, seed: (params.seed + 1) >>> 0 }, { run: mode === "watch" }));
+  document
+    .querySelectorAll<HTMLButtonElement>("[data-action=restart]")
+    .forEach((b) => b.addEventListener("click", () => void start(params)));
+  ui.compareWith.addEventListener("change", () => {
+    compareWith = form.compareWith;
+    writeUrl();
+    if (!driver) return;
+    void compare.reset(params, compareWith);
+    if (view) compare.follow(view);
+  });
+  ui.copyLink.addEventListener("click", () => {
+    writeUrl();
+    void copyLink(location.href, ui.linkField, ui.linkNote);
+  });
+  const name = (p: Params) => `nopa-apartment${p.apartment}-${p.task}-seed${p.seed}`;
+  wireFiles(ui, {
+    recording: () => {
+      const g = driver?.game;
+      if (!g) return null;
+      return g.recordingJson().then((json) => {
+        const step = g.lastView.step;
+        return { json, name: `${name(params)}-${params.helper}-step${step}.json`, step };
+      });
+    },
+    episode: () => (episodeJson ? { json: episodeJson, name: `${name(params)}.json` } : null),
+    replay: importRecording,
+    status: setStatus,
+  });
+  let resizeTimer: ReturnType<typeof setTimeout> | null = null;
+  window.addEventListener("resize", () => {
+    if (resizeTimer) clearTimeout(resizeTimer);
+    resizeTimer = setTimeout(() => {
+      if (!view) return;
+      chooseLayout(view);
+      const size = planSize(ui.planBox);
+      if (Math.abs(size.width - drawnWidth) < 24) return;
+      const key = focusedKey();
+      drawnWidth = size.width;
+      plan.draw(view, size);
+      keepFocus(key);
+    }, 200);
+  });
+}
+
+async function main(): Promise<void> {
+  setStatus("Loading…");
+  wireHowto();
+  nw = NopaWorker.start();
+  window.nopaClient = nw;
+  const info = await nw.ready;
+  window.nopaWorker = info.inWorker;
+  document.body.dataset.engine = info.inWorker ? "worker" : "other";
+  ui.engine.textContent = info.inWorker ? "the game runs in a Web Worker" : "the game runs off the page";
+  const meta = await nw.meta();
+  catalog = form.fill(meta);
+  compare.setTitles(meta.helpers.map((h) => ({ id: h.kind, title: helperTitle(h) })));
+  teach.setRegistry(meta.helpers, meta.options);
+  wire();
+  const q = new URLSearchParams(location.search);
+  // The task name is read by Rust, as the CLI reads it (paper names included).
+  const rawTask = q.get("task");
+  const parsedTask = rawTask !== null && rawTask.trim() !== "" ? await nw.parseTask(rawTask) : undefined;
+  const link = readUrlState(q, catalog, parsedTask);
+  teach.readUrl(q);
+  mode = link.mode;
+  compareWith = link.compare;
+  renderMode();
+  form.compareWith = compareWith;
+  await start(link.params, { notices: link.notices });
+  window.nopaReady = true;
+  // For `scripts`/benchmarks: when the first plan was drawn (never asserted in tests).
+  performance.mark("nopa-first-plan");
+  document.body.classList.add("ready");
+}
+
+main().catch((e: unknown) => {
+  setStatus(`Could not load nopa: ${message(e)}`);
+  console.error(e);
+});

@@ -1,0 +1,547 @@
+// The participant's page of a study (/experiment/?protocol=NAME): consent → instructions →
+// practice → trials, each followed by questions → debrief, as the protocol file says
+// (validated in the worker by the Rust code of `owah protocol check`). The floor plan,
+// menus and side panel are the demo's modules; the partner is never named by its method
+// and no belief is shown. Every step is stored in IndexedDB (db.ts) before the next
+// input is accepted; a reload replays the trial from those rows in the worker, checking
+// every state hash, and goes on at the same step. The helper thinks in the worker.
+import { ActionMenu } from "../plan/menu";
+import { byId } from "../core/dom";
+import { chooseLayout, planSize } from "../plan/layout";
+import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Question, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
+import { wireEntityButtons, wirePlan } from "../plan/input";
+import { StudyDb, type Progress } from "./db";
+import { PostSink, download, jatos, loadJatos, rowsJson } from "./sinks";
+import { message } from "../core/text";
+import { STEP_MS, TrialRunner } from "../trial/runner";
+import { mountTrial } from "../trial/view";
+import { NopaWorker, WorkerGame } from "../worker/client";
+
+/** What the page exposes for tests and tools (never read by the study itself). */
+interface StudyState {
+  stage: string;
+  trial: number;
+  step: number;
+  hash: string;
+  /** Whether the page takes the participant's next input. */
+  accepting: boolean;
+  /** Rows written to IndexedDB by this page. */
+  stored: number;
+  /** Rows the HTTP sink has not had acknowledged. */
+  pending: number;
+  /** Set when resuming replayed the stored steps (how many). */
+  resumed: number | null;
+  /** Every step this page played and stored: trial index, step, state hash. */
+  played: { trial: number; step: number; hash: string }[];
+}
+
+declare global {
+  interface Window {
+    nopaClient?: NopaWorker;
+    nopaReplies?: number;
+    nopaStudy?: StudyState;
+  }
+}
+
+const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, resumed: null, played: [] };
+window.nopaStudy = state;
+
+const SCREENS = ["s-loading", "s-error", "s-consent", "s-declined", "s-instructions", "s-trial-intro", "s-trial", "s-questions", "s-debrief"] as const;
+type Screen = (typeof SCREENS)[number];
+
+function show(id: Screen): void {
+  for (const s of SCREENS) byId(s).hidden = s !== id;
+  state.stage = id.slice(2);
+}
+
+function fail(text: string): void {
+  byId("error-text").textContent = text;
+  byId("progress").textContent = "";
+  show("s-error");
+}
+
+
+const view = mountTrial(byId("s-trial"));
+const ui = {
+  progress: byId("progress"),
+  saving: byId("saving"),
+  status: view.status,
+  planBox: view.planBox,
+};
+const { svg, plan } = view;
+plan.stepMs = STEP_MS;
+const menu = new ActionMenu(byId("menu"), (c) => void choose(c));
+
+/** The study as loaded: protocol, its text (for the worker), the participant's sequence, the sinks. */
+interface Study {
+  text: string;
+  checked: CheckedProtocol;
+  assigned: Assigned;
+  db: StudyDb;
+  postUrls: string[];
+  post: PostSink | null;
+  progress: Progress;
+}
+
+/** The trial being played, with the study and the plan it belongs to. */
+interface Current {
+  runner: TrialRunner;
+  game: WorkerGame;
+  s: Study;
+  t: TrialPlan;
+}
+
+let nw: NopaWorker;
+let current: Current | null = null;
+let writing = 0;
+
+function renderSaving(): void {
+  const n = state.pending + writing;
+  ui.saving.hidden = n === 0;
+  ui.saving.textContent = state.pending > 0 ? `Saving… (${state.pending} to send)` : "Saving…";
+  if (state.stage === "debrief") {
+    byId("saved-note").textContent = n === 0 ? "All your data are saved. You can close this page." : "Saving your data… please keep this page open.";
+  }
+}
+
+/** Stores a row (and the progress with it) durably; the caller waits before taking input. */
+async function store(s: Study, row: Row, progress?: Progress): Promise<void> {
+  writing += 1;
+  renderSaving();
+  try {
+    await s.db.putRow(row, s.postUrls, progress);
+    if (progress) s.progress = progress;
+    state.stored += 1;
+  } finally {
+    writing -= 1;
+    renderSaving();
+  }
+  s.post?.kick();
+}
+
+async function saveProgress(s: Study, p: Progress): Promise<void> {
+  await s.db.putProgress(p);
+  s.progress = p;
+}
+
+// ---- start -------------------------------------------------------------------------------
+
+/** `protocol=NAME` (a file in protocols/) or a same-origin path ending in .json. */
+function protocolUrl(v: string | null): URL {
+  if (!v) throw new Error("the link has no protocol: add ?protocol=NAME (a file in experiment/protocols/)");
+  // Next to this script's page (/experiment/), with or without the link's trailing slash.
+  if (/^[A-Za-z0-9_-]{1,64}$/.test(v)) return new URL(`experiment/protocols/${v}.json`, new URL("./", import.meta.url));
+  const u = new URL(v, location.href);
+  if (u.origin !== location.origin || !u.pathname.endsWith(".json")) {
+    throw new Error(`protocol=${v}: use a protocol name, or a .json file on this server`);
+  }
+  return u;
+}
+
+/** The participant id from the link, as given (PROLIFIC_PID, pid, workerId), or null. */
+function idFromUrl(q: URLSearchParams): string | null {
+  for (const k of ["PROLIFIC_PID", "pid", "participant", "workerId"]) {
+    const v = q.get(k);
+    if (v !== null) return v;
+  }
+  return null;
+}
+
+function generateId(): string {
+  const b = new Uint8Array(8);
+  crypto.getRandomValues(b);
+  return "g-" + Array.from(b, (x) => x.toString(16).padStart(2, "0")).join("");
+}
+
+/**
+ * Holds this participant's lock for the page's life (Web Locks), so two tabs never play
+ * the same trial: a second tab waits (saying so) until the first one closes, then goes on
+ * from the rows the first one stored.
+ */
+async function holdTabLock(name: string, onWait: () => void): Promise<void> {
+  if (!("locks" in navigator)) return;
+  const forever = new Promise<void>(() => undefined);
+  await new Promise<void>((resolve) => {
+    let got = false;
+    void navigator.locks
+      .request(name, { ifAvailable: true }, async (lock) => {
+        if (!lock) return;
+        got = true;
+        resolve();
+        await forever;
+      })
+      .then(() => {
+        if (got) return;
+        onWait();
+        void navigator.locks.request(name, async () => {
+          resolve();
+          await forever;
+        });
+      });
+  });
+}
+
+async function main(): Promise<void> {
+  nw = NopaWorker.start();
+  window.nopaClient = nw;
+  const q = new URLSearchParams(location.search);
+  let text: string;
+  let checked: CheckedProtocol;
+  try {
+    const url = protocolUrl(q.get("protocol"));
+    await nw.ready;
+    const res = await fetch(url, { cache: "no-store" });
+    if (!res.ok) throw new Error(`could not load the protocol ${url.pathname}: HTTP ${res.status}`);
+    text = await res.text();
+    checked = await nw.checkProtocol(text);
+  } catch (e) {
+    fail(message(e));
+    return;
+  }
+  const p = checked.protocol;
+  const nRaw = q.get("n");
+  const number = nRaw === null ? undefined : /^\d{1,10}$/.test(nRaw) ? Number(nRaw) : NaN;
+  if (number !== undefined && !(Number.isInteger(number) && number >= 0)) {
+    fail(`n=${nRaw}: the participant number must be a whole number ≥ 0`);
+    return;
+  }
+  const given = idFromUrl(q);
+  let db: StudyDb;
+  try {
+    db = await StudyDb.open();
+    // A refused id is an error on screen, never replaced.
+    if (given !== null) await nw.assign(text, given, number);
+  } catch (e) {
+    fail(given !== null ? `The participant id in the link was refused: ${message(e)}.` : `This browser cannot store the study's data: ${message(e)}`);
+    return;
+  }
+  const id = given ?? (await db.generatedId(p.study_id)) ?? null;
+  const postUrls = p.sinks.flatMap((s) => (s.kind === "post" ? [new URL(s.url, location.href).href] : []));
+  const begin = async (pid: string, progress: Progress | undefined) => {
+    await holdTabLock(`nopa-study/${p.study_id}/${pid}`, () => {
+      byId("s-loading").textContent = "This study is open in another tab or window of this browser. Close it to go on here.";
+      show("s-loading");
+      state.stage = "waiting";
+    });
+    // The other tab may have started or moved on meanwhile.
+    progress = (await db.getProgress(p.study_id, pid)) ?? progress;
+    const assigned = await nw.assign(text, pid, number);
+    const s: Study = {
+      text,
+      checked,
+      assigned,
+      db,
+      postUrls,
+      post: null,
+      progress: progress ?? { study: p.study_id, participant: pid, number: assigned.number, stage: "instructions", trial: 0, trialStartedAt: 0, page: 0, trialEndedAt: 0 },
+    };
+    if (postUrls.length) {
+      s.post = new PostSink(db, (n) => {
+        state.pending = n;
+        renderSaving();
+      });
+      s.post.kick();
+    }
+    if (p.sinks.some((x) => x.kind === "jatos")) await loadJatos();
+    if (!progress) await saveProgress(s, s.progress);
+    await run(s);
+  };
+  const progress = id === null ? undefined : await db.getProgress(p.study_id, id);
+  if (id !== null && progress) {
+    // Consent was given before (this is a reload): go on where it stopped.
+    await begin(id, progress);
+    return;
+  }
+  byId("consent-text").innerHTML = checked.consent_html;
+  show("s-consent");
+  byId("consent-no").onclick = () => show("s-declined");
+  byId<HTMLButtonElement>("consent-yes").onclick = async () => {
+    byId<HTMLButtonElement>("consent-yes").disabled = true;
+    let pid = id;
+    if (pid === null) {
+      pid = generateId();
+      await db.keepGeneratedId(p.study_id, pid);
+    }
+    await begin(pid, undefined);
+  };
+}
+
+// ---- the protocol's screens -------------------------------------------------------------
+
+function trialLabel(s: Study, t: TrialPlan): string {
+  if (t.practice) return "Practice";
+  const tests = s.assigned.trials.filter((x) => !x.practice);
+  return `Trial ${tests.indexOf(t) + 1} of ${tests.length}`;
+}
+
+async function run(s: Study): Promise<void> {
+  const pr = s.progress;
+  const pages = s.checked.instructions_html;
+  if (pr.stage === "instructions") {
+    if (pr.page >= pages.length) {
+      await saveProgress(s, { ...pr, stage: "trial", trial: 0, trialStartedAt: 0 });
+      return run(s);
+    }
+    const [title, html] = pages[pr.page]!;
+    ui.progress.textContent = `Instructions ${pr.page + 1} of ${pages.length}`;
+    byId("instr-title").textContent = title;
+    byId("instr-text").innerHTML = html;
+    show("s-instructions");
+    byId("instr-next").onclick = async () => {
+      await saveProgress(s, { ...s.progress, page: s.progress.page + 1 });
+      await run(s);
+    };
+    return;
+  }
+  if (pr.stage === "trial") {
+    const t = s.assigned.trials[pr.trial];
+    if (!t) {
+      await saveProgress(s, { ...pr, stage: "debrief" });
+      return run(s);
+    }
+    ui.progress.textContent = trialLabel(s, t);
+    if (pr.trialStartedAt > 0) return startTrial(s, t);
+    byId("intro-title").textContent = trialLabel(s, t);
+    byId("intro-text").textContent = t.practice
+      ? "A practice episode to get used to the controls."
+      : t.helper === "none"
+        ? "In this episode you work alone."
+        : `In this episode ${t.partner} works with you.`;
+    show("s-trial-intro");
+    byId("intro-start").onclick = async () => {
+      await saveProgress(s, { ...s.progress, trialStartedAt: Date.now() });
+      await startTrial(s, t);
+    };
+    return;
+  }
+  if (pr.stage === "questions") {
+    const t = s.assigned.trials[pr.trial]!;
+    ui.progress.textContent = trialLabel(s, t);
+    return askQuestions(s, t);
+  }
+  return debrief(s);
+}
+
+/** The game of the trial just played on this page (its row needs the recording), if any. */
+let finished: { trial: number; game: WorkerGame } | null = null;
+
+/** The trial's game: started fresh, then (after a reload) replayed from its stored steps. */
+async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; replayed: number }> {
+  const game = await WorkerGame.forTrial(nw, t);
+  const steps = (await s.db.rowsOf(s.progress.study, s.progress.participant)).filter(
+    (r): r is Row & StepRow => r.trial_type === "nopa-step" && r.trial_index === t.trial_index,
+  );
+  if (!steps.length) return { game, replayed: 0 };
+  const rec = JSON.parse(await game.recordingJson()) as { steps: unknown[] };
+  rec.steps = steps.map((r) => ({ main: r.main_action, helper: r.helper_action, hash: r.hash }));
+  const replayed = await WorkerGame.fromRecording(nw, JSON.stringify(rec));
+  const last = steps[steps.length - 1]!;
+  if (replayed.lastView.hash !== last.hash || replayed.lastView.step !== last.step) {
+    throw new Error(`the replayed trial is at step ${replayed.lastView.step} with hash ${replayed.lastView.hash}, the stored rows end at step ${last.step} with ${last.hash}`);
+  }
+  return { game: replayed, replayed: steps.length };
+}
+
+async function startTrial(s: Study, t: TrialPlan): Promise<void> {
+  view.namePartner(t.partner);
+  view.setAlone(t.helper === "none");
+  let loaded: { game: WorkerGame; replayed: number };
+  byId("s-loading").textContent = "Getting the episode ready…";
+  show("s-loading");
+  try {
+    loaded = await loadTrial(s, t);
+  } catch (e) {
+    fail(`This trial could not be restored: ${message(e)}. Your data so far are kept in this browser.`);
+    return;
+  }
+  const v = loaded.game.lastView;
+  state.resumed = loaded.replayed ? loaded.replayed : state.resumed;
+  show("s-trial");
+  chooseLayout(v);
+  plan.draw(v, planSize(ui.planBox));
+  const pr = s.progress;
+  const runner = new TrialRunner({
+    game: loaded.game,
+    owner: { study: pr.study, participant: pr.participant },
+    trial: t,
+    startedAt: pr.trialStartedAt,
+    screen: { view, menu, belief: null },
+    stepMs: STEP_MS,
+    store: (row, after) => storeStep(s, row, after),
+    onAccepting: (on) => (state.accepting = on),
+    onDraw: (d) => {
+      window.nopaReplies = (window.nopaReplies ?? 0) + 1;
+      state.step = d.step;
+      state.hash = d.hash;
+      state.trial = t.trial_index;
+    },
+  });
+  current = { runner, game: loaded.game, s, t };
+  runner.draw(v);
+  if (v.finished) return endTrial(s, t, runner, loaded.game);
+  ui.status.textContent = loaded.replayed ? `Welcome back: you are at step ${v.step}. Go on where you stopped.` : "Your turn: click a room, a piece of furniture or an object.";
+  runner.accept();
+}
+
+/** Plays the participant's choice in the current trial; its end moves on to the questions. */
+async function choose(c: Choice): Promise<void> {
+  const cur = current;
+  if (!cur) return;
+  try {
+    const walk = await cur.runner.choose(c);
+    if (walk?.end === "finished") await endTrial(cur.s, cur.t, cur.runner, cur.game);
+  } catch (e) {
+    ui.status.textContent = `Something went wrong: ${message(e)}. Reload the page to go on where you stopped.`;
+  }
+}
+
+/** Stores a step's row; the last step moves the participant on to the questions in the same transaction. */
+async function storeStep(s: Study, step: StepRow, v: View): Promise<void> {
+  const pr = s.progress;
+  const row: Row = { trial_type: "nopa-step", ...step };
+  await store(s, row, v.finished ? { ...pr, stage: "questions", trialEndedAt: Date.now() } : undefined);
+  state.played.push({ trial: row.trial_index, step: row.step, hash: row.hash });
+}
+
+async function endTrial(s: Study, t: TrialPlan, runner: TrialRunner, game: WorkerGame): Promise<void> {
+  runner.stop();
+  const v = runner.view;
+  ui.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
+  if (s.progress.stage !== "questions") await saveProgress(s, { ...s.progress, stage: "questions", trialEndedAt: Date.now() });
+  current = null;
+  finished = { trial: t.trial_index, game };
+  await new Promise((res) => setTimeout(res, 600));
+  await askQuestions(s, t);
+}
+
+const open = (entity: Entity, anchor: DOMRect) => void current?.runner.open(entity, anchor);
+wirePlan(svg, plan, open);
+wireEntityButtons(view.youHolds, open);
+
+// ---- questions, trial rows, debrief -----------------------------------------------------------
+
+function questionField(q: Question, i: number): HTMLElement {
+  const box = document.createElement("fieldset");
+  box.className = "question";
+  const legend = document.createElement("legend");
+  legend.textContent = q.text;
+  box.appendChild(legend);
+  if (q.kind === "likert") {
+    const scale = document.createElement("div");
+    scale.className = "likert";
+    const left = document.createElement("span");
+    left.className = "likert-end";
+    left.textContent = q.left;
+    scale.appendChild(left);
+    for (let v = q.min; v <= q.max; v++) {
+      const l = document.createElement("label");
+      const r = document.createElement("input");
+      r.type = "radio";
+      r.name = `q${i}`;
+      r.value = String(v);
+      r.dataset.q = q.id;
+      l.append(r, String(v));
+      scale.appendChild(l);
+    }
+    const right = document.createElement("span");
+    right.className = "likert-end";
+    right.textContent = q.right;
+    scale.appendChild(right);
+    box.appendChild(scale);
+  } else {
+    const t = document.createElement("textarea");
+    t.name = `q${i}`;
+    t.rows = 3;
+    t.maxLength = 2000;
+    t.dataset.q = q.id;
+    box.appendChild(t);
+  }
+  return box;
+}
+
+async function askQuestions(s: Study, t: TrialPlan): Promise<void> {
+  const qs = s.checked.protocol.questions;
+  const form = byId<HTMLFormElement>("q-form");
+  form.replaceChildren(...qs.map(questionField));
+  byId("q-error").hidden = true;
+  show("s-questions");
+  const next = byId<HTMLButtonElement>("q-next");
+  next.disabled = false;
+  next.onclick = async () => {
+    const answers: Record<string, Answer> = {};
+    const missing: string[] = [];
+    qs.forEach((q, i) => {
+      if (q.kind === "likert") {
+        const c = form.querySelector<HTMLInputElement>(`input[name="q${i}"]:checked`);
+        if (c) answers[q.id] = Number(c.value);
+        else missing.push(q.text);
+      } else {
+        const v = form.querySelector<HTMLTextAreaElement>(`textarea[name="q${i}"]`)?.value.trim() ?? "";
+        if (v) answers[q.id] = v;
+        else if (q.required) missing.push(q.text);
+      }
+    });
+    if (missing.length) {
+      byId("q-error").textContent = `Please answer: ${missing.join("; ")}`;
+      byId("q-error").hidden = false;
+      return;
+    }
+    next.disabled = true;
+    try {
+      await finishTrial(s, t, answers);
+    } catch (e) {
+      byId("q-error").textContent = `Could not save: ${message(e)}`;
+      byId("q-error").hidden = false;
+      next.disabled = false;
+    }
+  };
+}
+
+async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answer>): Promise<void> {
+  // The game just played, or (after a reload at the questions) the trial replayed from
+  // its stored rows.
+  const game = finished?.trial === t.trial_index ? finished.game : (await loadTrial(s, t)).game;
+  finished = null;
+  const v = game.lastView;
+  const pr = s.progress;
+  const row: Row & TrialRow = {
+    trial_type: "nopa-trial",
+    row_id: `${pr.study}/${pr.participant}/${t.trial_index}/trial`,
+    study: pr.study,
+    participant: pr.participant,
+    trial_index: t.trial_index,
+    practice: t.practice,
+    episode: t.episode.id,
+    condition: t.condition,
+    helper: t.helper,
+    length: v.step,
+    success: v.success,
+    max_steps: t.max_steps,
+    time_elapsed: (pr.trialEndedAt || Date.now()) - pr.trialStartedAt,
+    answers,
+    hash: v.hash,
+    recording: await game.recordingJson(),
+  };
+  await store(s, row, { ...pr, stage: "trial", trial: pr.trial + 1, trialStartedAt: 0, trialEndedAt: 0 });
+  const j = jatos();
+  if (j) {
+    const rows = (await s.db.rowsOf(pr.study, pr.participant)).filter((r) => r.trial_index === t.trial_index);
+    await j.appendResultData(rows.map((r) => JSON.stringify(r)).join("\n") + "\n");
+  }
+  await run(s);
+}
+
+async function debrief(s: Study): Promise<void> {
+  ui.progress.textContent = "Done";
+  byId("debrief-text").innerHTML = s.checked.debrief_html;
+  show("s-debrief");
+  renderSaving();
+  const pr = s.progress;
+  const name = `${pr.study}_${pr.participant}`;
+  byId("dl-csv").onclick = async () => download(`${name}.csv`, await nw.rowsCsv(await s.db.rowsOf(pr.study, pr.participant)), "text/csv");
+  byId("dl-json").onclick = async () => download(`${name}.json`, rowsJson(await s.db.rowsOf(pr.study, pr.participant)), "application/json");
+  const j = jatos();
+  if (j) await j.submitResultData(rowsJson(await s.db.rowsOf(pr.study, pr.participant)));
+}
+
+void main().catch((e: unknown) => fail(message(e)));

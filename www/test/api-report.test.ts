@@ -1,0 +1,34 @@
+/// <reference types="node" />
+/**
+ * The npm package's public surface is the committed API report: the build (scripts/pack.mjs,
+ * api-extractor) writes a fresh report of each entry point's rolled-up types, and it must
+ * equal the one in www/package/api/. A change of the surface fails here until it is taken on
+ * purpose (`npm run api:accept`), so it shows in review.
+ */
+import { existsSync, readFileSync } from "node:fs";
+import path from "node:path";
+import { describe, expect, test } from "vitest";
+
+const ROOT = path.resolve(import.meta.dirname, "../..");
+const REPORTS = ["nopa-owah.api.md", "nopa-owah-jspsych.api.md"];
+
+describe("npm API report", () => {
+  for (const name of REPORTS) {
+    test(`${name}: the built types are the committed surface`, () => {
+      const fresh = path.join(ROOT, "target", "api-report", name);
+      expect(existsSync(fresh), `${fresh} missing: run \`npm run build\` first`).toBe(true);
+      const committed = readFileSync(path.join(ROOT, "www", "package", "api", name), "utf8");
+      const built = readFileSync(fresh, "utf8");
+      expect(built, "the public API changed: if meant, run `npm run api:accept` and commit www/package/api/").toBe(committed);
+    });
+  }
+
+  test("the rolled-up types hold no page module and no internal member", () => {
+    const api = readFileSync(path.join(ROOT, "npm", "types", "api.d.ts"), "utf8");
+    // Page modules the entry's imports reach (the worker client, the plan) stay out.
+    expect(api).not.toMatch(/class (NopaWorker|WorkerGame|Plan|SidePanel)\b/);
+    // @internal members are trimmed: a wrapper's raw wasm object is not part of the surface.
+    expect(api).not.toMatch(/^\s+raw: /m);
+    expect(api).toMatch(/export declare class Rollout\b/);
+  });
+});

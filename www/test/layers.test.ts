@@ -1,0 +1,36 @@
+/**
+ * The layering of www/ that docs/architecture.md promises, read from the imports: the pages
+ * (demo, experiment, lessons, jspsych, package) sit on trial/, which sits on plan/ and
+ * worker/, which sit on core/ (with the generated types, gen/); no page imports another.
+ */
+import { describe, expect, test } from "vitest";
+import { edges, tsFiles } from "./imports";
+import { violations, LAYERS } from "./layers";
+
+describe("www/ layers", () => {
+  test("every folder of www/ has a layer", () => {
+    const folders = new Set(tsFiles().map((f) => f.split("/")[0]!));
+    const missing = [...folders].filter((d) => !(d in LAYERS));
+    expect(missing).toEqual([]);
+  });
+
+  test("no import points against the order", () => {
+    expect(violations(edges(tsFiles()))).toEqual([]);
+  });
+
+  test("a planted back-edge is found: plan/ importing trial/", () => {
+    const planted = [{ from: "plan/plan.ts", to: "trial/runner" }];
+    expect(violations(planted)).toEqual(["plan/plan.ts imports trial/runner: plan may import only core, gen"]);
+  });
+
+  test("a planted page-to-page import is found", () => {
+    expect(violations([{ from: "experiment/main.ts", to: "demo/share" }])).toHaveLength(1);
+    expect(violations([{ from: "experiment/main.ts", to: "experiment/db" }])).toEqual([]);
+  });
+
+  test("the import reader sees what the layer check rests on", () => {
+    const found = edges(["trial/runner.ts"]);
+    expect(found.map((e) => e.to)).toContain("plan/menu");
+    expect(found.map((e) => e.to)).toContain("worker/client");
+  });
+});

@@ -1,0 +1,151 @@
+/**
+ * One trial being played, the same loop for the experiment page and the jsPsych plugin:
+ * draw the worker's reply, take the participant's next input, open the menu of what they
+ * clicked, play the choice and the rest of its walk (each step's {@link StepRow} stored,
+ * and awaited, before the next input). Where rows go and what happens at the end are the
+ * caller's: IndexedDB and the questions on the page, `on_step` and jsPsych's data in the
+ * plugin.
+ *
+ * @module
+ */
+import type { Choice, Entity, StepRow, TrialPlan, View } from "../core/nopa";
+import { entityKey } from "../plan/entity";
+import type { BeliefPanel } from "../plan/belief";
+import { findEntity, focusedKey, restoreFocus } from "../plan/input";
+import { menuHeading, type ActionMenu } from "../plan/menu";
+import type { WorkerGame } from "../worker/client";
+import { stepRow, type StepOwner } from "./step-row";
+import type { TrialView } from "./view";
+import { playChoice, type WalkEnd } from "./walk";
+
+/** Milliseconds between the steps of a walk in a study's trial (the plan animates each). */
+export const STEP_MS = 180;
+
+/** Where a trial is drawn: its screen, its menu and (the plugin's `show_belief`) the helper's belief. */
+export interface TrialScreen {
+  view: TrialView;
+  menu: ActionMenu;
+  belief: BeliefPanel | null;
+}
+
+export interface RunnerSettings {
+  game: WorkerGame;
+  owner: Omit<StepOwner, "trial">;
+  trial: TrialPlan;
+  /** When the trial started (ms since the epoch): each row's `time_elapsed` counts from it. */
+  startedAt: number;
+  /** `null` plays without a screen (the plugin's data-only simulation). */
+  screen: TrialScreen | null;
+  /** The pause between the steps of a walk (ms), so that it is seen. */
+  stepMs: number;
+  /** Stores one step's row; the next input waits for it. */
+  store(row: StepRow, v: View): Promise<void>;
+  /** Hears whether the next input is taken (for tools and tests). */
+  onAccepting?(on: boolean): void;
+  /** Hears each view drawn. */
+  onDraw?(v: View): void;
+  /** True once the trial is gone: nothing more is drawn, stored or asked of the worker. */
+  stopped?(): boolean;
+}
+
+export class TrialRunner {
+  private v: View;
+  private taking = false;
+  private readyAt = 0;
+  private waiters: (() => void)[] = [];
+
+  constructor(private readonly s: RunnerSettings) {
+    this.v = s.game.lastView;
+  }
+
+  /** The view as of the last reply. */
+  get view(): View {
+    return this.v;
+  }
+
+  /** Whether the next input is taken now. */
+  get accepting(): boolean {
+    return this.taking;
+  }
+
+  /** Resolves when the trial takes the next input (at once if it does now). */
+  whenAccepting(): Promise<void> {
+    return this.taking ? Promise.resolve() : new Promise((res) => this.waiters.push(res));
+  }
+
+  /** Draws `v` (plan, side panel, belief), keeping the keyboard focus where it was. */
+  draw(v: View): void {
+    this.v = v;
+    const sc = this.s.screen;
+    if (sc) {
+      const key = focusedKey();
+      sc.view.plan.update(v);
+      sc.view.panel.render(v);
+      sc.belief?.render(this.s.game.lastBelief, this.s.game.lastLog);
+      restoreFocus(key, (k) => findEntity(sc.view.plan, k, sc.view.side));
+    }
+    this.s.onDraw?.(v);
+  }
+
+  /** Takes the participant's next input (their think time counts from now). */
+  accept(): void {
+    this.readyAt = performance.now();
+    this.setTaking(true);
+    for (const w of this.waiters.splice(0)) w();
+  }
+
+  /** Takes no more input (the trial ended or failed). */
+  stop(): void {
+    this.setTaking(false);
+    this.s.screen?.menu.close(false);
+  }
+
+  private setTaking(on: boolean): void {
+    this.taking = on;
+    this.s.onAccepting?.(on);
+  }
+
+  /** The plan element of an entity (for simulated clicks). */
+  element(entity: Entity): Element | null {
+    const sc = this.s.screen;
+    return sc ? findEntity(sc.view.plan, entityKey(entity), sc.view.side) : null;
+  }
+
+  /** Opens the menu of what the participant clicked; resolves with the menu, or `null` if none opened. */
+  async open(entity: Entity, anchor: DOMRect): Promise<HTMLElement | null> {
+    const sc = this.s.screen;
+    if (!this.taking || !sc) return null;
+    const head = menuHeading(this.v, entity, sc.view.plan.names);
+    if (!head) return null;
+    const choices = await this.s.game.options(entity);
+    if (!this.taking || this.s.stopped?.()) return null;
+    const back = () => restoreFocus(entityKey(entity), (k) => findEntity(sc.view.plan, k, sc.view.side));
+    sc.menu.open({ ...head, choices, anchor, restoreFocus: back });
+    return sc.menu.root;
+  }
+
+  /**
+   * Plays the choice and the rest of its walk, storing each step's row before the next.
+   * Takes input again unless the episode is over (`finished`) or the trial gone
+   * (`stopped`); a worker or storage failure rejects, with input still refused.
+   */
+  async choose(c: Choice): Promise<WalkEnd | null> {
+    if (!this.taking) return null;
+    this.setTaking(false);
+    const s = this.s;
+    const status = s.screen?.view.status;
+    const walk = await playChoice(s.game, c, performance.now() - this.readyAt, {
+      draw: (v) => this.draw(v),
+      store: (rec, think, helperMs, top3, v) =>
+        s.store(stepRow({ ...s.owner, trial: s.trial }, rec, Date.now() - s.startedAt, think, helperMs, top3), v),
+      status: (text) => {
+        if (status) status.textContent = text;
+      },
+      stepMs: s.stepMs,
+      stopped: s.stopped,
+    });
+    if (walk.end === "finished") this.stop();
+    else if (walk.end !== "stopped") this.accept();
+    return walk;
+  }
+}

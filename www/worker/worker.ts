@@ -1,0 +1,199 @@
+/**
+ * The module Web Worker that owns the wasm game: the page's main thread never plans. It
+ * loads the wasm module, posts a {@link Hello} (`{ready: true, inWorker}`), then answers
+ * each {@link Request} with one {@link Response}, one message at a time, in order (see
+ * `messages.ts`). Started by `client.ts` with
+ * `new Worker(new URL("./worker.js", import.meta.url), { type: "module" })`.
+ *
+ * @module
+ */
+import {
+  Game,
+  apartments,
+  assignParticipant,
+  benchGpn,
+  benchNopa,
+  benchPlanner,
+  checkProtocol,
+  helperOptions,
+  helpers,
+  initNopa,
+  parseTask,
+  rowsCsv,
+  tasks,
+  trialPlan,
+  type HelperKind,
+  type Row,
+  type View,
+} from "../core/nopa";
+import { message } from "../core/text";
+import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./messages";
+
+const scope = self as unknown as DedicatedWorkerGlobalScope;
+
+/** The one game this worker holds, and its number (0: none yet). */
+let game: Game | null = null;
+let gameNo = 0;
+/** How many entries of the game's event log the page has had. */
+let logSent = 0;
+
+function current(req: Request): Game {
+  if (!game || req.game !== gameNo) throw new Error("this game was freed or replaced by a newer one");
+  return game;
+}
+
+/** The view, with a walk left over at the end of an episode dropped (nothing more will play). */
+function freshView(g: Game): View {
+  const v = g.view();
+  if (v.finished && v.busy) {
+    g.cancel();
+    return g.view();
+  }
+  return v;
+}
+
+/**
+ * View, belief and the log entries not sent yet (all of them if `whole`: a new game, or a
+ * step back, which truncates the log).
+ */
+function snapshot(g: Game, whole = false): Snapshot {
+  const view = freshView(g);
+  const from = whole ? 0 : logSent;
+  const log = g.log(from);
+  logSent = from + log.length;
+  return { view, belief: g.belief(), log, logFrom: from, f1: Array.from(g.f1()) };
+}
+
+/** Makes `g` the worker's game (freeing the previous one). */
+function adopt(g: Game): Created {
+  game?.free();
+  game = g;
+  gameNo += 1;
+  logSent = 0;
+  return { game: gameNo, ...snapshot(g, true) };
+}
+
+function tick(g: Game, { inputs, step }: TickArgs): TickResult {
+  const applied: InputResult[] = inputs.map((inp) => {
+    try {
+      if (inp.kind === "choose") g.choose(inp.action);
+      else if (inp.kind === "cancel") g.cancel();
+      else g.setAutopilot(inp.on);
+      return { ok: true };
+    } catch (e) {
+      return { ok: false, error: message(e) };
+    }
+  });
+  const record = step && g.busy ? g.tick() : null;
+  return { applied, record, helperMs: record ? g.helperMs() : null, top3: record ? g.beliefTop3() : [], ...snapshot(g) };
+}
+
+type Handlers = { [K in Op]: (req: Request<K>) => Ops[K]["result"] };
+
+const handlers: Handlers = {
+  meta: () => ({ apartments: apartments(), tasks: tasks(), helpers: helpers(), options: helperOptions() }),
+  parseTask: (req) => parseTask(req.args[0]),
+  create: (req) => {
+    const [apartment, task, seed, helper, options] = req.args;
+    return adopt(Game.withOptions(apartment, task, seed, helper as HelperKind, options ?? {}));
+  },
+  fromRecording: (req) => adopt(Game.fromRecording(req.args[0], req.args[1])),
+  view: (req) => freshView(current(req)),
+  options: (req) => current(req).options(req.args[0]),
+  choose: (req) => {
+    const g = current(req);
+    g.choose(req.args[0]);
+    return freshView(g);
+  },
+  cancel: (req) => {
+    const g = current(req);
+    g.cancel();
+    return freshView(g);
+  },
+  setAutopilot: (req) => {
+    const g = current(req);
+    g.setAutopilot(req.args[0]);
+    return freshView(g);
+  },
+  exchange: (req) => tick(current(req), req.args[0]),
+  episodeJson: (req) => current(req).episodeJson(),
+  recordingJson: (req) => current(req).recordingJson(),
+  stepBack: (req) => {
+    const g = current(req);
+    const step = g.stepBack();
+    return { step, ...snapshot(g, true) };
+  },
+  belief: (req) => current(req).belief(),
+  log: (req) => current(req).log(req.args[0]),
+  f1: (req) => Array.from(current(req).f1()),
+  benchNopa: (req) => benchNopa(req.args[0]),
+  free: (req) => {
+    if (game && req.game === gameNo) {
+      game.free();
+      game = null;
+    }
+    return null;
+  },
+  benchPlanner: (req) => benchPlanner(req.args[0]),
+  benchGpn: (req) => benchGpn(req.args[0], req.args[1]),
+  forTrial: (req) => adopt(Game.forTrial(req.args[0])),
+  checkProtocol: (req) => checkProtocol(req.args[0]),
+  assign: (req) => assignParticipant(req.args[0], req.args[1], req.args[2]),
+  trialPlan: (req) => trialPlan(req.args[0], req.args[1]),
+  suggest: (req) => (game ? game.suggest(req.args[0]) : null),
+  rowsCsv: (req) => rowsCsv(JSON.parse(req.args[0]) as Row[]),
+  diag: () => ({
+    inWorker: inWorker(),
+    resources: performance
+      .getEntriesByType("resource")
+      .map((e) => ({ name: e.name, initiatorType: (e as PerformanceResourceTiming).initiatorType })),
+  }),
+};
+
+function inWorker(): boolean {
+  return typeof WorkerGlobalScope !== "undefined" && self instanceof WorkerGlobalScope;
+}
+
+function handle(req: Request): Response {
+  const h = handlers[req.op] as ((r: Request) => unknown) | undefined;
+  if (!h) return { id: req.id, ok: false, error: `unknown op '${String(req.op)}'` };
+  try {
+    return { id: req.id, ok: true, result: h(req) } as Response;
+  } catch (e) {
+    return { id: req.id, ok: false, error: message(e) };
+  }
+}
+
+// Requests that arrive while the wasm module loads wait here, in order.
+const early: Request[] = [];
+let loaded = false;
+
+scope.addEventListener("message", (e: MessageEvent<Request>) => {
+  if (!loaded) early.push(e.data);
+  else scope.postMessage(handle(e.data));
+});
+
+initNopa().then(
+  () => {
+    loaded = true;
+    const hello: Hello = { ready: true, inWorker: inWorker() };
+    scope.postMessage(hello);
+    for (const r of early.splice(0)) scope.postMessage(handle(r));
+  },
+  (e: unknown) => {
+    const hello: Hello = { ready: false, error: message(e) };
+    scope.postMessage(hello);
+    // Nothing can be answered properly: fail whatever is waiting and whatever comes.
+    loaded = true;
+    for (const r of early.splice(0)) scope.postMessage({ id: r.id, ok: false, error: `nopa did not load: ${hello.error}` });
+    handlersFailed(hello.error);
+  },
+);
+
+function handlersFailed(why: string): void {
+  for (const k of Object.keys(handlers) as Op[]) {
+    (handlers as Record<Op, () => never>)[k] = () => {
+      throw new Error(`nopa did not load: ${why}`);
+    };
+  }
+}
