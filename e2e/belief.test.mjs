@@ -10,7 +10,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { mkdir, readFile, writeFile } from "node:fs/promises";
 import path from "node:path";
-import { ARTIFACTS, assertClean, launch, newPage, openDemo, screenshot, serveDist, WAIT, ready, stepNow } from "./harness.mjs";
+import { ARTIFACTS, assertClean, episodesShown, launch, newEpisode, newPage, openDemo, screenshot, serveDist, WAIT, ready, stepNow } from "./harness.mjs";
 
 const NOPA_EPISODE = "/?apartment=0&task=setup_table&seed=1&helper=nopa&mode=watch";
 
@@ -180,9 +180,10 @@ test("export the episode, import it back, a tampered file fails, Step back undoe
 
     // Another episode, then import the file: the same state as before the export.
     await page.fill("#seed", "2");
+    const shown = await episodesShown(page);
     await page.click("#new-episode");
-    await page.waitForFunction(() => new URL(location.href).searchParams.get("seed") === "2", null, { timeout: WAIT });
-    await page.waitForFunction(() => document.querySelector("#step")?.textContent === "Step 0", null, { timeout: WAIT });
+    assert.match(await newEpisode(page, shown), /\/2\/[a-z_]+$/);
+    assert.equal(await page.textContent("#step"), "Step 0");
     assert.notEqual(await page.textContent("#hash"), before);
     await page.setInputFiles("#import", file);
     await page.waitForFunction(() => /Imported/.test(document.querySelector("#status")?.textContent ?? ""), null, { timeout: WAIT });
@@ -221,8 +222,9 @@ test("helpers without a belief say so", { timeout: 5 * 60_000 }, async () => {
     assert.match(await page.textContent("#belief-none"), /No belief: this helper does not infer goals/);
     assert.equal(await page.isVisible("#belief-body"), false);
     // Switching to NOPA through the selector brings the belief back.
+    const shown = await episodesShown(page);
     await page.selectOption("#helper", "nopa");
-    await page.waitForFunction(() => new URL(location.href).searchParams.get("helper") === "nopa", null, { timeout: WAIT });
+    assert.match(await newEpisode(page, shown), /\/nopa$/);
     await page.locator("#belief-body").waitFor({ state: "visible", timeout: WAIT });
     assert.equal(await page.isVisible("#belief-none"), false);
   } finally {

@@ -177,6 +177,39 @@ export async function ready(page) {
   await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
 }
 
+/** How many episodes the demo has drawn so far (its `body[data-episodes]`); hand it to {@link newEpisode}. */
+export async function episodesShown(page) {
+  return page.evaluate(() => Number(document.body.dataset.episodes ?? 0));
+}
+
+/**
+ * Waits for the demo's own signal that it drew an episode after the `before`-th one
+ * (`body[data-episodes]`, set once the worker's episode is on the plan), never for the URL,
+ * which is written before the episode exists. Resolves with the episode's key,
+ * "apartment/task/seed/helper" (`body[data-episode]`).
+ */
+export async function newEpisode(page, before) {
+  await page.waitForFunction((n) => Number(document.body.dataset.episodes ?? 0) > n, before, { timeout: WAIT });
+  return page.evaluate(() => document.body.dataset.episode);
+}
+
+/**
+ * Waits until the episode the demo has drawn was started with a link whose parameters
+ * match `want` (`{k: "5", uniform: null}`: null for "not in the link"); the page's own
+ * signal (`body[data-link]`, set when the episode is drawn), never the address bar, which
+ * is written before the worker has made the episode.
+ */
+export async function drawnWith(page, want) {
+  await page.waitForFunction(
+    (w) => {
+      const q = new URLSearchParams(document.body.dataset.link ?? "");
+      return Object.entries(w).every(([k, v]) => q.get(k) === v);
+    },
+    want,
+    { timeout: WAIT, polling: 50 },
+  );
+}
+
 /** The step counter as a number. */
 export async function stepNow(page) {
   const t = await page.textContent("#step");

@@ -7,7 +7,7 @@
 //   node --test e2e/layout.test.mjs
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { assertClean, launch, newPage, screenshot, serveDist, settled, WAIT, ready, stepNow } from "./harness.mjs";
+import { assertClean, episodesShown, launch, newEpisode, newPage, screenshot, serveDist, settled, WAIT, ready, stepNow } from "./harness.mjs";
 
 /** Opens `pathname` in a fresh browser with `options`; CSP violations are recorded in window.cspViolations. */
 async function open(pathname, options) {
@@ -86,8 +86,9 @@ test("desktop 1366×768: plan, goal card and belief in view at once; favicon and
     await screenshot(page, "desktop-1366", { fullPage: false });
 
     // A long, flat apartment: the plan gets the width, the task and the belief start under it, in view.
+    const before = await episodesShown(page);
     await page.selectOption("#apartment", "1");
-    await page.waitForFunction(() => new URL(location.href).searchParams.get("apartment") === "1", null, { timeout: WAIT });
+    assert.match(await newEpisode(page, before), /^1\//);
     await page.evaluate(() => window.scrollTo(0, 0));
     assert.ok((await inView(page, "#plan")).whole, "apartment 1: the whole plan is in view");
     assert.ok((await inView(page, ".task-card", 150)).top, "apartment 1: the goal card is in view");

@@ -4,7 +4,7 @@
 //   node --test e2e/
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
+import { episodesShown, newEpisode, openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
 
 
 /** Clicks a room's name on the plan and waits for its menu (it opens after a round trip to the worker). */
@@ -85,8 +85,10 @@ test("every apartment draws, selectors update the URL, a link reproduces the epi
 
     const overlaps = {};
     for (let a = 0; a < 7; a++) {
+      const before = await episodesShown(page);
       await page.selectOption("#apartment", String(a));
-      await page.waitForFunction((want) => new URL(location.href).searchParams.get("apartment") === want, String(a), { timeout: WAIT });
+      assert.match(await newEpisode(page, before), new RegExp(`^${a}/put_fridge/3/none$`));
+      assert.equal(new URL(page.url()).searchParams.get("apartment"), String(a));
       assert.equal(await page.textContent("#step"), "Step 0");
       assert.ok((await page.locator("#plan [data-kind=room]").count()) >= 4);
       const o = await labelOverlaps(page);
@@ -98,8 +100,9 @@ test("every apartment draws, selectors update the URL, a link reproduces the epi
     // Task and seed go into the URL too; the "New episode" button restarts with them.
     await page.selectOption("#task", "prepare_food");
     await page.fill("#seed", "17");
+    const before = await episodesShown(page);
     await page.click("#new-episode");
-    await page.waitForFunction(() => new URL(location.href).searchParams.get("seed") === "17", null, { timeout: WAIT });
+    assert.equal(await newEpisode(page, before), "6/prepare_food/17/none");
     const link = page.url();
     assert.match(link, /apartment=6&task=prepare_food&seed=17/);
     const goal = await page.textContent("#goal-text");

@@ -8,7 +8,7 @@
 //   node --test e2e/teach.test.mjs
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
+import { drawnWith, openDemo, screenshot, WAIT, ready, stepNow } from "./harness.mjs";
 
 const NOPA_EPISODE = "/?apartment=0&task=setup_table&seed=1&helper=nopa&mode=watch";
 
@@ -27,9 +27,9 @@ async function stepTimes(page, n) {
   }
 }
 
-/** Waits until the episode was started again (step 0, nothing in progress). */
-async function restarted(page, pred) {
-  await page.waitForFunction(pred, null, { timeout: WAIT, polling: 50 });
+/** Waits until the episode was started again with `want` in its link (step 0, nothing in progress). */
+async function restarted(page, want) {
+  await drawnWith(page, want);
   await page.waitForFunction(() => document.querySelector("#step")?.textContent === "Step 0", null, { timeout: WAIT });
 }
 
@@ -66,7 +66,7 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
     await page.keyboard.press("Home");
     for (let i = 0; i < 4; i++) await page.keyboard.press("ArrowRight");
     assert.equal(await page.textContent("#teach-k-out"), "5");
-    await restarted(page, () => new URL(location.href).searchParams.get("k") === "5");
+    await restarted(page, { k: "5" });
     const u = new URL(page.url());
     assert.equal(u.searchParams.get("helper"), "nopa");
     assert.equal(u.searchParams.get("seed"), "1");
@@ -111,20 +111,20 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
 
     // Other helpers ignore these settings: the controls are disabled, with a note.
     await page.selectOption("#helper", "hp_gt");
-    await restarted(page, () => new URL(location.href).searchParams.get("helper") === "hp_gt");
+    await restarted(page, { helper: "hp_gt" });
     assert.equal(await page.isDisabled("#teach-k"), true);
     assert.equal(await page.isDisabled("#teach-uniform"), true);
     assert.match(await page.textContent("#teach-note"), /apply to NOPA/);
     assert.equal(new URL(page.url()).searchParams.get("t_prop"), null);
     // AF_GPN takes the GoalInf settings only (the Rust registry says which).
     await page.selectOption("#helper", "af_gpn");
-    await restarted(page, () => new URL(location.href).searchParams.get("helper") === "af_gpn");
+    await restarted(page, { helper: "af_gpn" });
     for (const k of ["k", "t_prop", "sims", "inverse_planning"]) assert.equal(await page.isDisabled(`#teach-${k}`), false, `AF_GPN takes ${k}`);
     for (const k of ["w_r", "w_m", "uniform", "offer_edges"]) assert.equal(await page.isDisabled(`#teach-${k}`), true, `AF_GPN does not take ${k}`);
     assert.equal(new URL(page.url()).searchParams.get("t_prop"), "7", "AF_GPN runs with T_prop = 7 too");
     // Back to NOPA: the setting is still there.
     await page.selectOption("#helper", "nopa");
-    await restarted(page, () => new URL(location.href).searchParams.get("helper") === "nopa");
+    await restarted(page, { helper: "nopa" });
     assert.equal(await page.isDisabled("#teach-k"), false);
     assert.equal(new URL(page.url()).searchParams.get("t_prop"), "7");
   } finally {
@@ -147,7 +147,7 @@ test("Teach: uniform proposals instead of the GPN, seen in the belief panel and 
 
     // Uniform proposals: the episode starts again with them (and the URL says so).
     await page.check("#teach-uniform");
-    await restarted(page, () => new URL(location.href).searchParams.get("uniform") === "1");
+    await restarted(page, { uniform: "1" });
     assert.equal(await page.getAttribute("#f1-chart", "data-points"), "0", "the chart starts again");
     await stepTimes(page, 20);
     const uni = await belief(page);
@@ -161,7 +161,7 @@ test("Teach: uniform proposals instead of the GPN, seen in the belief panel and 
 
     // Reset to defaults: back to the GPN, out of the URL.
     await page.click("#teach-reset");
-    await restarted(page, () => !new URL(location.href).searchParams.has("uniform"));
+    await restarted(page, { uniform: null });
     assert.equal(await page.isChecked("#teach-uniform"), false);
   } finally {
     await close();
@@ -175,7 +175,6 @@ test("Compare with: NOPA and no helper on one episode, both finish in watch mode
     assert.equal(await page.inputValue("#compare-with"), "", "no comparison by default");
     assert.equal(await page.isVisible("#compare"), false);
     await page.selectOption("#compare-with", "none");
-    await page.waitForFunction(() => new URL(location.href).searchParams.get("compare") === "none", null, { timeout: WAIT });
     await page.locator("#compare").waitFor({ state: "visible", timeout: WAIT });
     await page.waitForFunction(() => document.querySelector("#compare")?.dataset.state === "running", null, { timeout: WAIT });
     assert.match(await page.textContent("#compare-title"), /Compare with None/i);
@@ -217,7 +216,7 @@ test("Compare with: NOPA and no helper on one episode, both finish in watch mode
     await page.waitForFunction(() => document.querySelector("#compare")?.dataset.step === "4", null, { timeout: WAIT });
     await page.fill("#seed", "2");
     await page.click("#new-episode");
-    await restarted(page, () => new URL(location.href).searchParams.get("seed") === "2");
+    await restarted(page, { seed: "2" });
     await page.waitForFunction(
       () => document.querySelector("#compare")?.dataset.state === "running" && document.querySelector("#compare")?.dataset.step === "0",
       null,

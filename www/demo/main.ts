@@ -280,6 +280,13 @@ function show(g: WorkerGame, v: View): GameDriver {
   renderBelief(g);
   compare.follow(v);
   renderTransport();
+  // The page's signal that this episode is drawn: tests wait for it, never for the URL
+  // (written before the worker has made the episode).
+  const b = document.body.dataset;
+  b.episode = `${params.apartment}/${params.task}/${params.seed}/${params.helper}`;
+  b.episodes = String(Number(b.episodes ?? 0) + 1);
+  // The link this episode was started with (settings included).
+  b.link = location.search;
   return d;
 }
 

@@ -52,11 +52,11 @@ export interface ReadUrl extends UrlState {
   notices: string[];
 }
 
-/** A whole number from `lo` to `hi`, or `null`. */
-function int(raw: string, lo: number, hi: number): number | null {
+/** A whole number from 0 to `hi` (digits alone: no sign, point or exponent), or `null`. */
+function int(raw: string, hi: number): number | null {
   if (!/^\d+$/.test(raw.trim())) return null;
   const n = Number(raw);
-  return Number.isSafeInteger(n) && n >= lo && n <= hi ? n : null;
+  return n <= hi ? n : null;
 }
 
 /**
@@ -107,9 +107,9 @@ export function readUrlState(q: URLSearchParams, c: Catalog, parsedTask?: TaskTy
   const helperIds = c.helpers.join(", ");
   const last = c.apartmentCount - 1;
   const params: Params = {
-    apartment: read("apartment", (s) => int(s, 0, last), DEFAULTS.apartment, `is not an apartment (0–${last}); apartment ${DEFAULTS.apartment} is used`),
+    apartment: read("apartment", (s) => int(s, last), DEFAULTS.apartment, `is not an apartment (0–${last}); apartment ${DEFAULTS.apartment} is used`),
     task: read("task", (s) => (parsedTask !== undefined ? parsedTask : taskOf(s, c.tasks)), DEFAULTS.task, `is not a task (${taskIds}); task ${DEFAULTS.task} is used`),
-    seed: read("seed", (s) => int(s, 0, MAX_SEED), DEFAULTS.seed, `is not a seed (a whole number from 0 to ${MAX_SEED}); seed ${DEFAULTS.seed} is used`),
+    seed: read("seed", (s) => int(s, MAX_SEED), DEFAULTS.seed, `is not a seed (a whole number from 0 to ${MAX_SEED}); seed ${DEFAULTS.seed} is used`),
     helper: read("helper", (s) => helperOf(s, c.helpers), DEFAULTS.helper, `is not a helper (${helperIds}); helper ${DEFAULTS.helper} is used`),
   };
   const mode = read<Mode>("mode", (s) => (s === "play" || s === "watch" ? s : null), "play", "is not a mode (play or watch); play mode is used");

@@ -8,10 +8,15 @@
 import { ActionMenu } from "../plan/menu";
 import { byId } from "../core/dom";
 import { chooseLayout, planSize } from "../plan/layout";
-import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Question, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
+import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { StudyDb, type Progress } from "./db";
-import { PostSink, download, jatos, loadJatos, rowsJson } from "./sinks";
+import { generatedId, idFromUrl, participantNumber, protocolUrl } from "./link";
+import { PostSink, post } from "./outbox";
+import { resume, stepRowsOf } from "./resume";
+import { download, jatos, loadJatos, rowsJson } from "./sinks";
+import { questionField, readAnswers } from "./questions";
+import { holdTabLock } from "./tab-lock";
 import { message } from "../core/text";
 import { STEP_MS, TrialRunner } from "../trial/runner";
 import { mountTrial } from "../trial/view";
@@ -116,7 +121,7 @@ async function store(s: Study, row: Row, progress?: Progress): Promise<void> {
     writing -= 1;
     renderSaving();
   }
-  s.post?.kick();
+  void s.post?.kick();
 }
 
 async function saveProgress(s: Study, p: Progress): Promise<void> {
@@ -126,61 +131,6 @@ async function saveProgress(s: Study, p: Progress): Promise<void> {
 
 // ---- start -------------------------------------------------------------------------------
 
-/** `protocol=NAME` (a file in protocols/) or a same-origin path ending in .json. */
-function protocolUrl(v: string | null): URL {
-  if (!v) throw new Error("the link has no protocol: add ?protocol=NAME (a file in experiment/protocols/)");
-  // Next to this script's page (/experiment/), with or without the link's trailing slash.
-  if (/^[A-Za-z0-9_-]{1,64}$/.test(v)) return new URL(`experiment/protocols/${v}.json`, new URL("./", import.meta.url));
-  const u = new URL(v, location.href);
-  if (u.origin !== location.origin || !u.pathname.endsWith(".json")) {
-    throw new Error(`protocol=${v}: use a protocol name, or a .json file on this server`);
-  }
-  return u;
-}
-
-/** The participant id from the link, as given (PROLIFIC_PID, pid, workerId), or null. */
-function idFromUrl(q: URLSearchParams): string | null {
-  for (const k of ["PROLIFIC_PID", "pid", "participant", "workerId"]) {
-    const v = q.get(k);
-    if (v !== null) return v;
-  }
-  return null;
-}
-
-function generateId(): string {
-  const b = new Uint8Array(8);
-  crypto.getRandomValues(b);
-  return "g-" + Array.from(b, (x) => x.toString(16).padStart(2, "0")).join("");
-}
-
-/**
- * Holds this participant's lock for the page's life (Web Locks), so two tabs never play
- * the same trial: a second tab waits (saying so) until the first one closes, then goes on
- * from the rows the first one stored.
- */
-async function holdTabLock(name: string, onWait: () => void): Promise<void> {
-  if (!("locks" in navigator)) return;
-  const forever = new Promise<void>(() => undefined);
-  await new Promise<void>((resolve) => {
-    let got = false;
-    void navigator.locks
-      .request(name, { ifAvailable: true }, async (lock) => {
-        if (!lock) return;
-        got = true;
-        resolve();
-        await forever;
-      })
-      .then(() => {
-        if (got) return;
-        onWait();
-        void navigator.locks.request(name, async () => {
-          resolve();
-          await forever;
-        });
-      });
-  });
-}
-
 async function main(): Promise<void> {
   nw = NopaWorker.start();
   window.nopaClient = nw;
@@ -188,7 +138,8 @@ async function main(): Promise<void> {
   let text: string;
   let checked: CheckedProtocol;
   try {
-    const url = protocolUrl(q.get("protocol"));
+    // Next to this script's page (/experiment/), with or without the link's trailing slash.
+    const url = protocolUrl(q.get("protocol"), new URL("./", import.meta.url), new URL(location.href));
     await nw.ready;
     const res = await fetch(url, { cache: "no-store" });
     if (!res.ok) throw new Error(`could not load the protocol ${url.pathname}: HTTP ${res.status}`);
@@ -199,10 +150,11 @@ async function main(): Promise<void> {
     return;
   }
   const p = checked.protocol;
-  const nRaw = q.get("n");
-  const number = nRaw === null ? undefined : /^\d{1,10}$/.test(nRaw) ? Number(nRaw) : NaN;
-  if (number !== undefined && !(Number.isInteger(number) && number >= 0)) {
-    fail(`n=${nRaw}: the participant number must be a whole number ≥ 0`);
+  let number: number | undefined;
+  try {
+    number = participantNumber(q.get("n"));
+  } catch (e) {
+    fail(message(e));
     return;
   }
   const given = idFromUrl(q);
@@ -236,11 +188,19 @@ async function main(): Promise<void> {
       progress: progress ?? { study: p.study_id, participant: pid, number: assigned.number, stage: "instructions", trial: 0, trialStartedAt: 0, page: 0, trialEndedAt: 0 },
     };
     if (postUrls.length) {
-      s.post = new PostSink(db, (n) => {
+      const sink = new PostSink({ outbox: () => db.outbox(), delivered: (k) => db.delivered(k), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) }, (n) => {
         state.pending = n;
         renderSaving();
       });
-      s.post.kick();
+      s.post = sink;
+      // Leaving with rows unsent asks first (they stay in the outbox either way).
+      window.addEventListener("beforeunload", (e) => {
+        if (sink.pending > 0) {
+          e.preventDefault();
+          e.returnValue = "";
+        }
+      });
+      void sink.kick();
     }
     if (p.sinks.some((x) => x.kind === "jatos")) await loadJatos();
     if (!progress) await saveProgress(s, s.progress);
@@ -259,7 +219,7 @@ async function main(): Promise<void> {
     byId<HTMLButtonElement>("consent-yes").disabled = true;
     let pid = id;
     if (pid === null) {
-      pid = generateId();
+      pid = generatedId(crypto.getRandomValues(new Uint8Array(8)));
       await db.keepGeneratedId(p.study_id, pid);
     }
     await begin(pid, undefined);
@@ -327,19 +287,16 @@ let finished: { trial: number; game: WorkerGame } | null = null;
 
 /** The trial's game: started fresh, then (after a reload) replayed from its stored steps. */
 async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; replayed: number }> {
-  const game = await WorkerGame.forTrial(nw, t);
-  const steps = (await s.db.rowsOf(s.progress.study, s.progress.participant)).filter(
-    (r): r is Row & StepRow => r.trial_type === "nopa-step" && r.trial_index === t.trial_index,
+  const steps = stepRowsOf(await s.db.rowsOf(s.progress.study, s.progress.participant), t.trial_index);
+  return resume(
+    {
+      fresh: await WorkerGame.forTrial(nw, t),
+      recordingJson: (g) => g.recordingJson(),
+      replay: (json) => WorkerGame.fromRecording(nw, json),
+      reached: (g) => g.lastView,
+    },
+    steps,
   );
-  if (!steps.length) return { game, replayed: 0 };
-  const rec = JSON.parse(await game.recordingJson()) as { steps: unknown[] };
-  rec.steps = steps.map((r) => ({ main: r.main_action, helper: r.helper_action, hash: r.hash }));
-  const replayed = await WorkerGame.fromRecording(nw, JSON.stringify(rec));
-  const last = steps[steps.length - 1]!;
-  if (replayed.lastView.hash !== last.hash || replayed.lastView.step !== last.step) {
-    throw new Error(`the replayed trial is at step ${replayed.lastView.step} with hash ${replayed.lastView.hash}, the stored rows end at step ${last.step} with ${last.hash}`);
-  }
-  return { game: replayed, replayed: steps.length };
 }
 
 async function startTrial(s: Study, t: TrialPlan): Promise<void> {
@@ -420,45 +377,6 @@ wireEntityButtons(view.youHolds, open);
 
 // ---- questions, trial rows, debrief -----------------------------------------------------------
 
-function questionField(q: Question, i: number): HTMLElement {
-  const box = document.createElement("fieldset");
-  box.className = "question";
-  const legend = document.createElement("legend");
-  legend.textContent = q.text;
-  box.appendChild(legend);
-  if (q.kind === "likert") {
-    const scale = document.createElement("div");
-    scale.className = "likert";
-    const left = document.createElement("span");
-    left.className = "likert-end";
-    left.textContent = q.left;
-    scale.appendChild(left);
-    for (let v = q.min; v <= q.max; v++) {
-      const l = document.createElement("label");
-      const r = document.createElement("input");
-      r.type = "radio";
-      r.name = `q${i}`;
-      r.value = String(v);
-      r.dataset.q = q.id;
-      l.append(r, String(v));
-      scale.appendChild(l);
-    }
-    const right = document.createElement("span");
-    right.className = "likert-end";
-    right.textContent = q.right;
-    scale.appendChild(right);
-    box.appendChild(scale);
-  } else {
-    const t = document.createElement("textarea");
-    t.name = `q${i}`;
-    t.rows = 3;
-    t.maxLength = 2000;
-    t.dataset.q = q.id;
-    box.appendChild(t);
-  }
-  return box;
-}
-
 async function askQuestions(s: Study, t: TrialPlan): Promise<void> {
   const qs = s.checked.protocol.questions;
   const form = byId<HTMLFormElement>("q-form");
@@ -468,19 +386,7 @@ async function askQuestions(s: Study, t: TrialPlan): Promise<void> {
   const next = byId<HTMLButtonElement>("q-next");
   next.disabled = false;
   next.onclick = async () => {
-    const answers: Record<string, Answer> = {};
-    const missing: string[] = [];
-    qs.forEach((q, i) => {
-      if (q.kind === "likert") {
-        const c = form.querySelector<HTMLInputElement>(`input[name="q${i}"]:checked`);
-        if (c) answers[q.id] = Number(c.value);
-        else missing.push(q.text);
-      } else {
-        const v = form.querySelector<HTMLTextAreaElement>(`textarea[name="q${i}"]`)?.value.trim() ?? "";
-        if (v) answers[q.id] = v;
-        else if (q.required) missing.push(q.text);
-      }
-    });
+    const { answers, missing } = readAnswers(form, qs);
     if (missing.length) {
       byId("q-error").textContent = `Please answer: ${missing.join("; ")}`;
       byId("q-error").hidden = false;

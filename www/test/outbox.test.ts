@@ -1,0 +1,115 @@
+/**
+ * The HTTP sink's outbox (experiment/outbox.ts): every row sent until acknowledged, oldest
+ * first, one at a time, with backoff after each failure; an acknowledged row is sent no
+ * more. The store, the network and the clock are stand-ins kept in memory.
+ */
+import { afterEach, describe, expect, test, vi } from "vitest";
+import type { Row } from "../core/nopa";
+import type { Pending } from "../experiment/db";
+import { PostSink, backoff, post, type OutboxDeps } from "../experiment/outbox";
+
+const row = (id: string) => ({ row_id: id }) as unknown as Row;
+const entry = (id: string): Pending => ({ row_id: `http://127.0.0.1/rows ${id}`, url: "http://127.0.0.1/rows", row: row(id) });
+
+/** An outbox in memory and a server that answers each POST as `answers` says (true: 2xx), then acknowledges. */
+function world(ids: string[], answers: boolean[]) {
+  const box = new Map(ids.map((id) => [entry(id).row_id, entry(id)]));
+  const sent: string[] = [];
+  const waits: number[] = [];
+  const deps: OutboxDeps = {
+    outbox: async () => [...box.values()],
+    delivered: async (k) => void box.delete(k),
+    send: async (p) => {
+      sent.push(p.row.row_id);
+      return answers.shift() ?? true;
+    },
+    wait: async (ms) => void waits.push(ms),
+  };
+  return { box, sent, waits, deps };
+}
+
+describe("PostSink", () => {
+  test("sends the outbox oldest first, one row per request, and empties it", async () => {
+    const w = world(["s/p/0/2", "s/p/0/10", "s/p/0/1"], []);
+    const pending: number[] = [];
+    const sink = new PostSink(w.deps, (n) => pending.push(n));
+    await sink.kick();
+    // Row ids sort as text: "…/1" < "…/10" < "…/2".
+    expect(w.sent).toEqual(["s/p/0/1", "s/p/0/10", "s/p/0/2"]);
+    expect(w.box.size).toBe(0);
+    expect(pending).toEqual([3, 2, 1, 0]);
+    expect(sink.pending).toBe(0);
+    expect(w.waits).toEqual([]);
+  });
+
+  test("a failed POST is not delivered: the row stays and is sent again after a backoff", async () => {
+    const w = world(["a", "b"], [false, false, true, false, true]);
+    const pending: number[] = [];
+    await new PostSink(w.deps, (n) => pending.push(n)).kick();
+    expect(w.sent).toEqual(["a", "a", "a", "b", "b"]);
+    // Two failures in a row, then success resets the count: 250, 500, then 250 again.
+    expect(w.waits).toEqual([250, 500, 250]);
+    expect(pending).toEqual([2, 2, 2, 1, 1, 0]);
+    expect(w.box.size).toBe(0);
+  });
+
+  test("kick while running starts no second loop (each row is sent once)", async () => {
+    const w = world(["a", "b"], []);
+    const sink = new PostSink(w.deps, () => undefined);
+    const first = sink.kick();
+    await sink.kick();
+    await first;
+    expect(w.sent).toEqual(["a", "b"]);
+    // Once it is done, a kick runs again (a row stored later is sent).
+    w.box.set(entry("c").row_id, entry("c"));
+    await sink.kick();
+    expect(w.sent).toEqual(["a", "b", "c"]);
+  });
+
+  test("an empty outbox sends nothing and says 0 pending", async () => {
+    const w = world([], []);
+    const pending: number[] = [];
+    await new PostSink(w.deps, (n) => pending.push(n)).kick();
+    expect(w.sent).toEqual([]);
+    expect(pending).toEqual([0]);
+  });
+});
+
+describe("post", () => {
+  afterEach(() => vi.unstubAllGlobals());
+
+  test("one POST of the row as JSON, its row id as the idempotency key, same-origin, not cached", async () => {
+    const calls: [string, RequestInit][] = [];
+    vi.stubGlobal("fetch", async (url: string, init: RequestInit) => {
+      calls.push([url, init]);
+      return { ok: true } as Response;
+    });
+    const p = entry("s/p/1/4");
+    expect(await post(p)).toBe(true);
+    expect(calls).toEqual([
+      [
+        "http://127.0.0.1/rows",
+        {
+          method: "POST",
+          headers: { "Content-Type": "application/json", "Idempotency-Key": "s/p/1/4" },
+          body: JSON.stringify(p.row),
+          credentials: "same-origin",
+          cache: "no-store",
+        },
+      ],
+    ]);
+  });
+
+  test("a non-2xx answer or a failed connection is no acknowledgement", async () => {
+    vi.stubGlobal("fetch", async () => ({ ok: false, status: 500 }) as Response);
+    expect(await post(entry("a"))).toBe(false);
+    vi.stubGlobal("fetch", async () => {
+      throw new TypeError("Failed to fetch");
+    });
+    expect(await post(entry("a"))).toBe(false);
+  });
+});
+
+test("backoff doubles from 250 ms and stops at 8 s", () => {
+  expect([1, 2, 3, 4, 5, 6, 7, 12].map(backoff)).toEqual([250, 500, 1000, 2000, 4000, 8000, 8000, 8000]);
+});

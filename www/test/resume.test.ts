@@ -1,0 +1,78 @@
+/**
+ * Going on after a reload (experiment/resume.ts): the stored steps are replayed and the
+ * trial is restored only if the replay ends where the rows end.
+ */
+import { describe, expect, test } from "vitest";
+import type { Row, StepRow } from "../core/nopa";
+import { checkResumed, recordingOf, resume, stepRowsOf, type Replayer } from "../experiment/resume";
+
+const step = (trial: number, n: number, hash: string) =>
+  ({ trial_type: "nopa-step", trial_index: trial, step: n, hash, main_action: { type: "noop" }, helper_action: { type: "grab", obj: n } }) as unknown as Row & StepRow;
+const trialRow = (trial: number) => ({ trial_type: "nopa-trial", trial_index: trial }) as unknown as Row;
+
+describe("stepRowsOf", () => {
+  test("the step rows of one trial, in stored order, without trial rows", () => {
+    const rows = [step(0, 1, "a"), trialRow(0), step(1, 1, "b"), trialRow(1), step(1, 2, "c"), step(2, 1, "d")];
+    expect(stepRowsOf(rows, 1).map((r) => r.hash)).toEqual(["b", "c"]);
+    expect(stepRowsOf(rows, 3)).toEqual([]);
+  });
+});
+
+describe("recordingOf", () => {
+  test("the fresh recording with the rows' actions and hashes as its steps", () => {
+    const json = recordingOf(JSON.stringify({ format: "r/1", episode: { a: 1 }, steps: [] }), [step(0, 1, "h1"), step(0, 2, "h2")]);
+    expect(JSON.parse(json)).toEqual({
+      format: "r/1",
+      episode: { a: 1 },
+      steps: [
+        { main: { type: "noop" }, helper: { type: "grab", obj: 1 }, hash: "h1" },
+        { main: { type: "noop" }, helper: { type: "grab", obj: 2 }, hash: "h2" },
+      ],
+    });
+  });
+});
+
+describe("checkResumed", () => {
+  const steps = [step(0, 1, "h1"), step(0, 2, "h2")];
+  test("passes where the replay reached the last row", () => {
+    expect(() => checkResumed({ step: 2, hash: "h2" }, steps)).not.toThrow();
+    expect(() => checkResumed({ step: 0, hash: "x" }, [])).not.toThrow();
+  });
+  test("another hash or another step: an error naming both", () => {
+    expect(() => checkResumed({ step: 2, hash: "zz" }, steps)).toThrow("the replayed trial is at step 2 with hash zz, the stored rows end at step 2 with h2");
+    expect(() => checkResumed({ step: 1, hash: "h2" }, steps)).toThrow(/is at step 1 with hash h2/);
+  });
+});
+
+describe("resume", () => {
+  /** A worker stand-in whose replay reaches `reach`. */
+  function replayer(reach: { step: number; hash: string }): Replayer<string> & { replayed: string[] } {
+    const replayed: string[] = [];
+    return {
+      replayed,
+      fresh: "fresh",
+      recordingJson: async () => JSON.stringify({ steps: [] }),
+      replay: async (json) => {
+        replayed.push(json);
+        return "replayed";
+      },
+      reached: (g) => (g === "replayed" ? reach : { step: 0, hash: "start" }),
+    };
+  }
+
+  test("no rows: the fresh game, nothing replayed", async () => {
+    const r = replayer({ step: 0, hash: "" });
+    expect(await resume(r, [])).toEqual({ game: "fresh", replayed: 0 });
+    expect(r.replayed).toEqual([]);
+  });
+
+  test("rows whose replay matches: the replayed game", async () => {
+    const r = replayer({ step: 2, hash: "h2" });
+    expect(await resume(r, [step(0, 1, "h1"), step(0, 2, "h2")])).toEqual({ game: "replayed", replayed: 2 });
+    expect(JSON.parse(r.replayed[0]!).steps).toHaveLength(2);
+  });
+
+  test("rows whose replay ends elsewhere: no game at all", async () => {
+    await expect(resume(replayer({ step: 2, hash: "other" }), [step(0, 1, "h1"), step(0, 2, "h2")])).rejects.toThrow(/stored rows end at step 2 with h2/);
+  });
+});
