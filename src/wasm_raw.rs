@@ -71,7 +71,7 @@ pub struct RawWorld {
 
 #[wasm_bindgen]
 impl RawWorld {
-    /// The episode's initial state; `seed` seeds the conflict coin of §2.4 as a
+    /// The episode's initial state; `seed` seeds the conflict coin (docs/original.md §2.4) as a
     /// `Rollout` with this seed does.
     #[wasm_bindgen(constructor)]
     pub fn new(episode: &RawEpisode, seed: u32) -> RawWorld {

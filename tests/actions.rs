@@ -1,5 +1,6 @@
-//! Precondition/effect tables for every action (spec §2.2): each case gives the
-//! state before, the main agent's action, the expected outcome and the state after.
+//! Precondition/effect tables for every action (original code: docs/original.md §2.2): each
+//! case gives the state before, the main agent's action, the expected outcome and the state
+//! after.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -195,7 +196,8 @@ fn both_agents_act_in_one_step() {
     assert_eq!(n.step, 1);
 }
 
-/// Give (the handover, spec §2.2): the giver holds the object, both stand in the same room
+/// Give (the handover that replaces the original's `offer`, which only marked the object:
+/// docs/original.md §2.2): the giver holds the object, both stand in the same room
 /// within REACH metres, and the other has a free hand; otherwise nothing changes.
 #[test]
 fn give_needs_the_same_room_reach_and_a_free_hand() {

@@ -136,9 +136,9 @@ fn rounds_after_noops(cfg: GoalInfConfig, n: usize) -> Vec<u32> {
         .collect()
 }
 
-/// Reproposal "after T_prop steps" (paper Alg. 2; spec §6 step 3: filtering continues
-/// while steps_since < T_prop, and at T_prop the particles are re-proposed), counted by
-/// hand for T_prop = 3:
+/// Reproposal "after T_prop steps" (paper Alg. 2; in the original code,
+/// docs/original.md §6 step 3, filtering continues while steps_since < T_prop, and at
+/// T_prop the particles are re-proposed), counted by hand for T_prop = 3:
 ///
 /// | observe | what happens                                    | rounds |
 /// |---------|-------------------------------------------------|--------|

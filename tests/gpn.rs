@@ -60,8 +60,8 @@ fn played(ep: &Episode) -> Vec<State> {
 }
 
 /// q(g | s⁰, sᵗ) sees the observed changes only: the GPN reads the increases of the
-/// predicate counts (spec §5) and instances come from where objects are, never from the
-/// true goal. Two episodes with the same scene and start but different true goals
+/// predicate counts (docs/original.md §5) and instances come from where objects are, never
+/// from the true goal. Two episodes with the same scene and start but different true goals
 /// ("a plate ON the kitchen table" / "a plate ON the stove") are played by the main agent
 /// itself; it heads for different plates, so where it stands differs, but until the first
 /// object is moved or opened every object is where it started and each agent is in the
@@ -142,8 +142,9 @@ fn truncated_weights_are_an_error_at_load() {
     }
 }
 
-/// The GPN's training episodes (spec §5): even ids cycle through the canonical training
-/// apartments 0, 1, 2, 4, 5 (never 3 or 6), odd ids use generated apartments seeded from
+/// The GPN's training episodes (main agent alone, training apartments only, as in the
+/// original: docs/original.md §5): even ids cycle through the canonical training apartments
+/// 0, 1, 2, 4, 5 (never 3 or 6), odd ids use generated apartments seeded from
 /// 1 000 000 + id / 2, and the task cycles through the five task types with the id.
 #[test]
 fn training_episodes_cycle_apartments_and_tasks_as_specified() {

@@ -1,7 +1,7 @@
-//! The metrics of paper §V-A and spec §7, each on numbers worked by hand:
-//! speedup = L_alone / L_helped − 1 per episode, L_alone = the mean length of the
-//! successful alone runs, L_helped = the mean length of all helped runs (a failure
-//! counting 250), then the mean ± standard error over episodes with numpy's std
+//! The metrics of paper §V-A and the original evaluation (docs/original.md §7), each on
+//! numbers worked by hand: speedup = L_alone / L_helped − 1 per episode, L_alone = the mean
+//! length of the successful alone runs, L_helped = the mean length of all helped runs (a
+//! failure counting 250), then the mean ± standard error over episodes with numpy's std
 //! (ddof 0) over √N.
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -64,8 +64,8 @@ fn a_failed_helped_run_counts_as_250_steps() {
 
 #[test]
 fn runs_are_averaged_into_lengths_before_the_ratio() {
-    // Two runs each (spec §7: L_A = mean over the successful alone seeds, L_B = mean over
-    // the helper seeds, SP_ep = L_A/L_B − 1).
+    // Two runs each (docs/original.md §7: L_A = mean over the successful alone seeds,
+    // L_B = mean over the helper seeds, SP_ep = L_A/L_B − 1).
     // Alone: 60 and 40 → L_alone = 50. Helped: 20 and 30 → L_helped = 25.
     // SP = 50/25 − 1 = 1.0. (Averaging per-run ratios instead would give
     // ((60/20 − 1) + (40/30 − 1)) / 2 = (2 + 1/3) / 2 = 7/6.)

@@ -87,9 +87,9 @@ fn helpers_make_the_main_agent_faster_on_average() {
     assert!(gt < alone * 0.9, "HP_GT {gt} vs alone {alone}");
 }
 
-/// The planner agent's replanning rule (spec §4.5): it plans anew when its own last action
-/// failed, or when the other agent changed an object or a container; not when the other
-/// only walked, and not when its own last action worked (it keeps its plan).
+/// The planner agent's replanning rule (docs/original.md §4.5): it plans anew when its own
+/// last action failed, or when the other agent changed an object or a container; not when
+/// the other only walked, and not when its own last action worked (it keeps its plan).
 #[test]
 fn the_planner_replans_on_its_own_failure_and_on_the_others_changes_only() {
     use nopa::agents::{Observation, PlannerAgent, Policy};

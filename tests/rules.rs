@@ -15,7 +15,7 @@ use common::fridge_episode as episode;
 
 #[test]
 fn the_rules_have_the_originals_numbers() {
-    // Spec §2.4: 250-step limit; two warm-up steps; 10 identical puts/grabs in a row.
+    // docs/original.md §2.4: 250-step limit; two warm-up steps; 10 identical puts/grabs in a row.
     assert_eq!((MAX_STEPS, WARMUP, STUCK_REPEATS), (250, 2, 10));
 }
 

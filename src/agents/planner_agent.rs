@@ -1,7 +1,7 @@
 //! An agent that acts by the hierarchical planner towards a goal it knows: the main
 //! agent of every episode, and the HP helpers (HP_GT with the true goal, HP_RG with a
 //! random one). The plan is kept and followed, a walk over several world steps until
-//! the target is close, and replanned by the rule of spec §4.5.
+//! the target is close, and replanned by the rule of the original planner (docs/original.md §4.5).
 
 use super::{Observation, Policy};
 use crate::planner::{plan, PlannerConfig, Problem};
@@ -104,7 +104,7 @@ impl Policy for PlannerAgent {
         } else {
             Vec::new()
         };
-        // Replanning rule (spec §4.5): own action failed, the other agent changed
+        // Replanning rule (docs/original.md §4.5): own action failed, the other agent changed
         // objects or containers, or replanning is forced.
         let own_failed = matches!(o.own_last, Some((_, Err(_))));
         let other_changed = matches!(o.other_last, Some((a, Ok(e))) if !a.is_walk() && e != Effect::Nothing);

@@ -1,4 +1,4 @@
-//! Training data for the GPN (spec §5): main-agent-alone planner episodes on training
+//! Training data for the GPN (docs/original.md §5): main-agent-alone planner episodes on training
 //! apartments only — the canonical train split 0, 1, 2, 4, 5 and procedurally generated
 //! ones, never the test apartments 3 and 6 — played by the one [`Rollout`], recorded per
 //! distinct main-agent action (consecutive identical walks condensed, as in the original).

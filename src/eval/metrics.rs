@@ -1,6 +1,7 @@
-//! Metrics of spec §7: per-episode speedup L_alone / L_helped − 1 (L_alone = mean of
-//! the successful alone runs, L_helped = mean of the helped runs, a failure counting
-//! 250), mean ± standard error over episodes (numpy's std, ddof 0, over √N), success.
+//! Metrics of the original evaluation (docs/original.md §7): per-episode speedup
+//! L_alone / L_helped − 1 (L_alone = mean of the successful alone runs, L_helped = mean of
+//! the helped runs, a failure counting 250), mean ± standard error over episodes (numpy's
+//! std, ddof 0, over √N), success.
 
 use serde::Serialize;
 

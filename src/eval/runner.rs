@@ -40,7 +40,7 @@ pub struct Trajectory {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunConfig {
     /// The helper's walking speed in metres per step (the main agent keeps the
-    /// episode's, 1 m). The original's helper walked faster (`:3:`, spec §2.3).
+    /// episode's, 1 m). The original's helper walked faster (`:3:`, docs/original.md §2.3).
     pub helper_speed: f64,
     /// Record every step (actions, outcomes, hashes).
     pub record: bool,

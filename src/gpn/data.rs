@@ -1,6 +1,6 @@
-//! The GPN's training data format (spec §5): per distinct main-agent action the increase
-//! of the 136 predicate counts over the start, Δs = max(0, counts_t − counts_0); the
-//! target is max(0, final − initial). Stored sparse, one JSON line per episode. The
+//! The GPN's training data format (docs/original.md §5): per distinct main-agent action the
+//! increase of the 136 predicate counts over the start, Δs = max(0, counts_t − counts_0);
+//! the target is max(0, final − initial). Stored sparse, one JSON line per episode. The
 //! episodes are played in `eval::gpn_data` (playing needs the agents, a layer above).
 
 use crate::task::{Counts, TaskType, N_PRED};

@@ -1,4 +1,4 @@
-//! The goal proposal network q(g | s⁰, sᵗ) of the paper (Fig. 2b; spec §5), in candle:
+//! The goal proposal network q(g | s⁰, sᵗ) of the paper (Fig. 2b; docs/original.md §5), in candle:
 //! the same code trains natively and infers in wasm.
 //!
 //! Input Δs = max(0, countsᵗ − counts⁰), one-hot p × c (136 × 9). A per-predicate

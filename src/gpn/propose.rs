@@ -1,5 +1,5 @@
 //! Goal proposals: K goals drawn from q(g | s⁰, sᵗ), an independent categorical per
-//! predicate (spec §5), mapped to container instances from what the helper may see —
+//! predicate (docs/original.md §5), mapped to container instances from what the helper may see —
 //! the state — never from the true goal (the original leaked the true container id).
 //! Proposals lacking a class the main agent has already grabbed are dropped.
 //!
@@ -30,7 +30,7 @@ impl ProposalModel for super::model::Gpn {
     }
 }
 
-/// The per-predicate maximum counts seen in data (`UniformModel.max_vec`, spec §3.3).
+/// The per-predicate maximum counts seen in data (`UniformModel.max_vec`, docs/original.md §3.3).
 pub fn max_vec() -> Counts {
     use ContainerClass as C;
     use GoalClass as G;

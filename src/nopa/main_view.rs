@@ -1,8 +1,9 @@
-//! What the main agent alone has changed: the GPN's input (spec §3: it was trained on
-//! episodes of the main agent alone). A helper that fed the GPN the whole state read its
-//! own moves as evidence: it put plates on the wrong table, the GPN then proposed that
-//! table, and with a helper at 3 m per step the two agents moved the same plates back and
-//! forth until the step limit (validation, 3 m/step: success 0.963 → 0.997).
+//! What the main agent alone has changed: the GPN's input (the original GPN was trained on
+//! episodes of the main agent alone, docs/original.md §5). A helper that fed the GPN the
+//! whole state read its own moves as evidence: it put plates on the wrong table, the GPN
+//! then proposed that table, and with a helper at 3 m per step the two agents moved the
+//! same plates back and forth until the step limit (validation, 3 m/step: success
+//! 0.963 → 0.997).
 
 use crate::world::{Action, Effect, ObjId, Outcome, State};
 

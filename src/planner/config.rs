@@ -1,4 +1,4 @@
-//! Parameters of the hierarchical MCTS planner (spec §4.1).
+//! Parameters of the hierarchical MCTS planner (docs/original.md §4.1).
 
 use serde::{Deserialize, Serialize};
 

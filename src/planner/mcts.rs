@@ -1,4 +1,4 @@
-//! Hierarchical MCTS over subgoals (spec §4.3): UCT with unvisited children first,
+//! Hierarchical MCTS over subgoals (docs/original.md §4.3): UCT with unvisited children first,
 //! random rollouts of up to 5 subgoal steps (discount 0.95), undiscounted backup of
 //! reward gains minus costs, and the plan read off the most-visited path. Ties are
 //! broken by the caller's seeded RNG.

@@ -1,6 +1,6 @@
-//! The planner's symbolic transition: actions apply instantly (a walk teleports) and
-//! cost as in spec §4.4, except that each agent's walk is measured from its own
-//! position (the original always read the main agent's room).
+//! The planner's symbolic transition: actions apply instantly (a walk teleports) and cost
+//! as in the original (docs/original.md §4.4), except that each agent's walk is measured
+//! from its own position (the original always read the main agent's room).
 
 use super::config::PlannerConfig;
 use crate::world::{apply_instant, check, walk_goal, Action, AgentId, Failure, Scene, State};

@@ -1,4 +1,4 @@
-//! Subgoals of the hierarchical planner and their heuristic action scripts (spec §4.2).
+//! Subgoals of the hierarchical planner and their heuristic action scripts (docs/original.md §4.2).
 
 use crate::task::{Goal, Rel};
 use crate::world::{check, Action, AgentId, FurnId, ObjId, Placement, Scene, State, Target};

@@ -1,10 +1,11 @@
 //! `owah analyze`: the human study's table and Fig. 4d from exported trial rows of many
 //! participants. Per condition: speedup L_alone / L_helped − 1 per episode against the
 //! same episode's alone trials (L_alone = mean length of its successful alone trials, a
-//! failed helped trial counting its step limit, as in §7 of the spec), mean ± SE over
-//! episodes; success rate; mean answers. With planner runs: the same speedups with the
-//! built-in planner as the main agent on the same episodes (rollout seed 0), and the
-//! paired t-test of NOPA's human speedups against its planner speedups over episodes.
+//! failed helped trial counting its step limit, as in the original evaluation:
+//! docs/original.md §7), mean ± SE over episodes; success rate; mean answers. With planner
+//! runs: the same speedups with the built-in planner as the main agent on the same episodes
+//! (rollout seed 0), and the paired t-test of NOPA's human speedups against its planner
+//! speedups over episodes.
 
 use super::protocol::{resolve, EpisodeRef};
 use super::rows::{Answer, TrialRow};

@@ -1,4 +1,4 @@
-//! Goals: predicate → count over container instances (spec §3.1), their satisfaction,
+//! Goals: predicate → count over container instances (docs/original.md §3.1), their satisfaction,
 //! and their class-level form used for the goal space (Table I).
 
 use super::predicates::{pred_index, Counts, N_PRED};
@@ -63,7 +63,7 @@ impl Goal {
     pub fn progress(&self, scene: &Scene, state: &State) -> u32 {
         (0..self.preds.len()).map(|k| self.satisfied_count(scene, state, k).min(self.preds[k].count) as u32).sum()
     }
-    /// All predicates hold at once (spec §2.4, success).
+    /// All predicates hold at once (success, docs/original.md §2.4).
     pub fn is_satisfied(&self, scene: &Scene, state: &State) -> bool {
         (0..self.preds.len()).all(|k| self.satisfied_count(scene, state, k) >= self.preds[k].count)
     }

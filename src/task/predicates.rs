@@ -1,4 +1,4 @@
-//! The 136 predicates of O-WAH in the original order (spec §3.3): 12 objects × 11
+//! The 136 predicates of O-WAH in the original order (docs/original.md §3.3): 12 objects × 11
 //! containers (index 11·i_obj + i_cont), then character-in-room for the 4 room kinds.
 
 use crate::world::{AgentId, ContainerClass, GoalClass, Placement, RoomKind, Scene, State};

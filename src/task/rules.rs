@@ -1,5 +1,6 @@
-//! The rules of an O-WAH episode (paper §V-A; spec §7), in one place for every surface
-//! that plays one: the evaluation, the page, the npm package, GPN data generation.
+//! The rules of an O-WAH episode (paper §V-A; original code: docs/original.md §2.4, §7), in
+//! one place for every surface that plays one: the evaluation, the page, the npm package,
+//! GPN data generation.
 
 /// Step limit; a failed episode counts as this many steps in the speedup.
 pub const MAX_STEPS: u32 = 250;

@@ -1,4 +1,4 @@
-//! The 5 O-WAH task types, their sampling rules (paper Table I, spec §3.2) and the
+//! The 5 O-WAH task types, their sampling rules (paper Table I, docs/original.md §3.2) and the
 //! enumeration of the goal space: 12 + 315 + 315 + 18 + 1 = 661 class-level goals.
 
 use super::goal::ClassGoal;
@@ -71,7 +71,7 @@ impl TaskType {
         }
     }
     /// Upper bound on the number of instances placed for goal class `g` needing `n`
-    /// (spec §3.2, `env_max_num`).
+    /// (the original's `env_max_num`, docs/original.md §3.2).
     pub fn max_instances(self, g: G, n: u8) -> u8 {
         match self {
             TaskType::SetupTable | TaskType::PrepareFood => 4.max(n),

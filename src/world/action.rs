@@ -1,4 +1,4 @@
-//! Primitive actions and their outcomes (spec §2.1–2.2).
+//! Primitive actions and their outcomes (original code: docs/original.md §2.1–2.2).
 
 use super::ids::{AgentId, FurnId, ObjId, RoomId};
 use serde::{Deserialize, Serialize};

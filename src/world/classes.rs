@@ -1,5 +1,5 @@
 //! The fixed vocabularies of O-WAH: the 12 goal object classes, the 11 predicate
-//! containers and the 4 room kinds, each in the original's sorted order (spec §3.3).
+//! containers and the 4 room kinds, each in the original's sorted order (docs/original.md §3.3).
 
 use serde::{Deserialize, Serialize};
 

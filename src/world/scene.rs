@@ -13,7 +13,7 @@ pub struct ObjectSpec {
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AgentSpec {
-    /// Metres walked per step by `walktowards` (default 1 m, spec §2.3).
+    /// Metres walked per step by `walktowards` (default 1 m, docs/original.md §2.3).
     pub speed: f64,
 }
 

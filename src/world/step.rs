@@ -1,5 +1,5 @@
 //! The transition function. Both agents' actions are checked against the state before
-//! the step, conflicts on the same subject are settled by the state's RNG (spec §2.4),
+//! the step, conflicts on the same subject are settled by the state's RNG (docs/original.md §2.4),
 //! then the valid actions are applied. A failed action changes nothing.
 
 use super::action::{Action, Effect, Failure, Outcome, Target, REACH};
