@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Mutation testing of one source file (issue 15; scores in docs/testing.md). A command, not
+# Mutation testing of one source file (scores in docs/testing.md). A command, not
 # part of `npm test`: every mutant is a rebuild. The file is built and tested against the
 # unit tests, the golden trajectories and the test files of its module only (--cargo-arg
 # reaches the build, so only those targets link: about 8-10 s a mutant here instead of

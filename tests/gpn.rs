@@ -130,7 +130,7 @@ fn write_golden_forward() {
     std::fs::write("tests/golden/gpn_forward.json", serde_json::to_string(&p).unwrap()).unwrap();
 }
 
-/// Issue 15: truncated GPN-S weights once left the helper standing still without a word.
+/// Truncated GPN-S weights once left the helper standing still without a word.
 /// Every cut of either shipped file is an error at load, and a loaded model runs.
 #[test]
 fn truncated_weights_are_an_error_at_load() {

@@ -422,9 +422,9 @@ fn the_whole_goal_keeps_what_a_share_tau_of_the_particles_agree_on() {
     assert!(consensus_goal(&zrefs, 0.5).preds.is_empty(), "a count of 0 asks for nothing");
 }
 
-/// Issue 11: Empowerment's candidates came only from the main agent's predicted plans,
-/// which never place what the helper holds; with both hands full it waited for ever
-/// (success 0.49 on the test set). Now it frees a hand within a few steps.
+/// Empowerment's candidates once came only from the main agent's predicted plans, which
+/// never place what the helper holds; with both hands full it waited for ever (success 0.49
+/// on the test set). Now it frees a hand within a few steps.
 #[test]
 fn empowerment_with_both_hands_full_does_not_wait_for_ever() {
     use nopa::agents::baselines::Empowerment;

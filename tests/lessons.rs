@@ -11,7 +11,7 @@ fn every_lesson_replays_its_recording_to_the_end() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("www/lessons");
     let index: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("index.json")).unwrap()).unwrap();
     let lessons = index["lessons"].as_array().expect("index.json lists lessons");
-    assert!(lessons.len() >= 4, "four lessons (issue 14)");
+    assert!(lessons.len() >= 4, "at least four lessons");
     for l in lessons {
         let id = l["id"].as_str().unwrap();
         let lesson: Value = serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{id}.json"))).unwrap()).unwrap();

@@ -65,7 +65,7 @@ fn a_helper_refuses_options_it_does_not_take() {
 fn defaults_are_the_papers_settings_of_each_variant() {
     let d = defaults(HelperKind::Nopa);
     // Paper §V: K = 20; our w_m = 5 (docs/nopa.md); 100 main-model simulations. Tuned on
-    // the validation set (issue 11, docs/nopa.md): T_prop = 5 (the paper's 15), the whole
+    // the validation set (docs/nopa.md): T_prop = 5 (the paper's 15), the whole
     // goal at half the particles, proposals from the main agent's changes.
     assert_eq!((d.k, d.t_prop, d.w_r, d.w_c, d.w_m, d.sims), (Some(20), Some(5), Some(1.0), Some(1.0), Some(5.0), Some(100)));
     assert_eq!((d.whole_goal, d.main_view), (Some(0.5), Some(true)));

@@ -145,7 +145,7 @@ fn malformed_episode_files_are_refused_with_a_reason() {
 }
 
 #[test]
-fn task_text_reads_like_the_issue() {
+fn task_text_reads_like_table_i_of_the_paper() {
     let sc = common::scene();
     let goal = Goal {
         preds: vec![
