@@ -53,8 +53,7 @@ pub struct State {
     /// OPEN (true) / CLOSED per furniture; always false for furniture that cannot open.
     pub open: Vec<bool>,
     pub agents: [AgentState; 2],
-    /// Resolves conflicting actions (docs/original.md §2.4); part of the state so a step
-    /// is a pure function.
+    /// Resolves conflicting actions (docs/original.md §2.4); part of the state so a step is a pure function.
     /// Its 64-bit words do not fit a JavaScript number: treat it as opaque there.
     #[ts(type = "unknown")]
     pub rng: Pcg32,
