@@ -370,7 +370,7 @@ fn the_helper_keeps_last_steps_edge_while_it_is_within_the_margin() {
 
 #[test]
 fn the_helpers_steps_count_its_own_speed() {
-    // The case above with the helper at 3 m per step (the original's `:3:`, spec §2.3):
+    // The case above with the helper at 3 m per step (the original's `:3:`, docs/original.md §2.3):
     // walks of 6.35 m → 6.35 / 3 = 2.1 → 2 steps and 2.53 m → 0.84 → 1 step; grab, open
     // and put 1 each: L_H = 6 (12 at 1 m per step), and V = 100 − 6 = 94.
     let mut sc = scene();
@@ -422,9 +422,9 @@ fn the_whole_goal_keeps_what_a_share_tau_of_the_particles_agree_on() {
     assert!(consensus_goal(&zrefs, 0.5).preds.is_empty(), "a count of 0 asks for nothing");
 }
 
-/// Issue 11: Empowerment's candidates came only from the main agent's predicted plans,
-/// which never place what the helper holds; with both hands full it waited for ever
-/// (success 0.49 on the test set). Now it frees a hand within a few steps.
+/// Empowerment's candidates once came only from the main agent's predicted plans, which
+/// never place what the helper holds; with both hands full it waited for ever (success 0.49
+/// on the test set). Now it frees a hand within a few steps.
 #[test]
 fn empowerment_with_both_hands_full_does_not_wait_for_ever() {
     use nopa::agents::baselines::Empowerment;
