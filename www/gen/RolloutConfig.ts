@@ -16,7 +16,7 @@ seed: number,
 options: HelperOptions, 
 /**
  * The helper's walking speed in metres per step (the main agent keeps the episode's).
- * The original's helper walked about 3 m per step (`:3:`, spec §2.3).
+ * The original's helper walked about 3 m per step (`:3:`, docs/original.md §2.3).
  */
 helper_speed: number | null, 
 /**

@@ -16,7 +16,7 @@ objects: Array<Placement>,
  */
 open: Array<boolean>, agents: [AgentState, AgentState], 
 /**
- * Resolves conflicting actions (spec §2.4); part of the state so a step is a pure function.
+ * Resolves conflicting actions (docs/original.md §2.4); part of the state so a step is a pure function.
  * Its 64-bit words do not fit a JavaScript number: treat it as opaque there.
  */
 rng: unknown, };
