@@ -1,6 +1,7 @@
 //! The one list of helpers: key, label, description, family and the options each takes,
 //! with their ranges. The CLI, the wasm facade, the page's menu and its Teach card all
-//! read it; adding a helper is one entry here (and its builder in `build`).
+//! read it; adding a helper is one entry here (and its arm in `make_helper_with`, in
+//! `factory.rs`).
 
 use serde::{Deserialize, Serialize};
 
@@ -117,7 +118,7 @@ const fn o(key: &'static str, label: &'static str, description: &'static str, ra
     OptionSpec { key, label, description, range }
 }
 
-/// Every option with its accepted range; [`super::HelperOptions::validate`] checks these.
+/// Every option with its accepted range; [`HelperOptions::validate`](super::HelperOptions::validate) checks these.
 pub const OPTIONS: [OptionSpec; 13] = {
     use OptionRange::{Bool, Float, Int};
     let w = Float { min: -1000.0, max: 1000.0 };
@@ -197,12 +198,4 @@ impl clap::ValueEnum for HelperKind {
         let i = self.info();
         Some(clap::builder::PossibleValue::new(i.key).help(format!("{}: {}", i.label, i.description)))
     }
-}
-
-/// A registry entry with the values its options take when not overridden.
-#[derive(Clone, Debug, Serialize, ts_rs::TS)]
-pub struct HelperEntry {
-    #[serde(flatten)]
-    pub info: HelperInfo,
-    pub defaults: super::HelperOptions,
 }

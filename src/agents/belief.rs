@@ -1,0 +1,28 @@
+//! What a NOPA-family helper believes after a decision, as plain data (the page's belief panel).
+
+use crate::nopa::Candidate;
+use crate::task::Goal;
+use crate::world::Action;
+
+/// A helper's belief after one decision, as plain data (the page's belief panel).
+#[derive(Clone, Debug, serde::Serialize, ts_rs::TS)]
+pub struct Belief {
+    /// Proposal rounds so far.
+    pub rounds: u32,
+    /// Every particle of the current round: goal, alive, and the observed action that
+    /// rejected it.
+    pub particles: Vec<ParticleInfo>,
+    /// (predicate index, count, fraction of live particles), most supported first.
+    pub posterior: Vec<(usize, u8, f64)>,
+    /// The scored candidates, best first (at most 8).
+    pub candidates: Vec<Candidate>,
+    /// The candidate acted on, if any.
+    pub chosen: Option<Candidate>,
+}
+
+#[derive(Clone, Debug, serde::Serialize, ts_rs::TS)]
+pub struct ParticleInfo {
+    pub goal: Goal,
+    pub alive: bool,
+    pub rejected_by: Option<Action>,
+}
