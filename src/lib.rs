@@ -8,7 +8,7 @@
 pub mod agents;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
-pub mod bench_common;
+mod bench_common;
 pub mod eval;
 pub mod gpn;
 pub mod nopa;

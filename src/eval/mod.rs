@@ -11,4 +11,4 @@ pub mod plots;
 pub mod runner;
 pub mod testset;
 
-pub use runner::{run_episode, RunConfig, StepRecord, Trajectory, MAX_STEPS};
+pub use runner::{run_episode, RunConfig, Trajectory};

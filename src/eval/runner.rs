@@ -6,15 +6,14 @@ use crate::rollout::{MainKind, Rollout, RolloutConfig, RolloutError};
 use crate::task::{Episode, WARMUP};
 use serde::{Deserialize, Serialize};
 
-pub use crate::rollout::StepRecord;
-pub use crate::task::{MAX_STEPS, STUCK_REPEATS};
+use crate::rollout::StepRecord;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Trajectory {
     pub helper: HelperKind,
     pub seed: u64,
     pub success: bool,
-    /// Steps until the goal held (MAX_STEPS on failure).
+    /// Steps until the goal held (the step limit on failure).
     pub length: u32,
     /// Main-agent planner calls.
     pub main_planner_calls: u32,
@@ -40,7 +39,8 @@ pub struct Trajectory {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunConfig {
     /// The helper's walking speed in metres per step (the main agent keeps the
-    /// episode's, 1 m). The original's helper walked faster (`:3:`, spec §2.3).
+    /// episode's, 1 m). The original's helper walked faster (`:3:` in its walk script:
+    /// about 3 m per step).
     pub helper_speed: f64,
     /// Record every step (actions, outcomes, hashes).
     pub record: bool,

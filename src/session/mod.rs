@@ -5,7 +5,7 @@
 //! it was offered.
 
 use crate::agents::{Belief, HelperKind, HelperOptions};
-use crate::rollout::{ChooseError, MainKind, Rollout, RolloutConfig, RolloutError};
+use crate::rollout::{ChooseError, MainKind, Rollout, RolloutConfig, RolloutError, StepRecord};
 use crate::task::{Episode, Goal};
 use crate::world::{check, Action, AgentId, ContainerClass, FurnId, ObjId, RoomId, Scene, State, Target};
 use serde::{Deserialize, Serialize};
@@ -24,8 +24,6 @@ pub struct Choice {
     pub label: String,
     pub action: Action,
 }
-
-pub use crate::rollout::StepRecord;
 
 mod belief;
 mod recording;
@@ -55,8 +53,6 @@ pub struct Session {
     beliefs: Vec<Option<BeliefSummary>>,
     history: Vec<StepRecord>,
 }
-
-pub use crate::task::MAX_STEPS;
 
 impl Session {
     /// An episode with no helper, the visitor playing.
