@@ -17,7 +17,7 @@ use std::sync::Arc;
 /// How each random generator of a rollout is derived from its seed.
 pub mod seeds {
     fn sub(seed: u64, k: u64) -> u64 {
-        crate::world::state::mix64(seed.wrapping_add(k.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
+        crate::world::mix64(seed.wrapping_add(k.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
     }
     /// The world's coin for two actions on the same thing (spec §2.4).
     pub fn conflict(seed: u64) -> u64 {

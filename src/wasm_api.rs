@@ -122,7 +122,7 @@ pub fn raw_trial_plan(params: &str, trial_index: u32) -> Result<JsValue, JsError
 #[wasm_bindgen(js_name = rawRowsCsv)]
 pub fn raw_rows_csv(rows_json: &str) -> Result<String, JsError> {
     let rows: Vec<crate::study::Row> = serde_json::from_str(rows_json).map_err(|e| JsError::new(&format!("rows: {e}")))?;
-    Ok(crate::study::rows::to_csv(&rows))
+    Ok(crate::study::to_csv(&rows))
 }
 
 /// One interactive episode.

@@ -248,7 +248,7 @@ impl RawRollout {
     /// One hash over every step's state hash so far (`owah run --json`'s trajectory hash).
     #[wasm_bindgen(js_name = trajectoryHash)]
     pub fn trajectory_hash(&self) -> String {
-        crate::eval::runner::hash_of_records(&self.history)
+        crate::eval::hash_of_records(&self.history)
     }
     #[wasm_bindgen(getter)]
     pub fn steps(&self) -> u32 {

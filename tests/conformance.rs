@@ -68,7 +68,7 @@ fn the_pages_session_in_watch_mode_gives_the_golden_trajectory_for_every_helper(
                 steps: s.state().step,
                 success: s.success(),
                 final_hash: s.state().hash_hex(),
-                trajectory_hash: nopa::eval::runner::hash_of_records(s.history()),
+                trajectory_hash: nopa::eval::hash_of_records(s.history()),
             };
             assert_eq!(got, c.helpers[h.key()], "{h} on {} {}", c.task, c.seed);
         }

@@ -80,7 +80,7 @@ fn two_shards_merged_give_the_tables_of_one_run() {
 /// one clear error, not 300 failed runs), and the splits are named as `--set` reads them.
 #[test]
 fn a_helper_that_cannot_be_set_up_is_refused_before_the_runs() {
-    use nopa::eval::runner::check_helper;
+    use nopa::eval::check_helper;
     let apt = canonical::canonical(3).unwrap();
     let ep = nopa::task::Episode::sample(&apt, Some(3), nopa::task::TaskType::SetupTable, 1).unwrap();
     assert!(check_helper(&ep, HelperKind::Nopa, &RunConfig::default()).is_ok());

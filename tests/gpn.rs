@@ -7,7 +7,7 @@
 mod gpn_forward;
 
 use nopa::gpn::data::load_dir;
-use nopa::gpn::propose::{covers, propose, Uniform};
+use nopa::gpn::{covers, propose, Uniform};
 use nopa::gpn::train::{train, TrainConfig};
 use nopa::gpn::{Dims, Gpn};
 use nopa::task::{Episode, Goal, GoalPred, Rel, TaskType};
@@ -199,7 +199,7 @@ fn gpn_eval_bins_steps_by_normalized_time_and_averages_them() {
 /// not from a failed grab or an object of no goal class.
 #[test]
 fn grabbed_classes_are_noted_once_from_the_main_agents_successful_grabs() {
-    use nopa::gpn::propose::note_grab;
+    use nopa::gpn::note_grab;
     use nopa::world::{Action, Effect, Failure, ObjId};
     let ep = Episode::canonical(0, TaskType::SetupTable, 1).unwrap();
     let of = |c: GoalClass| ep.scene.object_ids().find(|&o| ep.scene.goal_class(o) == Some(c)).unwrap();
@@ -253,8 +253,8 @@ fn the_gpn_eval_table_lists_the_mean_and_every_fourth_bin() {
 #[test]
 fn gpn_eval_scores_the_true_goal_one_and_no_goal_zero_in_every_bin() {
     use nopa::eval::gpn_eval::{f1_over_time, BINS};
-    use nopa::gpn::model::N_COUNT;
-    use nopa::gpn::propose::ProposalModel;
+    use nopa::gpn::N_COUNT;
+    use nopa::gpn::ProposalModel;
     use nopa::task::Counts;
     struct Fixed(Counts);
     impl ProposalModel for Fixed {

@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 use nopa::nopa::candidates::candidates;
-use nopa::nopa::help::{choose, disturbance, Candidate, Edge, HelpConfig, HelpEdge, HelpInput};
+use nopa::nopa::{choose, disturbance, Candidate, Edge, HelpConfig, HelpEdge, HelpInput};
 use nopa::nopa::Particle;
 use nopa::planner::{PlannerConfig, Prediction};
 use nopa::task::{Goal, GoalPred, Rel};
@@ -201,7 +201,7 @@ fn handover_moves_the_object_into_the_free_hand() {
 
 #[test]
 fn carrying_one_object_the_helper_fetches_a_second_for_the_same_trip() {
-    use nopa::nopa::help::second_object;
+    use nopa::nopa::second_object;
     let sc = scene();
     let s0 = state(&sc);
     // The helper holds the plate at the table, where the fork also lies; every particle

@@ -6,7 +6,7 @@
 mod common;
 
 use nopa::agents::HelperKind;
-use nopa::eval::runner::{run_episode, unnecessary_changes, RunConfig};
+use nopa::eval::{run_episode, unnecessary_changes, RunConfig};
 use nopa::rollout::{End, MainKind, Rollout, RolloutConfig};
 use nopa::task::{Episode, Rel, MAX_STEPS, STUCK_REPEATS, WARMUP};
 use nopa::world::{Action, AgentId, FurnId, Hand, ObjId, Placement};

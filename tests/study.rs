@@ -5,7 +5,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use nopa::rollout::{MainKind, Rollout, RolloutConfig};
-use nopa::study::{assign, rows, Answer, Protocol, Row, TrialRow};
+use nopa::study::{assign, to_csv, Answer, Protocol, Row, TrialRow};
 use nopa::world::{Action, RoomId, Target};
 use rand::{RngExt, SeedableRng};
 use std::process::Command;
@@ -76,7 +76,7 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
     std::fs::create_dir_all(&dir).unwrap();
     let (csv, json) = (dir.join("a.csv"), dir.join("b.json"));
     // Half the participants as CSV, half as JSON: both readers, one analysis.
-    std::fs::write(&csv, rows::to_csv(&trials[..8])).unwrap();
+    std::fs::write(&csv, to_csv(&trials[..8])).unwrap();
     std::fs::write(&json, serde_json::to_string(&trials[8..]).unwrap()).unwrap();
     std::fs::write(dir.join("protocol.json"), &text).unwrap();
     let out = dir.join("out");

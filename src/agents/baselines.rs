@@ -6,8 +6,8 @@
 //!   states vote for edges, and the most frequent edge not yet true is the subgoal.
 
 use super::{Observation, Policy};
-use crate::gpn::propose::ProposalModel;
-use crate::nopa::help::{edges, helper_plan, Edge};
+use crate::gpn::ProposalModel;
+use crate::nopa::{edges, helper_plan, Edge};
 use crate::nopa::main_view::MainView;
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::{plan, PlannerConfig, Problem};

@@ -4,7 +4,7 @@ use super::options::HelperOptions;
 use super::registry::HelperKind;
 use super::tuning::settings;
 use super::{baselines, nopa_helper, random_goal, Idle, OracleGoal, PlannerAgent, Policy};
-use crate::gpn::propose::ProposalModel;
+use crate::gpn::ProposalModel;
 use crate::world::{Scene, State};
 use std::sync::Arc;
 

@@ -3,10 +3,10 @@
 //! main agent's actions — never the goal.
 
 use super::{Observation, PlannerAgent, Policy};
-use crate::gpn::propose::ProposalModel;
+use crate::gpn::ProposalModel;
 use crate::nopa::candidates::candidates;
 use crate::nopa::main_view::MainView;
-use crate::nopa::help::{choose, second_object, Candidate, HelpConfig, HelpEdge, HelpInput};
+use crate::nopa::{choose, second_object, Candidate, HelpConfig, HelpEdge, HelpInput};
 use crate::nopa::{GoalInf, GoalInfConfig};
 use crate::planner::PlannerConfig;
 use crate::world::{Action, ObjId, State};

@@ -5,7 +5,7 @@ use super::testset::TestEntry;
 use super::{run_episode, RunConfig};
 use crate::agents::HelperKind;
 use crate::gpn::metrics::{mean_prf, Prf};
-use crate::gpn::propose::{note_grab, propose, ProposalModel};
+use crate::gpn::{note_grab, propose, ProposalModel};
 use crate::task::{Episode, Goal};
 use crate::world::{step, GoalClass};
 use rand::SeedableRng;

@@ -8,7 +8,7 @@ pub mod gpn_eval;
 pub mod metrics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod plots;
-pub mod runner;
+mod runner;
 pub mod testset;
 
-pub use runner::{run_episode, RunConfig, Trajectory};
+pub use runner::{check_helper, hash_of_records, run_episode, trajectory_hash, unnecessary_changes, RunConfig, Trajectory};

@@ -111,5 +111,5 @@ pub fn trajectory_hash(t: &Trajectory) -> String {
 /// trajectories, and only those, have equal hashes.
 pub fn hash_of_records(steps: &[StepRecord]) -> String {
     let joined: String = steps.iter().map(|s| s.hash.as_str()).collect::<Vec<_>>().join(",");
-    format!("{:016x}", crate::world::state::fnv1a(joined.as_bytes()))
+    format!("{:016x}", crate::world::fnv1a(joined.as_bytes()))
 }

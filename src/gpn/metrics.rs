@@ -12,7 +12,7 @@ pub struct Prf {
 }
 
 pub fn prf(pred: &Counts, gt: &Counts) -> Prf {
-    let n = crate::task::predicates::N_OBJ * crate::task::predicates::N_CONT;
+    let n = crate::task::N_OBJ * crate::task::N_CONT;
     let (mut inter, mut sp, mut sg) = (0u32, 0u32, 0u32);
     for i in 0..n {
         inter += pred[i].min(gt[i]) as u32;

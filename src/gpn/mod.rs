@@ -3,13 +3,13 @@
 
 pub mod data;
 pub mod metrics;
-pub mod model;
-pub mod propose;
+mod model;
+mod propose;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod train;
 
-pub use model::{Dims, Gpn};
-pub use propose::{propose, ProposalModel, Uniform};
+pub use model::{Dims, Gpn, N_COUNT};
+pub use propose::{covers, note_grab, propose, propose_argmax, ProposalModel, Uniform};
 
 /// The weights shipped with nopa (`assets/gpn.safetensors`, GPN trained on the large set).
 pub const SHIPPED: &[u8] = include_bytes!("../../assets/gpn.safetensors");

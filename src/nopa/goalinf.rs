@@ -6,7 +6,7 @@
 //! fraction (as in the original; no likelihood weighting, no resampling).
 
 use super::contains::contains;
-use crate::gpn::propose::{propose, ProposalModel};
+use crate::gpn::{covers, note_grab, propose, propose_argmax, ProposalModel};
 use crate::planner::{predict, PlannerConfig, Prediction, Problem};
 use crate::task::{Goal, N_PRED};
 use crate::world::{Action, AgentId, GoalClass, Outcome, Scene, State};
@@ -100,13 +100,13 @@ impl GoalInf {
         gpn_now: &State,
         main_last: Option<(Action, Outcome)>,
     ) {
-        crate::gpn::propose::note_grab(&mut self.grabbed, scene, main_last);
+        note_grab(&mut self.grabbed, scene, main_last);
         // Rejected particles stay listed (for the UI) only until the next round.
         let filter = self.cfg.inverse_planning && !self.particles.is_empty() && self.steps_since < self.cfg.t_prop;
         if filter {
             if let Some((a, _)) = main_last {
                 for p in self.particles.iter_mut().filter(|p| p.alive()) {
-                    let covers = crate::gpn::propose::covers(&p.goal, &self.grabbed);
+                    let covers = covers(&p.goal, &self.grabbed);
                     let states: Vec<&State> = std::iter::once(before).chain(p.plan.states.iter()).collect();
                     if !covers || !contains(scene, before, &a, &p.plan.actions, &states) {
                         p.rejected_by = Some(a);
@@ -126,7 +126,7 @@ impl GoalInf {
         self.steps_since = 0;
         self.rounds += 1;
         let goals = if self.cfg.argmax {
-            crate::gpn::propose::propose_argmax(model, scene, s0, gpn_now, &self.grabbed, &mut self.rng).into_iter().collect()
+            propose_argmax(model, scene, s0, gpn_now, &self.grabbed, &mut self.rng).into_iter().collect()
         } else {
             propose(model, scene, s0, gpn_now, &self.grabbed, self.cfg.k, &mut self.rng)
         };

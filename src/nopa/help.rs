@@ -160,7 +160,7 @@ fn placed_counts(scene: &Scene, s: &State) -> Counts {
     for g in crate::world::GoalClass::ALL {
         c[pred_index(*g, ContainerClass::Character)] = 0;
     }
-    for v in c.iter_mut().skip(crate::task::predicates::N_OBJ * crate::task::predicates::N_CONT) {
+    for v in c.iter_mut().skip(crate::task::N_OBJ * crate::task::N_CONT) {
         *v = 0;
     }
     c

@@ -5,10 +5,10 @@
 pub mod candidates;
 pub mod consensus;
 pub mod contains;
-pub mod goalinf;
-pub mod help;
+mod goalinf;
+mod help;
 pub mod main_view;
 pub mod offer;
 
 pub use goalinf::{GoalInf, GoalInfConfig, Particle};
-pub use help::{Candidate, Edge, HelpConfig, HelpEdge};
+pub use help::{choose, disturbance, edges, helper_plan, second_object, Candidate, Edge, HelpConfig, HelpEdge, HelpInput};

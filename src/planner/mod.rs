@@ -2,13 +2,13 @@
 //! episode, the model of rational behaviour NOPA inverts (MCTS(s^t, ĝ_k, T_prop) in
 //! Alg. 2), and the helper's own planner (MCTS(s^t, {e}, ∞) in Alg. 3).
 
-pub mod config;
-pub mod mcts;
-pub mod predict;
+mod config;
+mod mcts;
+mod predict;
 pub mod sim;
-pub mod subgoal;
+mod subgoal;
 
 pub use config::PlannerConfig;
 pub use mcts::{plan, Plan, Problem};
 pub use predict::{predict, Prediction};
-pub use subgoal::{script, subgoals, Subgoal};
+pub use subgoal::{script, subgoals, valid, Subgoal};

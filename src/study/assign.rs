@@ -69,7 +69,7 @@ pub fn cells(p: u64, conditions: usize, episodes: usize, trials: usize, scheme: 
             })
             .collect(),
         Assignment::Seeded { seed } => {
-            let mut rng = rand_pcg::Pcg32::seed_from_u64(crate::world::state::mix64(seed ^ crate::world::state::mix64(p)));
+            let mut rng = rand_pcg::Pcg32::seed_from_u64(crate::world::mix64(seed ^ crate::world::mix64(p)));
             let mut eps: Vec<usize> = (0..episodes).collect();
             for i in 0..trials.min(episodes) {
                 let j = rng.random_range(i..episodes);

@@ -5,13 +5,13 @@
 //! reaches it through the wasm facade, `owah protocol check` and `owah analyze` natively.
 
 pub mod analyze;
-pub mod assign;
+mod assign;
 pub mod markdown;
-pub mod protocol;
-pub mod rows;
+mod protocol;
+mod rows;
 pub mod stats;
 pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
 pub use protocol::{Protocol, ProtocolError, PROTOCOL_FORMAT};
-pub use rows::{Answer, Row, StepRow, TrialRow};
+pub use rows::{to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};

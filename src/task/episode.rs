@@ -140,7 +140,7 @@ fn place(apt: &Apartment, class: &str, exclude: &[FurnId], rng: &mut Pcg32) -> O
 }
 
 fn mix(seed: u64, apt: u32, task: TaskType) -> u64 {
-    crate::world::state::mix64(seed ^ ((apt as u64) << 40) ^ ((task as u64) << 56) ^ 0x9e37_79b9_7f4a_7c15)
+    crate::world::mix64(seed ^ ((apt as u64) << 40) ^ ((task as u64) << 56) ^ 0x9e37_79b9_7f4a_7c15)
 }
 
 impl Episode {

@@ -1,18 +1,18 @@
 //! The Online Watch-And-Help world: a 2D apartment, objects in exactly one place each,
 //! two agents with two hands, and a pure joint step function.
 
-pub mod action;
-pub mod apartment;
+mod action;
+mod apartment;
 pub mod canonical;
-pub mod classes;
+mod classes;
 pub mod gen;
-pub mod geom;
-pub mod ids;
+mod geom;
+mod ids;
 pub mod nav;
 pub mod random;
-pub mod scene;
-pub mod state;
-pub mod step;
+mod scene;
+mod state;
+mod step;
 pub mod vh;
 
 pub use action::{Action, Effect, Failure, Outcome, Target, REACH};
@@ -21,5 +21,5 @@ pub use classes::{ContainerClass, GoalClass, RoomKind};
 pub use geom::{Rect, Vec2};
 pub use ids::{AgentId, FurnId, Hand, ObjId, RoomId};
 pub use scene::{AgentSpec, ObjectSpec, Scene, SceneError, SceneSpec};
-pub use state::{AgentState, Placement, State, StateError};
+pub use state::{fnv1a, mix64, AgentState, Placement, State, StateError};
 pub use step::{apply_instant, check, step, step_mut, walk_goal};

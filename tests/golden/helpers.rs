@@ -51,6 +51,6 @@ pub fn play(c: &Case, helper: HelperKind) -> Outcome {
         steps: r.state().step,
         success: r.success(),
         final_hash: r.state().hash_hex(),
-        trajectory_hash: nopa::eval::runner::hash_of_records(&recs),
+        trajectory_hash: nopa::eval::hash_of_records(&recs),
     }
 }

@@ -32,7 +32,7 @@ pub struct GoldenTrajectory {
 /// The planner-driven episode's trajectory hash: (computed, golden).
 pub fn run_trajectory() -> (String, String) {
     use nopa::agents::HelperKind;
-    use nopa::eval::{run_episode, runner::trajectory_hash, testset, RunConfig};
+    use nopa::eval::{run_episode, testset, trajectory_hash, RunConfig};
     let g: GoldenTrajectory = serde_json::from_str(include_str!("trajectory.json")).expect("golden file parses");
     let set = testset::load().expect("test set");
     let (_, ep) = set.iter().find(|(t, _)| t.id == g.episode).expect("episode");

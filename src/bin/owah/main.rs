@@ -14,12 +14,12 @@ mod gpncli;
 /// `owah analyze`: reads every file (CSV by extension, else JSON rows), writes the outputs.
 #[cfg(not(target_arch = "wasm32"))]
 fn analyze(files: &[std::path::PathBuf], out: &std::path::Path, protocol: Option<&std::path::Path>, planner: bool) -> Result<String, String> {
-    use nopa::study::{analyze as an, rows};
+    use nopa::study::{analyze as an, trials_from_csv};
     let mut trials = Vec::new();
     for f in files {
         let text = std::fs::read_to_string(f).map_err(|e| format!("cannot read {}: {e}", f.display()))?;
         let got = if f.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")) {
-            rows::trials_from_csv(&text)
+            trials_from_csv(&text)
         } else {
             serde_json::from_str::<Vec<nopa::study::Row>>(&text).map(|v| v.into_iter().filter_map(|r| if let nopa::study::Row::Trial(t) = r { Some(t) } else { None }).collect()).map_err(|e| e.to_string())
         };
@@ -497,7 +497,7 @@ mod cli {
                 };
                 let secs = t0.elapsed().as_secs_f64();
                 if json {
-                    let hash = nopa::eval::runner::trajectory_hash(&traj);
+                    let hash = nopa::eval::trajectory_hash(&traj);
                     println!("{}", serde_json::json!({"episode": entry, "trajectory": traj, "trajectory_hash": hash, "seconds": secs}));
                 } else {
                     println!(
