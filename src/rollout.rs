@@ -19,7 +19,7 @@ pub mod seeds {
     fn sub(seed: u64, k: u64) -> u64 {
         crate::world::mix64(seed.wrapping_add(k.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
     }
-    /// The world's coin for two actions on the same thing (spec §2.4).
+    /// The world's coin for two actions on the same thing.
     pub fn conflict(seed: u64) -> u64 {
         sub(seed, 0)
     }
@@ -436,7 +436,7 @@ mod tests {
 
     #[test]
     fn the_tenth_identical_failing_put_in_a_row_ends_the_episode_as_stuck() {
-        assert_eq!(STUCK_REPEATS, 10, "spec §2.4: the same put/grab 10 times in a row");
+        assert_eq!(STUCK_REPEATS, 10, "the same put/grab 10 times in a row");
         let (mut r, put) = stuck_at_closed_fridge();
         for k in 1..=9 {
             let rec = play(&mut r, put);
@@ -510,7 +510,7 @@ mod tests {
 
     #[test]
     fn the_helper_first_decides_after_the_two_warm_up_steps() {
-        assert_eq!(WARMUP, 2, "spec §2.4: two steps where only the main agent acts");
+        assert_eq!(WARMUP, 2, "two steps where only the main agent acts");
         let ep = episode();
         let mut r = rollout(&ep);
         let decided_at = Arc::new(Mutex::new(Vec::new()));

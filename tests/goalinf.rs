@@ -136,7 +136,7 @@ fn rounds_after_noops(cfg: GoalInfConfig, n: usize) -> Vec<u32> {
         .collect()
 }
 
-/// Reproposal "after T_prop steps" (paper Alg. 2; spec §6 step 3: filtering continues
+/// Reproposal "after T_prop steps" (paper Alg. 2; in the original code filtering continues
 /// while steps_since < T_prop, and at T_prop the particles are re-proposed), counted by
 /// hand for T_prop = 3:
 ///

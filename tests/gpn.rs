@@ -60,7 +60,7 @@ fn played(ep: &Episode) -> Vec<State> {
 }
 
 /// q(g | s⁰, sᵗ) sees the observed changes only: the GPN reads the increases of the
-/// predicate counts (spec §5) and instances come from where objects are, never from the
+/// predicate counts and instances come from where objects are, never from the
 /// true goal. Two episodes with the same scene and start but different true goals
 /// ("a plate ON the kitchen table" / "a plate ON the stove") are played by the main agent
 /// itself; it heads for different plates, so where it stands differs, but until the first
@@ -142,7 +142,7 @@ fn truncated_weights_are_an_error_at_load() {
     }
 }
 
-/// The GPN's training episodes (spec §5): even ids cycle through the canonical training
+/// The GPN's training episodes: even ids cycle through the canonical training
 /// apartments 0, 1, 2, 4, 5 (never 3 or 6), odd ids use generated apartments seeded from
 /// 1 000 000 + id / 2, and the task cycles through the five task types with the id.
 #[test]

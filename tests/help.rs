@@ -370,7 +370,7 @@ fn the_helper_keeps_last_steps_edge_while_it_is_within_the_margin() {
 
 #[test]
 fn the_helpers_steps_count_its_own_speed() {
-    // The case above with the helper at 3 m per step (the original's `:3:`, spec §2.3):
+    // The case above with the helper at 3 m per step (the original's `:3:`):
     // walks of 6.35 m → 6.35 / 3 = 2.1 → 2 steps and 2.53 m → 0.84 → 1 step; grab, open
     // and put 1 each: L_H = 6 (12 at 1 m per step), and V = 100 − 6 = 94.
     let mut sc = scene();

@@ -1,7 +1,7 @@
 //! Two baselines of the paper that are not NOPA settings (§V):
 //! - AF_GPN: GPN particles with the inverse-planning filter; the helper plans towards each
 //!   particle's whole goal and takes the most frequent first action (no edges, no values,
-//!   no return edges; spec §6 table).
+//!   no return edges).
 //! - Empowerment: K uniform goals at every step; their predicted plans' intermediate
 //!   states vote for edges, and the most frequent edge not yet true is the subgoal.
 

@@ -1,4 +1,4 @@
-//! Goal-inference accuracy (spec §8.2): precision Σmin(pred, gt)/Σpred and recall
+//! Goal-inference accuracy: precision Σmin(pred, gt)/Σpred and recall
 //! Σmin(pred, gt)/Σgt over the object-container counts, F1 from the two, averaged
 //! over the particles.
 

@@ -1,4 +1,4 @@
-//! HelpPlanner (paper Alg. 3, Eq. 1), as the original code runs it (spec §6 steps 5–9).
+//! HelpPlanner (paper Alg. 3, Eq. 1), as the original code runs it.
 //!
 //! Candidate subgoal edges come from the particles' predicted states (L_M = the
 //! estimated step at which the edge first appears, minimised over particles), from
@@ -7,7 +7,7 @@
 //! whose states or goal contain e. Each candidate gets a helper plan and a value; the
 //! helper takes the first action of the best plan if its value beats the threshold.
 //!
-//! Where this follows the original code rather than the paper (spec §6, §8.0), and why:
+//! Where this follows the original code rather than the paper, and why:
 //! - value = w_r·min(L_M − L_H, L_cap)·min(1, p) − w_c·L_back·(1 − p) − …: the cost is
 //!   scaled by (1 − p) and counts the helper's steps after its first walk (`L_back`),
 //!   and the benefit is not clamped at 0; with the paper's −w_c·L_H the helper, at
@@ -144,7 +144,7 @@ pub fn edges(scene: &Scene, s: &State) -> Vec<Edge> {
 }
 
 /// Estimated world steps of a walk of `metres` at `speed` metres per step: rounded, at
-/// least 1. (The original assumed 1 m per step; its helper walked 3, spec §2.3.)
+/// least 1. (The original assumed 1 m per step; its helper walked 3, `:3:` in its walk script.)
 pub(super) fn steps_at(metres: f64, speed: f64) -> f64 {
     (metres / speed).round().max(1.0)
 }

@@ -1,4 +1,4 @@
-//! The built-in hierarchical planner (spec §4): the main agent of every benchmark
+//! The built-in hierarchical planner: the main agent of every benchmark
 //! episode, the model of rational behaviour NOPA inverts (MCTS(s^t, ĝ_k, T_prop) in
 //! Alg. 2), and the helper's own planner (MCTS(s^t, {e}, ∞) in Alg. 3).
 

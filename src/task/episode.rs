@@ -1,5 +1,5 @@
 //! Episodes: (apartment, task type, seed) → scene, initial state and goal, placed as in
-//! the original generator (spec §3.2) and checked achievable.
+//! the original generator and checked achievable.
 
 use super::goal::{ClassGoal, Goal, GoalPred, Rel};
 use super::tasks::{sample, TaskType};
