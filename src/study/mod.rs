@@ -13,5 +13,8 @@ pub mod stats;
 pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
-pub use protocol::{Protocol, ProtocolError, PROTOCOL_FORMAT};
+pub use protocol::{
+    Assignment, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, ResolvedEpisode, Sink, TextFormat,
+    PROTOCOL_FORMAT,
+};
 pub use rows::{to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};

@@ -15,7 +15,7 @@ mod state;
 mod step;
 pub mod vh;
 
-pub use action::{Action, Effect, Failure, Outcome, Target, REACH};
+pub use action::{Action, Effect, Failure, Outcome, Subject, Target, REACH};
 pub use apartment::{Apartment, ApartmentError, ApartmentSpec, Door, Furniture, Room};
 pub use classes::{ContainerClass, GoalClass, RoomKind};
 pub use geom::{Rect, Vec2};
