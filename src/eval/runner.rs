@@ -6,15 +6,14 @@ use crate::rollout::{MainKind, Rollout, RolloutConfig, RolloutError};
 use crate::task::{Episode, WARMUP};
 use serde::{Deserialize, Serialize};
 
-pub use crate::rollout::StepRecord;
-pub use crate::task::{MAX_STEPS, STUCK_REPEATS};
+use crate::rollout::StepRecord;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Trajectory {
     pub helper: HelperKind,
     pub seed: u64,
     pub success: bool,
-    /// Steps until the goal held (MAX_STEPS on failure).
+    /// Steps until the goal held (the step limit on failure).
     pub length: u32,
     /// Main-agent planner calls.
     pub main_planner_calls: u32,
@@ -111,5 +110,5 @@ pub fn trajectory_hash(t: &Trajectory) -> String {
 /// trajectories, and only those, have equal hashes.
 pub fn hash_of_records(steps: &[StepRecord]) -> String {
     let joined: String = steps.iter().map(|s| s.hash.as_str()).collect::<Vec<_>>().join(",");
-    format!("{:016x}", crate::world::state::fnv1a(joined.as_bytes()))
+    format!("{:016x}", crate::world::fnv1a(joined.as_bytes()))
 }
