@@ -24,6 +24,7 @@
  * @module
  */
 import init, * as raw from "../../pkg/nopa.js";
+import { asError, call } from "./call";
 
 import type { Action } from "../gen/Action";
 import type { AgentId } from "../gen/AgentId";
@@ -111,67 +112,10 @@ export type {
   Answer,
 };
 
-/** A validated study protocol with its texts rendered to safe HTML (raw HTML in the file is shown as text). */
-export interface CheckedProtocol {
-  protocol: Protocol;
-  consent_html: string;
-  /** `[title, body as HTML]` per instructions page. */
-  instructions_html: [string, string][];
-  debrief_html: string;
-}
-
-/** A participant's sequence: the id as accepted, the number its assignment is indexed by, and the trials (practice first). */
-export interface Assigned {
-  participant: string;
-  number: number;
-  trials: TrialPlan[];
-}
-
-/**
- * Reads and validates a study protocol (the same Rust code as `owah protocol check`).
- *
- * @throws Error "protocol: FIELD: why"
- */
-export function checkProtocol(json: string): CheckedProtocol {
-  return call(() => raw.rawProtocol(json) as CheckedProtocol);
-}
-
-/**
- * A participant's sequence of trials (pure: the same id always gets the same one).
- *
- * @param number the participant number to index the Latin square by; default: derived from the id
- * @throws Error if the protocol is invalid or the id is refused (it says why)
- */
-export function assignParticipant(protocolJson: string, id: string, number?: number): Assigned {
-  return call(() => raw.rawAssign(protocolJson, id, number) as Assigned);
-}
-
-/**
- * A jsPsych trial's parameters read into the trial the worker starts (Rust checks them:
- * episode, helper and its options, step limit); throws "jsPsychOwah: parameter 'NAME': why".
- */
-export function trialPlan(params: Record<string, unknown>, trialIndex: number): TrialPlan {
-  return call(() => raw.rawTrialPlan(JSON.stringify(params), trialIndex >>> 0) as TrialPlan);
-}
-
-/** Rows as CSV with jsPsych-style column names (`trial_type`, `trial_index`, `time_elapsed`, `rt`, …). */
-export function rowsCsv(rows: Row[]): string {
-  return call(() => raw.rawRowsCsv(JSON.stringify(rows)));
-}
-
 /** The result of one action in one step: `{Ok: effect}` or `{Err: failure}` (serde's `Result`). */
 export type Outcome = StepRecord["outcomes"][number];
 /** Why an action failed (the `reason` tag of the Rust `Failure` enum). */
 export type FailureReason = Failure["reason"];
-
-/**
- * Planner latency samples, microseconds per planner call, one per sampled state
- * (`main_us`: the main agent's planner; `helper_us`: the helper's, with fewer simulations).
- */
-export interface PlannerSamples {
-  main_us: number[];
-  helper_us: number[];
-}
 
 let ready: Promise<void> | null = null;
 
@@ -221,45 +165,6 @@ export function helpers(): HelperEntry[] {
 /** Every helper option with its label, description and accepted range (the Rust `OPTIONS`). */
 export function helperOptions(): OptionSpec[] {
   return call(() => raw.rawOptions() as OptionSpec[]);
-}
-
-/**
- * GPN latency in this wasm instance: microseconds per forward pass plus sampling of
- * `k` goals, over the states of the first `episodes` test episodes. Slow; benchmarks only.
- */
-export function benchGpn(episodes: number, k = 20): number[] {
-  return call(() => raw.rawBenchGpn(Math.max(0, Math.trunc(episodes)) >>> 0, Math.max(1, Math.trunc(k)) >>> 0) as number[]);
-}
-
-/**
- * Times the planners in this wasm instance over states of the first `episodes` test
- * episodes (each sample averages a few calls). Slow (seconds to minutes): run it in a
- * worker. For benchmarks only; never assert on the figures.
- */
-export function benchPlanner(episodes: number): PlannerSamples {
-  return call(() => raw.rawBenchPlanner(Math.max(0, Math.trunc(episodes)) >>> 0) as PlannerSamples);
-}
-
-/**
- * NOPA decision latency in this wasm instance: microseconds per helper decision over the
- * first `episodes` test episodes. Slow; benchmarks only, never assert on the figures.
- */
-export function benchNopa(episodes: number): number[] {
-  return call(() => Array.from(raw.rawBenchNopa(Math.max(0, Math.trunc(episodes)) >>> 0) as ArrayLike<number>));
-}
-
-/** Turns anything thrown by the raw layer into an `Error` with a readable message. */
-function asError(e: unknown): Error {
-  if (e instanceof Error) return e;
-  return new Error(typeof e === "string" ? e : String(e));
-}
-
-function call<T>(f: () => T): T {
-  try {
-    return f();
-  } catch (e) {
-    throw asError(e);
-  }
 }
 
 /**

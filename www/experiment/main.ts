@@ -8,7 +8,8 @@
 import { ActionMenu } from "../plan/menu";
 import { byId } from "../core/dom";
 import { chooseLayout, planSize } from "../plan/layout";
-import type { Answer, Assigned, CheckedProtocol, Choice, Entity, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
+import type { Assigned, CheckedProtocol } from "../core/study";
+import type { Answer, Choice, Entity, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { StudyDb, type Progress } from "./db";
 import { generatedId, idFromUrl, participantNumber, protocolUrl } from "./link";

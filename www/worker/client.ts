@@ -15,8 +15,6 @@
  * @module
  */
 import type {
-  Assigned,
-  CheckedProtocol,
   Row,
   TrialPlan,
   Action,
@@ -26,11 +24,12 @@ import type {
   HelperKind,
   HelperOptions,
   LogEntry,
-  PlannerSamples,
   StepRecord,
   TaskType,
   View,
 } from "../core/nopa";
+import type { PlannerSamples } from "../core/bench";
+import type { Assigned, CheckedProtocol } from "../core/study";
 import {
   isHello,
   type Created,

@@ -30,15 +30,14 @@ import type {
   OptionSpec,
   HelperOptions,
   LogEntry,
-  PlannerSamples,
   StepRecord,
   TaskType,
   TaskInfo,
   View,
-  Assigned,
-  CheckedProtocol,
   TrialPlan,
 } from "../core/nopa";
+import type { PlannerSamples } from "../core/bench";
+import type { Assigned, CheckedProtocol } from "../core/study";
 
 /** Static lists for the selectors. */
 export interface Meta {

@@ -10,22 +10,17 @@
 import {
   Game,
   apartments,
-  assignParticipant,
-  benchGpn,
-  benchNopa,
-  benchPlanner,
-  checkProtocol,
   helperOptions,
   helpers,
   initNopa,
   parseTask,
-  rowsCsv,
   tasks,
-  trialPlan,
   type HelperKind,
   type Row,
   type View,
 } from "../core/nopa";
+import { benchGpn, benchNopa, benchPlanner } from "../core/bench";
+import { assignParticipant, checkProtocol, rowsCsv, trialPlan } from "../core/study";
 import { message } from "../core/text";
 import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./messages";
 

@@ -1,0 +1,59 @@
+/**
+ * The study calls of the facade: a protocol checked, a participant's sequence assigned,
+ * a jsPsych trial's parameters read, rows as CSV. The same Rust code as `owah protocol`
+ * and `owah analyze` (src/study/).
+ *
+ * @module
+ */
+import * as raw from "../../pkg/nopa.js";
+import { call } from "./call";
+import type { Protocol, Row, TrialPlan } from "./nopa";
+
+/** A validated study protocol with its texts rendered to safe HTML (raw HTML in the file is shown as text). */
+export interface CheckedProtocol {
+  protocol: Protocol;
+  consent_html: string;
+  /** `[title, body as HTML]` per instructions page. */
+  instructions_html: [string, string][];
+  debrief_html: string;
+}
+
+/** A participant's sequence: the id as accepted, the number its assignment is indexed by, and the trials (practice first). */
+export interface Assigned {
+  participant: string;
+  number: number;
+  trials: TrialPlan[];
+}
+
+/**
+ * Reads and validates a study protocol (the same Rust code as `owah protocol check`).
+ *
+ * @throws Error "protocol: FIELD: why"
+ */
+export function checkProtocol(json: string): CheckedProtocol {
+  return call(() => raw.rawProtocol(json) as CheckedProtocol);
+}
+
+/**
+ * A participant's sequence of trials (pure: the same id always gets the same one).
+ *
+ * @param number the participant number to index the Latin square by; default: derived from the id
+ * @throws Error if the protocol is invalid or the id is refused (it says why)
+ */
+export function assignParticipant(protocolJson: string, id: string, number?: number): Assigned {
+  return call(() => raw.rawAssign(protocolJson, id, number) as Assigned);
+}
+
+/**
+ * A jsPsych trial's parameters read into the trial the worker starts (Rust checks them:
+ * episode, helper and its options, step limit); throws "jsPsychOwah: parameter 'NAME': why".
+ */
+export function trialPlan(params: Record<string, unknown>, trialIndex: number): TrialPlan {
+  return call(() => raw.rawTrialPlan(JSON.stringify(params), trialIndex >>> 0) as TrialPlan);
+}
+
+/** Rows as CSV with jsPsych-style column names (`trial_type`, `trial_index`, `time_elapsed`, `rt`, …). */
+export function rowsCsv(rows: Row[]): string {
+  return call(() => raw.rawRowsCsv(JSON.stringify(rows)));
+}
+
