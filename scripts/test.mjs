@@ -131,8 +131,9 @@ await stage("ts unit", async () => {
 await stage("e2e", async () => {
   const files = findFiles(path.join(ROOT, "e2e"), /\.test\.mjs$/).map((f) => path.relative(ROOT, f));
   if (files.length === 0) return "skipped (no e2e/*.test.mjs)";
-  // One browser at a time: the machine has 2 cores.
-  return countNote(await runStage(process.execPath, ["--test", "--test-concurrency=1", ...files]));
+  // Two files at a time, each with a browser and a server of its own (2 cores): the tests
+  // wait for the pages' own signals, never for a time, so sharing the cores slows them only.
+  return countNote(await runStage(process.execPath, ["--test", "--test-concurrency=2", ...files]));
 });
 
 summary();
