@@ -14,7 +14,7 @@ import { existsSync } from "node:fs";
 import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { assertClean, launch, newPage, serveDist, WAIT } from "./harness.mjs";
+import { assertClean, launch, newPage, serveDist, studyTake, WAIT } from "./harness.mjs";
 
 const PILOT = "/experiment/?protocol=pilot";
 
@@ -31,30 +31,12 @@ async function visible(page, id) {
   await page.waitForSelector(`#${id}:not([hidden])`, { timeout: WAIT });
 }
 
-/** Waits for the page's reply to the last input: input accepted again, or the trial over. */
-async function replied(page) {
-  await page.waitForFunction(() => window.nopaStudy?.accepting === true || window.nopaStudy?.stage === "questions", null, {
-    timeout: WAIT,
-    polling: 50,
-  });
-}
-
 /** One choice by keyboard: focus a random room or piece of furniture, Enter, take its first action. */
 async function actOnce(page, rnd) {
   const sels = await page.$$eval('#plan [data-kind="room"], #plan [data-kind="furniture"]', (els) =>
     els.map((e) => `#plan [data-kind="${e.getAttribute("data-kind")}"][data-id="${e.getAttribute("data-id")}"]`),
   );
-  await page.focus(sels[Math.floor(rnd() * sels.length)]);
-  await page.keyboard.press("Enter");
-  await page.waitForSelector("#menu:not([hidden]) button.menu-item", { timeout: WAIT });
-  const items = page.locator("#menu button.menu-item:not(.cancel)");
-  if ((await items.count()) === 0) {
-    await page.locator("#menu button.menu-item.cancel").click();
-    return false;
-  }
-  await items.first().click();
-  await replied(page);
-  return true;
+  return studyTake(page, sels[Math.floor(rnd() * sels.length)]);
 }
 
 /** Plays the trial on screen until its questions come (the pilot's trials end after 6 steps). */

@@ -210,6 +210,30 @@ export async function drawnWith(page, want) {
   );
 }
 
+/** On the study page: waits for its reply to the last input (input accepted again, or the trial over). */
+export async function studyReplied(page) {
+  await page.waitForFunction(() => window.nopaStudy?.accepting === true || window.nopaStudy?.stage === "questions", null, { timeout: WAIT, polling: 50 });
+}
+
+/**
+ * On the study page: opens the menu of the plan entity `sel` by keyboard and takes the item
+ * labelled `label` (or the first action); with no action there, closes the menu. Resolves
+ * with whether an action was taken, once the page has replied.
+ */
+export async function studyTake(page, sel, label = null) {
+  await page.focus(sel);
+  await page.keyboard.press("Enter");
+  await page.waitForSelector("#menu:not([hidden]) button.menu-item", { timeout: WAIT });
+  const items = label ? page.locator("#menu button.menu-item", { hasText: label }) : page.locator("#menu button.menu-item:not(.cancel)");
+  if ((await items.count()) === 0) {
+    await page.locator("#menu button.menu-item.cancel").click();
+    return false;
+  }
+  await items.first().click();
+  await studyReplied(page);
+  return true;
+}
+
 /** The step counter as a number. */
 export async function stepNow(page) {
   const t = await page.textContent("#step");

@@ -12,7 +12,7 @@ import { existsSync } from "node:fs";
 import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { assertClean, launch, newPage, serveDist, WAIT } from "./harness.mjs";
+import { assertClean, launch, newPage, serveDist, studyTake, WAIT } from "./harness.mjs";
 
 const PROTOCOL = {
   format: "nopa-protocol/1",
@@ -33,35 +33,16 @@ function lcg(seed) {
   return () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32);
 }
 
-async function replied(page) {
-  await page.waitForFunction(() => window.nopaStudy?.accepting === true || window.nopaStudy?.stage === "questions", null, { timeout: WAIT, polling: 50 });
-}
-
-/** Opens the menu of the entity `sel` by keyboard and takes the item labelled `label` (or the first). */
-async function take(page, sel, label) {
-  await page.focus(sel);
-  await page.keyboard.press("Enter");
-  await page.waitForSelector("#menu:not([hidden]) button.menu-item", { timeout: WAIT });
-  const items = label ? page.locator("#menu button.menu-item", { hasText: label }) : page.locator("#menu button.menu-item:not(.cancel)");
-  if ((await items.count()) === 0) {
-    await page.locator("#menu button.menu-item.cancel").click();
-    return false;
-  }
-  await items.first().click();
-  await replied(page);
-  return true;
-}
-
 /** One choice of the noisy planner: 10 % a random room or piece of furniture, else the planner's. */
 async function choose(page, rnd) {
   const step = await page.evaluate(() => window.nopaStudy.step);
   const s = rnd() < 0.1 ? null : await page.evaluate((seed) => window.nopaClient.call("suggest", [seed]), step);
   const sel = s && `#plan [data-kind="${s.entity.kind}"][data-id="${s.entity.id}"]`;
-  if (s && (await page.$(sel))) return take(page, sel, s.choice.label);
+  if (s && (await page.$(sel))) return studyTake(page, sel, s.choice.label);
   const all = await page.$$eval('#plan [data-kind="room"], #plan [data-kind="furniture"]', (els) =>
     els.map((e) => `#plan [data-kind="${e.getAttribute("data-kind")}"][data-id="${e.getAttribute("data-id")}"]`),
   );
-  return take(page, all[Math.floor(rnd() * all.length)], null);
+  return studyTake(page, all[Math.floor(rnd() * all.length)]);
 }
 
 async function participant(context, url, pid, n, rnd) {
