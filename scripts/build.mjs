@@ -9,13 +9,13 @@
 //      examples/protocols/ -> dist/experiment/protocols/; the lessons' html and json files ->
 //      dist/lessons/. A missing input is an error naming it.
 //   3. print + write dist/sizes.json (wasm bytes/gzip, dist total gzip)
-// Each step is skipped when its inputs (src/, data/, Cargo.*; www/, pkg/) are older than its outputs
-// (use --force to rebuild).
+// Each step is skipped when its inputs (src/, data/, assets/, Cargo.*, the recipe in pkg/.recipe.json; www/, pkg/)
+// are older than its outputs (use --force to rebuild).
 import { cpSync, existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, copyFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { gzipSync } from "node:zlib";
 import { ROOT, WASM_TARGET, run, isMain, mtime } from "./setup.mjs";
-import { NPM, pack } from "./pack.mjs";
+import { API_REPORTS_NEW, ENTRY_POINTS, NPM, pack } from "./pack.mjs";
 
 const PKG = path.join(ROOT, "pkg");
 const DIST = path.join(ROOT, "dist");
@@ -63,14 +63,29 @@ function newest(paths) {
 }
 
 function rustInputs() {
-  // data/ is include_str!'d by the crate.
-  const inputs = ["src", "data", "Cargo.toml", "Cargo.lock", "build.rs", ".cargo/config.toml", "rust-toolchain.toml", "rust-toolchain"];
-  return [...inputs.map((p) => path.join(ROOT, p)), SELF];
+  // data/ and assets/ (the GPN weights) are include_str!/include_bytes!'d by the crate.
+  const inputs = ["src", "data", "assets", "Cargo.toml", "Cargo.lock", "build.rs", ".cargo/config.toml", "rust-toolchain.toml", "rust-toolchain"];
+  return inputs.map((p) => path.join(ROOT, p));
+}
+
+/** How pkg/ is made, beside its inputs: a change of these rebuilds it (an edit elsewhere in this script does not). */
+const WASM_RECIPE = path.join(PKG, ".recipe.json");
+const BINDGEN_ARGS = ["--target", "web"];
+const OPT_ARGS = ["-Oz", ...WASM_OPT_FEATURES];
+function recipe() {
+  return JSON.stringify({ target: WASM_TARGET, bindgen: BINDGEN_ARGS, opt: OPT_ARGS });
+}
+function recipeChanged() {
+  try {
+    return readFileSync(WASM_RECIPE, "utf8") !== recipe();
+  } catch {
+    return true;
+  }
 }
 
 function buildWasm(force) {
   const outTime = Math.min(mtime(WASM_OUT), mtime(GLUE));
-  if (!force && outTime >= newest(rustInputs())) {
+  if (!force && !recipeChanged() && outTime >= newest(rustInputs())) {
     log("pkg/ up to date (src/, Cargo.* unchanged)");
     return false;
   }
@@ -79,7 +94,7 @@ function buildWasm(force) {
   log(`cargo build ${secs(t)}`);
 
   t = Date.now();
-  run("wasm-bindgen", ["--target", "web", "--out-dir", "pkg", path.relative(ROOT, CARGO_WASM)]);
+  run("wasm-bindgen", [...BINDGEN_ARGS, "--out-dir", "pkg", path.relative(ROOT, CARGO_WASM)]);
   log(`wasm-bindgen ${secs(t)}`);
 
   const wasmOpt = path.join(BIN, "wasm-opt");
@@ -88,7 +103,7 @@ function buildWasm(force) {
   const before = statSync(WASM_OUT).size;
   const tmp = WASM_OUT + ".opt.tmp";
   try {
-    run(wasmOpt, ["-Oz", ...WASM_OPT_FEATURES, path.relative(ROOT, WASM_OUT), "-o", path.relative(ROOT, tmp)]);
+    run(wasmOpt, [...OPT_ARGS, path.relative(ROOT, WASM_OUT), "-o", path.relative(ROOT, tmp)]);
   } catch (e) {
     // Never leave an un-optimised wasm that a later run would consider up to date.
     rmSync(WASM_OUT, { force: true });
@@ -96,6 +111,7 @@ function buildWasm(force) {
     throw e;
   }
   renameSync(tmp, WASM_OUT);
+  writeFileSync(WASM_RECIPE, recipe());
   log(`wasm-opt -Oz ${fmt(before)} -> ${fmt(statSync(WASM_OUT).size)} ${secs(t)}`);
   return true;
 }
@@ -129,7 +145,9 @@ async function buildFrontEnd(force) {
   const entries = Object.entries(ENTRIES).map(([out, src]) => ({ out, in: need(path.join(WWW, src)) }));
   // pack.mjs writes npm/ (its manifest and entries live there, not in www/).
   const inputs = [WWW, PROTOCOLS, path.join(ROOT, "examples", "jspsych"), WASM_OUT, GLUE, path.join(ROOT, "package-lock.json"), path.join(ROOT, "tsconfig.json"), SELF, path.join(ROOT, "scripts", "pack.mjs")];
-  if (!force && existsSync(SIZES) && existsSync(path.join(NPM, "package.json")) && mtime(SIZES) >= newest(inputs)) {
+  // The API reports live in target/ (a `cargo clean` drops them): without them, pack again.
+  const reports = ENTRY_POINTS.map((e) => path.join(API_REPORTS_NEW, e.report));
+  if (!force && existsSync(SIZES) && existsSync(path.join(NPM, "package.json")) && reports.every((r) => existsSync(r)) && mtime(SIZES) >= newest(inputs)) {
     log("dist/ up to date (www/, pkg/ unchanged)");
     return false;
   }
