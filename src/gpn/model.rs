@@ -12,6 +12,7 @@ use crate::task::{Counts, N_PRED};
 use candle_core::{DType, Device, Module, Tensor, D};
 use candle_nn::{linear, Linear, VarBuilder};
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 
 /// Count classes, c in the paper.
 pub const N_COUNT: usize = 9;
@@ -50,20 +51,46 @@ pub type Result<T> = std::result::Result<T, candle_core::Error>;
 
 impl Gpn {
     pub fn new(vb: VarBuilder, dims: Dims) -> Result<Gpn> {
+        Gpn::build(dims, |i, o, name| linear(i, o, vb.pp(name)))
+    }
+
+    /// The layers, each `lin(inputs, outputs, name)`.
+    fn build(dims: Dims, mut lin: impl FnMut(usize, usize, &str) -> Result<Linear>) -> Result<Gpn> {
         let Dims { d, h, hidden } = dims;
         Ok(Gpn {
             dims,
-            enc1: linear(N_COUNT, d, vb.pp("enc1"))?,
-            enc2: linear(d, d, vb.pp("enc2"))?,
-            enc3: linear(N_PRED * d, hidden, vb.pp("enc3"))?,
-            enc4: linear(hidden, hidden, vb.pp("enc4"))?,
-            dec1: linear(hidden, hidden, vb.pp("dec1"))?,
-            dec2: linear(hidden, N_PRED * h, vb.pp("dec2"))?,
-            proj1: linear(h, hidden, vb.pp("proj1"))?,
-            proj2: linear(hidden, hidden, vb.pp("proj2"))?,
-            out1: linear(hidden, hidden, vb.pp("out1"))?,
-            out2: linear(hidden, N_COUNT, vb.pp("out2"))?,
-            task: linear(hidden, N_TASK, vb.pp("task"))?,
+            enc1: lin(N_COUNT, d, "enc1")?,
+            enc2: lin(d, d, "enc2")?,
+            enc3: lin(N_PRED * d, hidden, "enc3")?,
+            enc4: lin(hidden, hidden, "enc4")?,
+            dec1: lin(hidden, hidden, "dec1")?,
+            dec2: lin(hidden, N_PRED * h, "dec2")?,
+            proj1: lin(h, hidden, "proj1")?,
+            proj2: lin(hidden, hidden, "proj2")?,
+            out1: lin(hidden, hidden, "out1")?,
+            out2: lin(hidden, N_COUNT, "out2")?,
+            task: lin(hidden, N_TASK, "task")?,
+        })
+    }
+
+    /// The network on loaded f32 tensors (`enc1.weight` `(out, in)`, `enc1.bias` `(out)`, …):
+    /// the layers `candle_nn::linear` would build from a `VarBuilder` over them, without the
+    /// builder's dtype conversions (never needed here: [`tensors`] gives f32).
+    fn from_tensors(mut ts: HashMap<String, Tensor>, dims: Dims) -> Result<Gpn> {
+        Gpn::build(dims, |i, o, name| {
+            let mut take = |part: &str, shape: &[usize]| -> Result<Tensor> {
+                let key = format!("{name}.{part}");
+                let t = ts.remove(&key).ok_or_else(|| candle_core::Error::Msg(format!("cannot find tensor {key}")))?;
+                if t.dims() != shape || t.dtype() != DType::F32 {
+                    return Err(candle_core::Error::Msg(format!(
+                        "shape mismatch for {key}: expected {shape:?} f32, got {:?} {:?}",
+                        t.dims(),
+                        t.dtype()
+                    )));
+                }
+                Ok(t)
+            };
+            Ok(Linear::new(take("weight", &[o, i])?, Some(take("bias", &[o])?)))
         })
     }
 
@@ -92,10 +119,12 @@ impl Gpn {
 
     /// Loads weights saved by `train` (f32 or f16 safetensors, with the dims inside).
     pub fn load(bytes: &[u8]) -> Result<Gpn> {
-        let vb = VarBuilder::from_buffered_safetensors(bytes.to_vec(), DType::F32, &Device::Cpu)?;
-        let dims = vb.get(3, "dims")?.to_vec1::<f32>()?;
-        let dims = Dims { d: dims[0] as usize, h: dims[1] as usize, hidden: dims[2] as usize };
-        let gpn = Gpn::new(vb, dims)?;
+        let mut ts = tensors(bytes)?;
+        let dims = match ts.remove("dims").map(|t| t.to_vec1::<f32>()).transpose()?.as_deref() {
+            Some(&[d, h, hidden]) => Dims { d: d as usize, h: h as usize, hidden: hidden as usize },
+            _ => return Err(candle_core::Error::Msg("safetensors: no dims tensor of 3 values".into())),
+        };
+        let gpn = Gpn::from_tensors(ts, dims)?;
         // Weights that load but do not fit together fail here, when the helper is built,
         // not at its first proposal.
         gpn.probs(&[0; N_PRED])?;
@@ -120,4 +149,95 @@ pub fn one_hot(batch: &[Counts], dev: &Device) -> Result<Tensor> {
         }
     }
     Tensor::from_vec(v, (batch.len(), N_PRED, N_COUNT), dev)
+}
+
+/// The tensors of a safetensors file, as f32 on the CPU: what candle's safetensors reader
+/// and `to_dtype(F32)` give (tests/weights.rs compares the two bit for bit), without
+/// linking that reader's conversions between every pair of dtypes into the wasm (~180 KB).
+/// f16, bf16 and f32 widen exactly; f64 rounds as `as f32` does. The file must be whole:
+/// the header's offsets in bounds, each tensor's bytes its shape's worth, the tensors
+/// covering the data without gaps to its end (as the `safetensors` crate checks).
+pub fn tensors(bytes: &[u8]) -> Result<HashMap<String, Tensor>> {
+    use candle_core::Error::Msg;
+    let bad = |why: String| Msg(format!("safetensors: {why}"));
+    let n = bytes.get(..8).ok_or_else(|| bad("shorter than its 8-byte header length".into()))?;
+    let n = u64::from_le_bytes(n.try_into().expect("8 bytes")) as usize;
+    let header = bytes.get(8..8usize.saturating_add(n)).ok_or_else(|| bad(format!("header of {n} bytes past the end")))?;
+    let data = &bytes[8 + n..];
+    let header: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_slice(header).map_err(|e| bad(format!("header: {e}")))?;
+    let mut spans = Vec::new();
+    let mut out = HashMap::new();
+    for (name, info) in &header {
+        if name == "__metadata__" {
+            continue;
+        }
+        let field = |key: &str| info.get(key).ok_or_else(|| bad(format!("{name}: no {key}")));
+        let dtype = field("dtype")?.as_str().ok_or_else(|| bad(format!("{name}: dtype not a string")))?;
+        let nums = |key: &str| -> Result<Vec<usize>> {
+            field(key)?
+                .as_array()
+                .and_then(|a| a.iter().map(|v| v.as_u64().map(|v| v as usize)).collect::<Option<Vec<_>>>())
+                .ok_or_else(|| bad(format!("{name}: {key} not a list of integers")))
+        };
+        let shape = nums("shape")?;
+        let (start, end) = match nums("data_offsets")?[..] {
+            [s, e] if s <= e && e <= data.len() => (s, e),
+            _ => return Err(bad(format!("{name}: data_offsets outside the {} data bytes", data.len()))),
+        };
+        let size = match dtype {
+            "F16" | "BF16" => 2,
+            "F32" => 4,
+            "F64" => 8,
+            _ => return Err(bad(format!("{name}: dtype {dtype} (f16, bf16, f32 or f64 expected)"))),
+        };
+        let numel = shape.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
+        if numel.and_then(|k| k.checked_mul(size)) != Some(end - start) {
+            return Err(bad(format!("{name}: {} bytes for shape {shape:?} of {dtype}", end - start)));
+        }
+        let raw = &data[start..end];
+        let v: Vec<f32> = match size {
+            2 => raw
+                .chunks_exact(2)
+                .map(|c| {
+                    let h = u16::from_le_bytes([c[0], c[1]]);
+                    if dtype == "F16" { f16_to_f32(h) } else { f32::from_bits((h as u32) << 16) }
+                })
+                .collect(),
+            4 => raw.chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes"))).collect(),
+            _ => raw.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")) as f32).collect(),
+        };
+        spans.push((start, end));
+        out.insert(name.clone(), Tensor::from_vec(v, shape, &Device::Cpu)?);
+    }
+    spans.sort_unstable();
+    let mut at = 0;
+    for (start, end) in spans {
+        if start != at {
+            return Err(bad(format!("tensor data does not start at byte {at} of the data")));
+        }
+        at = end;
+    }
+    if at != data.len() {
+        return Err(bad(format!("tensors cover {at} of {} data bytes", data.len())));
+    }
+    Ok(out)
+}
+
+/// IEEE binary16 → binary32, exactly (as the `half` crate's conversion, NaNs quieted).
+fn f16_to_f32(h: u16) -> f32 {
+    let sign = ((h & 0x8000) as u32) << 16;
+    let exp = ((h >> 10) & 0x1f) as u32;
+    let man = (h & 0x3ff) as u32;
+    match (exp, man) {
+        (0, 0) => f32::from_bits(sign),
+        (0, _) => {
+            // Subnormal: man · 2⁻²⁴, exact in f32.
+            let v = man as f32 * (1.0 / 16_777_216.0);
+            if sign != 0 { -v } else { v }
+        }
+        (0x1f, 0) => f32::from_bits(sign | 0x7f80_0000),
+        (0x1f, _) => f32::from_bits(sign | 0x7fc0_0000 | (man << 13)),
+        _ => f32::from_bits(sign | ((exp + 112) << 23) | (man << 13)),
+    }
 }
