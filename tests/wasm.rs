@@ -60,3 +60,26 @@ fn every_helper_gives_its_native_golden_trajectory_in_wasm() {
         }
     }
 }
+
+/// `Gpn::probs` in wasm computes the softmax itself (`softmax_rows`); on any logits it must
+/// give candle's softmax bit for bit (both run here on the same wasm float ops).
+#[wasm_bindgen_test]
+fn softmax_rows_equals_candles_softmax_bit_for_bit() {
+    use candle_core::{Device, Tensor, D};
+    let mut x = 0x9e37_79b9u32;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        (x as f32 / u32::MAX as f32 - 0.5) * 40.0
+    };
+    for rows in [1usize, 136, 500] {
+        let v: Vec<f32> = (0..rows * 9).map(|_| next()).collect();
+        let t = Tensor::from_vec(v.clone(), (1, rows, 9), &Device::Cpu).unwrap();
+        let want = candle_nn::ops::softmax(&t, D::Minus1).unwrap().squeeze(0).unwrap().to_vec2::<f32>().unwrap();
+        let got = nopa::gpn::model::softmax_rows(v.chunks(9).map(|c| c.to_vec()).collect());
+        for (g, w) in got.iter().flatten().zip(want.iter().flatten()) {
+            assert_eq!(g.to_bits(), w.to_bits());
+        }
+    }
+}

@@ -9,7 +9,9 @@
 //! not shape the proposals).
 
 use crate::task::{Counts, N_PRED};
-use candle_core::{DType, Device, Module, Tensor, D};
+#[cfg(not(target_arch = "wasm32"))]
+use candle_core::D;
+use candle_core::{DType, Device, Module, Tensor};
 use candle_nn::{linear, Linear, VarBuilder};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -113,6 +115,13 @@ impl Gpn {
     pub fn probs(&self, delta: &Counts) -> Result<Vec<[f32; N_COUNT]>> {
         let x = one_hot(&[*delta], &Device::Cpu)?;
         let (logits, _) = self.forward(&x)?;
+        // In wasm, candle's softmax over the last dim is exactly softmax_rows (its scalar
+        // kernels: max then x − max, exp, a sequential sum from 0, a division); computing it
+        // here keeps candle's reductions out of the wasm. Natively candle may sum with AVX,
+        // so it keeps doing it there.
+        #[cfg(target_arch = "wasm32")]
+        let p = softmax_rows(logits.squeeze(0)?.to_vec2::<f32>()?);
+        #[cfg(not(target_arch = "wasm32"))]
         let p = candle_nn::ops::softmax(&logits, D::Minus1)?.squeeze(0)?.to_vec2::<f32>()?;
         Ok(p.into_iter().map(|r| std::array::from_fn(|i| r.get(i).copied().unwrap_or(0.0))).collect())
     }
@@ -222,6 +231,25 @@ pub fn tensors(bytes: &[u8]) -> Result<HashMap<String, Tensor>> {
         return Err(bad(format!("tensors cover {at} of {} data bytes", data.len())));
     }
     Ok(out)
+}
+
+/// Softmax of each row as candle's CPU kernels compute it without SIMD: the max by
+/// `f32::max` from the first element, `exp(x − max)`, their sum in order from 0, each
+/// divided by that sum.
+pub fn softmax_rows(mut rows: Vec<Vec<f32>>) -> Vec<Vec<f32>> {
+    for r in &mut rows {
+        let Some(&first) = r.first() else { continue };
+        let max = r[1..].iter().fold(first, |m, &v| m.max(v));
+        let mut sum = 0f32;
+        for v in r.iter_mut() {
+            *v = (*v - max).exp();
+            sum += *v;
+        }
+        for v in r.iter_mut() {
+            *v /= sum;
+        }
+    }
+    rows
 }
 
 /// IEEE binary16 → binary32, exactly (as the `half` crate's conversion, NaNs quieted).
