@@ -4,7 +4,7 @@
 //      wasm-bindgen --target web --out-dir pkg      (root pkg/, never committed)
 //      wasm-opt -Oz (npm binaryen) in place
 //   2. esbuild each page's entry (ENTRIES: www/demo/main.ts -> dist/main.js, …; ESM, bundled,
-//      minified, sourcemaps); www/demo/index.html, www/style.css, www/favicon.svg,
+//      minified, sourcemaps, the code pages share in dist/chunks/); www/demo/index.html, www/style.css, www/favicon.svg,
 //      pkg/nopa_bg.wasm -> dist/; www/experiment/ (the study pages) -> dist/experiment/ and
 //      examples/protocols/ -> dist/experiment/protocols/; the lessons' html and json files ->
 //      dist/lessons/. A missing input is an error naming it.
@@ -171,6 +171,9 @@ async function buildFrontEnd(force) {
     target: "es2022",
     minify: true,
     sourcemap: true,
+    // The pages share plan/, core/ and the worker client: one copy each, in chunks/.
+    splitting: true,
+    chunkNames: "chunks/[name]-[hash]",
     logLevel: "warning",
   });
   for (const f of staticFiles()) copyFileSync(path.join(WWW, f), path.join(DIST, f));

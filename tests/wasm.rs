@@ -77,7 +77,7 @@ fn softmax_rows_equals_candles_softmax_bit_for_bit() {
         let v: Vec<f32> = (0..rows * 9).map(|_| next()).collect();
         let t = Tensor::from_vec(v.clone(), (1, rows, 9), &Device::Cpu).unwrap();
         let want = candle_nn::ops::softmax(&t, D::Minus1).unwrap().squeeze(0).unwrap().to_vec2::<f32>().unwrap();
-        let got = nopa::gpn::model::softmax_rows(v.chunks(9).map(|c| c.to_vec()).collect());
+        let got = nopa::gpn::softmax_rows(v.chunks(9).map(|c| c.to_vec()).collect());
         for (g, w) in got.iter().flatten().zip(want.iter().flatten()) {
             assert_eq!(g.to_bits(), w.to_bits());
         }

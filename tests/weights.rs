@@ -63,7 +63,7 @@ fn own_reader_gives_candles_f32_tensors_bit_for_bit() {
     for small in [false, true] {
         let file = original(small);
         let want = load_buffer(&file, &Device::Cpu).unwrap();
-        let got = nopa::gpn::model::tensors(&file).unwrap();
+        let got = nopa::gpn::tensors(&file).unwrap();
         assert_eq!(got.len(), want.len());
         for (name, w) in &want {
             let w = w.to_dtype(DType::F32).unwrap();
@@ -86,7 +86,7 @@ fn own_f16_widening_matches_candle_on_all_values() {
     file.extend_from_slice(header.as_bytes());
     file.extend_from_slice(&all);
     let want = load_buffer(&file, &Device::Cpu).unwrap()["x"].to_dtype(DType::F32).unwrap().to_vec1::<f32>().unwrap();
-    let got = nopa::gpn::model::tensors(&file).unwrap()["x"].to_vec1::<f32>().unwrap();
+    let got = nopa::gpn::tensors(&file).unwrap()["x"].to_vec1::<f32>().unwrap();
     for (h, (g, w)) in got.iter().zip(&want).enumerate() {
         if w.is_nan() {
             assert!(g.is_nan(), "{h:#06x}");
@@ -101,9 +101,9 @@ fn own_f16_widening_matches_candle_on_all_values() {
 fn own_reader_refuses_damaged_files() {
     let file = original(true);
     for cut in [0, 7, 8, 100, file.len() / 2, file.len() - 1] {
-        assert!(nopa::gpn::model::tensors(&file[..cut]).is_err(), "cut at {cut}");
+        assert!(nopa::gpn::tensors(&file[..cut]).is_err(), "cut at {cut}");
     }
     let mut longer = file.clone();
     longer.push(0);
-    assert!(nopa::gpn::model::tensors(&longer).is_err(), "a trailing byte");
+    assert!(nopa::gpn::tensors(&longer).is_err(), "a trailing byte");
 }

@@ -8,7 +8,7 @@ mod propose;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod train;
 
-pub use model::{Dims, Gpn, N_COUNT};
+pub use model::{softmax_rows, tensors, Dims, Gpn, N_COUNT};
 pub use propose::{covers, note_grab, propose, propose_argmax, ProposalModel, Uniform};
 
 pub mod packed;
