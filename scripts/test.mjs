@@ -5,8 +5,8 @@ import { spawn } from "node:child_process";
 import { existsSync, readFileSync, readdirSync } from "node:fs";
 import path from "node:path";
 import { ROOT, WASM_TARGET, setup } from "./setup.mjs";
-import { build } from "./build.mjs";
 
+const START = Date.now();
 const results = []; // { name, status: "ok"|"FAILED"|"skipped", secs, note }
 const totals = { passed: 0, failed: 0 };
 
@@ -64,6 +64,26 @@ async function stage(name, fn) {
   }
 }
 
+/** Runs `[name, fn]` stages at once, each timed and reported as {@link stage} does; stops if any failed. */
+async function together(stages) {
+  console.log(`\n=== test: ${stages.map(([n]) => n).join(" + ")} (at once) ===`);
+  const done = await Promise.allSettled(
+    stages.map(async ([name, fn]) => {
+      const t = Date.now();
+      try {
+        results.push({ name, status: "ok", note: await fn(), secs: (Date.now() - t) / 1000 });
+      } catch (e) {
+        results.push({ name, status: "FAILED", note: e.message, secs: (Date.now() - t) / 1000 });
+        throw e;
+      }
+    }),
+  );
+  if (done.some((d) => d.status === "rejected")) {
+    summary();
+    process.exit(1);
+  }
+}
+
 function countNote(c) {
   return `${c.passed} passed, ${c.failed} failed`;
 }
@@ -74,8 +94,8 @@ function summary() {
     const note = r.note ? `  ${r.note}` : "";
     console.log(`test: ${r.name.padEnd(12)} ${r.status.padEnd(7)} ${r.secs.toFixed(1).padStart(6)} s${note}`);
   }
-  const all = (results.reduce((s, r) => s + r.secs, 0)).toFixed(1);
-  console.log(`test: total ${all} s`);
+  // Wall time: stages run at once overlap.
+  console.log(`test: total ${((Date.now() - START) / 1000).toFixed(1)} s`);
   console.log(`tests: ${totals.passed} passed, ${totals.failed} failed`);
 }
 
@@ -94,12 +114,19 @@ await stage("setup", async () => {
   await setup({ browser: true });
 });
 
-await stage("build", async () => {
-  const s = await build();
-  return `wasm ${s.wasm.bytes} B (gzip ${s.wasm.gzip} B), dist gzip ${s.dist.totalGzip} B`;
-});
-
-await stage("cargo test", async () => countNote(await runStage("cargo", ["test"])));
+// The page's build (its own target dir) and the native tests at once: the release build's
+// link-time optimisation runs on one core for minutes, and the tests compile on the other.
+await together([
+  [
+    "build",
+    async () => {
+      await runStage(process.execPath, [path.join(ROOT, "scripts", "build.mjs")]);
+      const s = JSON.parse(readFileSync(path.join(ROOT, "dist", "sizes.json"), "utf8"));
+      return `wasm ${s.wasm.bytes} B (gzip ${s.wasm.gzip} B), dist gzip ${s.dist.totalGzip} B`;
+    },
+  ],
+  ["cargo test", async () => countNote(await runStage("cargo", ["test"]))],
+]);
 
 await stage("wasm test", async () => {
   if (!existsSync(path.join(ROOT, "tests", "wasm.rs"))) return "skipped (no tests/wasm.rs)";

@@ -6,7 +6,7 @@
  * The page talks only to this module:
  *
  * ```ts
- * await initNopa();
+ * await initNopa(new URL("./nopa_bg.wasm", import.meta.url));
  * const game = Game.create(0, "setup_table", 1, "hp_gt");
  * const v = game.view();
  * const choices = game.options({ kind: "furniture", id: 3 });
@@ -123,12 +123,12 @@ let ready: Promise<void> | null = null;
  * Loads and instantiates the wasm module; call (and await) once before anything else.
  * Later calls return the same promise.
  *
- * @param wasmUrl where `nopa_bg.wasm` is; defaults to next to the bundled script.
+ * @param wasmUrl where `nopa_bg.wasm` is, as the entry module (the worker) says: this module
+ *   may be bundled into a chunk elsewhere.
  */
-export function initNopa(wasmUrl?: string | URL): Promise<void> {
+export function initNopa(wasmUrl: string | URL): Promise<void> {
   if (!ready) {
-    const url = wasmUrl ?? new URL("./nopa_bg.wasm", import.meta.url);
-    ready = init({ module_or_path: url }).then(
+    ready = init({ module_or_path: wasmUrl }).then(
       () => undefined,
       (e: unknown) => {
         ready = null;

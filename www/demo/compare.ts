@@ -37,7 +37,7 @@ export class Compare {
   private mainView: View | null = null;
   private readonly speed: () => number;
 
-  constructor(speed: () => number) {
+  constructor(speed: () => number, private readonly workerUrl: URL) {
     this.speed = speed;
     this.plan = new Plan(document.getElementById("compare-plan") as unknown as SVGSVGElement);
     this.plan.stepMs = 0;
@@ -74,7 +74,7 @@ export class Compare {
     this.stepEl.textContent = "Step 0";
     this.result.textContent = "Starting…";
     this.last.textContent = "—";
-    if (!this.nw) this.nw = NopaWorker.start();
+    if (!this.nw) this.nw = NopaWorker.start(this.workerUrl);
     const nw = this.nw;
     let g: WorkerGame;
     let v: View;

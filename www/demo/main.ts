@@ -98,7 +98,9 @@ const success = new SuccessDialog(ui);
 const beliefPanel = mountBelief(byId<HTMLElement>("belief"));
 const f1Chart = new F1Chart(document.getElementById("f1-chart") as unknown as SVGSVGElement, byId<HTMLElement>("f1-caption"));
 const teach = new TeachPanel(() => void start(params, { run: driver?.running ?? false }));
-const compare = new Compare(() => speed);
+/** The worker script, next to this page's bundle. */
+const WORKER_URL = new URL("./worker.js", import.meta.url);
+const compare = new Compare(() => speed, WORKER_URL);
 /** The helper of the side-by-side game ("Compare with"), or null. */
 let compareWith: HelperKind | null = null;
 
@@ -542,7 +544,7 @@ function wire(): void {
 async function main(): Promise<void> {
   setStatus("Loading…");
   wireHowto();
-  nw = NopaWorker.start();
+  nw = NopaWorker.start(WORKER_URL);
   window.nopaClient = nw;
   const info = await nw.ready;
   window.nopaWorker = info.inWorker;

@@ -133,7 +133,7 @@ async function saveProgress(s: Study, p: Progress): Promise<void> {
 // ---- start -------------------------------------------------------------------------------
 
 async function main(): Promise<void> {
-  nw = NopaWorker.start();
+  nw = NopaWorker.start(new URL("./worker.js", import.meta.url));
   window.nopaClient = nw;
   const q = new URLSearchParams(location.search);
   let text: string;

@@ -1,10 +1,12 @@
+/// <reference types="node" />
 /**
  * The layering of www/ that docs/architecture.md promises, read from the imports: the pages
  * (demo, experiment, lessons, jspsych, package) sit on trial/, which sits on plan/ and
  * worker/, which sit on core/ (with the generated types, gen/); no page imports another.
  */
 import { describe, expect, test } from "vitest";
-import { edges, tsFiles } from "./imports";
+import { readFileSync } from "node:fs";
+import { WWW, edges, tsFiles } from "./imports";
 import { violations, LAYERS } from "./layers";
 
 describe("www/ layers", () => {
@@ -32,5 +34,20 @@ describe("www/ layers", () => {
     const found = edges(["trial/runner.ts"]);
     expect(found.map((e) => e.to)).toContain("plan/menu");
     expect(found.map((e) => e.to)).toContain("worker/client");
+  });
+});
+
+describe("where a script may find its neighbours", () => {
+  // The pages' shared code is bundled into chunks (dist/chunks/), so `import.meta.url` in a
+  // shared module names the chunk, not the page: the worker or the wasm would be looked for
+  // in the wrong folder. Only the modules that stay where their bundle is loaded may use it.
+  const ENTRIES = ["demo/main.ts", "worker/worker.ts", "experiment/main.ts", "experiment/data/main.ts", "lessons/lessons.ts", "package/api.ts", "jspsych/run.ts"];
+
+  test("import.meta.url only in the bundles' entry modules", () => {
+    const users = tsFiles()
+      .filter((f) => !f.startsWith("test/"))
+      .filter((f) => /import\.meta\.url/.test(readFileSync(`${WWW}/${f}`, "utf8").replace(/\/\*[\s\S]*?\*\//g, "").replace(/\/\/.*$/gm, "")));
+    expect(users.filter((f) => !ENTRIES.includes(f))).toEqual([]);
+    expect(users.length).toBeGreaterThan(3);
   });
 });

@@ -5,7 +5,7 @@
  * loaded only in the worker: this file imports nothing but types from `./nopa`.
  *
  * ```ts
- * const nw = NopaWorker.start();
+ * const nw = NopaWorker.start(new URL("./worker.js", import.meta.url));
  * const { inWorker } = await nw.ready;
  * const game = await WorkerGame.create(nw, 0, "setup_table", 1, "hp_gt");
  * await game.choose(choices[0].action);
@@ -98,11 +98,12 @@ export class NopaWorker {
   /**
    * Starts the module worker.
    *
-   * @param url where the bundled worker is; defaults to `worker.js` next to this script
+   * @param url the bundled worker script: `new URL("./worker.js", import.meta.url)` written in
+   *   the page's entry module, whose bundle stays where the page loads it (this module may
+   *   end up in a shared chunk elsewhere, so it cannot say where the worker is)
    */
-  static start(url?: string | URL): NopaWorker {
-    const u = url ?? new URL("./worker.js", import.meta.url);
-    return new NopaWorker(new Worker(u, { type: "module", name: "nopa" }));
+  static start(url: string | URL): NopaWorker {
+    return new NopaWorker(new Worker(url, { type: "module", name: "nopa" }));
   }
 
   /** Talks to a worker started elsewhere (one running `worker.ts`; bundlers need the `new Worker(new URL(…))` written where the file is). */

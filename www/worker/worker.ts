@@ -168,7 +168,8 @@ scope.addEventListener("message", (e: MessageEvent<Request>) => {
   else scope.postMessage(handle(e.data));
 });
 
-initNopa().then(
+// Next to this script (the page's worker.js, or npm/pkg/worker.js beside the glue).
+initNopa(new URL("./nopa_bg.wasm", import.meta.url)).then(
   () => {
     loaded = true;
     const hello: Hello = { ready: true, inWorker: inWorker() };

@@ -41,7 +41,7 @@ async function draw(db: StudyDb): Promise<Row[]> {
 async function main(): Promise<void> {
   const db = await StudyDb.open();
   let nw: NopaWorker | null = null;
-  const worker = () => (nw ??= NopaWorker.start());
+  const worker = () => (nw ??= NopaWorker.start(new URL("./worker.js", import.meta.url)));
   await draw(db);
   const stamp = () => new Date().toISOString().slice(0, 19).replace(/[:T]/g, "-");
   byId("export-csv").onclick = async () => download(`nopa-study-${stamp()}.csv`, await worker().rowsCsv(await db.allRows()), "text/csv");
