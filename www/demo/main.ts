@@ -19,6 +19,8 @@ import { SidePanel, stepMessage } from "../plan/panel";
 import { SuccessDialog } from "./success";
 import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "../plan/input";
 import { entityKey } from "../plan/entity";
+import { goalKeys } from "../plan/goal-keys";
+import { wireHowto } from "./howto";
 import { Plan } from "../plan/plan";
 import { copyLink, recordingOptions, recordingParams, wireFiles } from "./share";
 import { TeachPanel } from "./teach";
@@ -151,37 +153,6 @@ function showNotice(text: string): void {
   ui.notice.hidden = text === "";
 }
 
-/** How to play: shown until dismissed; the choice is remembered in this browser. */
-const HOWTO_KEY = "nopa.howto.dismissed";
-function wireHowto(): void {
-  let dismissed = false;
-  try {
-    dismissed = localStorage.getItem(HOWTO_KEY) === "1";
-  } catch {
-    // Storage may be off: show it.
-  }
-  ui.howto.hidden = dismissed;
-  // A returning visitor has read it: the belief's explanation starts folded too.
-  if (dismissed) byId<HTMLDetailsElement>("belief-about").open = false;
-  byId<HTMLButtonElement>("howto-close").addEventListener("click", () => {
-    ui.howto.hidden = true;
-    try {
-      localStorage.setItem(HOWTO_KEY, "1");
-    } catch {
-      // Not remembered; it is still closed for now.
-    }
-    if (view) redrawPlan();
-  });
-  byId<HTMLButtonElement>("howto-show").addEventListener("click", () => {
-    ui.howto.hidden = false;
-    try {
-      localStorage.removeItem(HOWTO_KEY);
-    } catch {
-      // ignore
-    }
-    ui.howto.scrollIntoView({ block: "nearest" });
-  });
-}
 
 /** Draws the plan again at the size its box has now (the layout around it changed). */
 function redrawPlan(): void {
@@ -449,35 +420,11 @@ async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
   });
 }
 
-/**
- * What the `G` key goes through: for each goal part not done yet, the objects of its
- * class that are not there yet (Rust's `GoalView::missing`), then its furniture.
- */
-function goalKeys(): string[] {
-  const v = view;
-  if (!v) return [];
-  const keys: string[] = [];
-  for (const g of v.goal) {
-    if (g.have >= g.need) continue;
-    for (const id of g.missing) {
-      const o = v.objects[id];
-      if (!o) continue;
-      const p = o.place as Record<string, unknown>;
-      // G visits a closed container before what is in it (so Enter can open it).
-      const box = typeof p["in"] === "number" ? v.apartment.furniture[p["in"]] : undefined;
-      if (box?.openable && !box.open) keys.push(`furniture:${box.id}`);
-      keys.push(`object:${o.id}`);
-    }
-    keys.push(`furniture:${g.furniture}`);
-  }
-  return [...new Set(keys)];
-}
-
 // ---- wiring ------------------------------------------------------------------------
 
 function wire(): void {
   const open = (entity: Entity, anchor: DOMRect) => void openMenu(entity, anchor);
-  wirePlan(svg, plan, open, goalKeys);
+  wirePlan(svg, plan, open, () => (view ? goalKeys(view) : []));
   wireEntityButtons(ui.youHolds, open);
   form.listen(() => {
     const { params: p, notices } = form.readChecked();
@@ -543,7 +490,9 @@ function wire(): void {
 
 async function main(): Promise<void> {
   setStatus("Loading…");
-  wireHowto();
+  wireHowto(ui.howto, () => {
+    if (view) redrawPlan();
+  });
   nw = NopaWorker.start(WORKER_URL);
   window.nopaClient = nw;
   const info = await nw.ready;
