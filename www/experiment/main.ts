@@ -17,56 +17,14 @@ import { PostSink, post } from "./outbox";
 import { resume, stepRowsOf } from "./resume";
 import { download, jatos, loadJatos, rowsJson } from "./sinks";
 import { questionField, readAnswers } from "./questions";
+import { fail, pageState, show, showSaving } from "./screens";
 import { holdTabLock } from "./tab-lock";
 import { message } from "../core/text";
 import { STEP_MS, TrialRunner } from "../trial/runner";
 import { mountTrial } from "../trial/view";
 import { NopaWorker, WorkerGame } from "../worker/client";
 
-/** What the page exposes for tests and tools (never read by the study itself). */
-interface StudyState {
-  stage: string;
-  trial: number;
-  step: number;
-  hash: string;
-  /** Whether the page takes the participant's next input. */
-  accepting: boolean;
-  /** Rows written to IndexedDB by this page. */
-  stored: number;
-  /** Rows the HTTP sink has not had acknowledged. */
-  pending: number;
-  /** Set when resuming replayed the stored steps (how many). */
-  resumed: number | null;
-  /** Every step this page played and stored: trial index, step, state hash. */
-  played: { trial: number; step: number; hash: string }[];
-}
-
-declare global {
-  interface Window {
-    nopaClient?: NopaWorker;
-    nopaReplies?: number;
-    nopaStudy?: StudyState;
-  }
-}
-
-const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, resumed: null, played: [] };
-window.nopaStudy = state;
-
-const SCREENS = ["s-loading", "s-error", "s-consent", "s-declined", "s-instructions", "s-trial-intro", "s-trial", "s-questions", "s-debrief"] as const;
-type Screen = (typeof SCREENS)[number];
-
-function show(id: Screen): void {
-  for (const s of SCREENS) byId(s).hidden = s !== id;
-  state.stage = id.slice(2);
-}
-
-function fail(text: string): void {
-  byId("error-text").textContent = text;
-  byId("progress").textContent = "";
-  show("s-error");
-}
-
-
+const state = pageState();
 const view = mountTrial(byId("s-trial"));
 const ui = {
   progress: byId("progress"),
@@ -100,15 +58,7 @@ interface Current {
 let nw: NopaWorker;
 let current: Current | null = null;
 let writing = 0;
-
-function renderSaving(): void {
-  const n = state.pending + writing;
-  ui.saving.hidden = n === 0;
-  ui.saving.textContent = state.pending > 0 ? `Saving… (${state.pending} to send)` : "Saving…";
-  if (state.stage === "debrief") {
-    byId("saved-note").textContent = n === 0 ? "All your data are saved. You can close this page." : "Saving your data… please keep this page open.";
-  }
-}
+const renderSaving = () => showSaving(state, writing, ui.saving);
 
 /** Stores a row (and the progress with it) durably; the caller waits before taking input. */
 async function store(s: Study, row: Row, progress?: Progress): Promise<void> {
@@ -147,7 +97,7 @@ async function main(): Promise<void> {
     text = await res.text();
     checked = await nw.checkProtocol(text);
   } catch (e) {
-    fail(message(e));
+    fail(state, message(e));
     return;
   }
   const p = checked.protocol;
@@ -155,7 +105,7 @@ async function main(): Promise<void> {
   try {
     number = participantNumber(q.get("n"));
   } catch (e) {
-    fail(message(e));
+    fail(state, message(e));
     return;
   }
   const given = idFromUrl(q);
@@ -165,7 +115,7 @@ async function main(): Promise<void> {
     // A refused id is an error on screen, never replaced.
     if (given !== null) await nw.assign(text, given, number);
   } catch (e) {
-    fail(given !== null ? `The participant id in the link was refused: ${message(e)}.` : `This browser cannot store the study's data: ${message(e)}`);
+    fail(state, given !== null ? `The participant id in the link was refused: ${message(e)}.` : `This browser cannot store the study's data: ${message(e)}`);
     return;
   }
   const id = given ?? (await db.generatedId(p.study_id)) ?? null;
@@ -173,7 +123,7 @@ async function main(): Promise<void> {
   const begin = async (pid: string, progress: Progress | undefined) => {
     await holdTabLock(`nopa-study/${p.study_id}/${pid}`, () => {
       byId("s-loading").textContent = "This study is open in another tab or window of this browser. Close it to go on here.";
-      show("s-loading");
+      show(state, "s-loading");
       state.stage = "waiting";
     });
     // The other tab may have started or moved on meanwhile.
@@ -214,8 +164,8 @@ async function main(): Promise<void> {
     return;
   }
   byId("consent-text").innerHTML = checked.consent_html;
-  show("s-consent");
-  byId("consent-no").onclick = () => show("s-declined");
+  show(state, "s-consent");
+  byId("consent-no").onclick = () => show(state, "s-declined");
   byId<HTMLButtonElement>("consent-yes").onclick = async () => {
     byId<HTMLButtonElement>("consent-yes").disabled = true;
     let pid = id;
@@ -247,7 +197,7 @@ async function run(s: Study): Promise<void> {
     ui.progress.textContent = `Instructions ${pr.page + 1} of ${pages.length}`;
     byId("instr-title").textContent = title;
     byId("instr-text").innerHTML = html;
-    show("s-instructions");
+    show(state, "s-instructions");
     byId("instr-next").onclick = async () => {
       await saveProgress(s, { ...s.progress, page: s.progress.page + 1 });
       await run(s);
@@ -268,7 +218,7 @@ async function run(s: Study): Promise<void> {
       : t.helper === "none"
         ? "In this episode you work alone."
         : `In this episode ${t.partner} works with you.`;
-    show("s-trial-intro");
+    show(state, "s-trial-intro");
     byId("intro-start").onclick = async () => {
       await saveProgress(s, { ...s.progress, trialStartedAt: Date.now() });
       await startTrial(s, t);
@@ -305,16 +255,16 @@ async function startTrial(s: Study, t: TrialPlan): Promise<void> {
   view.setAlone(t.helper === "none");
   let loaded: { game: WorkerGame; replayed: number };
   byId("s-loading").textContent = "Getting the episode ready…";
-  show("s-loading");
+  show(state, "s-loading");
   try {
     loaded = await loadTrial(s, t);
   } catch (e) {
-    fail(`This trial could not be restored: ${message(e)}. Your data so far are kept in this browser.`);
+    fail(state, `This trial could not be restored: ${message(e)}. Your data so far are kept in this browser.`);
     return;
   }
   const v = loaded.game.lastView;
   state.resumed = loaded.replayed ? loaded.replayed : state.resumed;
-  show("s-trial");
+  show(state, "s-trial");
   chooseLayout(v);
   plan.draw(v, planSize(ui.planBox));
   const pr = s.progress;
@@ -383,7 +333,7 @@ async function askQuestions(s: Study, t: TrialPlan): Promise<void> {
   const form = byId<HTMLFormElement>("q-form");
   form.replaceChildren(...qs.map(questionField));
   byId("q-error").hidden = true;
-  show("s-questions");
+  show(state, "s-questions");
   const next = byId<HTMLButtonElement>("q-next");
   next.disabled = false;
   next.onclick = async () => {
@@ -441,7 +391,7 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
 async function debrief(s: Study): Promise<void> {
   ui.progress.textContent = "Done";
   byId("debrief-text").innerHTML = s.checked.debrief_html;
-  show("s-debrief");
+  show(state, "s-debrief");
   renderSaving();
   const pr = s.progress;
   const name = `${pr.study}_${pr.participant}`;
@@ -451,4 +401,4 @@ async function debrief(s: Study): Promise<void> {
   if (j) await j.submitResultData(rowsJson(await s.db.rowsOf(pr.study, pr.participant)));
 }
 
-void main().catch((e: unknown) => fail(message(e)));
+void main().catch((e: unknown) => fail(state, message(e)));
