@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // Build nopa for the browser:
-//   1. cargo build --lib --release --target wasm32-unknown-unknown (in target/page/)
+//   1. cargo build --lib --profile wasm --target wasm32-unknown-unknown (in target/page/)
 //      wasm-bindgen --target web --out-dir pkg      (root pkg/, never committed)
 //      wasm-opt -Oz (npm binaryen) in place
 //   2. esbuild each page's entry (ENTRIES: www/demo/main.ts -> dist/main.js, …; ESM, bundled,
@@ -26,7 +26,7 @@ const SIZES = path.join(DIST, "sizes.json");
 // The page's build has a target dir of its own, so `npm test` compiles it and the native
 // tests at once (one cargo may not build while another holds the same target dir).
 const PAGE_TARGET = path.join(ROOT, "target", "page");
-const CARGO_WASM = path.join(PAGE_TARGET, WASM_TARGET, "release", "nopa.wasm");
+const CARGO_WASM = path.join(PAGE_TARGET, WASM_TARGET, "wasm", "nopa.wasm");
 const BIN = path.join(ROOT, "node_modules", ".bin");
 const SELF = path.join(ROOT, "scripts", "build.mjs");
 const PROTOCOLS = path.join(ROOT, "examples", "protocols");
@@ -93,7 +93,7 @@ function buildWasm(force) {
     return false;
   }
   let t = Date.now();
-  run("cargo", ["build", "--lib", "--release", "--target", WASM_TARGET], { env: { ...process.env, CARGO_TARGET_DIR: PAGE_TARGET } });
+  run("cargo", ["build", "--lib", "--profile", "wasm", "--target", WASM_TARGET], { env: { ...process.env, CARGO_TARGET_DIR: PAGE_TARGET } });
   log(`cargo build ${secs(t)}`);
 
   t = Date.now();

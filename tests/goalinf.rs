@@ -171,6 +171,7 @@ fn hand_particle(goal: Goal, actions: Vec<Action>, s: &State) -> Particle {
         goal,
         plan: Prediction { actions, subgoals: Vec::new(), states: vec![s.clone(); n], metres: vec![0.0; n] },
         rejected_by: None,
+        weight: 1.0,
     }
 }
 
@@ -249,6 +250,7 @@ fn the_posterior_is_the_share_of_live_particles_per_predicate_and_count() {
         goal: Goal { preds: preds.iter().map(|&(obj, container, rel, count)| GoalPred { rel, obj, container, count }).collect() },
         plan: Prediction::default(),
         rejected_by: rejected.then_some(Action::Noop),
+        weight: if rejected { 0.0 } else { 1.0 / 3.0 },
     };
     let plates = |n| (GoalClass::Plate, DISHWASHER, Rel::Inside, n);
     let fork = (GoalClass::Cutleryfork, TABLE, Rel::On, 1);
@@ -271,6 +273,128 @@ fn the_posterior_is_the_share_of_live_particles_per_predicate_and_count() {
     // No live particle: no posterior.
     for p in &mut gi.particles {
         p.rejected_by = Some(Action::Noop);
+        p.weight = 0.0;
     }
     assert!(gi.posterior(&sc).is_empty());
+}
+
+/// The soft filter (ε > 0), worked by hand: the main agent opens the fridge; the apple
+/// particle's plan contains it (likelihood 1), the plate particle's does not (ε = 0.2).
+/// Weights 0.5 · 1 and 0.5 · 0.2, normalised: 1 / 1.2 and 0.2 / 1.2. Nobody is rejected,
+/// no new round starts, and the missing particle's plan is predicted again from the
+/// state after the open (a person who left the predicted plan replans).
+#[test]
+fn the_soft_filter_weighs_a_missed_action_by_epsilon_and_replans() {
+    let sc = scene();
+    let s = state(&sc);
+    let apple = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Apple, container: TABLE, count: 1 }] };
+    let plate = Goal { preds: vec![GoalPred { rel: Rel::Inside, obj: GoalClass::Plate, container: DISHWASHER, count: 1 }] };
+    let fridge_plan = vec![walk_f(FRIDGE), Action::Open { furniture: FRIDGE }, Action::Grab { obj: APPLE }];
+    let dishwasher_plan = vec![walk_o(PLATE), Action::Grab { obj: PLATE }, walk_f(DISHWASHER)];
+    let open = Action::Open { furniture: FRIDGE };
+    let mut opened = s.clone();
+    opened.open[FRIDGE.index()] = true;
+    let cfg = GoalInfConfig { k: 2, epsilon: 0.2, ..GoalInfConfig::default() };
+    let fresh = |cfg: &GoalInfConfig| {
+        let mut gi = GoalInf::new(cfg.clone(), 1);
+        gi.particles = vec![
+            Particle { weight: 0.5, ..hand_particle(apple.clone(), fridge_plan.clone(), &s) },
+            Particle { weight: 0.5, ..hand_particle(plate.clone(), dishwasher_plan.clone(), &s) },
+        ];
+        gi
+    };
+    let mut gi = fresh(&cfg);
+    gi.observe(&AppleOnTable, &sc, &s, &s, &opened, Some((open, Ok(Effect::Opened))));
+    let w: Vec<f64> = gi.particles.iter().map(|p| p.weight).collect();
+    assert!((w[0] - 1.0 / 1.2).abs() < 1e-12 && (w[1] - 0.2 / 1.2).abs() < 1e-12, "{w:?}");
+    assert!(gi.particles.iter().all(|p| p.rejected_by.is_none() && p.alive()));
+    assert_eq!(gi.rounds, 0, "no round: the round's clock has not run out");
+    assert_eq!(gi.particles[1].goal, plate, "the plate goal is kept");
+    let replanned = &gi.particles[1].plan;
+    assert!(!replanned.states.is_empty() && replanned.states.iter().all(|st| st.open[FRIDGE.index()]), "planned again from the open fridge");
+    // The posterior is the weights: 1 plate in the dishwasher at 0.2 / 1.2.
+    let plate_dw = pred_index(GoalClass::Plate, ContainerClass::Dishwasher);
+    let row = gi.posterior(&sc).into_iter().find(|r| r.0 == plate_dw).expect("the plate row");
+    assert!((row.2 - 0.2 / 1.2).abs() < 1e-12, "{row:?}");
+
+    // Ours_-InvPlan: the same filter with every likelihood equal: the weights stay even.
+    let mut gi = fresh(&GoalInfConfig { inverse_planning: false, ..cfg.clone() });
+    gi.observe(&AppleOnTable, &sc, &s, &s, &opened, Some((open, Ok(Effect::Opened))));
+    assert!(gi.particles.iter().all(|p| (p.weight - 0.5).abs() < 1e-12), "equal likelihoods change no weight");
+    assert_eq!(gi.rounds, 0);
+
+    // ε = 0 is hard rejection (the paper's Alg. 2): the plate particle dies.
+    let mut gi = fresh(&GoalInfConfig { epsilon: 0.0, ..cfg });
+    gi.observe(&AppleOnTable, &sc, &s, &s, &opened, Some((open, Ok(Effect::Opened))));
+    assert_eq!(gi.particles.iter().map(|p| p.rejected_by).collect::<Vec<_>>(), vec![None, Some(open)]);
+    assert_eq!(gi.particles.iter().map(|p| p.weight).collect::<Vec<_>>(), vec![1.0, 0.0]);
+}
+
+/// Resampling when the effective sample size 1 / Σw² falls below K/2, by hand: K = 4,
+/// one of four plans contains the open, ε = 0.1. Weights 1/1.3 and three of 0.1/1.3:
+/// ESS = 1.69 / 1.03 = 1.64 < 2. Systematic resampling at u, u + ¼, u + ½, u + ¾ (u < ¼)
+/// copies the apple particle (mass 0.77) 3 or 4 times; every weight is then ¼.
+#[test]
+fn the_soft_filter_resamples_below_half_the_effective_sample_size() {
+    let sc = scene();
+    let s = state(&sc);
+    let apple = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Apple, container: TABLE, count: 1 }] };
+    let plate = Goal { preds: vec![GoalPred { rel: Rel::Inside, obj: GoalClass::Plate, container: DISHWASHER, count: 1 }] };
+    let fridge_plan = vec![walk_f(FRIDGE), Action::Open { furniture: FRIDGE }];
+    let dishwasher_plan = vec![walk_o(PLATE), Action::Grab { obj: PLATE }];
+    let open = Action::Open { furniture: FRIDGE };
+    let mut opened = s.clone();
+    opened.open[FRIDGE.index()] = true;
+    for seed in 0..8 {
+        let mut gi = GoalInf::new(GoalInfConfig { k: 4, epsilon: 0.1, ..GoalInfConfig::default() }, seed);
+        gi.particles = std::iter::once(hand_particle(apple.clone(), fridge_plan.clone(), &s))
+            .chain((0..3).map(|_| hand_particle(plate.clone(), dishwasher_plan.clone(), &s)))
+            .map(|p| Particle { weight: 0.25, ..p })
+            .collect();
+        gi.observe(&AppleOnTable, &sc, &s, &s, &opened, Some((open, Ok(Effect::Opened))));
+        assert_eq!(gi.particles.len(), 4);
+        assert!(gi.particles.iter().all(|p| p.weight == 0.25), "seed {seed}");
+        let apples = gi.particles.iter().filter(|p| p.goal == apple).count();
+        assert!((3..=4).contains(&apples), "seed {seed}: {apples} copies of the apple particle");
+    }
+    // Two of four plans contain it: ESS = 1 / (2·(1/2.2)² + 2·(0.1/2.2)²) = 2.38 ≥ 2, no resampling.
+    let mut gi = GoalInf::new(GoalInfConfig { k: 4, epsilon: 0.1, ..GoalInfConfig::default() }, 0);
+    gi.particles = [&apple, &apple, &plate, &plate]
+        .iter()
+        .map(|g| Particle { weight: 0.25, ..hand_particle((*g).clone(), if **g == apple { fridge_plan.clone() } else { dishwasher_plan.clone() }, &s) })
+        .collect();
+    gi.observe(&AppleOnTable, &sc, &s, &s, &opened, Some((open, Ok(Effect::Opened))));
+    let w: Vec<f64> = gi.particles.iter().map(|p| p.weight).collect();
+    assert!((w[0] - 1.0 / 2.2).abs() < 1e-12 && (w[3] - 0.1 / 2.2).abs() < 1e-12, "{w:?}");
+}
+
+/// The soft filter's rounds: one every T_prop observed actions, each action counted as
+/// evidence (unlike hard rejection, whose round-ending action checks nothing). T_prop = 3:
+/// observe 1 proposes round 1; observes 2–4 are its three actions and the 4th starts
+/// round 2; 5–7, round 3.
+#[test]
+fn the_soft_filter_starts_a_round_every_t_prop_actions() {
+    let cfg = GoalInfConfig { k: 2, t_prop: 3, epsilon: 0.1, ..GoalInfConfig::default() };
+    assert_eq!(rounds_after_noops(cfg, 7), vec![1, 1, 1, 2, 2, 2, 3]);
+}
+
+/// At a round, `refresh` is the fresh proposals' share: with 1 every particle is a fresh
+/// GPN goal (here always the apple), with 0 the particles' goals are kept.
+#[test]
+fn a_round_gives_fresh_proposals_the_refresh_share() {
+    let sc = scene();
+    let s = state(&sc);
+    let plate = Goal { preds: vec![GoalPred { rel: Rel::Inside, obj: GoalClass::Plate, container: DISHWASHER, count: 1 }] };
+    let goals_after_round = |refresh: f64| {
+        let mut gi = GoalInf::new(GoalInfConfig { k: 4, t_prop: 1, epsilon: 0.1, refresh, ..GoalInfConfig::default() }, 5);
+        gi.particles = (0..4).map(|_| Particle { weight: 0.25, ..hand_particle(plate.clone(), vec![Action::Noop], &s) }).collect();
+        gi.observe(&AppleOnTable, &sc, &s, &s, &s, Some((Action::Noop, Ok(Effect::Nothing))));
+        assert_eq!(gi.rounds, 1);
+        gi.particles.iter().filter(|p| p.goal == plate).count()
+    };
+    assert_eq!(goals_after_round(1.0), 0, "all fresh");
+    assert_eq!(goals_after_round(0.0), 4, "all kept");
+    // Half and half (a Noop is no evidence: the fresh ones weigh as much as the old):
+    // systematic resampling of 4 from masses ½ and ½ gives exactly 2 of each.
+    assert_eq!(goals_after_round(0.5), 2);
 }

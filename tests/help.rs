@@ -12,7 +12,7 @@ use nopa::task::{Goal, GoalPred, Rel};
 use nopa::world::*;
 
 fn particle(obj: GoalClass, furniture: FurnId, rel: Rel) -> Particle {
-    Particle { goal: Goal { preds: vec![GoalPred { rel, obj, container: furniture, count: 1 }] }, plan: Prediction::default(), rejected_by: None }
+    Particle { goal: Goal { preds: vec![GoalPred { rel, obj, container: furniture, count: 1 }] }, plan: Prediction::default(), rejected_by: None, weight: 1.0 }
 }
 
 #[test]
@@ -147,9 +147,9 @@ fn fig1_certain_object_ambiguous_target_is_handed_over() {
         .into_iter()
         .map(|f| {
             let goal = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Apple, container: f, count: 1 }] };
-            let prob = Problem { scene: &sc, goal: &goal, agent: AgentId::Main, exclude: &[] };
+            let prob = Problem { scene: &sc, goal: &goal, agent: AgentId::Main, exclude: &[], belief: None };
             let plan = predict(&prob, &s0, 15, &PlannerConfig::main(), &mut rng);
-            Particle { goal, plan, rejected_by: None }
+            Particle { goal, plan, rejected_by: None, weight: 1.0 }
         })
         .collect();
     assert!(ps.iter().all(|p| p.plan.actions.contains(&Action::Grab { obj: apple })), "each plan fetches the apple");
@@ -214,7 +214,7 @@ fn carrying_one_object_the_helper_fetches_a_second_for_the_same_trip() {
             GoalPred { rel: Rel::On, obj: GoalClass::Cutleryfork, container: SOFA, count: 1 },
         ],
     };
-    let ps: Vec<Particle> = (0..3).map(|_| Particle { goal: goal.clone(), plan: Prediction::default(), rejected_by: None }).collect();
+    let ps: Vec<Particle> = (0..3).map(|_| Particle { goal: goal.clone(), plan: Prediction::default(), rejected_by: None, weight: 1.0 }).collect();
     let refs: Vec<&Particle> = ps.iter().collect();
     let cfg = HelpConfig::default();
     let inp = HelpInput { scene: &sc, s0: &s0, st: &st, me: AgentId::Helper, particles: &refs, moved: &[PLATE] };
@@ -387,7 +387,7 @@ fn the_helpers_steps_count_its_own_speed() {
 
 fn with_goal(preds: &[(GoalClass, FurnId, Rel, u8)]) -> Particle {
     let preds = preds.iter().map(|&(obj, container, rel, count)| GoalPred { rel, obj, container, count }).collect();
-    Particle { goal: Goal { preds }, plan: Prediction::default(), rejected_by: None }
+    Particle { goal: Goal { preds }, plan: Prediction::default(), rejected_by: None, weight: 1.0 }
 }
 
 /// The belief's whole goal keeps a predicate with the largest count that a share tau of
@@ -420,6 +420,38 @@ fn the_whole_goal_keeps_what_a_share_tau_of_the_particles_agree_on() {
     let zero = [with_goal(&[pl(0)]), with_goal(&[pl(0)])];
     let zrefs: Vec<&Particle> = zero.iter().collect();
     assert!(consensus_goal(&zrefs, 0.5).preds.is_empty(), "a count of 0 asks for nothing");
+}
+
+/// With weights, the whole goal and p(e) are shares of the belief's mass, not of the
+/// particle count (worked by hand): one particle of weight 0.6 wants 2 plates in the
+/// dishwasher, three of weight 0.4 / 3 each want 1 plate there or an apple on the table.
+#[test]
+fn the_whole_goal_and_p_of_an_edge_follow_the_weights() {
+    use nopa::nopa::consensus::consensus_goal;
+    let pl = |n| (GoalClass::Plate, DISHWASHER, Rel::Inside, n);
+    let apple = (GoalClass::Apple, TABLE, Rel::On, 1);
+    let weighed = |preds: &[(GoalClass, FurnId, Rel, u8)], w: f64| Particle { weight: w, ..with_goal(preds) };
+    let third = 0.4 / 3.0;
+    let ps = [weighed(&[pl(2)], 0.6), weighed(&[pl(1)], third), weighed(&[apple], third), weighed(&[apple], third)];
+    let refs: Vec<&Particle> = ps.iter().collect();
+    let g = |tau| consensus_goal(&refs, tau).preds.iter().map(|p| (p.obj, p.container, p.rel, p.count)).collect::<Vec<_>>();
+    // tau 0.5: the one heavy particle alone is 0.6 of the belief, and asks for 2 plates;
+    // by count it would be 1 of 4 and out. The apple has 0.27.
+    assert_eq!(g(0.5), vec![pl(2)]);
+    // tau 0.7: the plate predicate reaches 0.6 + 0.13 = 0.73 only at a count of 1.
+    assert_eq!(g(0.7), vec![pl(1)]);
+    assert_eq!(g(0.8), vec![]);
+    // p(e) of the plate in the dishwasher: 0.6 + 0.133 = 0.733 (by count it would be 0.5);
+    // the apple on the table: 0.267.
+    let sc = scene();
+    let s0 = state(&sc);
+    let cfg = HelpConfig::default();
+    let c = candidates(&cfg, &PlannerConfig::helper(), &HelpInput { scene: &sc, s0: &s0, st: &s0, me: AgentId::Helper, particles: &refs, moved: &[] });
+    let p_of = |e: Edge| c.iter().find(|x| x.edge == HelpEdge::Place(e)).map(|x| x.p);
+    let plate = p_of(Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside }).expect("the plate edge is a candidate");
+    assert!((plate - (0.6 + third)).abs() < 1e-12, "{plate}");
+    let apple = p_of(Edge { obj: APPLE, furniture: TABLE, rel: Rel::On }).expect("the apple edge is a candidate");
+    assert!((apple - 2.0 * third).abs() < 1e-12, "{apple}");
 }
 
 /// Empowerment's candidates once came only from the main agent's predicted plans, which

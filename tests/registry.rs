@@ -31,7 +31,7 @@ fn options_named_by_helpers_exist_and_the_nopa_family_takes_all_of_them() {
     for k in ["nopa", "hp_gpn", "ours_rg", "ours_noinvplan", "ours_noreturn", "nopa_gpns", "hp_gpn_gpns"] {
         assert_eq!(HelperKind::parse(k).unwrap().info().options.len(), OPTIONS.len(), "{k}");
     }
-    assert_eq!(HelperKind::AfGpn.info().options, ["k", "t_prop", "sims", "inverse_planning", "main_view"]);
+    assert_eq!(HelperKind::AfGpn.info().options, ["k", "t_prop", "sims", "inverse_planning", "main_view", "epsilon", "refresh"]);
     for k in ["none", "hp_gt", "hp_rg", "empowerment"] {
         assert!(HelperKind::parse(k).unwrap().info().options.is_empty(), "{k}");
     }

@@ -54,18 +54,19 @@ impl Policy for AfGpn {
         let view = if self.goalinf.cfg.main_view { self.main_view.view(&self.s0, o.state) } else { o.state.clone() };
         self.goalinf.observe_view(self.model.as_ref(), o.scene, &self.s0, &before, o.state, &view, o.other_last);
         let exclude: Vec<ObjId> = o.other_target().into_iter().collect();
-        let mut votes: Vec<(Action, usize)> = Vec::new();
+        // Each particle votes with its weight (equal weights under hard rejection).
+        let mut votes: Vec<(Action, f64)> = Vec::new();
         for p in self.goalinf.alive() {
-            let prob = Problem { scene: o.scene, goal: &p.goal, agent: o.me, exclude: &exclude };
+            let prob = Problem { scene: o.scene, goal: &p.goal, agent: o.me, exclude: &exclude, belief: None };
             if let Some(a) = plan(&prob, o.state, &self.planner, &mut self.rng).actions.first() {
                 match votes.iter_mut().find(|v| v.0 == *a) {
-                    Some(v) => v.1 += 1,
-                    None => votes.push((*a, 1)),
+                    Some(v) => v.1 += p.weight,
+                    None => votes.push((*a, p.weight)),
                 }
             }
         }
-        // Most frequent first action; the earliest among equals (no votes: wait).
-        let best = votes.iter().map(|v| v.1).max().unwrap_or(0);
+        // The most voted first action; the earliest among equals (no votes: wait).
+        let best = votes.iter().map(|v| v.1).fold(f64::NEG_INFINITY, f64::max);
         votes.into_iter().find(|v| v.1 == best).map_or(Action::Noop, |v| v.0)
     }
 }

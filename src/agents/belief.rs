@@ -25,4 +25,16 @@ pub struct ParticleInfo {
     pub goal: Goal,
     pub alive: bool,
     pub rejected_by: Option<Action>,
+    /// Its share of the belief (the live particles' weights sum to 1).
+    pub weight: f64,
+}
+
+impl Belief {
+    /// The belief's F1 against `goal` (paper Fig. 4b): the weighted mean F1 of the live
+    /// particles' goals.
+    pub fn f1(&self, scene: &crate::world::Scene, goal: &Goal) -> f64 {
+        let gt = goal.counts(scene);
+        let live: Vec<(crate::task::Counts, f64)> = self.particles.iter().filter(|p| p.alive).map(|p| (p.goal.counts(scene), p.weight)).collect();
+        crate::gpn::metrics::weighted_f1(&live, &gt)
+    }
 }

@@ -63,7 +63,7 @@ const ALL_OPTS: &[&str] = &{
     keys
 };
 /// AF_GPN has GoalInf but no value function.
-const GOALINF_OPTS: &[&str] = &["k", "t_prop", "sims", "inverse_planning", "main_view"];
+const GOALINF_OPTS: &[&str] = &["k", "t_prop", "sims", "inverse_planning", "main_view", "epsilon", "refresh"];
 
 const fn e(
     kind: HelperKind,
@@ -119,7 +119,7 @@ const fn o(key: &'static str, label: &'static str, description: &'static str, ra
 }
 
 /// Every option with its accepted range; [`HelperOptions::validate`](super::HelperOptions::validate) checks these.
-pub const OPTIONS: [OptionSpec; 13] = {
+pub const OPTIONS: [OptionSpec; 16] = {
     use OptionRange::{Bool, Float, Int};
     let w = Float { min: -1000.0, max: 1000.0 };
     [
@@ -130,7 +130,7 @@ pub const OPTIONS: [OptionSpec; 13] = {
         o("w_m", "w_m", "weight of the disturbance: moving what may not be wanted", w),
         o("sims", "sims", "MCTS simulations of the main-agent model in inverse planning", Int { min: 1, max: 2000 }),
         o("threshold", "threshold", "act only on a subgoal worth more than this", w),
-        o("inverse_planning", "inverse planning", "reject hypotheses whose predicted plan misses the main agent's action", Bool),
+        o("inverse_planning", "inverse planning", "weigh hypotheses by whether their predicted plan contains the main agent's action (off: every likelihood equal; with ε = 0 the GPN then reproposes every step)", Bool),
         o("return_edges", "put back", "consider putting back what the helper moved and no hypothesis needs", Bool),
         o("offer_edges", "hand over", "hand an object over when its place is uncertain", Bool),
         o("uniform", "uniform proposals", "propose goals uniformly instead of with the GPN (Ours_RG)", Bool),
@@ -145,6 +145,24 @@ pub const OPTIONS: [OptionSpec; 13] = {
             "main agent's changes",
             "propose goals from what the main agent alone changed, not from the helper's own moves too",
             Bool,
+        ),
+        o(
+            "belief_plan",
+            "plan over the belief",
+            "plan for every hypothesis at once, each by its weight (paper Eq. 1 in expectation), with this cost for putting an object where part of the belief does not want it (0: off)",
+            Float { min: 0.0, max: 100.0 },
+        ),
+        o(
+            "epsilon",
+            "ε",
+            "likelihood of an action a hypothesis's predicted plan does not contain: 0 rejects the hypothesis (the paper's hard rejection), above 0 it only loses weight",
+            Float { min: 0.0, max: 1.0 },
+        ),
+        o(
+            "refresh",
+            "refresh",
+            "with ε above 0: the share of the belief given to fresh GPN proposals every T_prop steps",
+            Float { min: 0.0, max: 1.0 },
         ),
     ]
 };

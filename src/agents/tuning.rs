@@ -18,6 +18,7 @@ pub(super) fn settings(kind: HelperKind, opts: &HelperOptions) -> Settings {
     if nopa_family {
         gi.t_prop = 5;
         help.whole_goal = Some(0.5);
+        gi.epsilon = 0.1;
     }
     match kind {
         // HP_GPN: the argmax goal at every step, no filtering, the same helping planner
@@ -114,7 +115,7 @@ mod tests {
             }
             // AF_GPN takes the GoalInf options only.
             let kept = o.restricted_to(HelperKind::AfGpn).set_keys();
-            let goalinf = ["k", "t_prop", "sims", "inverse_planning", "main_view"].contains(&spec.key);
+            let goalinf = ["k", "t_prop", "sims", "inverse_planning", "main_view", "epsilon", "refresh"].contains(&spec.key);
             assert_eq!(kept.len(), goalinf as usize, "{} for AF_GPN", spec.key);
             assert!(o.restricted_to(HelperKind::HpGt).set_keys().is_empty(), "HP_GT takes no option");
         }

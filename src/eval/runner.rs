@@ -66,13 +66,11 @@ pub fn check_helper(ep: &Episode, helper: HelperKind, cfg: &RunConfig) -> Result
 /// Plays one episode with the main planner agent and `helper` (None = main alone).
 pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig) -> Result<Trajectory, RolloutError> {
     let mut r = Rollout::new(ep, MainKind::Planner, rollout_config(helper, seed, cfg))?;
-    let goal_counts = ep.goal.counts(&ep.scene);
     let (mut steps, mut f1) = (Vec::new(), Vec::new());
     while let Ok(rec) = r.step() {
         let decided_at = rec.step - 1;
         if let Some(b) = (decided_at >= WARMUP).then(|| r.belief()).flatten() {
-            let live: Vec<crate::task::Counts> = b.particles.iter().filter(|p| p.alive).map(|p| p.goal.counts(&ep.scene)).collect();
-            f1.push((decided_at, crate::gpn::metrics::mean_prf(&live, &goal_counts).f1));
+            f1.push((decided_at, b.f1(&ep.scene, &ep.goal)));
         }
         if cfg.record {
             steps.push(rec);

@@ -25,6 +25,15 @@ pub fn prf(pred: &Counts, gt: &Counts) -> Prf {
     Prf { precision, recall, f1 }
 }
 
+/// The weighted mean F1 of proposals (counts, weight) against one goal; 0 without any.
+pub fn weighted_f1(preds: &[(Counts, f64)], gt: &Counts) -> f64 {
+    let total: f64 = preds.iter().map(|p| p.1).sum();
+    if preds.is_empty() || total <= 0.0 {
+        return 0.0;
+    }
+    preds.iter().map(|(c, w)| prf(c, gt).f1 * w).sum::<f64>() / total
+}
+
 /// Mean precision, recall and F1 of several proposals against one goal.
 pub fn mean_prf(preds: &[Counts], gt: &Counts) -> Prf {
     if preds.is_empty() {

@@ -11,29 +11,30 @@ use super::goalinf::Particle;
 use crate::task::{Goal, GoalPred};
 use std::collections::BTreeMap;
 
-/// The predicates at least `tau` of `particles` share, each with the largest count that
-/// `tau` of them reach; empty when no particle is alive.
+/// The predicates a share of at least `tau` of the belief (the particles' weights)
+/// shares, each with the largest count that `tau` of it reaches; empty when no particle
+/// is alive.
 pub fn consensus_goal(particles: &[&Particle], tau: f64) -> Goal {
-    let n = particles.len();
-    if n == 0 {
+    if particles.is_empty() {
         return Goal::default();
     }
-    let mut asks: BTreeMap<(crate::task::Rel, crate::world::GoalClass, crate::world::FurnId), Vec<u8>> = BTreeMap::new();
-    for p in particles {
+    let mut asks: BTreeMap<(crate::task::Rel, crate::world::GoalClass, crate::world::FurnId), Vec<(u8, f64)>> = BTreeMap::new();
+    for (p, share) in super::help::shares(particles) {
         for g in &p.goal.preds {
-            asks.entry((g.rel, g.obj, g.container)).or_default().push(g.count);
+            asks.entry((g.rel, g.obj, g.container)).or_default().push((g.count, share));
         }
     }
-    let need = (tau * n as f64 - 1e-9).ceil().max(1.0) as usize;
     let mut preds: Vec<GoalPred> = asks
         .into_iter()
         .filter_map(|((rel, obj, container), mut counts)| {
-            if counts.len() < need {
-                return None;
-            }
-            // The need-th largest count: reached by at least `need` particles.
-            counts.sort_unstable_by(|a, b| b.cmp(a));
-            let count = counts[need - 1];
+            // The largest count that particles with a share of at least `tau` ask for
+            // (with equal weights: the ⌈tau·n⌉-th largest).
+            counts.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+            let mut acc = 0.0;
+            let count = counts.iter().find(|(_, w)| {
+                acc += w;
+                acc >= tau - 1e-9
+            })?.0;
             (count > 0).then_some(GoalPred { rel, obj, container, count })
         })
         .collect();

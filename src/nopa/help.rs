@@ -71,6 +71,11 @@ pub struct HelpConfig {
     /// candidates above decide only when that goal is empty or done. None: edge by edge
     /// only, as in the paper's Alg. 3.
     pub whole_goal: Option<f64>,
+    /// Plan over the whole weighted belief instead (paper Eq. 1 as an expectation over
+    /// goals: `planner::BeliefGoal`), with this weight on putting an object where part of
+    /// the belief does not want it; the edge candidates decide when that plan is not
+    /// expected to gain anything. None: off.
+    pub belief_plan: Option<f64>,
 }
 
 impl Default for HelpConfig {
@@ -87,6 +92,7 @@ impl Default for HelpConfig {
             offer_edges: true,
             commit_margin: 3.0,
             whole_goal: None,
+            belief_plan: None,
         }
     }
 }
@@ -266,12 +272,12 @@ pub struct HelpInput<'a> {
     pub moved: &'a [ObjId],
 }
 
-/// Per edge: L_M (min over particles of the estimated step it first appears) and p(e).
+/// Per edge: L_M (min over particles of the estimated step it first appears) and p(e),
+/// the weighted share of particles whose states or goal contain it.
 pub(super) fn edge_stats(cfg: &HelpConfig, scene: &Scene, particles: &[&Particle]) -> (BTreeMap<Edge, f64>, BTreeMap<Edge, f64>) {
     let mut l_m: BTreeMap<Edge, f64> = BTreeMap::new();
     let mut p: BTreeMap<Edge, f64> = BTreeMap::new();
-    let k = particles.len().max(1) as f64;
-    for part in particles {
+    for (part, share) in shares(particles) {
         let mut seen: std::collections::BTreeSet<Edge> = Default::default();
         let mut t = 0.0;
         for (a, (s, m)) in part.plan.actions.iter().zip(part.plan.states.iter().zip(&part.plan.metres)) {
@@ -291,10 +297,18 @@ pub(super) fn edge_stats(cfg: &HelpConfig, scene: &Scene, particles: &[&Particle
             }
         }
         for e in seen {
-            *p.entry(e).or_insert(0.0) += 1.0 / k;
+            *p.entry(e).or_insert(0.0) += share;
         }
     }
     (l_m, p)
+}
+
+/// Each particle with its share of the belief: its weight over the weights' sum (equal
+/// shares when they sum to 0), so p(e) is an expectation under the weighted posterior.
+pub(super) fn shares<'a>(particles: &'a [&'a Particle]) -> impl Iterator<Item = (&'a Particle, f64)> + 'a {
+    let total: f64 = particles.iter().map(|p| p.weight).sum();
+    let n = particles.len().max(1) as f64;
+    particles.iter().map(move |p| (*p, if total > 0.0 { p.weight / total } else { 1.0 / n }))
 }
 
 /// Whether some particle's goal wants an object of `o`'s class where `o` is now.

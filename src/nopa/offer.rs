@@ -1,7 +1,7 @@
 //! Offer edges (the original's HOLD → `offer`): when the object is certain and its
 //! place is not, the helper hands the object to the main agent (paper Fig. 1).
 
-use super::help::{edges, speed, steps_at, wanted_where_it_is, Candidate, Edge, HelpConfig, HelpEdge, HelpInput, Tally};
+use super::help::{edges, shares, speed, steps_at, wanted_where_it_is, Candidate, Edge, HelpConfig, HelpEdge, HelpInput, Tally};
 use crate::planner::sim::walk_distance;
 use crate::planner::{script, PlannerConfig, Subgoal};
 use crate::task::Rel;
@@ -26,20 +26,19 @@ pub fn offer_plan(scene: &Scene, st: &State, me: AgentId, o: ObjId, cfg: &Planne
 }
 
 /// Offer candidates, per goal class c (the instance is the planner's arbitrary choice):
-/// p = the fraction of particles whose predicted plan has the main agent holding a c
+/// p = the weighted share of particles whose predicted plan has the main agent holding a c
 /// or whose goal still needs one; the benefit is the step at which a c would land in
 /// place without help (L_M, min over its edges) minus the helper's handover and the
 /// main agent's remaining walk (back from the meeting point) and put (mean over the
 /// particles needing c).
 pub(super) fn offer_candidates(cfg: &HelpConfig, planner: &PlannerConfig, inp: &HelpInput<'_>, l_m: &BTreeMap<Edge, f64>) -> Vec<Candidate> {
     let HelpInput { scene, st, me, particles, .. } = *inp;
-    let k = particles.len().max(1) as f64;
     let now = edges(scene, st);
     let mut out = Vec::new();
     for c in crate::world::GoalClass::ALL.iter().copied() {
         let mut p = 0.0;
         let mut rest = Vec::new();
-        for part in particles {
+        for (part, share) in shares(particles) {
             let holds = part.plan.states.iter().any(|s| {
                 s.hands(AgentId::Main).into_iter().flatten().any(|o| scene.goal_class(o) == Some(c))
             });
@@ -48,7 +47,7 @@ pub(super) fn offer_candidates(cfg: &HelpConfig, planner: &PlannerConfig, inp: &
                 .map(|g| part.goal.preds[g].container)
                 .collect();
             if holds || !needs.is_empty() {
-                p += 1.0 / k;
+                p += share;
             }
             for f in needs {
                 rest.push(steps_at(walk_distance(scene, st, AgentId::Main, crate::world::Target::Furniture(f)), speed(scene, AgentId::Main)) + 1.0);

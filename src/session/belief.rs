@@ -14,10 +14,7 @@ impl Session {
         let belief = self.belief();
         self.beliefs.push(belief.as_ref().map(|b| self.summary(b)));
         if let Some(b) = &belief {
-            let live: Vec<crate::task::Counts> =
-                b.particles.iter().filter(|p| p.alive).map(|p| p.goal.counts(self.scene())).collect();
-            let gt = self.goal().counts(self.scene());
-            self.f1.push(crate::gpn::metrics::mean_prf(&live, &gt).f1);
+            self.f1.push(b.f1(self.scene(), self.goal()));
         }
         if a == Action::Noop || out.is_err() || a.is_walk() && out != Ok(Effect::Arrived) {
             return;

@@ -42,10 +42,16 @@ impl Session {
         }
         rec.options.validate()?;
         let ep: Episode = serde_json::from_str(&rec.episode_json).map_err(|e| format!("recording: episode_json: {e}"))?;
+        let mut options = rec.options.clone();
+        // Recordings made before ε existed filtered by hard rejection, its ε = 0; newer
+        // ones store every setting, ε included.
+        if options.epsilon.is_none() && rec.helper.takes("epsilon") {
+            options.epsilon = Some(0.0);
+        }
         let cfg = crate::rollout::RolloutConfig {
             helper: rec.helper,
             seed: rec.helper_seed,
-            options: rec.options.clone(),
+            options,
             max_steps: rec.max_steps.unwrap_or(crate::task::MAX_STEPS),
             ..Default::default()
         };

@@ -41,4 +41,12 @@ whole_goal?: number,
 /**
  * Propose from the main agent's changes alone.
  */
-main_view?: boolean, };
+main_view?: boolean, 
+/**
+ * ε: likelihood of an action the predicted plan misses (0: hard rejection).
+ */
+epsilon?: number, 
+/**
+ * The soft filter's share of fresh proposals per round.
+ */
+refresh?: number, };

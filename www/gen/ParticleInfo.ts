@@ -2,4 +2,8 @@
 import type { Action } from "./Action";
 import type { Goal } from "./Goal";
 
-export type ParticleInfo = { goal: Goal, alive: boolean, rejected_by: Action | null, };
+export type ParticleInfo = { goal: Goal, alive: boolean, rejected_by: Action | null, 
+/**
+ * Its share of the belief (the live particles' weights sum to 1).
+ */
+weight: number, };
