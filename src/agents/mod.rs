@@ -1,4 +1,5 @@
-//! Agent policies. A helper sees the world state and the main agent's actions —
+//! Agent policies: the main agent (the planner, or a noisy stand-in for a person in
+//! `noisy_main`) and the helpers. A helper sees the world state and the main agent's actions —
 //! never the goal. Only the oracle HP_GT gets it, wrapped in [`OracleGoal`] so the
 //! type says so.
 //!
@@ -8,6 +9,7 @@
 pub mod baselines;
 mod belief;
 mod factory;
+pub mod noisy_main;
 pub mod nopa_helper;
 mod options;
 mod planner_agent;
@@ -18,6 +20,7 @@ mod tuning;
 pub use belief::{Belief, ParticleInfo};
 pub use factory::{make_helper_with, BuildError};
 pub use options::HelperOptions;
+pub use noisy_main::{BoltzmannMain, Choice, Lapses, NoisyMain};
 pub use planner_agent::PlannerAgent;
 pub use random_goal::random_goal;
 pub use registry::{Family, HelperInfo, HelperKind, OptionRange, OptionSpec, OPTIONS, REGISTRY};

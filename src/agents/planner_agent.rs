@@ -54,6 +54,14 @@ impl PlannerAgent {
     pub fn current_plan(&self) -> impl Iterator<Item = &Action> {
         self.plan.iter()
     }
+    pub(super) fn goal(&self) -> &Goal {
+        &self.goal
+    }
+    /// Follows `actions` from now on instead of the plan under way (a change of mind of
+    /// the noisy mains, `noisy_main.rs`); the usual replanning rule still applies.
+    pub(super) fn set_plan(&mut self, actions: Vec<Action>) {
+        self.plan = actions.into();
+    }
 
     fn replan(&mut self, scene: &Scene, state: &State, me: AgentId, exclude: &[ObjId]) {
         let p = Problem { scene, goal: &self.goal, agent: me, exclude };
@@ -73,14 +81,14 @@ fn arrived(state: &State, me: AgentId, t: Target) -> bool {
     }
 }
 
-fn within_reach(state: &State, a: AgentId, b: AgentId) -> bool {
+pub(super) fn within_reach(state: &State, a: AgentId, b: AgentId) -> bool {
     let (x, y) = (state.agent(a), state.agent(b));
     x.room == y.room && x.pos.dist(y.pos) <= crate::world::REACH
 }
 
 /// With nothing left to plan while the other agent holds an object the goal still
 /// needs, go and take it: walk to the other agent, then wait for the handover.
-fn fetch_from_other(goal: &Goal, sc: &Scene, st: &State, me: AgentId) -> Action {
+pub(super) fn fetch_from_other(goal: &Goal, sc: &Scene, st: &State, me: AgentId) -> Action {
     let other = me.other();
     let needed = st.hands(other).into_iter().flatten().any(|o| {
         goal.preds.iter().enumerate().any(|(k, p)| sc.goal_class(o) == Some(p.obj) && goal.satisfied_count(sc, st, k) < p.count)
