@@ -2,12 +2,12 @@
 //! evaluation (`owah run`, `owah eval`), GPN data generation, the benchmarks, the page's
 //! session and the npm package. It owns the episode rules of [`crate::task::rules`]
 //! (warm-up, step limit, stuck rule) and derives every random generator from one seed
-//! ([`seeds`]), so the same (episode, helper, seed) is the same trajectory everywhere.
+//! ([`seeds`]), so the same (episode, helper, seed, main) is the same trajectory everywhere.
 //!
 //! A rollout is plain data that can be cloned: a clone is an exact snapshot (world,
 //! both policies' RNGs and plans, GoalInf's particles), which is how the page steps back.
 
-use crate::agents::{make_helper_with, BuildError, Belief, HelperKind, HelperOptions, Observation, OracleGoal, PlannerAgent, Policy};
+use crate::agents::{make_helper_with, BuildError, Belief, Choice, HelperKind, HelperOptions, NoisyMain, Observation, OracleGoal, PlannerAgent, Policy};
 use crate::task::{Episode, MAX_STEPS, STUCK_REPEATS, WARMUP};
 use crate::world::{check, step_mut, Action, AgentId, Effect, Failure, Outcome, Scene, State};
 use rand::SeedableRng;
@@ -30,6 +30,14 @@ pub mod seeds {
     /// The helper's own generator.
     pub fn helper(seed: u64) -> u64 {
         sub(seed, 2)
+    }
+    /// A noisy main agent's subgoal choices (the Boltzmann draws, docs/mains.md).
+    pub fn main_noise(seed: u64) -> u64 {
+        sub(seed, 3)
+    }
+    /// A noisy main agent's lapses (whether, which, how long, where to).
+    pub fn main_lapse(seed: u64) -> u64 {
+        sub(seed, 4)
     }
 }
 
@@ -74,16 +82,126 @@ pub enum RolloutError {
     Speed(f64, String),
     #[error("max_steps must be 1–{MAX_STEPS}, not {0}")]
     MaxSteps(u32),
+    #[error("main agent '{0}' needs its actions chosen one at a time; to play by itself use planner, boltzmann[:T], distracted[:p] or human[:T,p]")]
+    NotAutonomous(MainKind),
 }
 
-/// Who plays the main agent.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
-#[serde(rename_all = "snake_case")]
+/// Who plays the main agent. Written and read as `KIND[:params]` (`planner`,
+/// `boltzmann:2`, `human:2,0.1`: [`MainKind::parse`], and `Display` writes the same), in
+/// JSON as that string; the noisy kinds stand in for people (docs/mains.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ts_rs::TS)]
+#[ts(type = "\"planner\" | \"external\" | \"boltzmann\" | `boltzmann:${number}` | \"distracted\" | `distracted:${number}` | \"human\" | `human:${number},${number}`")]
 pub enum MainKind {
     /// The built-in planner, knowing the goal (evaluation, watch mode).
+    #[default]
     Planner,
     /// Actions chosen from outside, one at a time: a visitor, a script, a recording.
     External,
+    /// Boltzmann-rational subgoal choice: p ∝ exp(−cost / T), cost in world steps.
+    Boltzmann { temperature: f64 },
+    /// The planner with lapses (pause, detour, change of mind) at `rate` per step.
+    Distracted { rate: f64 },
+    /// Both: Boltzmann subgoal choice and lapses.
+    Human { temperature: f64, rate: f64 },
+}
+
+impl MainKind {
+    // The defaults make each noisy main about 20–25 % slower alone than the planner on
+    // the validation set, still always succeeding (docs/mains.md has the table).
+    /// `boltzmann`'s temperature when none is given, in world steps.
+    pub const BOLTZMANN_T: f64 = 10.0;
+    /// `distracted`'s lapse rate per step when none is given.
+    pub const DISTRACTED_P: f64 = 0.1;
+    /// `human`'s temperature and lapse rate when none are given.
+    pub const HUMAN_T: f64 = 4.0;
+    pub const HUMAN_P: f64 = 0.1;
+    /// The accepted forms, for error messages and `--help`.
+    pub const FORMS: &'static str = "planner, external, boltzmann[:T], distracted[:p] or human[:T,p]";
+
+    /// Reads `KIND[:params]`: `planner`, `external`, `boltzmann[:T]` (T a finite
+    /// number, T > 0), `distracted[:p]` (p in [0, 1)), `human[:T,p]`; without parameters
+    /// a noisy kind takes its defaults. The error names the part that is wrong.
+    pub fn parse(text: &str) -> Result<MainKind, String> {
+        let s = text.trim();
+        let (kind, params) = match s.split_once(':') {
+            Some((k, p)) => (k.trim(), Some(p.split(',').map(str::trim).collect::<Vec<_>>())),
+            None => (s, None),
+        };
+        let bad = |why: String| format!("main agent '{text}': {why}");
+        let number = |what: &str, v: &str| -> Result<f64, String> {
+            v.parse::<f64>().map_err(|_| bad(format!("{what} '{v}' is not a number")))
+        };
+        let temperature = |v: &str| {
+            let t = number("temperature", v)?;
+            if t.is_finite() && t > 0.0 {
+                Ok(t)
+            } else {
+                Err(bad(format!("temperature {v} must be a finite number > 0 (world steps)")))
+            }
+        };
+        let rate = |v: &str| {
+            let p = number("rate", v)?;
+            if (0.0..1.0).contains(&p) {
+                Ok(p)
+            } else {
+                Err(bad(format!("rate {v} must be in [0, 1) (lapses per step)")))
+            }
+        };
+        let params = params.as_deref();
+        match (kind, params) {
+            ("planner", None) => Ok(MainKind::Planner),
+            ("external", None) => Ok(MainKind::External),
+            ("planner" | "external", Some(_)) => Err(bad(format!("{kind} takes no parameters"))),
+            ("boltzmann", None) => Ok(MainKind::Boltzmann { temperature: Self::BOLTZMANN_T }),
+            ("boltzmann", Some([t])) => Ok(MainKind::Boltzmann { temperature: temperature(t)? }),
+            ("boltzmann", Some(_)) => Err(bad("boltzmann takes one parameter, the temperature T: boltzmann:T".into())),
+            ("distracted", None) => Ok(MainKind::Distracted { rate: Self::DISTRACTED_P }),
+            ("distracted", Some([p])) => Ok(MainKind::Distracted { rate: rate(p)? }),
+            ("distracted", Some(_)) => Err(bad("distracted takes one parameter, the lapse rate p: distracted:p".into())),
+            ("human", None) => Ok(MainKind::Human { temperature: Self::HUMAN_T, rate: Self::HUMAN_P }),
+            ("human", Some([t, p])) => Ok(MainKind::Human { temperature: temperature(t)?, rate: rate(p)? }),
+            ("human", Some(_)) => Err(bad("human takes two parameters, the temperature T and the lapse rate p: human:T,p".into())),
+            _ => Err(bad(format!("unknown kind '{kind}': use {}", Self::FORMS))),
+        }
+    }
+
+    /// Whether it plays by itself (every kind but `external`).
+    pub fn autonomous(self) -> bool {
+        self != MainKind::External
+    }
+}
+
+impl std::fmt::Display for MainKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // `{}` of an f64 is the shortest text that reads back as the same number.
+        match *self {
+            MainKind::Planner => f.write_str("planner"),
+            MainKind::External => f.write_str("external"),
+            MainKind::Boltzmann { temperature } => write!(f, "boltzmann:{temperature}"),
+            MainKind::Distracted { rate } => write!(f, "distracted:{rate}"),
+            MainKind::Human { temperature, rate } => write!(f, "human:{temperature},{rate}"),
+        }
+    }
+}
+
+impl std::str::FromStr for MainKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        MainKind::parse(s)
+    }
+}
+
+impl Serialize for MainKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for MainKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        MainKind::parse(&s).map_err(serde::de::Error::custom)
+    }
 }
 
 /// A visitor's (or a script's) choices as the main agent's policy: the chosen action is
@@ -97,6 +215,7 @@ pub struct Visitor {
 enum Main {
     Planner(PlannerAgent),
     Visitor(Visitor),
+    Noisy(Box<NoisyMain>),
 }
 
 /// Setup of a rollout.
@@ -139,6 +258,7 @@ pub struct Rollout {
     cfg: RolloutConfig,
     state: State,
     main: Main,
+    main_kind: MainKind,
     helper: Box<dyn Policy>,
     last: [Option<(Action, Outcome)>; 2],
     repeats: u32,
@@ -178,6 +298,7 @@ impl Rollout {
         let helper = make_helper_with(cfg.helper, &cfg.options, &ep.scene, &ep.init, &oracle, seeds::helper(cfg.seed))?;
         let mut r = Rollout {
             main: Main::Visitor(Visitor::default()),
+            main_kind: MainKind::External,
             ep: Arc::new(ep),
             cfg,
             state,
@@ -206,24 +327,51 @@ impl Rollout {
     }
 
     /// Switches who plays the main agent (the page's Watch/Play). A new planner always
-    /// starts from [`seeds::main`], so watching from step 0 is `owah run`'s episode.
+    /// starts from [`seeds::main`] (a noisy main from [`seeds::main_noise`] and
+    /// [`seeds::main_lapse`] too), so watching from step 0 is `owah run`'s episode.
     pub fn set_main(&mut self, kind: MainKind) {
-        if self.main_kind() == kind {
+        if self.main_kind == kind {
             return;
         }
-        if let Main::Planner(p) = &self.main {
-            self.retired_calls += p.calls;
-        }
+        self.retired_calls += self.main_calls();
+        let (goal, seed) = (self.ep.goal.clone(), self.cfg.seed);
+        let noisy = |choice, rate| Main::Noisy(Box::new(NoisyMain::new(goal.clone(), choice, rate, seeds::main_lapse(seed))));
         self.main = match kind {
-            MainKind::Planner => Main::Planner(PlannerAgent::main(self.ep.goal.clone(), seeds::main(self.cfg.seed))),
+            MainKind::Planner => Main::Planner(PlannerAgent::main(goal.clone(), seeds::main(seed))),
             MainKind::External => Main::Visitor(Visitor::default()),
+            MainKind::Boltzmann { temperature } => noisy(Choice::Boltzmann { temperature, seed: seeds::main_noise(seed) }, 0.0),
+            MainKind::Distracted { rate } => noisy(Choice::Planner { seed: seeds::main(seed) }, rate),
+            MainKind::Human { temperature, rate } => noisy(Choice::Boltzmann { temperature, seed: seeds::main_noise(seed) }, rate),
         };
+        self.main_kind = kind;
     }
 
     pub fn main_kind(&self) -> MainKind {
-        match self.main {
-            Main::Planner(_) => MainKind::Planner,
-            Main::Visitor(_) => MainKind::External,
+        self.main_kind
+    }
+
+    /// Planner calls of the main agent's policy now.
+    fn main_calls(&self) -> u32 {
+        match &self.main {
+            Main::Planner(p) => p.calls,
+            Main::Noisy(n) => n.planner_calls(),
+            Main::Visitor(_) => 0,
+        }
+    }
+
+    /// The noisy main agent's lapses so far (`None` for the other kinds).
+    pub fn main_lapses(&self) -> Option<crate::agents::Lapses> {
+        match &self.main {
+            Main::Noisy(n) => Some(n.lapses()),
+            _ => None,
+        }
+    }
+
+    /// The subgoal a Boltzmann-choosing main is carrying out (`None` for other kinds).
+    pub fn main_subgoal(&self) -> Option<crate::planner::Subgoal> {
+        match &self.main {
+            Main::Noisy(n) => n.current_subgoal(),
+            _ => None,
         }
     }
 
@@ -247,7 +395,7 @@ impl Rollout {
     pub fn pending(&self) -> Option<Action> {
         match &self.main {
             Main::Visitor(v) => v.pending,
-            Main::Planner(_) => None,
+            Main::Planner(_) | Main::Noisy(_) => None,
         }
     }
 
@@ -261,6 +409,7 @@ impl Rollout {
         let obs = |me: AgentId| Observation { scene, state, me, own_last: self.last[me.index()], other_last: self.last[me.other().index()] };
         let a_main = match &mut self.main {
             Main::Planner(p) => p.act(&obs(AgentId::Main)),
+            Main::Noisy(n) => n.act(&obs(AgentId::Main)),
             Main::Visitor(v) => v.pending.ok_or(Halt::AwaitingInput)?,
         };
         let t0 = self.clock.map(|c| c());
@@ -295,7 +444,7 @@ impl Rollout {
         Ok(StepRecord { step: self.state.step, actions, outcomes, hash: self.state.hash_hex() })
     }
 
-    /// Steps until the episode ends (planner main) and returns every record.
+    /// Steps until the episode ends (an autonomous main) and returns every record.
     pub fn run(&mut self) -> Vec<StepRecord> {
         std::iter::from_fn(|| self.step().ok()).collect()
     }
@@ -337,11 +486,7 @@ impl Rollout {
         }
     }
     pub fn tally(&self) -> Tally {
-        let now = match &self.main {
-            Main::Planner(p) => p.calls,
-            Main::Visitor(_) => 0,
-        };
-        Tally { main_planner_calls: self.retired_calls + now, ..self.tally.clone() }
+        Tally { main_planner_calls: self.retired_calls + self.main_calls(), ..self.tally.clone() }
     }
     /// The helper's belief after its last decision (NOPA-family helpers), else `None`.
     pub fn belief(&self) -> Option<Belief> {
@@ -352,7 +497,7 @@ impl Rollout {
 /// Why a main-agent action was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ChooseError {
-    #[error("the built-in planner plays the main agent (watch mode)")]
+    #[error("the built-in planner (or a noisy main) plays the main agent (watch mode)")]
     PlannerPlays,
     #[error(transparent)]
     Illegal(Failure),
@@ -401,7 +546,7 @@ mod tests {
     fn play(r: &mut Rollout, a: Action) -> StepRecord {
         match &mut r.main {
             Main::Visitor(v) => v.pending = Some(a),
-            Main::Planner(_) => panic!("external main expected"),
+            _ => panic!("external main expected"),
         }
         r.step().expect("the episode is still on")
     }

@@ -193,8 +193,8 @@ pub(crate) fn sample_episode(apartment: u32, task: &str, seed: u32) -> Result<Ep
 }
 
 /// A whole episode played by the one episode loop (the same as `owah run` and the page
-/// for the same episode, helper and seed): the built-in planner or the script plays the
-/// main agent, the helper the other, with the warm-up, step limit and stuck rule.
+/// for the same episode, helper and seed): the built-in planner, a noisy main or the script
+/// plays the main agent, the helper the other, with the warm-up, step limit and stuck rule.
 #[wasm_bindgen]
 pub struct RawRollout {
     r: Rollout,
@@ -203,15 +203,12 @@ pub struct RawRollout {
 
 #[wasm_bindgen]
 impl RawRollout {
-    /// `main` is "planner" or "external" (the script chooses with `choose`); `config`
+    /// `main` is "planner", "external" (the script chooses with `choose`) or a noisy
+    /// main, "boltzmann[:T]", "distracted[:p]" or "human[:T,p]" (docs/mains.md); `config`
     /// is JSON `{helper, seed, options, helper_speed, max_steps}`, every field optional.
     #[wasm_bindgen(constructor)]
     pub fn new(episode: &RawEpisode, main: &str, config: &str) -> Result<RawRollout, JsError> {
-        let main = match main {
-            "planner" => MainKind::Planner,
-            "external" => MainKind::External,
-            _ => return Err(JsError::new(&format!("unknown main agent '{main}': use planner or external"))),
-        };
+        let main = MainKind::parse(main).map_err(|e| JsError::new(&e))?;
         let cfg: RolloutConfig = serde_json::from_str(config).map_err(|e| JsError::new(&format!("rollout config: {e}")))?;
         cfg.options.validate().map_err(|e| JsError::new(&e))?;
         let r = Rollout::new(&episode.ep, main, cfg).map_err(|e| JsError::new(&e.to_string()))?;
