@@ -104,3 +104,34 @@ fn options_reach_only_the_helpers_that_take_them() {
     let raw = play(Split::Validation, set, &[HelperKind::HpGt], 1, &cfg, None, &|| ()).expect("k is simply not HP_GT's option");
     assert_eq!(raw.cells.len(), 2, "alone and HP_GT");
 }
+
+/// `owah eval --main KIND`: the alone runs and the helped runs are played by the same
+/// main agent, and runs.json, results.json and results.md say which one.
+#[test]
+fn the_evaluation_plays_and_names_its_main_agent() {
+    use nopa::rollout::MainKind;
+    let set = load_split(Split::Validation).unwrap();
+    let set = &set[..3];
+    let main = MainKind::parse("boltzmann:3").unwrap();
+    let cfg = RunConfig { main, ..Default::default() };
+    let raw = play(Split::Validation, set, &[HelperKind::HpGt], 1, &cfg, None, &|| ()).unwrap();
+    assert_eq!(raw.main, main);
+    for c in &raw.cells {
+        let t = nopa::eval::run_episode(&set[c.episode].1, c.helper, c.run as u64, &cfg).unwrap();
+        assert_eq!((c.stats.length, c.stats.success), (t.length, t.success), "{} episode {}: played by {main}", c.helper, c.episode);
+    }
+    let planner = play(Split::Validation, set, &[HelperKind::HpGt], 1, &RunConfig::default(), None, &|| ()).unwrap();
+    let alone = |r: &nopa::eval::evaluate::RawRuns| r.cells.iter().filter(|c| c.helper == HelperKind::None).map(|c| c.stats.length).collect::<Vec<_>>();
+    assert_ne!(alone(&raw), alone(&planner), "the alone runs are the noisy main's too");
+    let res = summarise_runs(&raw).unwrap();
+    assert_eq!(serde_json::to_value(&res).unwrap()["main"], "boltzmann:3");
+    assert!(nopa::eval::evaluate::markdown(&res).starts_with("3 validation episodes × 1 runs, main agent boltzmann:3, "));
+    // runs.json of before the main was recorded: the planner's.
+    let mut old = serde_json::to_value(&planner).unwrap();
+    old.as_object_mut().unwrap().remove("main");
+    assert_eq!(serde_json::from_value::<nopa::eval::evaluate::RawRuns>(old).unwrap().main, MainKind::Planner);
+    // Shards of two mains are not one evaluation.
+    let a = play(Split::Validation, set, &[HelperKind::HpGt], 1, &cfg, Some((1, 2)), &|| ()).unwrap();
+    let b = play(Split::Validation, set, &[HelperKind::HpGt], 1, &RunConfig::default(), Some((2, 2)), &|| ()).unwrap();
+    assert!(merge(&[a, b]).unwrap_err().contains("main agent"));
+}

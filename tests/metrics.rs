@@ -126,6 +126,7 @@ fn hand_built_runs() -> RawRuns {
         entries,
         helpers: vec![HelperKind::None, HelperKind::HpGt],
         runs: 2,
+        main: nopa::rollout::MainKind::Planner,
         helper_speed: 1.0,
         options: HelperOptions::default(),
         shard: None,

@@ -5,6 +5,7 @@ use super::metrics::{mean_se, speedup};
 use super::runner::{check_helper, run_episode, RunConfig};
 use super::testset::{Split, TestEntry};
 use crate::agents::{HelperKind, HelperOptions};
+use crate::rollout::MainKind;
 use crate::task::{Episode, TaskType};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -48,6 +49,8 @@ pub struct Results {
     pub set: Split,
     pub episodes: usize,
     pub runs: u32,
+    /// Who played the main agent, alone and helped (`planner`, `boltzmann:2`, …).
+    pub main: MainKind,
     pub helper_speed: f64,
     pub methods: BTreeMap<String, MethodResult>,
     /// Per method with a belief: mean F1 in 20 bins of time normalized by the main
@@ -115,6 +118,9 @@ pub struct RawRuns {
     /// The methods, `none` (the main agent alone) first.
     pub helpers: Vec<HelperKind>,
     pub runs: u32,
+    /// Who played the main agent (absent in older files: the planner).
+    #[serde(default)]
+    pub main: MainKind,
     pub helper_speed: f64,
     pub options: HelperOptions,
     /// `(i, n)`: this holds the jobs whose index is i modulo n (1-based i), or all.
@@ -177,6 +183,7 @@ pub fn play(
         entries: set.iter().map(|(t, _)| t.clone()).collect(),
         helpers: kinds,
         runs,
+        main: cfg.main,
         helper_speed: cfg.helper_speed,
         options: cfg.options.clone(),
         shard,
@@ -195,10 +202,11 @@ pub fn merge(parts: &[RawRuns]) -> Result<RawRuns, String> {
             && p.entries == first.entries
             && p.helpers == first.helpers
             && p.runs == first.runs
+            && p.main == first.main
             && p.helper_speed == first.helper_speed
             && p.options == first.options;
         if !same {
-            return Err(format!("eval-merge: part {} was played with another set, helpers, runs, speed or options than part 1", i + 1));
+            return Err(format!("eval-merge: part {} was played with another set, helpers, runs, main agent, speed or options than part 1", i + 1));
         }
         out.cells.extend(p.cells.iter().cloned());
         out.seconds += p.seconds;
@@ -273,6 +281,7 @@ pub fn summarise_runs(raw: &RawRuns) -> Result<Results, String> {
         set: raw.set,
         episodes: n_ep,
         runs,
+        main: raw.main,
         helper_speed: raw.helper_speed,
         methods: methods_out,
         f1_curves,
@@ -331,8 +340,8 @@ fn f1_curve(alone: &Runs, helped: &Runs) -> Option<Vec<f64>> {
 /// The results as Markdown tables (overall, then speedup per task type).
 pub fn markdown(r: &Results) -> String {
     let mut s = format!(
-        "{} {} episodes × {} runs, helper speed {} m/step ({:.0} s).\n\n| method | speedup ± SE | success rate | mean length | unnecessary changes | goal objects undone | helper actions |\n|---|---|---|---|---|---|---|\n",
-        r.episodes, r.set.name(), r.runs, r.helper_speed, r.seconds
+        "{} {} episodes × {} runs, main agent {}, helper speed {} m/step ({:.0} s).\n\n| method | speedup ± SE | success rate | mean length | unnecessary changes | goal objects undone | helper actions |\n|---|---|---|---|---|---|---|\n",
+        r.episodes, r.set.name(), r.runs, r.main, r.helper_speed, r.seconds
     );
     for (k, m) in &r.methods {
         s += &format!(

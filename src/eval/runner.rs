@@ -1,4 +1,5 @@
-//! The evaluation's episode runner: the main planner agent alone or with a helper,
+//! The evaluation's episode runner: the main agent (the planner, or a noisy stand-in for a
+//! person, docs/mains.md) alone or with a helper,
 //! played by the one [`Rollout`], with the trajectory and the metrics as serde data.
 
 use crate::agents::{HelperKind, HelperOptions};
@@ -46,11 +47,15 @@ pub struct RunConfig {
     /// Overrides of the NOPA-family helpers' settings.
     #[serde(default)]
     pub options: HelperOptions,
+    /// Who plays the main agent, alone and helped alike (the speedup compares the same
+    /// main with and without a helper). Absent in older files: the planner.
+    #[serde(default)]
+    pub main: MainKind,
 }
 
 impl Default for RunConfig {
     fn default() -> Self {
-        RunConfig { helper_speed: 1.0, record: false, options: Default::default() }
+        RunConfig { helper_speed: 1.0, record: false, options: Default::default(), main: MainKind::Planner }
     }
 }
 
@@ -60,12 +65,17 @@ fn rollout_config(helper: HelperKind, seed: u64, cfg: &RunConfig) -> RolloutConf
 
 /// Whether `helper` can be set up with `cfg` (its options, its weights, the speed).
 pub fn check_helper(ep: &Episode, helper: HelperKind, cfg: &RunConfig) -> Result<(), RolloutError> {
-    Rollout::new(ep, MainKind::Planner, rollout_config(helper, 0, cfg)).map(drop)
+    Rollout::new(ep, cfg.main, rollout_config(helper, 0, cfg)).map(drop)
 }
 
-/// Plays one episode with the main planner agent and `helper` (None = main alone).
+/// Plays one episode with the main agent of `cfg.main` and `helper` (None = main alone).
+/// An external main has no one to choose its actions here: the episode would not move,
+/// so it is refused.
 pub fn run_episode(ep: &Episode, helper: HelperKind, seed: u64, cfg: &RunConfig) -> Result<Trajectory, RolloutError> {
-    let mut r = Rollout::new(ep, MainKind::Planner, rollout_config(helper, seed, cfg))?;
+    if !cfg.main.autonomous() {
+        return Err(RolloutError::NotAutonomous(cfg.main));
+    }
+    let mut r = Rollout::new(ep, cfg.main, rollout_config(helper, seed, cfg))?;
     let goal_counts = ep.goal.counts(&ep.scene);
     let (mut steps, mut f1) = (Vec::new(), Vec::new());
     while let Ok(rec) = r.step() {

@@ -4,6 +4,7 @@
 use nopa::agents::{HelperKind, HelperOptions};
 use nopa::eval::evaluate::{Cell, RawRuns, RunStats};
 use nopa::eval::testset::{Split, TestEntry};
+use nopa::rollout::MainKind;
 use nopa::task::TaskType;
 
 pub fn one_run_each(lengths: &[(HelperKind, &[u32])]) -> RawRuns {
@@ -17,5 +18,5 @@ pub fn one_run_each(lengths: &[(HelperKind, &[u32])]) -> RawRuns {
     }
     let entries = (0..n).map(|i| TestEntry { id: i as u32, apartment: 3, task: TaskType::SetupTable, seed: i as u64, hash: String::new() }).collect();
     let helpers = lengths.iter().map(|(h, _)| *h).collect();
-    RawRuns { set: Split::Test, entries, helpers, runs: 1, helper_speed: 1.0, options: HelperOptions::default(), shard: None, cells, seconds: 0.0 }
+    RawRuns { set: Split::Test, entries, helpers, runs: 1, main: MainKind::Planner, helper_speed: 1.0, options: HelperOptions::default(), shard: None, cells, seconds: 0.0 }
 }

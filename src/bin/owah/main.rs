@@ -82,7 +82,7 @@ mod cli {
             #[arg(long, default_value_t = 0)]
             seed: u64,
         },
-        /// Play one episode with the main planner agent and a helper: a test-set episode
+        /// Play one episode with the main agent (--main) and a helper: a test-set episode
         /// (--episode), or the page's episode of --apartment, --task and --seed (the
         /// same seed samples the episode and seeds the rollout, as on the page).
         Run {
@@ -113,6 +113,10 @@ mod cli {
             /// JSON overrides of the helper's settings, e.g. '{"k":10}'.
             #[arg(long, default_value = "{}")]
             options: String,
+            /// Who plays the main agent: planner (the built-in planner), or a noisy stand-in
+            /// for a person (docs/mains.md): boltzmann[:T], distracted[:p], human[:T,p].
+            #[arg(long, default_value = "planner", value_parser = parse_main)]
+            main: nopa::rollout::MainKind,
         },
         /// Evaluate helpers on the test set: speedup ± SE, success rate, mean length.
         Eval {
@@ -139,6 +143,10 @@ mod cli {
             /// of a job array; it writes runs.json for `owah eval-merge`.
             #[arg(long, value_parser = parse_shard)]
             shard: Option<(usize, usize)>,
+            /// Who plays the main agent, alone and helped: planner (the built-in planner), or a noisy stand-in
+            /// for a person (docs/mains.md): boltzmann[:T], distracted[:p], human[:T,p].
+            #[arg(long, default_value = "planner", value_parser = parse_main)]
+            main: nopa::rollout::MainKind,
         },
         /// Merge the runs.json of the shards of one evaluation into the same tables as one run.
         EvalMerge {
@@ -305,6 +313,15 @@ mod cli {
         Ok(md)
     }
 
+    /// `MainKind::parse`, refusing `external`: nothing on the command line chooses its actions.
+    fn parse_main(s: &str) -> Result<nopa::rollout::MainKind, String> {
+        let k = nopa::rollout::MainKind::parse(s)?;
+        if !k.autonomous() {
+            return Err(format!("main agent '{s}' needs a visitor or a script to choose its actions; use {}", nopa::rollout::MainKind::FORMS.replace("external, ", "")));
+        }
+        Ok(k)
+    }
+
     fn parse_split(s: &str) -> Result<nopa::eval::testset::Split, String> {
         nopa::eval::testset::Split::parse(s)
     }
@@ -398,7 +415,7 @@ mod cli {
                     Err(e) => fail(e),
                 }
             }
-            Cmd::Eval { helpers, episodes, runs, helper_speed, out, options, set: split, shard } => {
+            Cmd::Eval { helpers, episodes, runs, helper_speed, out, options, set: split, shard, main } => {
                 let options = match nopa::agents::HelperOptions::from_json(&options) {
                     Ok(o) => o,
                     Err(e) => return fail(e),
@@ -426,7 +443,7 @@ mod cli {
                     indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}")
                         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
                 );
-                let cfg = nopa::eval::RunConfig { helper_speed, record: false, options };
+                let cfg = nopa::eval::RunConfig { helper_speed, record: false, options, main };
                 let raw = match nopa::eval::evaluate::play(split, set, &kinds, runs, &cfg, shard, &|| bar.inc(1)) {
                     Ok(r) => r,
                     Err(e) => return fail(e),
@@ -464,7 +481,7 @@ mod cli {
                 }
                 Err(e) => fail(e),
             },
-            Cmd::Run { episode, set: split, apartment, task, helper: h, seed, json, helper_speed, options } => {
+            Cmd::Run { episode, set: split, apartment, task, helper: h, seed, json, helper_speed, options, main } => {
                 let options = match nopa::agents::HelperOptions::from_json(&options) {
                     Ok(o) => o,
                     Err(e) => return fail(e),
@@ -490,7 +507,7 @@ mod cli {
                     _ => return fail("give --episode, or --apartment and --task"),
                 };
                 let t0 = std::time::Instant::now();
-                let cfg = nopa::eval::RunConfig { helper_speed, record: json, options };
+                let cfg = nopa::eval::RunConfig { helper_speed, record: json, options, main };
                 let traj = match nopa::eval::run_episode(&ep, h, seed, &cfg) {
                     Ok(t) => t,
                     Err(e) => return fail(e),
@@ -498,10 +515,10 @@ mod cli {
                 let secs = t0.elapsed().as_secs_f64();
                 if json {
                     let hash = nopa::eval::trajectory_hash(&traj);
-                    println!("{}", serde_json::json!({"episode": entry, "trajectory": traj, "trajectory_hash": hash, "seconds": secs}));
+                    println!("{}", serde_json::json!({"episode": entry, "main": main, "trajectory": traj, "trajectory_hash": hash, "seconds": secs}));
                 } else {
                     println!(
-                        "episode {entry}: helper {h} seed {seed}: {} in {} steps ({} main planner calls, {:.2} s)",
+                        "episode {entry}: main {main}, helper {h} seed {seed}: {} in {} steps ({} main planner calls, {:.2} s)",
                         if traj.success { "success" } else { "FAILED" }, traj.length, traj.main_planner_calls, secs
                     );
                 }
