@@ -100,10 +100,10 @@ test("furniture labels and room names do not move during a 20-step episode; both
 });
 
 test("before it has a confident hypothesis the helper is said to be exploring, in the panel and in the log", { timeout: 5 * 60_000 }, async () => {
-  // Apartment 0, stock the fridge, seed 1, with the paper's edge-by-edge HelpPlanner (T_prop 15,
+  // Apartment 0, stock the fridge, seed 1, with the paper's hard rejection (ε 0) and edge-by-edge HelpPlanner (T_prop 15,
   // no whole-goal plan, the GPN fed the whole state: the settings this case was found with):
   // NOPA first goes for an apple that 29 % of its hypotheses need.
-  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=put_fridge&seed=1&helper=nopa&mode=watch&t_prop=15&whole_goal=0&main_view=0" });
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=put_fridge&seed=1&helper=nopa&mode=watch&t_prop=15&whole_goal=0&main_view=0&epsilon=0" });
   try {
     await ready(page);
     assert.match(await page.textContent("#belief-now"), /^Waiting: no hypotheses yet/);

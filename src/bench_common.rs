@@ -46,7 +46,7 @@ pub fn planner_samples(episodes: usize, now_us: Clock) -> Result<PlannerSamples,
         let mut rng = rand_pcg::Pcg32::seed_from_u64(9);
         for (i, s) in &cases {
             let ep = &set[*i].1;
-            let p = Problem { scene: &ep.scene, goal: &ep.goal, agent: AgentId::Main, exclude: &[], belief: None };
+            let p = Problem { scene: &ep.scene, goal: &ep.goal, agent: AgentId::Main, exclude: &[] };
             let t = now_us();
             for _ in 0..REPS {
                 std::hint::black_box(plan(&p, s, &cfg, &mut rng));

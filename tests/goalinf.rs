@@ -398,3 +398,63 @@ fn a_round_gives_fresh_proposals_the_refresh_share() {
     // systematic resampling of 4 from masses ½ and ½ gives exactly 2 of each.
     assert_eq!(goals_after_round(0.5), 2);
 }
+
+/// Proposes "1 apple ON the table" and "1 plate INSIDE the dishwasher", each with
+/// probability ½ (so a proposal has the apple, the plate, or both).
+struct AppleOrPlate;
+
+impl ProposalModel for AppleOrPlate {
+    fn name(&self) -> &'static str {
+        "apple-or-plate"
+    }
+    fn probs(&self, _: &Counts) -> Vec<[f32; N_COUNT]> {
+        let picks = [pred_index(GoalClass::Apple, ContainerClass::Kitchentable), pred_index(GoalClass::Plate, ContainerClass::Dishwasher)];
+        (0..N_PRED)
+            .map(|i| {
+                let mut p = [0f32; N_COUNT];
+                if picks.contains(&i) {
+                    p[0] = 0.5;
+                    p[1] = 0.5;
+                } else {
+                    p[0] = 1.0;
+                }
+                p
+            })
+            .collect()
+    }
+}
+
+/// Fresh proposals are weighted by their likelihood of the round's actions: the main
+/// agent walked to the fridge (where the apple is) and opened it. Scored against the plan
+/// predicted for it at the round's start, a plate-only proposal (about a third of them)
+/// misses both actions: with ε = 0.1 and refresh 1 it keeps a share of about
+/// 0.01 / 0.67 of the belief, so of 20 particles drawn, expected 0.3 are plate-only, and
+/// at most 2 in any seed.
+#[test]
+fn fresh_proposals_are_weighted_by_the_rounds_actions() {
+    let sc = scene();
+    let s = state(&sc);
+    let walk = walk_f(FRIDGE);
+    let there = at(&sc, s.clone(), AgentId::Main, FRIDGE);
+    let open = Action::Open { furniture: FRIDGE };
+    let mut opened = there.clone();
+    opened.open[FRIDGE.index()] = true;
+    let plate_only = |g: &Goal| g.preds.iter().all(|p| p.obj == GoalClass::Plate);
+    let (mut proposed_plate_only, mut kept_plate_only) = (0, 0);
+    for seed in 0..6 {
+        let cfg = GoalInfConfig { k: 20, t_prop: 3, epsilon: 0.1, refresh: 1.0, ..GoalInfConfig::default() };
+        let mut gi = GoalInf::new(cfg, seed);
+        gi.observe(&AppleOrPlate, &sc, &s, &s, &s, None);
+        proposed_plate_only += gi.particles.iter().filter(|p| plate_only(&p.goal)).count();
+        gi.observe(&AppleOrPlate, &sc, &s, &s, &there, Some((walk, Ok(Effect::Arrived))));
+        gi.observe(&AppleOrPlate, &sc, &s, &there, &opened, Some((open, Ok(Effect::Opened))));
+        assert_eq!(gi.rounds, 1);
+        gi.observe(&AppleOrPlate, &sc, &s, &opened, &opened, Some((Action::Noop, Ok(Effect::Nothing))));
+        assert_eq!(gi.rounds, 2, "a round after T_prop = 3 actions");
+        let n = gi.particles.iter().filter(|p| plate_only(&p.goal)).count();
+        assert!(n <= 2, "seed {seed}: {n} plate-only particles after the walk and the open");
+        kept_plate_only += n;
+    }
+    assert!(proposed_plate_only >= 20, "the model proposes plate-only goals ({proposed_plate_only} of 120)");
+    assert!(kept_plate_only * 10 < proposed_plate_only, "{kept_plate_only} kept of {proposed_plate_only} proposed");
+}

@@ -147,7 +147,7 @@ fn fig1_certain_object_ambiguous_target_is_handed_over() {
         .into_iter()
         .map(|f| {
             let goal = Goal { preds: vec![GoalPred { rel: Rel::On, obj: GoalClass::Apple, container: f, count: 1 }] };
-            let prob = Problem { scene: &sc, goal: &goal, agent: AgentId::Main, exclude: &[], belief: None };
+            let prob = Problem { scene: &sc, goal: &goal, agent: AgentId::Main, exclude: &[] };
             let plan = predict(&prob, &s0, 15, &PlannerConfig::main(), &mut rng);
             Particle { goal, plan, rejected_by: None, weight: 1.0 }
         })

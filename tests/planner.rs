@@ -37,7 +37,7 @@ fn predicted_states_equal_resimulating_in_the_world() {
     let cfg = PlannerConfig { plan_length: 15, ..PlannerConfig::main() };
     let mut checked = 0;
     for (_, ep) in set.iter().step_by(7) {
-        let p = Problem { scene: &ep.scene, goal: &ep.goal, agent: AgentId::Main, exclude: &[], belief: None };
+        let p = Problem { scene: &ep.scene, goal: &ep.goal, agent: AgentId::Main, exclude: &[] };
         let mut rng = rand_pcg::Pcg32::seed_from_u64(5);
         let pred = predict(&p, &ep.init, 15, &cfg, &mut rng);
         assert!(!pred.actions.is_empty());

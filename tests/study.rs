@@ -6,8 +6,6 @@
 
 use nopa::rollout::{MainKind, Rollout, RolloutConfig};
 use nopa::study::{assign, to_csv, Answer, Protocol, Row, TrialRow};
-use nopa::world::{Action, RoomId, Target};
-use rand::{RngExt, SeedableRng};
 use std::process::Command;
 
 fn pilot() -> (String, Protocol) {
@@ -18,28 +16,14 @@ fn pilot() -> (String, Protocol) {
     (serde_json::to_string(&p).unwrap(), p)
 }
 
-/// Plays one trial as a noisy planner: at each step, with probability 0.15, a walk step
-/// towards a random room instead of the planner's action.
+/// Plays one trial as a simulated participant: the human-like main agent of docs/mains.md
+/// (Boltzmann subgoal choice and lapses), its noise drawn from the participant's `seed`.
 fn simulate(p: &Protocol, t: &nopa::study::TrialPlan, seed: u64) -> (u32, bool) {
     let r = &t.episode;
     let ep = r.episode().unwrap();
-    let cfg = RolloutConfig { helper: t.helper, seed: t.rollout_seed, options: t.options.clone(), max_steps: p.max_steps, ..Default::default() };
-    let mut ro = Rollout::new(&ep, MainKind::Planner, cfg).unwrap();
-    let mut rng = rand_pcg::Pcg32::seed_from_u64(seed);
-    let rooms = ep.scene.apartment.rooms().len();
-    while !ro.finished() {
-        if rng.random::<f64>() < 0.15 {
-            ro.set_main(MainKind::External);
-            let room = RoomId(rng.random_range(0..rooms) as _);
-            if ro.choose(Action::Walktowards { target: Target::Room(room) }).is_err() {
-                ro.set_main(MainKind::Planner);
-            }
-        }
-        if ro.step().is_err() {
-            break;
-        }
-        ro.set_main(MainKind::Planner);
-    }
+    let cfg = RolloutConfig { helper: t.helper, seed: t.rollout_seed ^ seed, options: t.options.clone(), max_steps: p.max_steps, ..Default::default() };
+    let mut ro = Rollout::new(&ep, MainKind::parse("human").unwrap(), cfg).unwrap();
+    ro.run();
     (ro.state().step, ro.success())
 }
 

@@ -57,7 +57,7 @@ impl Policy for AfGpn {
         // Each particle votes with its weight (equal weights under hard rejection).
         let mut votes: Vec<(Action, f64)> = Vec::new();
         for p in self.goalinf.alive() {
-            let prob = Problem { scene: o.scene, goal: &p.goal, agent: o.me, exclude: &exclude, belief: None };
+            let prob = Problem { scene: o.scene, goal: &p.goal, agent: o.me, exclude: &exclude };
             if let Some(a) = plan(&prob, o.state, &self.planner, &mut self.rng).actions.first() {
                 match votes.iter_mut().find(|v| v.0 == *a) {
                     Some(v) => v.1 += p.weight,

@@ -49,7 +49,7 @@ impl NopaHelper {
             committed: None,
             detour: None,
             main_view: MainView::default(),
-            whole: (help.whole_goal.is_some() || help.belief_plan.is_some()).then(|| PlannerAgent::helper(crate::task::Goal::default(), seed ^ 0x5e11)),
+            whole: help.whole_goal.map(|_| PlannerAgent::helper(crate::task::Goal::default(), seed ^ 0x5e11)),
         }
     }
 }
@@ -85,21 +85,9 @@ impl Policy for NopaHelper {
         let inp = HelpInput { scene: o.scene, s0: &self.s0, st: o.state, me: o.me, particles: &alive, moved: self.main_view.grabbed() };
         self.last_candidates = candidates(&self.help, &self.planner, &inp);
         self.prev = Some(o.state.clone());
-        if let Some(pa) = self.whole.as_mut() {
-            // Over the weighted belief, or for what a share tau of it agrees on.
-            let goal = match (self.help.belief_plan, self.help.whole_goal) {
-                (Some(unwanted), _) => {
-                    let b = belief_goal(&alive, unwanted);
-                    let union = crate::task::Goal::union(b.goals.iter().map(|g| &g.0));
-                    pa.set_belief(b);
-                    union
-                }
-                (None, tau) => {
-                    let goal = crate::nopa::consensus::consensus_goal(&alive, tau.unwrap_or(0.5));
-                    pa.set_goal(goal.clone());
-                    goal
-                }
-            };
+        if let (Some(tau), Some(pa)) = (self.help.whole_goal, self.whole.as_mut()) {
+            let goal = crate::nopa::consensus::consensus_goal(&alive, tau);
+            pa.set_goal(goal.clone());
             let a = pa.act(o);
             if a != Action::Noop {
                 self.committed = None;
@@ -133,20 +121,6 @@ impl Policy for NopaHelper {
             chosen: self.last_chosen.clone(),
         })
     }
-}
-
-/// The live particles' goals with their shares of the belief (equal goals as one).
-fn belief_goal(alive: &[&crate::nopa::Particle], unwanted: f64) -> crate::planner::BeliefGoal {
-    let total: f64 = alive.iter().map(|p| p.weight).sum();
-    let mut goals: Vec<(crate::task::Goal, f64)> = Vec::new();
-    for p in alive {
-        let w = if total > 0.0 { p.weight / total } else { 1.0 / alive.len() as f64 };
-        match goals.iter_mut().find(|g| g.0 == p.goal) {
-            Some(g) => g.1 += w,
-            None => goals.push((p.goal.clone(), w)),
-        }
-    }
-    crate::planner::BeliefGoal { goals, unwanted }
 }
 
 /// The goal edge an action of the whole-goal plan works on: the object it walks to,

@@ -26,7 +26,7 @@ impl<T: Copy> Setting<T> for T {
         *self
     }
 }
-/// A value that 0 turns off (`whole_goal`, `belief_plan`).
+/// A share that 0 turns off (`whole_goal`).
 impl Setting<f64> for Option<f64> {
     fn put(&mut self, v: f64) {
         *self = (v > 0.0).then_some(v);
@@ -139,8 +139,6 @@ helper_options! {
         whole_goal: f64 => help.whole_goal,
         /// Propose from the main agent's changes alone.
         main_view: bool => goalinf.main_view,
-        /// Plan over the whole weighted belief with this weight on unwanted moves (0: off).
-        belief_plan: f64 => help.belief_plan,
         /// ε: likelihood of an action the predicted plan misses (0: hard rejection).
         epsilon: f64 => goalinf.epsilon,
         /// The soft filter's share of fresh proposals per round.

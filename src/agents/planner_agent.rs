@@ -4,7 +4,7 @@
 //! the target is close, and replanned by the rule of the original planner (docs/original.md §4.5).
 
 use super::{Observation, Policy};
-use crate::planner::{plan, BeliefGoal, PlannerConfig, Problem};
+use crate::planner::{plan, PlannerConfig, Problem};
 use crate::task::Goal;
 use crate::world::{check, Action, AgentId, Effect, ObjId, Placement, Scene, State, Target};
 use rand::SeedableRng;
@@ -24,9 +24,6 @@ pub struct PlannerAgent {
     pub must_replan: bool,
     /// Planner calls so far (for benchmarks and tests).
     pub calls: u32,
-    /// Plan for a belief over goals in expectation (`goal` is then their union), and
-    /// wait when the best plan is not expected to gain anything.
-    belief: Option<BeliefGoal>,
 }
 
 impl PlannerAgent {
@@ -45,16 +42,6 @@ impl PlannerAgent {
             avoid_other_target,
             must_replan: false,
             calls: 0,
-            belief: None,
-        }
-    }
-    /// Plans for `belief` in expectation from now on (see [`BeliefGoal`]); a different
-    /// belief drops the plan under way.
-    pub fn set_belief(&mut self, belief: BeliefGoal) {
-        if self.belief.as_ref() != Some(&belief) {
-            self.goal = crate::task::Goal::union(belief.goals.iter().map(|g| &g.0));
-            self.belief = Some(belief);
-            self.plan.clear();
         }
     }
     /// Plans for `goal` from now on; a different goal drops the plan under way.
@@ -77,11 +64,9 @@ impl PlannerAgent {
     }
 
     fn replan(&mut self, scene: &Scene, state: &State, me: AgentId, exclude: &[ObjId]) {
-        let p = Problem { scene, goal: &self.goal, agent: me, exclude, belief: self.belief.as_ref() };
+        let p = Problem { scene, goal: &self.goal, agent: me, exclude };
         self.calls += 1;
-        let pl = plan(&p, state, &self.cfg, &mut self.rng);
-        // A plan for a belief is followed only if it is expected to gain something.
-        self.plan = if self.belief.is_some() && pl.value <= 0.0 { VecDeque::new() } else { pl.actions.into() };
+        self.plan = plan(&p, state, &self.cfg, &mut self.rng).actions.into();
     }
 }
 
@@ -142,8 +127,6 @@ impl Policy for PlannerAgent {
                     self.replan(sc, st, me, &exclude);
                     fresh = true;
                 }
-                // Fetching from the other agent is the main agent's rule (it knows its goal).
-                None if self.belief.is_some() => return Action::Noop,
                 None => return fetch_from_other(&self.goal, sc, st, me),
                 Some(Action::Walktowards { target }) if arrived(st, me, target) => {
                     self.plan.pop_front();

@@ -89,7 +89,7 @@ pub const REGISTRY: [HelperInfo; 12] = {
         e(H::AfGpn, "af_gpn", "AF_GPN", "takes the most frequent first action of plans for the GPN's goals", F::Baseline, GOALINF_OPTS),
         e(H::Empowerment, "empowerment", "Empowerment", "uniform goals each step; helps with the edges their plans share most", F::Baseline, &[]),
         e(H::OursRg, "ours_rg", "Ours_RG", "NOPA with uniform goal proposals instead of the GPN", F::Nopa, ALL_OPTS),
-        e(H::OursNoinvplan, "ours_noinvplan", "Ours_-InvPlan", "NOPA without inverse planning (reproposes every step)", F::Nopa, ALL_OPTS),
+        e(H::OursNoinvplan, "ours_noinvplan", "Ours_-InvPlan", "NOPA without inverse planning: the same filter, every likelihood equal", F::Nopa, ALL_OPTS),
         e(H::OursNoreturn, "ours_noreturn", "Ours_-Return", "NOPA that never puts things back (w_m = 0)", F::Nopa, ALL_OPTS),
         e(H::NopaGpns, "nopa_gpns", "NOPA, GPN-S", "NOPA with the GPN trained on 300 episodes", F::Nopa, ALL_OPTS),
         e(H::HpGpnGpns, "hp_gpn_gpns", "HP_GPN, GPN-S", "HP_GPN with the GPN trained on 300 episodes", F::Nopa, ALL_OPTS),
@@ -119,7 +119,7 @@ const fn o(key: &'static str, label: &'static str, description: &'static str, ra
 }
 
 /// Every option with its accepted range; [`HelperOptions::validate`](super::HelperOptions::validate) checks these.
-pub const OPTIONS: [OptionSpec; 16] = {
+pub const OPTIONS: [OptionSpec; 15] = {
     use OptionRange::{Bool, Float, Int};
     let w = Float { min: -1000.0, max: 1000.0 };
     [
@@ -145,12 +145,6 @@ pub const OPTIONS: [OptionSpec; 16] = {
             "main agent's changes",
             "propose goals from what the main agent alone changed, not from the helper's own moves too",
             Bool,
-        ),
-        o(
-            "belief_plan",
-            "plan over the belief",
-            "plan for every hypothesis at once, each by its weight (paper Eq. 1 in expectation), with this cost for putting an object where part of the belief does not want it (0: off)",
-            Float { min: 0.0, max: 100.0 },
         ),
         o(
             "epsilon",

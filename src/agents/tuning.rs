@@ -15,10 +15,13 @@ pub(super) fn settings(kind: HelperKind, opts: &HelperOptions) -> Settings {
     // (0.204 → 0.267); HP_GPN predicts 5 steps (0.162 → 0.174); AF_GPN filters over 8
     // (0.235 → 0.282). Empowerment keeps the paper's 15 (its K goals are new every step).
     let nopa_family = matches!(kind, HelperKind::Nopa | HelperKind::OursRg | HelperKind::OursNoinvplan | HelperKind::OursNoreturn | HelperKind::NopaGpns);
+    // With the soft filter (ε = 0.05, refresh 0.7: docs/nopa.md, "Soft inverse
+    // planning") NOPA gained 0.01–0.03 over hard rejection under every main agent.
     if nopa_family {
         gi.t_prop = 5;
         help.whole_goal = Some(0.5);
-        gi.epsilon = 0.1;
+        gi.epsilon = 0.05;
+        gi.refresh = 0.7;
     }
     match kind {
         // HP_GPN: the argmax goal at every step, no filtering, the same helping planner

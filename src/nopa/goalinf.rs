@@ -34,8 +34,9 @@ pub struct GoalInfConfig {
     pub k: usize,
     /// T_prop: steps between proposal rounds, and the predicted plan length.
     pub t_prop: usize,
-    /// Reject particles by inverse planning (off: the Ours_-InvPlan ablation, which
-    /// reproposes every step).
+    /// Weigh (ε > 0) or reject (ε = 0) particles by inverse planning. Off: every
+    /// likelihood is 1 (the Ours_-InvPlan ablation); with ε = 0 nothing then keeps a
+    /// particle between steps and the GPN reproposes every step (HP_GPN, Empowerment).
     pub inverse_planning: bool,
     /// The main agent's model: the built-in planner with the main agent's settings.
     pub main_planner: PlannerConfig,
@@ -238,7 +239,7 @@ impl GoalInf {
         let goals = propose(model, scene, s0, gpn_now, &self.grabbed, self.cfg.k, &mut self.rng);
         let mut fresh: Vec<Particle> = Vec::with_capacity(goals.len());
         for goal in goals {
-            let prob = Problem { scene, goal: &goal, agent: AgentId::Main, exclude: &[], belief: None };
+            let prob = Problem { scene, goal: &goal, agent: AgentId::Main, exclude: &[] };
             let plan = predict(&prob, &start, self.cfg.t_prop.max(acts.len()), &self.cfg.main_planner, &mut self.rng);
             let weight = acts.iter().map(|(b, a)| self.likelihood(scene, b, a, &goal, &plan)).product();
             fresh.push(Particle { goal, plan: Prediction::default(), rejected_by: None, weight });
@@ -259,7 +260,7 @@ impl GoalInf {
     fn repredict(&mut self, scene: &Scene, now: &State) {
         let cfg = &self.cfg;
         for p in self.particles.iter_mut().filter(|p| p.alive()) {
-            let prob = Problem { scene, goal: &p.goal, agent: AgentId::Main, exclude: &[], belief: None };
+            let prob = Problem { scene, goal: &p.goal, agent: AgentId::Main, exclude: &[] };
             p.plan = predict(&prob, now, cfg.t_prop, &cfg.main_planner, &mut self.rng);
         }
     }

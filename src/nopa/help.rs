@@ -71,11 +71,6 @@ pub struct HelpConfig {
     /// candidates above decide only when that goal is empty or done. None: edge by edge
     /// only, as in the paper's Alg. 3.
     pub whole_goal: Option<f64>,
-    /// Plan over the whole weighted belief instead (paper Eq. 1 as an expectation over
-    /// goals: `planner::BeliefGoal`), with this weight on putting an object where part of
-    /// the belief does not want it; the edge candidates decide when that plan is not
-    /// expected to gain anything. None: off.
-    pub belief_plan: Option<f64>,
 }
 
 impl Default for HelpConfig {
@@ -92,7 +87,6 @@ impl Default for HelpConfig {
             offer_edges: true,
             commit_margin: 3.0,
             whole_goal: None,
-            belief_plan: None,
         }
     }
 }

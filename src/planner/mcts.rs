@@ -15,20 +15,6 @@ use rand::{Rng, RngExt};
 pub struct Plan {
     pub actions: Vec<Action>,
     pub subgoals: Vec<Subgoal>,
-    /// The mean return of the plan's first subgoal in the search (0 without one): what
-    /// the plan is expected to gain, net of its costs.
-    pub value: f64,
-}
-
-/// A belief over goals to plan for in expectation (paper Eq. 1 with R_H = E_p(g)[…]):
-/// a subgoal is worth the weighted progress it makes on every goal (undoing counted, as
-/// progress falls), minus `unwanted` times the share of the belief it does not help when
-/// it puts an object somewhere (a change that may have to be undone).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct BeliefGoal {
-    /// (goal, weight), the weights summing to 1.
-    pub goals: Vec<(Goal, f64)>,
-    pub unwanted: f64,
 }
 
 struct Node {
@@ -58,9 +44,6 @@ pub struct Problem<'a> {
     pub agent: AgentId,
     /// Objects left alone (e.g. the one the other agent is heading for).
     pub exclude: &'a [ObjId],
-    /// Plan for this belief in expectation; `goal` is then the union of its goals (the
-    /// subgoals on offer). None: plan for `goal`.
-    pub belief: Option<&'a BeliefGoal>,
 }
 
 struct Search<'a, 'b, R: Rng> {
@@ -91,10 +74,7 @@ impl<R: Rng> Search<'_, '_, R> {
     /// Applies a subgoal's script to `st`; returns (reward gain − cost, script) or None
     /// if the script cannot run.
     fn run_subgoal(&mut self, st: &mut State, sg: &Subgoal) -> Option<f64> {
-        let before = match self.p.belief {
-            None => vec![self.reward(st)],
-            Some(b) => b.goals.iter().map(|(g, _)| g.progress(self.p.scene, st) as f64).collect(),
-        };
+        let before = self.reward(st);
         script(self.p.scene, st, self.p.agent, sg, &mut self.actbuf);
         if self.actbuf.is_empty() {
             return None;
@@ -103,18 +83,7 @@ impl<R: Rng> Search<'_, '_, R> {
         for a in &self.actbuf {
             cost += sim(self.p.scene, st, self.p.agent, a, self.cfg).ok()?;
         }
-        let Some(b) = self.p.belief else { return Some(self.reward(st) - before[0] - cost) };
-        let (mut gain, mut helps) = (0.0, 0.0);
-        for ((g, w), was) in b.goals.iter().zip(&before) {
-            let d = g.progress(self.p.scene, st) as f64 - was;
-            gain += w * d;
-            if d > 0.0 {
-                helps += w;
-            }
-        }
-        let puts = self.actbuf.iter().any(|a| matches!(a, Action::Putback { .. } | Action::Putin { .. }));
-        let risk = if puts { b.unwanted * (1.0 - helps).max(0.0) } else { 0.0 };
-        Some(gain - risk - cost)
+        Some(self.reward(st) - before - cost)
     }
 
     fn expand(&mut self, n: usize) {
@@ -235,7 +204,6 @@ impl<R: Rng> Search<'_, '_, R> {
 
     fn best_plan(&mut self) -> Plan {
         let mut out = Plan::default();
-        let mut first = true;
         let mut cur = 0usize;
         while out.actions.len() < self.cfg.plan_length {
             let visited: Vec<usize> =
@@ -243,9 +211,6 @@ impl<R: Rng> Search<'_, '_, R> {
             let Some(most) = visited.iter().map(|&c| self.nodes[c].visits).max() else { break };
             let ties: Vec<usize> = visited.into_iter().filter(|&c| self.nodes[c].visits == most).collect();
             let c = ties[self.rng.random_range(0..ties.len())];
-            if std::mem::take(&mut first) {
-                out.value = self.nodes[c].value / self.nodes[c].visits as f64;
-            }
             let sg = self.nodes[c].sg;
             for a in &self.nodes[c].script {
                 if out.actions.len() >= self.cfg.plan_length {

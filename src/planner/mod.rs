@@ -9,6 +9,6 @@ pub mod sim;
 mod subgoal;
 
 pub use config::PlannerConfig;
-pub use mcts::{plan, BeliefGoal, Plan, Problem};
+pub use mcts::{plan, Plan, Problem};
 pub use predict::{predict, Prediction};
 pub use subgoal::{script, subgoals, valid, Subgoal};

@@ -90,6 +90,8 @@ pub struct ParticleView {
     pub alive: bool,
     /// The observed main-agent action that rejected it, in words.
     pub rejected_by: Option<String>,
+    /// Its share of the belief (the live ones' sum to 1).
+    pub weight: f64,
 }
 #[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct PosteriorRow {
@@ -171,6 +173,7 @@ impl Session {
                     goal: describe(self.scene(), &p.goal),
                     alive: p.alive,
                     rejected_by: p.rejected_by.map(|a| self.action_text(&a)),
+                    weight: p.weight,
                 })
                 .collect(),
             posterior: self.posterior_rows(&b, 10),

@@ -60,18 +60,6 @@ impl Goal {
     }
     /// Number of satisfied goal edges, each predicate counting at most `count` (the
     /// planner's reward in the original).
-    /// Every predicate of `goals`, each with the largest count any of them asks for.
-    pub fn union<'a>(goals: impl IntoIterator<Item = &'a Goal>) -> Goal {
-        let mut preds: Vec<GoalPred> = Vec::new();
-        for p in goals.into_iter().flat_map(|g| &g.preds) {
-            match preds.iter_mut().find(|q| (q.rel, q.obj, q.container) == (p.rel, p.obj, p.container)) {
-                Some(q) => q.count = q.count.max(p.count),
-                None => preds.push(*p),
-            }
-        }
-        preds.sort();
-        Goal { preds }
-    }
     pub fn progress(&self, scene: &Scene, state: &State) -> u32 {
         (0..self.preds.len()).map(|k| self.satisfied_count(scene, state, k).min(self.preds[k].count) as u32).sum()
     }

@@ -4,4 +4,8 @@ export type ParticleView = { goal: string, alive: boolean,
 /**
  * The observed main-agent action that rejected it, in words.
  */
-rejected_by: string | null, };
+rejected_by: string | null, 
+/**
+ * Its share of the belief (the live ones' sum to 1).
+ */
+weight: number, };

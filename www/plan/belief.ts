@@ -169,8 +169,8 @@ export class BeliefPanel {
         bar.append(fill);
         const share = el("span", "post-p", pct(r.p));
         li.append(label, bar, share);
-        li.setAttribute("aria-label", `${r.text}: in ${pct(r.p)} of the live hypotheses`);
-        share.title = "share of the helper's live hypotheses that include this";
+        li.setAttribute("aria-label", `${r.text}: ${pct(r.p)} of the belief`);
+        share.title = "share of the helper's belief (its hypotheses by weight) that includes this";
         return li;
       }),
     );
@@ -183,7 +183,10 @@ export class BeliefPanel {
       ...b.particles.map((p) => {
         const li = el("li", p.alive ? "particle alive" : "particle rejected");
         li.dataset.alive = String(p.alive);
-        const state = el("span", "p-state", p.alive ? "alive" : "rejected");
+        li.dataset.weight = String(p.weight);
+        // A live hypothesis shows its weight: under the soft filter none is rejected, it
+        // loses weight when the main agent does what its plan does not contain.
+        const state = el("span", "p-state", p.alive ? `alive · ${pct(p.weight)}` : "rejected");
         const goal = el("span", "p-goal", p.goal);
         li.append(state, " ", goal);
         if (!p.alive && p.rejected_by) li.append(el("span", "p-why", ` — rejected when the main agent did: ${p.rejected_by}`));
