@@ -17,6 +17,14 @@ fn planner_trajectory_matches_the_golden_hash() {
     assert_eq!(got, want, "trajectory hash changed; if the planner changed on purpose, update tests/golden/trajectory.json");
 }
 
+/// The noisy mains with NOPA helping: the golden hashes, which the wasm test checks too.
+#[test]
+fn noisy_main_trajectories_match_the_golden_hashes() {
+    for (main, got, want) in rollout::run_noisy_trajectories() {
+        assert_eq!(got, want, "{main}: trajectory hash changed; if it changed on purpose, update tests/golden/trajectory.json");
+    }
+}
+
 /// A noisy main's every draw comes from generators seeded by the rollout seed
 /// (`rollout::seeds::main_noise`, `main_lapse`): the same (episode, helper, seed, main) is
 /// the same trajectory on every run, a snapshot taken midway goes on the same way, and

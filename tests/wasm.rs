@@ -38,6 +38,14 @@ fn planner_trajectory_matches_the_native_golden_hash() {
     assert_eq!(got, want);
 }
 
+/// The noisy mains (docs/mains.md) with NOPA's soft filter: the native golden hashes.
+#[wasm_bindgen_test]
+fn noisy_main_trajectories_match_the_native_golden_hashes() {
+    for (main, got, want) in rollout::run_noisy_trajectories() {
+        assert_eq!(got, want, "{main}");
+    }
+}
+
 #[path = "golden/gpn_forward.rs"]
 mod gpn_forward;
 

@@ -34,13 +34,14 @@ import type { Belief } from "../gen/Belief";
 import type { Candidate } from "../gen/Candidate";
 import type { End } from "../gen/End";
 import type { Goal } from "../gen/Goal";
+import type { MainKind } from "../gen/MainKind";
 import type { HelpEdge } from "../gen/HelpEdge";
 import type { ParticleInfo } from "../gen/ParticleInfo";
 import type { RolloutConfig } from "../gen/RolloutConfig";
 import type { State } from "../gen/State";
 
 // Every type a signature below names, so a user can name it too (the API report lists them).
-export type { Action, AgentId, AgentState, Belief, Candidate, Effect, End, Failure, FurnId, Goal, Hand, HelpEdge, HelperKind, HelperOptions, ObjId, Outcome, ParticleInfo, Placement, RolloutConfig, RoomId, State, StepRecord, Target, TaskType };
+export type { Action, AgentId, AgentState, Belief, Candidate, Effect, End, Failure, FurnId, Goal, Hand, HelpEdge, HelperKind, HelperOptions, MainKind, ObjId, Outcome, ParticleInfo, Placement, RolloutConfig, RoomId, State, StepRecord, Target, TaskType };
 
 
 let ready: Promise<unknown> | null = null;
@@ -157,7 +158,8 @@ export class Planner {
 }
 
 /**
- * A whole episode played by the one episode loop: the built-in planner (or your script,
+ * A whole episode played by the one episode loop: the built-in planner (or a noisy,
+ * human-like stand-in such as `"human"` or `"boltzmann:10"`, docs/mains.md, or your script,
  * `main: "external"`, with {@link Rollout.choose}) plays the main agent, the helper the
  * other; the first 2 steps are the helper's warm-up, the episode ends on success, at
  * `max_steps` (250) or when the main agent repeats the same grab/put 10 times. The same
@@ -165,7 +167,7 @@ export class Planner {
  */
 export class Rollout {
   /** @internal */ raw: raw.RawRollout;
-  constructor(episode: Episode, config: Partial<RolloutConfig> = {}, main: "planner" | "external" = "planner") {
+  constructor(episode: Episode, config: Partial<RolloutConfig> = {}, main: MainKind = "planner") {
     this.raw = new raw.RawRollout(episode.raw, main, JSON.stringify(config));
   }
   /** Queues the main agent's next action (`main: "external"`); throws if it cannot be done now. */
