@@ -74,6 +74,15 @@ impl Particle {
     }
 }
 
+/// What a proposal round reads: the GPN, the scene, s⁰, sᵗ and the GPN's view of sᵗ.
+struct Proposing<'a> {
+    model: &'a dyn ProposalModel,
+    scene: &'a Scene,
+    s0: &'a State,
+    now: &'a State,
+    gpn_now: &'a State,
+}
+
 /// The soft filter resamples when the effective sample size falls below this share of
 /// the particles (SIPS' default).
 const RESAMPLE_ESS: f64 = 0.5;
@@ -131,8 +140,9 @@ impl GoalInf {
         main_last: Option<(Action, Outcome)>,
     ) {
         note_grab(&mut self.grabbed, scene, main_last);
+        let at = Proposing { model, scene, s0, now, gpn_now };
         if self.cfg.epsilon > 0.0 {
-            return self.observe_soft(model, scene, s0, before, now, gpn_now, main_last.map(|m| m.0));
+            return self.observe_soft(&at, before, main_last.map(|m| m.0));
         }
         // Rejected particles stay listed (for the UI) only until the next round.
         let filter = self.cfg.inverse_planning && !self.particles.is_empty() && self.steps_since < self.cfg.t_prop;
@@ -152,14 +162,15 @@ impl GoalInf {
             }
         }
         if !filter || self.alive().next().is_none() {
-            self.repropose(model, scene, s0, now, gpn_now);
+            self.repropose(&at);
         } else {
             self.steps_since += 1;
             self.repredict(scene, now);
         }
     }
 
-    fn repropose(&mut self, model: &dyn ProposalModel, scene: &Scene, s0: &State, now: &State, gpn_now: &State) {
+    fn repropose(&mut self, at: &Proposing<'_>) {
+        let Proposing { model, scene, s0, now, gpn_now } = *at;
         self.steps_since = 0;
         self.rounds += 1;
         let goals = if self.cfg.argmax {
@@ -177,19 +188,10 @@ impl GoalInf {
     }
 
     /// The soft filter's step (see the module's docs).
-    #[allow(clippy::too_many_arguments)]
-    fn observe_soft(
-        &mut self,
-        model: &dyn ProposalModel,
-        scene: &Scene,
-        s0: &State,
-        before: &State,
-        now: &State,
-        gpn_now: &State,
-        main_last: Option<Action>,
-    ) {
+    fn observe_soft(&mut self, at: &Proposing<'_>, before: &State, main_last: Option<Action>) {
+        let (scene, now) = (at.scene, at.now);
         if self.particles.is_empty() {
-            return self.repropose(model, scene, s0, now, gpn_now);
+            return self.repropose(at);
         }
         if let Some(a) = main_last {
             for i in 0..self.particles.len() {
@@ -204,7 +206,7 @@ impl GoalInf {
         }
         self.steps_since += 1;
         if self.steps_since >= self.cfg.t_prop {
-            self.rejuvenate(model, scene, s0, now, gpn_now);
+            self.rejuvenate(at);
         } else if ess(&self.particles) < RESAMPLE_ESS * self.particles.len() as f64 {
             let pool = std::mem::take(&mut self.particles);
             self.particles = resample(pool, self.cfg.k, &mut self.rng);
@@ -232,7 +234,8 @@ impl GoalInf {
     /// likelihood of the round's actions under the plan predicted for it at the round's
     /// start, share `refresh` of the mass against the particles' 1 − `refresh`; K
     /// particles are drawn from both.
-    fn rejuvenate(&mut self, model: &dyn ProposalModel, scene: &Scene, s0: &State, now: &State, gpn_now: &State) {
+    fn rejuvenate(&mut self, at: &Proposing<'_>) {
+        let Proposing { model, scene, s0, now, gpn_now } = *at;
         self.steps_since = 0;
         self.rounds += 1;
         let (start, acts) = self.window.take().unwrap_or_else(|| (now.clone(), Vec::new()));
