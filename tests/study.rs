@@ -5,7 +5,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use nopa::rollout::{MainKind, Rollout, RolloutConfig};
-use nopa::study::{assign, to_csv, Answer, Protocol, Row, TrialRow};
+use nopa::study::{assign, row_id, to_csv, Answer, Protocol, Row, TrialRow};
 use std::process::Command;
 
 fn pilot() -> (String, Protocol) {
@@ -34,12 +34,14 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
     // Participants 0–3 of the 4 × 4 Latin square play every (episode, condition) cell once.
     for n in 0..4u64 {
         let pid = format!("sim{n}");
+        let session = format!("session{n}x");
         for t in assign(&p, n).into_iter().filter(|t| !t.practice) {
             let (length, success) = simulate(&p, &t, 100 * n + t.trial_index as u64);
             trials.push(Row::Trial(TrialRow {
-                row_id: format!("{}/{pid}/{}/trial", p.study_id, t.trial_index),
+                row_id: row_id(&p.study_id, &pid, &session, t.trial_index, None),
                 study: p.study_id.clone(),
                 participant: pid.clone(),
+                session: session.clone(),
                 trial_index: t.trial_index,
                 practice: false,
                 episode: t.episode.id.clone(),
@@ -48,7 +50,9 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
                 length,
                 success,
                 max_steps: p.max_steps,
+                started_at: 1.7e12 + 1e6 * (10 * n + t.trial_index as u64) as f64,
                 time_elapsed: 1000.0 * length as f64,
+                away_ms: 0.0,
                 answers: [("helpful".to_string(), Answer::Rating(1 + (n as i64 + t.trial_index as i64) % 7))].into(),
                 hash: String::new(),
                 recording: String::new(),

@@ -230,8 +230,8 @@ mod tests {
 
     fn t(p: &str, cond: &str, helper: HelperKind, ep: &str, len: u32, ok: bool, helpful: Option<i64>) -> TrialRow {
         TrialRow {
-            row_id: format!("s/{p}/{cond}/{ep}"), study: "s".into(), participant: p.into(), trial_index: 1, practice: false,
-            episode: ep.into(), condition: cond.into(), helper, length: len, success: ok, max_steps: 100, time_elapsed: 0.0,
+            row_id: format!("s/{p}/{cond}/{ep}"), study: "s".into(), participant: p.into(), session: String::new(), trial_index: 1, practice: false,
+            episode: ep.into(), condition: cond.into(), helper, length: len, success: ok, max_steps: 100, started_at: 0.0, time_elapsed: 0.0, away_ms: 0.0,
             answers: helpful.map(|h| ("helpful".to_string(), Answer::Rating(h))).into_iter().collect(), hash: String::new(), recording: String::new(),
         }
     }

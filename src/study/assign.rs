@@ -29,6 +29,8 @@ pub struct TrialPlan {
     /// Seeds the rollout (run 0 of `owah eval`, so planner runs compare).
     pub rollout_seed: u64,
     pub max_steps: u32,
+    /// The ids of the protocol's questions asked after this trial (each question's `after`).
+    pub questions: Vec<String>,
 }
 
 /// A participant id as given (URL `PROLIFIC_PID`, `pid`, …): letters, digits, `_`, `-`,
@@ -104,6 +106,7 @@ pub fn assign(p: &Protocol, number: u64) -> Vec<TrialPlan> {
             partner: p.partner_name(ci),
             rollout_seed: 0,
             max_steps: p.max_steps,
+            questions: p.questions.iter().filter(|q| q.follows(&c.key, c.helper, practice)).map(|q| q.id().to_string()).collect(),
         }
     };
     let mut out = Vec::new();
@@ -202,5 +205,37 @@ mod tests {
         assert_eq!((s[1].trial_index, s[1].condition.as_str(), s[1].episode.id.as_str()), (1, "nopa", "test:22"));
         assert_eq!(s[1].partner, "partner B");
         assert_eq!(s[1].helper, HelperKind::Nopa);
+    }
+
+    #[test]
+    fn questions_follow_the_trials_they_name() {
+        let json = serde_json::json!({
+            "format": super::super::PROTOCOL_FORMAT, "study_id": "s", "consent": "c", "debrief": "d", "trials_per_participant": 4,
+            "practice": {"episode": {"apartment": 0, "task": "setup_table", "seed": 1}, "condition": "nopa"},
+            "questions": [
+                {"kind": "likert", "id": "helpful", "text": "How helpful?", "after": ["partner"]},
+                {"kind": "text", "id": "notes", "text": "Notes?"},
+                {"kind": "text", "id": "solo", "text": "Alone?", "after": ["alone"]},
+                {"kind": "text", "id": "tryout", "text": "Controls?", "after": ["practice", "hp_rg"]}
+            ]
+        });
+        let p = Protocol::parse(&json.to_string()).unwrap();
+        // Participant 0: practice (nopa), then alone, nopa, hp_gpn, hp_rg.
+        let asked: Vec<(String, Vec<String>)> = assign(&p, 0).into_iter().map(|t| (t.condition, t.questions)).collect();
+        let q = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            asked,
+            vec![
+                ("nopa".into(), q(&["notes", "tryout"])),
+                ("alone".into(), q(&["notes", "solo"])),
+                ("nopa".into(), q(&["helpful", "notes"])),
+                ("hp_gpn".into(), q(&["helpful", "notes"])),
+                ("hp_rg".into(), q(&["helpful", "notes", "tryout"])),
+            ]
+        );
+        let mut bad = json.clone();
+        bad["questions"][0]["after"] = serde_json::json!(["partners"]);
+        let e = Protocol::parse(&bad.to_string()).unwrap_err().to_string();
+        assert!(e.contains("questions[0].after[0]") && e.contains("'partners'"), "{e}");
     }
 }

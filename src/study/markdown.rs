@@ -1,7 +1,9 @@
 //! A small, safe Markdown subset for consent, instructions and debrief texts: every
 //! character of the source is HTML-escaped first, so no tag, attribute or script of the
 //! file can reach the page; only the markup below is produced. Headings (`#`, `##`,
-//! `###`), paragraphs (blank-line separated), `- ` / `* ` lists, `**bold**`, `*italic*`.
+//! `###`), paragraphs (blank-line separated), `- ` / `* ` lists, `**bold**`, `*italic*`,
+//! `[text](https://…)` links (http and https only; they open in a new tab with
+//! `rel="noopener noreferrer"`, so the study page stays; any other link stays text).
 //! Raw HTML in the file is shown as text (that is the sanitising). Protocols written in
 //! HTML instead go through [`sanitize_html`]: a whitelist of bare tags, everything else text.
 
@@ -21,8 +23,39 @@ pub fn escape(s: &str) -> String {
     o
 }
 
-/// `**x**` → `<strong>x</strong>`, `*x*` → `<em>x</em>` on already-escaped text.
+/// Links, then emphasis, on already-escaped text.
 fn inline(s: &str) -> String {
+    let mut out = String::new();
+    let mut rest = s;
+    while let Some((before, text, href, after)) = link(rest) {
+        out.push_str(&emphasis(before));
+        out.push_str(&format!("<a href=\"{href}\" target=\"_blank\" rel=\"noopener noreferrer\">{}</a>", emphasis(text)));
+        rest = after;
+    }
+    out.push_str(&emphasis(rest));
+    out
+}
+
+/// The first `[text](url)` with an http(s) URL: (before, text, url, after). The text is
+/// escaped already, so the URL holds no `"` or `<` (they are `&quot;`, `&lt;`).
+fn link(s: &str) -> Option<(&str, &str, &str, &str)> {
+    let mut from = 0;
+    while let Some(i) = s[from..].find('[').map(|i| i + from) {
+        let Some(j) = s[i..].find("](").map(|j| j + i) else { return None };
+        let text = &s[i + 1..j];
+        let Some(k) = s[j + 2..].find(')').map(|k| k + j + 2) else { return None };
+        let href = &s[j + 2..k];
+        let web = href.starts_with("https://") || href.starts_with("http://");
+        if web && !text.is_empty() && !text.contains('[') && !href.contains(char::is_whitespace) && href.len() > 8 {
+            return Some((&s[..i], text, href, &s[k + 1..]));
+        }
+        from = i + 1;
+    }
+    None
+}
+
+/// `**x**` → `<strong>x</strong>`, `*x*` → `<em>x</em>`.
+fn emphasis(s: &str) -> String {
     let mut out = String::new();
     let mut rest = s;
     while let Some(i) = rest.find('*') {
@@ -174,6 +207,27 @@ mod tests {
     fn headings_lists_emphasis_and_paragraphs() {
         let h = to_html("# Consent\n\nYou **may** stop *at any time*.\nReally.\n\n- one\n- two\n\nEnd");
         assert_eq!(h, "<h2>Consent</h2>\n<p>You <strong>may</strong> stop <em>at any time</em>. Really.</p>\n<ul><li>one</li><li>two</li></ul>\n<p>End</p>\n");
+    }
+
+    #[test]
+    fn links_are_links_for_the_web_only() {
+        assert_eq!(
+            to_html("Go [back to **Prolific**](https://app.prolific.com/x?a=1&b=2) now."),
+            "<p>Go <a href=\"https://app.prolific.com/x?a=1&amp;b=2\" target=\"_blank\" rel=\"noopener noreferrer\">back to <strong>Prolific</strong></a> now.</p>\n"
+        );
+        // Not the web: text, as written.
+        assert_eq!(to_html("[x](javascript:alert(1))"), "<p>[x](javascript:alert(1))</p>\n");
+        assert_eq!(to_html("[x](data:text/html,hi)"), "<p>[x](data:text/html,hi)</p>\n");
+        // A quote cannot close the attribute: it was escaped first.
+        assert_eq!(
+            to_html("[x](https://a.org/\"onmouseover=\"y)"),
+            "<p><a href=\"https://a.org/&quot;onmouseover=&quot;y\" target=\"_blank\" rel=\"noopener noreferrer\">x</a></p>\n"
+        );
+        // Two links, and a bracket that is no link before them.
+        assert_eq!(
+            to_html("[a] [b](https://b.org) [c](http://c.org)"),
+            "<p>[a] <a href=\"https://b.org\" target=\"_blank\" rel=\"noopener noreferrer\">b</a> <a href=\"http://c.org\" target=\"_blank\" rel=\"noopener noreferrer\">c</a></p>\n"
+        );
     }
 
     #[test]

@@ -17,4 +17,4 @@ pub use protocol::{
     Assignment, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, ResolvedEpisode, Sink, TextFormat,
     PROTOCOL_FORMAT,
 };
-pub use rows::{to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};
+pub use rows::{is_session_id, row_id, to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};

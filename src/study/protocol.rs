@@ -36,11 +36,20 @@ pub struct Protocol {
     pub trials_per_participant: u32,
     #[serde(default)]
     pub assignment: Assignment,
-    /// Asked after every trial (practice included).
+    /// Asked after the trials each names in its `after` (every trial when it names none).
     #[serde(default)]
     pub questions: Vec<Question>,
     /// Shown at the end, Markdown.
     pub debrief: String,
+    /// Where the debrief's button sends the participant once every row is stored at every
+    /// sink (Prolific's completion URL with its code).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub completion: Option<Completion>,
+    /// What `owah analyze` does with a participant who has more than one session (the
+    /// study started in two browsers).
+    #[serde(default)]
+    pub repeats: Repeats,
     /// Where rows go besides this browser's IndexedDB (a download is always offered).
     #[serde(default = "default_sinks")]
     pub sinks: Vec<Sink>,
@@ -156,6 +165,8 @@ pub enum Question {
         left: String,
         #[serde(default)]
         right: String,
+        #[serde(default)]
+        after: Vec<String>,
     },
     /// Free text (optional unless `required`).
     Text {
@@ -163,8 +174,17 @@ pub enum Question {
         text: String,
         #[serde(default)]
         required: bool,
+        #[serde(default)]
+        after: Vec<String>,
     },
 }
+
+/// In a question's `after`: every test trial with a partner.
+pub const AFTER_PARTNER: &str = "partner";
+/// In a question's `after`: every test trial without one.
+pub const AFTER_ALONE: &str = "alone";
+/// In a question's `after`: the practice trial.
+pub const AFTER_PRACTICE: &str = "practice";
 
 impl Question {
     pub fn id(&self) -> &str {
@@ -172,6 +192,87 @@ impl Question {
             Question::Likert { id, .. } | Question::Text { id, .. } => id,
         }
     }
+
+    /// The trials it follows: condition keys, or [`AFTER_PARTNER`], [`AFTER_ALONE`],
+    /// [`AFTER_PRACTICE`]; empty: every trial.
+    pub fn after(&self) -> &[String] {
+        match self {
+            Question::Likert { after, .. } | Question::Text { after, .. } => after,
+        }
+    }
+
+    /// Whether it is asked after a trial of `condition` (with `helper`), the practice or not.
+    /// A condition key names the trials of that condition, the practice among them.
+    pub fn follows(&self, condition: &str, helper: HelperKind, practice: bool) -> bool {
+        let after = self.after();
+        after.is_empty()
+            || after.iter().any(|a| match a.as_str() {
+                AFTER_PRACTICE => practice,
+                AFTER_PARTNER => !practice && helper != HelperKind::None,
+                AFTER_ALONE => !practice && helper == HelperKind::None,
+                key => key == condition,
+            })
+    }
+}
+
+/// The debrief's completion link: `url` with `{NAME}` fields filled from the study link's
+/// query parameters of that name (`{PROLIFIC_PID}`, `{STUDY_ID}`, `{SESSION_ID}`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct Completion {
+    /// An https:// URL (http:// only for 127.0.0.1 and localhost).
+    pub url: String,
+    /// The button's text.
+    #[serde(default = "default_completion_label")]
+    pub label: String,
+}
+
+fn default_completion_label() -> String {
+    "Finish the study".into()
+}
+
+impl Completion {
+    /// The `{NAME}` fields of the URL, in order.
+    pub fn fields(&self) -> Vec<&str> {
+        let mut out = Vec::new();
+        let mut rest = self.url.as_str();
+        while let Some(i) = rest.find('{') {
+            let Some(j) = rest[i..].find('}') else { break };
+            out.push(&rest[i + 1..i + j]);
+            rest = &rest[i + j + 1..];
+        }
+        out
+    }
+
+    /// The link with every field filled (percent-encoded) from `params`; an error names a
+    /// field the study link does not carry.
+    pub fn link(&self, params: &std::collections::BTreeMap<String, String>) -> Result<String, String> {
+        let mut url = self.url.clone();
+        for f in self.fields() {
+            let v = params.get(f).ok_or_else(|| format!("the completion link needs {{{f}}}, but the study link has no '{f}' parameter"))?;
+            url = url.replacen(&format!("{{{f}}}"), &percent_encode(v), 1);
+        }
+        Ok(url)
+    }
+}
+
+/// RFC 3986 percent-encoding of everything but the unreserved characters.
+fn percent_encode(s: &str) -> String {
+    s.bytes()
+        .map(|b| if b.is_ascii_alphanumeric() || matches!(b, b'-' | b'.' | b'_' | b'~') { (b as char).to_string() } else { format!("%{b:02X}") })
+        .collect()
+}
+
+/// What the analysis does with a participant who has several sessions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(rename_all = "snake_case")]
+pub enum Repeats {
+    /// Keep the session that completed first (by its first trial's start), or the first one
+    /// when none completed; leave the others out.
+    #[default]
+    FirstComplete,
+    /// Leave the participant out entirely.
+    Exclude,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
@@ -261,7 +362,7 @@ impl Protocol {
         }
         // ts-rs cannot carry deny_unknown_fields on the tagged enums: their fields are checked here.
         unknown_keys(&v, "assignment", &["scheme", "seed"])?;
-        unknown_list_keys(&v, "questions", &["kind", "id", "text", "min", "max", "left", "right", "required"])?;
+        unknown_list_keys(&v, "questions", &["kind", "id", "text", "min", "max", "left", "right", "required", "after"])?;
         unknown_list_keys(&v, "sinks", &["kind", "url"])?;
         let p: Protocol = serde_json::from_value(v).map_err(|e| bad("(schema)", e.to_string()))?;
         p.validate()?;
@@ -338,6 +439,14 @@ impl Protocol {
             if !qids.insert(q.id()) {
                 return Err(bad(format!("questions[{i}].id"), format!("'{}' is used twice", q.id())));
             }
+            for (j, a) in q.after().iter().enumerate() {
+                if ![AFTER_PARTNER, AFTER_ALONE, AFTER_PRACTICE].contains(&a.as_str()) && !keys.contains(a.as_str()) {
+                    return Err(bad(
+                        format!("questions[{i}].after[{j}]"),
+                        format!("'{a}' is not a condition key ({}) nor \"{AFTER_PARTNER}\", \"{AFTER_ALONE}\" or \"{AFTER_PRACTICE}\"", keys.iter().copied().collect::<Vec<_>>().join(", ")),
+                    ));
+                }
+            }
             if let Question::Likert { min, max, text, .. } = q {
                 if min >= max || *max > 11 {
                     return Err(bad(format!("questions[{i}]"), format!("min {min} / max {max}: need min < max ≤ 11")));
@@ -349,10 +458,25 @@ impl Protocol {
         }
         for (i, s) in self.sinks.iter().enumerate() {
             if let Sink::Post { url } = s {
-                let ok = (url.starts_with('/') && !url.starts_with("//")) || url.starts_with("https://") || url.starts_with("http://127.0.0.1") || url.starts_with("http://localhost");
+                let ok = (url.starts_with('/') && !url.starts_with("//")) || url.starts_with("https://") || is_local_http(url);
                 if !ok || url.chars().any(|c| c.is_whitespace()) {
                     return Err(bad(format!("sinks[{i}].url"), format!("'{url}': use a path on the study's own server (\"/collect\") or an https:// URL")));
                 }
+            }
+        }
+        if let Some(c) = &self.completion {
+            let u = &c.url;
+            if !(u.starts_with("https://") || is_local_http(u)) || u.chars().any(|c| c.is_whitespace() || c == '"' || c == '<' || c == '>') {
+                return Err(bad("completion.url", format!("'{u}': use an https:// URL (Prolific's completion URL)")));
+            }
+            if u.matches('{').count() != u.matches('}').count() {
+                return Err(bad("completion.url", "a '{' without its '}' (fields are written {PROLIFIC_PID})"));
+            }
+            if let Some(f) = c.fields().into_iter().find(|f| !is_token(f, 64)) {
+                return Err(bad("completion.url", format!("field {{{f}}}: name a URL parameter (letters, digits, '_', '-', '.')")));
+            }
+            if c.label.trim().is_empty() {
+                return Err(bad("completion.label", "is empty"));
             }
         }
         Ok(())
@@ -379,6 +503,11 @@ impl Protocol {
             PartnerNames::Letters => format!("partner {}", (b'A' + (i % 26) as u8) as char),
         }
     }
+}
+
+/// http:// to this machine (a lab's own collector while testing).
+fn is_local_http(url: &str) -> bool {
+    ["http://127.0.0.1", "http://localhost"].iter().any(|h| url.strip_prefix(h).is_some_and(|r| r.is_empty() || r.starts_with([':', '/'])))
 }
 
 fn unknown_keys(v: &serde_json::Value, field: &str, known: &[&str]) -> Result<(), ProtocolError> {
@@ -499,6 +628,37 @@ mod tests {
         v["text_format"] = "html".into();
         let p = check(v).unwrap();
         assert_eq!(p.html("<p>Agree? <b>x</b></p><script>y</script>"), "<p>Agree? <b>x</b></p>&lt;script&gt;y&lt;/script&gt;");
+    }
+
+    #[test]
+    fn the_completion_link_fills_the_study_links_fields() {
+        let mut v = minimal();
+        v["completion"] = serde_json::json!({"url": "https://app.prolific.com/submissions/complete?cc=C1A2B3&pid={PROLIFIC_PID}&s={SESSION_ID}"});
+        let p = check(v.clone()).unwrap();
+        let c = p.completion.as_ref().unwrap();
+        assert_eq!(c.fields(), vec!["PROLIFIC_PID", "SESSION_ID"]);
+        assert_eq!(c.label, "Finish the study");
+        let params: std::collections::BTreeMap<String, String> = [("PROLIFIC_PID", "5f1a"), ("SESSION_ID", "a b&c")].iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        // A value is percent-encoded, so it cannot add parameters of its own.
+        assert_eq!(c.link(&params).unwrap(), "https://app.prolific.com/submissions/complete?cc=C1A2B3&pid=5f1a&s=a%20b%26c");
+        let e = c.link(&params.into_iter().filter(|(k, _)| k != "SESSION_ID").collect()).unwrap_err();
+        assert!(e.contains("{SESSION_ID}") && e.contains("'SESSION_ID'"), "{e}");
+        for (url, why) in [
+            ("http://example.org/done", "https://"),
+            ("javascript:alert(1)", "https://"),
+            ("https://x.org/?a={PID", "without its '}'"),
+            ("https://x.org/?a={P ID}", "https://"),
+            ("https://x.org/?a={P/ID}", "field {P/ID}"),
+        ] {
+            v["completion"] = serde_json::json!({ "url": url });
+            let e = check(v.clone()).unwrap_err();
+            assert_eq!(e.field, "completion.url", "{url}");
+            assert!(e.why.contains(why), "{url}: {}", e.why);
+        }
+        v["completion"] = serde_json::json!({"url": "http://127.0.0.1:8080/done"});
+        assert!(check(v.clone()).is_ok());
+        v["completion"] = serde_json::json!({"url": "http://127.0.0.1.evil.org/done"});
+        assert!(check(v).is_err());
     }
 
     #[test]

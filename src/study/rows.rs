@@ -4,8 +4,10 @@
 //! `www/gen/Row.ts`, `StepRow.ts`, `TrialRow.ts` are generated from it. Column names
 //! follow jsPsych where one exists (`trial_type`, `trial_index`, `time_elapsed`, `rt`).
 //!
-//! `row_id` is the row's idempotency key, unique per study, participant, trial and step:
-//! a sink that sees a key twice keeps one row.
+//! `row_id` is the row's idempotency key, unique per study, participant, session, trial and
+//! step: a sink that sees a key twice keeps one row, and two browsers of one participant
+//! (two sessions) never share a key. Exports made before sessions have no `session` (read
+//! as "") and keys without it; they load as they are.
 
 use crate::agents::HelperKind;
 use crate::world::{Action, Outcome};
@@ -35,11 +37,15 @@ impl Row {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 #[serde(deny_unknown_fields)]
 pub struct StepRow {
-    /// `{study}/{participant}/{trial_index}/{step}`: the idempotency key.
+    /// `{study}/{participant}/{session}/{trial_index}/{step}`: the idempotency key.
     pub row_id: String,
     pub study: String,
     /// The participant id exactly as given (or generated).
     pub participant: String,
+    /// Random per start of the study in a browser ([`is_session_id`]); "" in exports made
+    /// before sessions.
+    #[serde(default)]
+    pub session: String,
     /// Position in the participant's sequence (the practice is 0 when there is one).
     pub trial_index: u32,
     pub practice: bool,
@@ -58,11 +64,20 @@ pub struct StepRow {
     pub helper_outcome: Outcome,
     /// State hash after the step (a replay must reproduce it).
     pub hash: String,
-    /// Milliseconds from the trial's start (its first screen) to this step's result.
+    /// Milliseconds from the trial's start (its first screen) to this step's result, the
+    /// time the page was away left out.
     pub time_elapsed: f64,
     /// The participant's think time for this step in ms: from the moment input was
     /// accepted to the choice (0 for the later steps of a walk, which go on by themselves).
+    /// Time the page was closed is not in it (it is in `away_ms`).
     pub rt: f64,
+    /// True on the first row after the trial was resumed (a reload, a crash, a closed tab).
+    #[serde(default)]
+    pub resumed: bool,
+    /// On a resumed row: ms the page was away (from the last stored row to the resume),
+    /// kept out of `rt` and `time_elapsed`; 0 otherwise.
+    #[serde(default)]
+    pub away_ms: f64,
     /// The helper's decision time at this step, ms (measured in the worker).
     pub helper_ms: Option<f64>,
     /// The helper's three most supported goal predicates with their share of live
@@ -82,10 +97,13 @@ pub enum Answer {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 #[serde(deny_unknown_fields)]
 pub struct TrialRow {
-    /// `{study}/{participant}/{trial_index}/trial`: the idempotency key.
+    /// `{study}/{participant}/{session}/{trial_index}/trial`: the idempotency key.
     pub row_id: String,
     pub study: String,
     pub participant: String,
+    /// As in [`StepRow::session`].
+    #[serde(default)]
+    pub session: String,
     pub trial_index: u32,
     pub practice: bool,
     pub episode: String,
@@ -96,8 +114,15 @@ pub struct TrialRow {
     pub success: bool,
     /// The trial's step limit (a failed trial counts this long in the analysis, as in the paper).
     pub max_steps: u32,
-    /// Milliseconds from the trial's start to its end.
+    /// When the trial started: Unix ms by the participant's clock (orders a participant's
+    /// sessions); 0 in exports made before sessions.
+    #[serde(default)]
+    pub started_at: f64,
+    /// Milliseconds from the trial's start to its end, the time the page was away left out.
     pub time_elapsed: f64,
+    /// Ms the page was away during the trial (the sum of its rows' `away_ms`).
+    #[serde(default)]
+    pub away_ms: f64,
     /// By question id.
     pub answers: BTreeMap<String, Answer>,
     /// Final state hash.
@@ -107,11 +132,28 @@ pub struct TrialRow {
 }
 
 /// The CSV columns of step and trial rows, in order; `q_<id>` columns follow for answers.
-pub const CSV_COLUMNS: [&str; 23] = [
-    "trial_type", "row_id", "study", "participant", "trial_index", "practice", "episode", "condition", "helper", "step",
-    "main_action", "helper_action", "main_outcome", "helper_outcome", "hash", "time_elapsed", "rt", "helper_ms",
-    "belief_top3", "length", "success", "max_steps", "recording",
+pub const CSV_COLUMNS: [&str; 27] = [
+    "trial_type", "row_id", "study", "participant", "session", "trial_index", "practice", "episode", "condition", "helper", "step",
+    "main_action", "helper_action", "main_outcome", "helper_outcome", "hash", "time_elapsed", "rt", "resumed", "away_ms", "helper_ms",
+    "belief_top3", "length", "success", "max_steps", "started_at", "recording",
 ];
+
+/// A session id as the page makes them: 8–64 letters, digits, `_`, `-` (no `/`, so the
+/// `row_id` splits back into its parts).
+pub fn is_session_id(s: &str) -> bool {
+    (8..=64).contains(&s.len()) && s.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
+}
+
+/// The `row_id` of a step (`Some(step)`) or of the trial (`None`); without the session
+/// part for rows made before sessions (`session` "").
+pub fn row_id(study: &str, participant: &str, session: &str, trial_index: u32, step: Option<u32>) -> String {
+    let last = step.map_or("trial".to_string(), |s| s.to_string());
+    if session.is_empty() {
+        format!("{study}/{participant}/{trial_index}/{last}")
+    } else {
+        format!("{study}/{participant}/{session}/{trial_index}/{last}")
+    }
+}
 
 fn json<T: Serialize>(v: &T) -> String {
     serde_json::to_string(v).unwrap_or_default()
@@ -133,16 +175,16 @@ pub fn to_csv(rows: &[Row]) -> String {
     for r in rows {
         let mut cells: Vec<String> = match r {
             Row::Step(s) => vec![
-                "nopa-step".into(), s.row_id.clone(), s.study.clone(), s.participant.clone(), s.trial_index.to_string(), s.practice.to_string(),
+                "nopa-step".into(), s.row_id.clone(), s.study.clone(), s.participant.clone(), s.session.clone(), s.trial_index.to_string(), s.practice.to_string(),
                 s.episode.clone(), s.condition.clone(), s.helper.key().into(), s.step.to_string(), json(&s.main_action), json(&s.helper_action),
                 json(&s.main_outcome), json(&s.helper_outcome), s.hash.clone(), s.time_elapsed.to_string(), s.rt.to_string(),
-                s.helper_ms.map(|x| x.to_string()).unwrap_or_default(), json(&s.belief_top3), String::new(), String::new(), String::new(), String::new(),
+                s.resumed.to_string(), s.away_ms.to_string(), s.helper_ms.map(|x| x.to_string()).unwrap_or_default(), json(&s.belief_top3), String::new(), String::new(), String::new(), String::new(),
             ],
             Row::Trial(t) => vec![
-                "nopa-trial".into(), t.row_id.clone(), t.study.clone(), t.participant.clone(), t.trial_index.to_string(), t.practice.to_string(),
+                "nopa-trial".into(), t.row_id.clone(), t.study.clone(), t.participant.clone(), t.session.clone(), t.trial_index.to_string(), t.practice.to_string(),
                 t.episode.clone(), t.condition.clone(), t.helper.key().into(), String::new(), String::new(), String::new(), String::new(), String::new(),
-                t.hash.clone(), t.time_elapsed.to_string(), String::new(), String::new(), String::new(), t.length.to_string(), t.success.to_string(),
-                t.max_steps.to_string(), t.recording.clone(),
+                t.hash.clone(), t.time_elapsed.to_string(), String::new(), String::new(), t.away_ms.to_string(), String::new(), String::new(), t.length.to_string(), t.success.to_string(),
+                t.max_steps.to_string(), t.started_at.to_string(), t.recording.clone(),
             ],
         };
         for q in &qs {
@@ -213,7 +255,9 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
         .iter()
         .map(|c| col(c))
         .collect::<Result<_, _>>()?;
-    let rec_col = head.iter().position(|h| h == "recording");
+    // Optional: exports made before sessions have neither column.
+    let opt = |name: &str| head.iter().position(|h| h == name);
+    let (rec_col, session_col, away_col, started_col) = (opt("recording"), opt("session"), opt("away_ms"), opt("started_at"));
     let qcols: Vec<(usize, String)> = head.iter().enumerate().filter_map(|(i, h)| h.strip_prefix("q_").map(|q| (i, q.to_string()))).collect();
     let mut out = Vec::new();
     for (n, r) in body.iter().enumerate() {
@@ -224,6 +268,7 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
         let line = n + 2;
         let num = |k: usize| at(k).parse::<u32>().map_err(|_| format!("row {line}: {} '{}' is not a whole number", head[idx[k]], at(k)));
         let boolean = |k: usize| at(k).parse::<bool>().map_err(|_| format!("row {line}: {} '{}' is not true/false", head[idx[k]], at(k)));
+        let ms = |v: &str, name: &str| v.parse::<f64>().map_err(|_| format!("row {line}: {name} '{v}' is not a number of milliseconds"));
         let helper = HelperKind::parse(at(8)).ok_or_else(|| format!("row {line}: {}", HelperKind::unknown(at(8))))?;
         let mut answers = BTreeMap::new();
         for (i, q) in &qcols {
@@ -236,6 +281,7 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
             row_id: at(1).into(),
             study: at(2).into(),
             participant: at(3).into(),
+            session: session_col.and_then(|i| r.get(i)).cloned().unwrap_or_default(),
             trial_index: num(4)?,
             practice: boolean(5)?,
             episode: at(6).into(),
@@ -245,7 +291,15 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
             success: boolean(10)?,
             max_steps: num(11)?,
             hash: at(12).into(),
-            time_elapsed: at(13).parse().unwrap_or(0.0),
+            time_elapsed: ms(at(13), "time_elapsed")?,
+            away_ms: match away_col.and_then(|i| r.get(i)) {
+                Some(v) if !v.is_empty() => ms(v, "away_ms")?,
+                _ => 0.0,
+            },
+            started_at: match started_col.and_then(|i| r.get(i)) {
+                Some(v) if !v.is_empty() => ms(v, "started_at")?,
+                _ => 0.0,
+            },
             answers,
             recording: rec_col.and_then(|i| r.get(i)).cloned().unwrap_or_default(),
         });
@@ -260,19 +314,19 @@ mod tests {
 
     fn step() -> StepRow {
         StepRow {
-            row_id: "s/p1/1/1".into(), study: "s".into(), participant: "p1".into(), trial_index: 1, practice: false,
+            row_id: "s/p1/k7Hq2mZx/1/1".into(), study: "s".into(), participant: "p1".into(), session: "k7Hq2mZx".into(), trial_index: 1, practice: false,
             episode: "test:0".into(), condition: "nopa".into(), helper: HelperKind::Nopa, step: 1,
             main_action: Action::Walktowards { target: Target::Room(crate::world::RoomId(2)) }, helper_action: Action::Noop,
             main_outcome: Ok(Effect::Walking), helper_outcome: Ok(Effect::Nothing), hash: "ab".into(), time_elapsed: 1200.5,
-            rt: 800.0, helper_ms: Some(3.5), belief_top3: vec![("plate on table".into(), 0.5)],
+            rt: 800.0, resumed: true, away_ms: 65000.0, helper_ms: Some(3.5), belief_top3: vec![("plate on table".into(), 0.5)],
         }
     }
 
     fn trial() -> TrialRow {
         TrialRow {
-            row_id: "s/p1/1/trial".into(), study: "s".into(), participant: "p1".into(), trial_index: 1, practice: false,
+            row_id: "s/p1/k7Hq2mZx/1/trial".into(), study: "s".into(), participant: "p1".into(), session: "k7Hq2mZx".into(), trial_index: 1, practice: false,
             episode: "test:0".into(), condition: "nopa".into(), helper: HelperKind::Nopa, length: 40, success: true, max_steps: 250,
-            time_elapsed: 9000.0, answers: [("helpful".to_string(), Answer::Rating(6)), ("notes".to_string(), Answer::Text("it said \"hi\", then,\nleft".into()))].into(),
+            started_at: 1.7e12, time_elapsed: 9000.0, away_ms: 65000.0, answers: [("helpful".to_string(), Answer::Rating(6)), ("notes".to_string(), Answer::Text("it said \"hi\", then,\nleft".into()))].into(),
             hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(),
         }
     }
@@ -290,13 +344,46 @@ mod tests {
     fn csv_round_trips_trials_with_quotes_commas_and_newlines() {
         let csv = to_csv(&[Row::Step(step()), Row::Trial(trial())]);
         let head = csv.lines().next().unwrap();
-        assert!(head.starts_with("trial_type,row_id,study,participant,trial_index"));
+        assert!(head.starts_with("trial_type,row_id,study,participant,session,trial_index"));
         assert!(head.ends_with(",q_helpful,q_notes"));
         let recs = parse_csv(&csv).unwrap();
         assert_eq!(recs.len(), 3);
-        assert_eq!(recs[1][10], serde_json::to_string(&step().main_action).unwrap());
-        assert_eq!(recs[1][12], "{\"Ok\":\"walking\"}");
+        let at = |name: &str| head.split(',').position(|h| h == name).unwrap();
+        assert_eq!(recs[1][at("main_action")], serde_json::to_string(&step().main_action).unwrap());
+        assert_eq!(recs[1][at("main_outcome")], "{\"Ok\":\"walking\"}");
+        assert_eq!((recs[1][at("session")].as_str(), recs[1][at("resumed")].as_str(), recs[1][at("away_ms")].as_str()), ("k7Hq2mZx", "true", "65000"));
         assert_eq!(trials_from_csv(&csv).unwrap(), vec![trial()]);
+    }
+
+    #[test]
+    fn exports_made_before_sessions_still_load() {
+        // A step row and a trial row as the page wrote them before sessions and resumes.
+        let old_step = r#"{"trial_type":"nopa-step","row_id":"s/p1/1/1","study":"s","participant":"p1","trial_index":1,"practice":false,
+            "episode":"test:0","condition":"nopa","helper":"nopa","step":1,"main_action":{"type":"noop"},"helper_action":{"type":"noop"},
+            "main_outcome":{"Ok":"nothing"},"helper_outcome":{"Ok":"nothing"},"hash":"ab","time_elapsed":1.0,"rt":1.0,"helper_ms":null,"belief_top3":[]}"#;
+        let Row::Step(s) = serde_json::from_str::<Row>(old_step).unwrap() else { panic!("not a step") };
+        assert_eq!((s.session.as_str(), s.resumed, s.away_ms), ("", false, 0.0));
+        let csv = "trial_type,row_id,study,participant,trial_index,practice,episode,condition,helper,step,main_action,helper_action,main_outcome,helper_outcome,hash,time_elapsed,rt,helper_ms,belief_top3,length,success,max_steps,recording,q_helpful\r\n\
+                   nopa-trial,s/p1/1/trial,s,p1,1,false,test:0,nopa,nopa,,,,,,cd,9000,,,,40,true,250,,6\r\n";
+        let t = trials_from_csv(csv).unwrap();
+        assert_eq!((t[0].session.as_str(), t[0].row_id.as_str(), t[0].length, t[0].away_ms), ("", "s/p1/1/trial", 40, 0.0));
+        assert_eq!(t[0].answers["helpful"], Answer::Rating(6));
+    }
+
+    #[test]
+    fn row_ids_carry_the_session_and_split_back() {
+        assert_eq!(row_id("s", "p", "k7Hq2mZx", 3, Some(12)), "s/p/k7Hq2mZx/3/12");
+        assert_eq!(row_id("s", "p", "k7Hq2mZx", 3, None), "s/p/k7Hq2mZx/3/trial");
+        assert_eq!(row_id("s", "p", "", 3, None), "s/p/3/trial");
+        assert!(is_session_id("k7Hq2mZx") && is_session_id("a-b_c-d_"));
+        assert!(!is_session_id("short") && !is_session_id("has/slash1") && !is_session_id(&"x".repeat(65)));
+    }
+
+    #[test]
+    fn a_csv_time_that_is_not_a_number_is_named() {
+        let csv = to_csv(&[Row::Trial(trial())]).replace(",9000,", ",soon,");
+        let e = trials_from_csv(&csv).unwrap_err();
+        assert!(e.contains("row 2") && e.contains("time_elapsed 'soon'"), "{e}");
     }
 
     #[test]

@@ -198,6 +198,8 @@ pub fn trial_plan(json: &str, trial_index: u32) -> Result<TrialPlan, ParamError>
         partner,
         rollout_seed: uint(&m, "rollout_seed", u64::MAX)?.unwrap_or(0),
         max_steps: max_steps as u32,
+        // The plugin asks nothing: the host timeline's own plugins ask.
+        questions: Vec::new(),
     })
 }
 

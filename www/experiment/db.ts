@@ -17,6 +17,12 @@ export type Stage = "instructions" | "trial" | "questions" | "debrief";
 export interface Progress {
   study: string;
   participant: string;
+  /**
+   * Random per start of the study in this browser: in every row and `row_id`, so the
+   * same participant in a second browser never writes the same keys. Absent for a
+   * participant who started before sessions (their rows keep the keys they had).
+   */
+  session?: string;
   /** The number the assignment is indexed by. */
   number: number;
   stage: Stage;
@@ -26,6 +32,8 @@ export interface Progress {
   trialStartedAt: number;
   /** `Date.now()` when the current trial ended (0 while it runs). */
   trialEndedAt: number;
+  /** Ms the page was away (closed, crashed) during the current trial: kept out of its times. */
+  awayMs?: number;
   /** Instructions page shown (stage "instructions"). */
   page: number;
 }

@@ -21,6 +21,7 @@ import { fail, pageState, show, showSaving } from "./screens";
 import { holdTabLock } from "./tab-lock";
 import { message } from "../core/text";
 import { STEP_MS, TrialRunner } from "../trial/runner";
+import { newSessionId, rowId } from "../trial/step-row";
 import { mountTrial } from "../trial/view";
 import { NopaWorker, WorkerGame } from "../worker/client";
 
@@ -136,7 +137,17 @@ async function main(): Promise<void> {
       db,
       postUrls,
       post: null,
-      progress: progress ?? { study: p.study_id, participant: pid, number: assigned.number, stage: "instructions", trial: 0, trialStartedAt: 0, page: 0, trialEndedAt: 0 },
+      progress: progress ?? {
+        study: p.study_id,
+        participant: pid,
+        session: newSessionId(crypto.getRandomValues(new Uint8Array(12))),
+        number: assigned.number,
+        stage: "instructions",
+        trial: 0,
+        trialStartedAt: 0,
+        page: 0,
+        trialEndedAt: 0,
+      },
     };
     if (postUrls.length) {
       const sink = new PostSink({ outbox: () => db.outbox(), delivered: (k) => db.delivered(k), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) }, (n) => {
@@ -211,7 +222,7 @@ async function run(s: Study): Promise<void> {
       return run(s);
     }
     ui.progress.textContent = trialLabel(s, t);
-    if (pr.trialStartedAt > 0) return startTrial(s, t);
+    if (pr.trialStartedAt > 0) return startTrial(s, t, true);
     byId("intro-title").textContent = trialLabel(s, t);
     byId("intro-text").textContent = t.practice
       ? "A practice episode to get used to the controls."
@@ -220,8 +231,8 @@ async function run(s: Study): Promise<void> {
         : `In this episode ${t.partner} works with you.`;
     show(state, "s-trial-intro");
     byId("intro-start").onclick = async () => {
-      await saveProgress(s, { ...s.progress, trialStartedAt: Date.now() });
-      await startTrial(s, t);
+      await saveProgress(s, { ...s.progress, trialStartedAt: Date.now(), awayMs: 0 });
+      await startTrial(s, t, false);
     };
     return;
   }
@@ -250,7 +261,12 @@ async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; re
   );
 }
 
-async function startTrial(s: Study, t: TrialPlan): Promise<void> {
+/**
+ * Plays trial `t`; `resuming` when the page opened on a trial already started (a reload,
+ * a crash): the time since the last stored row is away time, kept out of `rt` and
+ * `time_elapsed` and written on the first row played now.
+ */
+async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<void> {
   view.namePartner(t.partner);
   view.setAlone(t.helper === "none");
   let loaded: { game: WorkerGame; replayed: number };
@@ -264,15 +280,24 @@ async function startTrial(s: Study, t: TrialPlan): Promise<void> {
   }
   const v = loaded.game.lastView;
   state.resumed = loaded.replayed ? loaded.replayed : state.resumed;
+  let awayMs = 0;
+  if (resuming) {
+    const steps = stepRowsOf(await s.db.rowsOf(s.progress.study, s.progress.participant), t.trial_index);
+    const lastAt = s.progress.trialStartedAt + (s.progress.awayMs ?? 0) + (steps[steps.length - 1]?.time_elapsed ?? 0);
+    awayMs = Math.max(0, Date.now() - lastAt);
+    await saveProgress(s, { ...s.progress, awayMs: (s.progress.awayMs ?? 0) + awayMs });
+  }
   show(state, "s-trial");
   chooseLayout(v);
   plan.draw(v, planSize(ui.planBox));
   const pr = s.progress;
   const runner = new TrialRunner({
     game: loaded.game,
-    owner: { study: pr.study, participant: pr.participant },
+    owner: { study: pr.study, participant: pr.participant, session: pr.session ?? "" },
     trial: t,
     startedAt: pr.trialStartedAt,
+    awayMs: pr.awayMs ?? 0,
+    resumed: resuming ? { awayMs } : null,
     screen: { view, menu, belief: null },
     stepMs: STEP_MS,
     store: (row, after) => storeStep(s, row, after),
@@ -329,7 +354,9 @@ wireEntityButtons(view.youHolds, open);
 // ---- questions, trial rows, debrief -----------------------------------------------------------
 
 async function askQuestions(s: Study, t: TrialPlan): Promise<void> {
-  const qs = s.checked.protocol.questions;
+  // The questions that follow this trial (each question's `after`, read in Rust).
+  const qs = s.checked.protocol.questions.filter((q) => t.questions.includes(q.id));
+  if (!qs.length) return finishTrial(s, t, {});
   const form = byId<HTMLFormElement>("q-form");
   form.replaceChildren(...qs.map(questionField));
   byId("q-error").hidden = true;
@@ -363,9 +390,10 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
   const pr = s.progress;
   const row: Row & TrialRow = {
     trial_type: "nopa-trial",
-    row_id: `${pr.study}/${pr.participant}/${t.trial_index}/trial`,
+    row_id: rowId(pr.study, pr.participant, pr.session ?? "", t.trial_index, "trial"),
     study: pr.study,
     participant: pr.participant,
+    session: pr.session ?? "",
     trial_index: t.trial_index,
     practice: t.practice,
     episode: t.episode.id,
@@ -374,7 +402,9 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
     length: v.step,
     success: v.success,
     max_steps: t.max_steps,
-    time_elapsed: (pr.trialEndedAt || Date.now()) - pr.trialStartedAt,
+    started_at: pr.trialStartedAt,
+    time_elapsed: (pr.trialEndedAt || Date.now()) - pr.trialStartedAt - (pr.awayMs ?? 0),
+    away_ms: pr.awayMs ?? 0,
     answers,
     hash: v.hash,
     recording: await game.recordingJson(),

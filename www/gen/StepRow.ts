@@ -7,13 +7,18 @@ import type { HelperKind } from "./HelperKind";
  */
 export type StepRow = { 
 /**
- * `{study}/{participant}/{trial_index}/{step}`: the idempotency key.
+ * `{study}/{participant}/{session}/{trial_index}/{step}`: the idempotency key.
  */
 row_id: string, study: string, 
 /**
  * The participant id exactly as given (or generated).
  */
 participant: string, 
+/**
+ * Random per start of the study in a browser ([`is_session_id`]); "" in exports made
+ * before sessions.
+ */
+session: string, 
 /**
  * Position in the participant's sequence (the practice is 0 when there is one).
  */
@@ -35,14 +40,25 @@ step: number, main_action: Action, helper_action: Action, main_outcome: { Ok: im
  */
 hash: string, 
 /**
- * Milliseconds from the trial's start (its first screen) to this step's result.
+ * Milliseconds from the trial's start (its first screen) to this step's result, the
+ * time the page was away left out.
  */
 time_elapsed: number, 
 /**
  * The participant's think time for this step in ms: from the moment input was
  * accepted to the choice (0 for the later steps of a walk, which go on by themselves).
+ * Time the page was closed is not in it (it is in `away_ms`).
  */
 rt: number, 
+/**
+ * True on the first row after the trial was resumed (a reload, a crash, a closed tab).
+ */
+resumed: boolean, 
+/**
+ * On a resumed row: ms the page was away (from the last stored row to the resume),
+ * kept out of `rt` and `time_elapsed`; 0 otherwise.
+ */
+away_ms: number, 
 /**
  * The helper's decision time at this step, ms (measured in the worker).
  */

@@ -22,4 +22,8 @@ partner: string,
 /**
  * Seeds the rollout (run 0 of `owah eval`, so planner runs compare).
  */
-rollout_seed: number, max_steps: number, };
+rollout_seed: number, max_steps: number, 
+/**
+ * The ids of the protocol's questions asked after this trial (each question's `after`).
+ */
+questions: Array<string>, };

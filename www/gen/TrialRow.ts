@@ -7,9 +7,13 @@ import type { HelperKind } from "./HelperKind";
  */
 export type TrialRow = { 
 /**
- * `{study}/{participant}/{trial_index}/trial`: the idempotency key.
+ * `{study}/{participant}/{session}/{trial_index}/trial`: the idempotency key.
  */
-row_id: string, study: string, participant: string, trial_index: number, practice: boolean, episode: string, condition: string, helper: HelperKind, 
+row_id: string, study: string, participant: string, 
+/**
+ * As in [`StepRow::session`].
+ */
+session: string, trial_index: number, practice: boolean, episode: string, condition: string, helper: HelperKind, 
 /**
  * Steps played.
  */
@@ -19,9 +23,18 @@ length: number, success: boolean,
  */
 max_steps: number, 
 /**
- * Milliseconds from the trial's start to its end.
+ * When the trial started: Unix ms by the participant's clock (orders a participant's
+ * sessions); 0 in exports made before sessions.
+ */
+started_at: number, 
+/**
+ * Milliseconds from the trial's start to its end, the time the page was away left out.
  */
 time_elapsed: number, 
+/**
+ * Ms the page was away during the trial (the sum of its rows' `away_ms`).
+ */
+away_ms: number, 
 /**
  * By question id.
  */

@@ -27,6 +27,7 @@ import type { JsPsych, JsPsychPlugin, TrialType } from "jspsych";
 import type { Choice, Entity } from "../core/nopa";
 import { info, PAGE_PARAMETERS } from "./info";
 import { STEP_MS } from "../trial/runner";
+import { newSessionId } from "../trial/step-row";
 import { OwahRun, TrialEnded, showError, type OwahData, type RunSettings } from "./run";
 
 /** The plugin's `info`: its name, version, parameters and data. */
@@ -53,6 +54,13 @@ const JSPSYCH_KEYS: readonly string[] = [
   "timeline_variables", "conditional_function", "loop_function", "repetitions", "randomize_order", "sample",
   "on_timeline_start", "on_timeline_finish",
 ];
+
+/** This page load's session id: in every row and `row_id`, so two loads never share a key. */
+let pageSession: string | null = null;
+function session(): string {
+  pageSession ??= newSessionId(crypto.getRandomValues(new Uint8Array(12)));
+  return pageSession;
+}
 
 /** A participant id for this page load, when the timeline gives none (row ids stay unique across loads). */
 let pageParticipant: string | null = null;
@@ -105,6 +113,7 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
       trialIndex: this.jsPsych.getProgress().current_trial_global,
       study: t.study as string,
       participant: (t.participant as string) || anonymous(),
+      session: session(),
       showBelief: t.show_belief as boolean,
       showHelperName: t.show_helper_name as boolean,
       onStep: t.on_step as RunSettings["onStep"],

@@ -65,7 +65,7 @@ export const info = {
     show_helper_name: { type: T.BOOL, default: false },
     /** Seeds the helper's randomness (0: the evaluation's first run, so planner runs compare). */
     rollout_seed: { type: T.INT, default: 0 },
-    /** The study's id in each step row (`row_id` = study/participant/trial_index/step). */
+    /** The study's id in each step row (`row_id` = study/participant/session/trial_index/step; the session is random per page load). */
     study: { type: T.STRING, default: "jspsych" },
     /**
      * The participant's id in each step row (jsPsych's `data.addProperties` does not reach

@@ -46,6 +46,8 @@ export interface RunSettings {
   trialIndex: number;
   study: string;
   participant: string;
+  /** This page load's session (every row's `session`). */
+  session: string;
   showBelief: boolean;
   showHelperName: boolean;
   onStep: (row: StepRow) => void | Promise<void>;
@@ -157,7 +159,7 @@ export class OwahRun {
       run.check();
       run.runner = new TrialRunner({
         game: run.game,
-        owner: { study: s.study, participant: s.participant },
+        owner: { study: s.study, participant: s.participant, session: s.session },
         trial: plan,
         startedAt: Date.now(),
         screen: run.screen?.trial ?? null,

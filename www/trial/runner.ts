@@ -14,7 +14,7 @@ import type { BeliefPanel } from "../plan/belief";
 import { findEntity, focusedKey, restoreFocus } from "../plan/input";
 import { menuHeading, type ActionMenu } from "../plan/menu";
 import type { WorkerGame } from "../worker/client";
-import { stepRow, type StepOwner } from "./step-row";
+import { stepRow, type Resumed, type StepOwner } from "./step-row";
 import type { TrialView } from "./view";
 import { playChoice, type WalkEnd } from "./walk";
 
@@ -34,6 +34,10 @@ export interface RunnerSettings {
   trial: TrialPlan;
   /** When the trial started (ms since the epoch): each row's `time_elapsed` counts from it. */
   startedAt: number;
+  /** Ms the page was away during this trial so far (left out of `time_elapsed`). */
+  awayMs?: number;
+  /** Set when this page resumes the trial: its first row says so, with the time away. */
+  resumed?: Resumed | null;
   /** `null` plays without a screen (the plugin's data-only simulation). */
   screen: TrialScreen | null;
   /** The pause between the steps of a walk (ms), so that it is seen. */
@@ -53,9 +57,11 @@ export class TrialRunner {
   private taking = false;
   private readyAt = 0;
   private waiters: (() => void)[] = [];
+  private resumed: Resumed | null;
 
   constructor(private readonly s: RunnerSettings) {
     this.v = s.game.lastView;
+    this.resumed = s.resumed ?? null;
   }
 
   /** The view as of the last reply. */
@@ -136,8 +142,11 @@ export class TrialRunner {
     const status = s.screen?.view.status;
     const walk = await playChoice(s.game, c, performance.now() - this.readyAt, {
       draw: (v) => this.draw(v),
-      store: (rec, think, helperMs, top3, v) =>
-        s.store(stepRow({ ...s.owner, trial: s.trial }, rec, Date.now() - s.startedAt, think, helperMs, top3), v),
+      store: async (rec, think, helperMs, top3, v) => {
+        const row = stepRow({ ...s.owner, trial: s.trial }, rec, Date.now() - s.startedAt - (s.awayMs ?? 0), think, helperMs, top3, this.resumed);
+        await s.store(row, v);
+        this.resumed = null;
+      },
       status: (text) => {
         if (status) status.textContent = text;
       },
