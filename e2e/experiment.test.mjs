@@ -101,6 +101,10 @@ test("a participant plays the pilot study; the exported rows are what was played
     await page.click("#intro-start");
     await visible(page, "s-trial");
     await playTrial(page, rnd);
+    // The partner questions follow only the trials with a partner (the practice and
+    // trial 4 are alone for participant 1).
+    const asked = await page.textContent("#q-form");
+    assert.equal(/How helpful was your partner/.test(asked), k !== 0 && k !== 4, `trial ${k}: ${asked}`);
     await answer(page, 2 + k, k === 2 ? 'it said "hi", then, left' : "");
   }
   assert.deepEqual(progress, ["Practice", "Trial 1 of 4", "Trial 2 of 4", "Trial 3 of 4", "Trial 4 of 4"]);
@@ -118,6 +122,11 @@ test("a participant plays the pilot study; the exported rows are what was played
     played,
   );
   assert.equal(new Set(rows.map((r) => r.row_id)).size, rows.length, "a row_id twice");
+  // One session for this browser's start, in every row and its key.
+  const session = rows[0].session;
+  assert.match(session, /^[0-9A-Za-z]{16}$/);
+  assert.ok(rows.every((r) => r.session === session && r.row_id.startsWith(`pilot/tester01/${session}/`)));
+  assert.ok(rows.every((r) => r.trial_type === "nopa-trial" || (r.resumed === false && r.away_ms === 0)), "nothing was resumed");
   assert.equal(trials.length, 5);
   for (const tr of trials) {
     const mine = steps.filter((s) => s.trial_index === tr.trial_index);
@@ -140,13 +149,14 @@ test("a participant plays the pilot study; the exported rows are what was played
   );
   assert.deepEqual(trials[2].answers, { helpful: 4, in_the_way: 4, comments: 'it said "hi", then, left' });
   assert.deepEqual(trials[3].answers, { helpful: 5, in_the_way: 5 });
+  assert.deepEqual([trials[0].answers, trials[4].answers], [{}, {}], "alone trials: no partner question, no comment written");
   // NOPA's rows carry its (hidden) belief and decision time.
   const nopaSteps = steps.filter((s) => s.condition === "nopa");
   assert.ok(nopaSteps.some((s) => s.belief_top3.length > 0 && s.belief_top3.length <= 3));
   assert.ok(nopaSteps.every((s) => typeof s.helper_ms === "number"));
   // The CSV has the same rows, jsPsych-style columns, and the quoted answer.
   const head = csv.split("\r\n")[0];
-  assert.match(head, /^trial_type,row_id,study,participant,trial_index,/);
+  assert.match(head, /^trial_type,row_id,study,participant,session,trial_index,/);
   assert.match(head, /,q_comments,q_helpful,q_in_the_way$/);
   assert.equal(csv.trimEnd().split("\r\n").filter((l) => /^nopa-(step|trial),/.test(l)).length, rows.length);
   assert.ok(csv.includes('"it said ""hi"", then, left"'));
@@ -181,7 +191,7 @@ test("a participant plays the pilot study; the exported rows are what was played
   const data = await newPage(context);
   await data.goto(new URL("/experiment/data/", server.url).href);
   await data.waitForFunction(() => window.nopaDataReady === true, null, { timeout: WAIT });
-  assert.deepEqual(await data.$$eval("#sessions tbody td", (tds) => tds.map((td) => td.textContent)), ["pilot", "tester01", "debrief", "5", String(rows.length), "0"]);
+  assert.deepEqual(await data.$$eval("#sessions tbody td", (tds) => tds.map((td) => td.textContent)), ["pilot", "tester01", session, "debrief", "5", String(rows.length), "0"]);
   const all = JSON.parse(await downloadText(data, "#export-json"));
   assert.deepEqual(all, rows);
   data.once("dialog", (d) => void d.accept());
@@ -269,6 +279,18 @@ test("a tab closed mid-trial reopens at the same step with the same hash; a seco
   for (const p of before.played) assert.equal(steps[p.step - 1].hash, p.hash, `step ${p.step} changed`);
   const trial = rows.find((r) => r.trial_type === "nopa-trial" && r.trial_index === 0);
   assert.equal(trial.hash, steps[19].hash);
+  // The first row played after the first resume says so, with the time away (the tab was
+  // closed for at least the second tab's start); the time away is not in its times.
+  const first = steps[before.step];
+  assert.equal(first.resumed, true, `step ${first.step} after the resume`);
+  assert.ok(first.away_ms > 0, `away ${first.away_ms} ms`);
+  assert.ok(steps.filter((r) => r.resumed).length <= 2, "at most one resumed row per resume");
+  assert.ok(steps.filter((r) => !r.resumed).every((r) => r.away_ms === 0));
+  const lastBefore = steps[before.step - 1];
+  // Time away left out: the clock goes on from the last row before the close, not from the wall.
+  assert.ok(first.time_elapsed >= lastBefore.time_elapsed);
+  assert.ok(trial.away_ms >= first.away_ms, "the trial's time away sums its resumes");
+  assert.equal(new Set(rows.map((r) => r.session)).size, 1, "the same browser keeps its session across reloads");
   assertClean(third);
 });
 
@@ -342,6 +364,73 @@ test("a flaky POST endpoint (refusals, dropped connections) receives every row e
   assert.ok(log.dropped >= 2 && log.repeats >= 2, `the endpoint dropped ${log.dropped} replies and saw ${log.repeats} retries of stored rows`);
   assert.deepEqual(page.problems.pageErrors, []);
   assert.deepEqual([...new Set([...page.problems.externalRequests, ...page.context().nopaExternal])], []);
+});
+
+test("the completion link appears only once the collector has acknowledged the last row, filled from the study link", { timeout: 600_000 }, async (t) => {
+  const protocol = {
+    ...POST_PROTOCOL,
+    study_id: "done-test",
+    debrief: "Thanks. The [study's page](https://example.org/study) says more.",
+    completion: { url: "https://app.prolific.com/submissions/complete?cc=C0DE42&pid={PROLIFIC_PID}&study={STUDY_ID}", label: "Back to Prolific" },
+  };
+  let open = false;
+  const got = new Set();
+  const handle = (req, res) => {
+    const path = new URL(req.url, "http://x").pathname;
+    if (path === "/experiment/protocols/done-test.json") {
+      res.writeHead(200, { "Content-Type": "application/json" });
+      res.end(JSON.stringify(protocol));
+      return true;
+    }
+    if (path !== "/collect") return false;
+    let body = "";
+    req.on("data", (c) => (body += c));
+    req.on("end", () => {
+      // The collector is down until the test lets it answer.
+      if (!open) {
+        res.writeHead(503);
+        res.end();
+        return;
+      }
+      got.add(JSON.parse(body).row_id);
+      res.writeHead(204);
+      res.end();
+    });
+    return true;
+  };
+  const { page } = await start(t, "/experiment/?protocol=done-test&PROLIFIC_PID=5f1a&STUDY_ID=s+1", { handle });
+  await visible(page, "s-consent");
+  await page.click("#consent-yes");
+  await page.click("#intro-start");
+  await playTrial(page, lcg(5));
+  // Answered, then away to another page and back in history: the answer is still there.
+  await page.check('#q-form input[name="q0"][value="3"]');
+  // Leaving with rows unsent asks first (the collector is down): the person leaves anyway.
+  page.once("dialog", (d) => void d.accept());
+  await page.goto(new URL("/lessons/", page.url()).href);
+  await page.goBack();
+  await visible(page, "s-questions");
+  assert.equal(await page.isChecked('#q-form input[name="q0"][value="3"]'), true, "the answer was dropped");
+  await page.click("#q-next");
+  await visible(page, "s-debrief");
+  await page.waitForFunction(() => /7 rows left/.test(document.querySelector("#saved-note")?.textContent ?? ""), null, { timeout: WAIT });
+  assert.equal(await page.isVisible("#complete"), false, "the completion link before the rows arrived");
+  const a = await page.$eval("#debrief-text a", (e) => ({ href: e.getAttribute("href"), rel: e.getAttribute("rel"), target: e.getAttribute("target"), text: e.textContent }));
+  assert.deepEqual(a, { href: "https://example.org/study", rel: "noopener noreferrer", target: "_blank", text: "study's page" });
+  open = true;
+  await page.waitForSelector("#complete:not([hidden])", { timeout: WAIT });
+  assert.equal(got.size, 7, "every row acknowledged before the link shows");
+  // "+" in a query is a space: STUDY_ID "s 1", percent-encoded into the link.
+  assert.equal(await page.getAttribute("#complete", "href"), "https://app.prolific.com/submissions/complete?cc=C0DE42&pid=5f1a&study=s%201");
+  assert.equal(await page.textContent("#complete"), "Back to Prolific");
+  assert.match(await page.textContent("#saved-note"), /All your data are saved/);
+  assertClean(page);
+
+  // A link without the field the completion URL needs is refused before consent.
+  const other = await newPage(page.context());
+  await other.goto(new URL("/experiment/?protocol=done-test&PROLIFIC_PID=x1", page.url()).href);
+  await visible(other, "s-error");
+  assert.match(await other.textContent("#error-text"), /needs \{STUDY_ID\}.*no 'STUDY_ID' parameter.*Nothing was recorded/);
 });
 
 test("declining consent stores nothing; a refused participant id or a bad protocol is an error on screen", { timeout: 300_000 }, async (t) => {

@@ -96,6 +96,21 @@ pub fn raw_protocol(json: &str) -> Result<JsValue, JsError> {
     }))
 }
 
+/// The debrief's completion link with its `{NAME}` fields filled from the study link's
+/// query parameters (`query`: a JSON array of `[name, value]`); `null` when the protocol
+/// has none; throws naming a field the link does not carry.
+#[wasm_bindgen(js_name = rawCompletionLink)]
+pub fn raw_completion_link(protocol: &str, query: &str) -> Result<Option<String>, JsError> {
+    let p = crate::study::Protocol::parse(protocol).map_err(|e| JsError::new(&e.to_string()))?;
+    let pairs: Vec<(String, String)> = serde_json::from_str(query).map_err(|e| JsError::new(&format!("query: {e}")))?;
+    // The first value of a parameter given twice, as URLSearchParams.get reads it.
+    let mut params = std::collections::BTreeMap::new();
+    for (k, v) in pairs {
+        params.entry(k).or_insert(v);
+    }
+    p.completion.map(|c| c.link(&params)).transpose().map_err(|e| JsError::new(&e))
+}
+
 /// A participant's sequence: `{participant, number, trials: TrialPlan[]}`. `id` is taken
 /// as given or refused (the error says why); `number` overrides the one derived from it.
 #[wasm_bindgen(js_name = rawAssign)]

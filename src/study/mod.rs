@@ -6,6 +6,7 @@
 
 pub mod analyze;
 mod assign;
+pub mod balance;
 pub mod markdown;
 mod protocol;
 mod rows;
@@ -14,7 +15,7 @@ pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
 pub use protocol::{
-    Assignment, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, ResolvedEpisode, Sink, TextFormat,
+    AssignServer, Assignment, Completion, Condition, Repeats, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, ResolvedEpisode, Sink, TextFormat,
     PROTOCOL_FORMAT,
 };
 pub use rows::{is_session_id, row_id, to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};

@@ -36,6 +36,12 @@ pub struct Protocol {
     pub trials_per_participant: u32,
     #[serde(default)]
     pub assignment: Assignment,
+    /// A server that balances the Latin square's rows across participants (`owah collect`
+    /// implements it); without one, inside JATOS the batch session keeps the counts, and
+    /// elsewhere a hash of the id picks the row (balanced only in expectation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub assign: Option<AssignServer>,
     /// Asked after the trials each names in its `after` (every trial when it names none).
     #[serde(default)]
     pub questions: Vec<Question>,
@@ -263,6 +269,22 @@ fn percent_encode(s: &str) -> String {
         .collect()
 }
 
+/// Where the page asks for a participant's slot (see [`super::balance`]): it POSTs
+/// `{study, participant, session, slots, cutoff_minutes}` and reads back `{slot, others}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct AssignServer {
+    /// A path on the study's own server ("/assign") or an https:// URL.
+    pub url: String,
+    /// An incomplete session holds its slot this long after it started.
+    #[serde(default = "default_cutoff")]
+    pub cutoff_minutes: u32,
+}
+
+fn default_cutoff() -> u32 {
+    super::balance::DEFAULT_CUTOFF_MINUTES
+}
+
 /// What the analysis does with a participant who has several sessions.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, ts_rs::TS)]
 #[serde(rename_all = "snake_case")]
@@ -458,10 +480,20 @@ impl Protocol {
         }
         for (i, s) in self.sinks.iter().enumerate() {
             if let Sink::Post { url } = s {
-                let ok = (url.starts_with('/') && !url.starts_with("//")) || url.starts_with("https://") || is_local_http(url);
-                if !ok || url.chars().any(|c| c.is_whitespace()) {
+                if !is_server_url(url) {
                     return Err(bad(format!("sinks[{i}].url"), format!("'{url}': use a path on the study's own server (\"/collect\") or an https:// URL")));
                 }
+            }
+        }
+        if let Some(a) = &self.assign {
+            if !is_server_url(&a.url) {
+                return Err(bad("assign.url", format!("'{}': use a path on the study's own server (\"/assign\") or an https:// URL", a.url)));
+            }
+            if self.slots().is_none() {
+                return Err(bad("assign", "balances the Latin square's rows; the seeded scheme has none (drop \"assign\" or use \"latin_square\")"));
+            }
+            if !(1..=24 * 60).contains(&a.cutoff_minutes) {
+                return Err(bad("assign.cutoff_minutes", format!("must be 1–1440, not {}", a.cutoff_minutes)));
             }
         }
         if let Some(c) = &self.completion {
@@ -503,6 +535,12 @@ impl Protocol {
             PartnerNames::Letters => format!("partner {}", (b'A' + (i % 26) as u8) as char),
         }
     }
+}
+
+/// A path on the page's own server, an https:// URL, or http:// to this machine.
+fn is_server_url(url: &str) -> bool {
+    let ok = (url.starts_with('/') && !url.starts_with("//")) || url.starts_with("https://") || is_local_http(url);
+    ok && !url.chars().any(|c| c.is_whitespace())
 }
 
 /// http:// to this machine (a lab's own collector while testing).

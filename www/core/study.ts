@@ -45,6 +45,17 @@ export function assignParticipant(protocolJson: string, id: string, number?: num
 }
 
 /**
+ * The debrief's completion link, its `{NAME}` fields filled from the study link's query
+ * (`location.search`); `null` when the protocol has none.
+ *
+ * @throws Error naming a field the link does not carry
+ */
+export function completionLink(protocolJson: string, query: string): string | null {
+  const pairs = [...new URLSearchParams(query)];
+  return call(() => raw.rawCompletionLink(protocolJson, JSON.stringify(pairs)) ?? null);
+}
+
+/**
  * A jsPsych trial's parameters read into the trial the worker starts (Rust checks them:
  * episode, helper and its options, step limit); throws "jsPsychOwah: parameter 'NAME': why".
  */

@@ -16,7 +16,7 @@ import { generatedId, idFromUrl, participantNumber, protocolUrl } from "./link";
 import { PostSink, post } from "./outbox";
 import { resume, stepRowsOf } from "./resume";
 import { download, jatos, loadJatos, rowsJson } from "./sinks";
-import { questionField, readAnswers } from "./questions";
+import { draftKey, fillAnswers, questionField, readAnswers } from "./questions";
 import { fail, pageState, show, showSaving } from "./screens";
 import { holdTabLock } from "./tab-lock";
 import { message } from "../core/text";
@@ -59,7 +59,9 @@ interface Current {
 let nw: NopaWorker;
 let current: Current | null = null;
 let writing = 0;
-const renderSaving = () => showSaving(state, writing, ui.saving);
+/** The debrief's completion link (the protocol's, filled from the study link), or `null`. */
+let completion: string | null = null;
+const renderSaving = () => showSaving(state, writing, ui.saving, completion);
 
 /** Stores a row (and the progress with it) durably; the caller waits before taking input. */
 async function store(s: Study, row: Row, progress?: Progress): Promise<void> {
@@ -71,9 +73,14 @@ async function store(s: Study, row: Row, progress?: Progress): Promise<void> {
     state.stored += 1;
   } finally {
     writing -= 1;
+    // Sending before the count is read again: the debrief must not take the stale count
+    // for "all acknowledged".
+    if (s.post) {
+      state.sending = true;
+      void s.post.kick();
+    }
     renderSaving();
   }
-  void s.post?.kick();
 }
 
 async function saveProgress(s: Study, p: Progress): Promise<void> {
@@ -99,6 +106,13 @@ async function main(): Promise<void> {
     checked = await nw.checkProtocol(text);
   } catch (e) {
     fail(state, message(e));
+    return;
+  }
+  try {
+    // Checked before consent: a participant must not play a study that cannot send them back.
+    completion = await nw.completionLink(text, location.search);
+  } catch (e) {
+    fail(state, `This study link cannot lead back to where you came from when you finish: ${message(e)}. Nothing was recorded; please tell the researcher.`);
     return;
   }
   const p = checked.protocol;
@@ -150,8 +164,10 @@ async function main(): Promise<void> {
       },
     };
     if (postUrls.length) {
-      const sink = new PostSink({ outbox: () => db.outbox(), delivered: (k) => db.delivered(k), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) }, (n) => {
+      state.sending = true;
+      const sink = new PostSink({ outbox: () => db.outbox(), delivered: (k) => db.delivered(k), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) }, (n, sending) => {
         state.pending = n;
+        state.sending = sending;
         renderSaving();
       });
       s.post = sink;
@@ -359,6 +375,14 @@ async function askQuestions(s: Study, t: TrialPlan): Promise<void> {
   if (!qs.length) return finishTrial(s, t, {});
   const form = byId<HTMLFormElement>("q-form");
   form.replaceChildren(...qs.map(questionField));
+  // What was answered before a reload or a step back in history is kept as a draft.
+  const key = draftKey(s.progress.study, s.progress.participant, s.progress.session ?? "", t.trial_index);
+  try {
+    fillAnswers(form, qs, JSON.parse(sessionStorage.getItem(key) ?? "{}") as Record<string, Answer>);
+  } catch {
+    sessionStorage.removeItem(key);
+  }
+  form.oninput = () => sessionStorage.setItem(key, JSON.stringify(readAnswers(form, qs).answers));
   byId("q-error").hidden = true;
   show(state, "s-questions");
   const next = byId<HTMLButtonElement>("q-next");
@@ -409,7 +433,8 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
     hash: v.hash,
     recording: await game.recordingJson(),
   };
-  await store(s, row, { ...pr, stage: "trial", trial: pr.trial + 1, trialStartedAt: 0, trialEndedAt: 0 });
+  await store(s, row, { ...pr, stage: "trial", trial: pr.trial + 1, trialStartedAt: 0, trialEndedAt: 0, awayMs: 0 });
+  sessionStorage.removeItem(draftKey(pr.study, pr.participant, pr.session ?? "", t.trial_index));
   const j = jatos();
   if (j) {
     const rows = (await s.db.rowsOf(pr.study, pr.participant)).filter((r) => r.trial_index === t.trial_index);
@@ -421,14 +446,21 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
 async function debrief(s: Study): Promise<void> {
   ui.progress.textContent = "Done";
   byId("debrief-text").innerHTML = s.checked.debrief_html;
+  const link = byId<HTMLAnchorElement>("complete");
+  if (s.checked.protocol.completion) link.textContent = s.checked.protocol.completion.label;
+  const j = jatos();
+  state.jatosPending = j !== null;
   show(state, "s-debrief");
   renderSaving();
   const pr = s.progress;
   const name = `${pr.study}_${pr.participant}`;
   byId("dl-csv").onclick = async () => download(`${name}.csv`, await nw.rowsCsv(await s.db.rowsOf(pr.study, pr.participant)), "text/csv");
   byId("dl-json").onclick = async () => download(`${name}.json`, rowsJson(await s.db.rowsOf(pr.study, pr.participant)), "application/json");
-  const j = jatos();
-  if (j) await j.submitResultData(rowsJson(await s.db.rowsOf(pr.study, pr.participant)));
+  if (j) {
+    await j.submitResultData(rowsJson(await s.db.rowsOf(pr.study, pr.participant)));
+    state.jatosPending = false;
+    renderSaving();
+  }
 }
 
 void main().catch((e: unknown) => fail(state, message(e)));

@@ -41,41 +41,57 @@ export async function post(p: Pending): Promise<boolean> {
   }
 }
 
-/** Sends the outbox, oldest first, one request at a time; retries with backoff. */
+/**
+ * Sends the outbox, oldest first, one request at a time; retries with backoff. A kick
+ * while it runs makes it read the outbox once more before it stops: a row stored while
+ * the last read was under way (which could not see it) is sent too.
+ */
 export class PostSink {
-  private running = false;
+  private running: Promise<void> | null = null;
+  private again = false;
   private fails = 0;
   private left = 0;
 
-  /** `onPending` hears how many rows are not acknowledged yet (0: all saved). */
+  /** `onPending` hears how many rows are not acknowledged yet, and whether it is still sending. */
   constructor(
     private readonly deps: OutboxDeps,
-    private readonly onPending: (n: number) => void,
+    private readonly onPending: (n: number, sending: boolean) => void,
   ) {}
 
-  /** Rows waiting for an acknowledgement, as of the last attempt. */
+  /** Rows waiting for an acknowledgement, as of the last read of the outbox. */
   get pending(): number {
     return this.left;
   }
 
-  /** Starts sending (no-op while it runs); resolves when the outbox is empty. */
+  /** True when it is not sending and the last read found the outbox empty: every row stored so far is acknowledged. */
+  get settled(): boolean {
+    return this.running === null && this.left === 0;
+  }
+
+  /** Starts sending (while it runs: one more read of the outbox); resolves when the outbox is empty. */
   kick(): Promise<void> {
-    if (this.running) return Promise.resolve();
-    this.running = true;
-    return this.loop().finally(() => {
-      this.running = false;
+    this.again = true;
+    if (this.running) return this.running;
+    this.running = this.loop().finally(() => {
+      this.running = null;
+      this.onPending(this.left, false);
     });
+    return this.running;
   }
 
   private async loop(): Promise<void> {
     for (;;) {
+      this.again = false;
       const queue = await this.deps.outbox();
       // Keys are unique (the store's key path), so no two compare equal.
       queue.sort((a, b) => (a.row_id < b.row_id ? -1 : 1));
       this.left = queue.length;
-      this.onPending(this.left);
+      this.onPending(this.left, true);
       const next = queue[0];
-      if (!next) return;
+      if (!next) {
+        if (this.again) continue;
+        return;
+      }
       if (await this.deps.send(next)) {
         this.fails = 0;
         await this.deps.delivered(next.row_id);

@@ -46,6 +46,26 @@ export function questionField(q: Question, i: number): HTMLElement {
   return box;
 }
 
+/** Puts `answers` (by question id) back into `form`: a draft kept across a reload or a step back in history. */
+export function fillAnswers(form: HTMLFormElement, qs: Question[], answers: Record<string, Answer>): void {
+  qs.forEach((q, i) => {
+    const a = answers[q.id];
+    if (a === undefined) return;
+    if (q.kind === "likert") {
+      const r = form.querySelector<HTMLInputElement>(`input[name="q${i}"][value="${Number(a)}"]`);
+      if (r) r.checked = true;
+    } else {
+      const t = form.querySelector<HTMLTextAreaElement>(`textarea[name="q${i}"]`);
+      if (t) t.value = String(a);
+    }
+  });
+}
+
+/** Where a trial's unsent answers wait (this tab and its history; gone once the trial's row is stored). */
+export function draftKey(study: string, participant: string, session: string, trialIndex: number): string {
+  return `nopa-draft/${study}/${participant}/${session}/${trialIndex}`;
+}
+
 /** The answers given in `form`, by question id, and the texts of required questions left open. */
 export function readAnswers(form: HTMLFormElement, qs: Question[]): { answers: Record<string, Answer>; missing: string[] } {
   const answers: Record<string, Answer> = {};

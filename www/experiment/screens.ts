@@ -19,6 +19,12 @@ export interface StudyState {
   stored: number;
   /** Rows the HTTP sink has not had acknowledged. */
   pending: number;
+  /** Whether the HTTP sink is still sending (its count may not include the newest rows yet). */
+  sending: boolean;
+  /** Whether the JATOS sink still has the result to submit (the debrief's). */
+  jatosPending: boolean;
+  /** The completion link, once the debrief shows it (every row stored at every sink). */
+  completion: string | null;
   /** Set when resuming replayed the stored steps (how many). */
   resumed: number | null;
   /** Every step this page played and stored: trial index, step, state hash. */
@@ -35,7 +41,7 @@ declare global {
 
 /** The page's state, as `window.nopaStudy`. */
 export function pageState(): StudyState {
-  const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, resumed: null, played: [] };
+  const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, sending: false, jatosPending: false, completion: null, resumed: null, played: [] };
   window.nopaStudy = state;
   return state;
 }
@@ -56,12 +62,31 @@ export function fail(state: StudyState, text: string): void {
   show(state, "s-error");
 }
 
-/** The saving indicator (`writing` rows on their way to IndexedDB, the sink's pending ones), and at the debrief whether all is saved. */
-export function showSaving(state: StudyState, writing: number, box: HTMLElement): void {
+/**
+ * The saving indicator (`writing` rows on their way to IndexedDB, the sinks' pending
+ * ones) and, at the debrief, what is still being saved where; the completion link
+ * (`completion`) appears only once every row is stored at every sink.
+ */
+export function showSaving(state: StudyState, writing: number, box: HTMLElement, completion: string | null): void {
   const n = state.pending + writing;
   box.hidden = n === 0;
   box.textContent = state.pending > 0 ? `Saving… (${state.pending} to send)` : "Saving…";
-  if (state.stage === "debrief") {
-    byId("saved-note").textContent = n === 0 ? "All your data are saved. You can close this page." : "Saving your data… please keep this page open.";
+  if (state.stage !== "debrief") return;
+  const waiting = [
+    writing > 0 ? "in this browser" : "",
+    state.pending > 0 ? `to the study's server (${state.pending} ${state.pending === 1 ? "row" : "rows"} left)` : state.sending ? "to the study's server" : "",
+    state.jatosPending ? "to the study's server (JATOS)" : "",
+  ].filter(Boolean);
+  const done = waiting.length === 0;
+  const link = byId<HTMLAnchorElement>("complete");
+  byId("saved-note").textContent = done
+    ? completion
+      ? "All your data are saved. Press the button below to finish."
+      : "All your data are saved. You can close this page."
+    : `Saving your data ${waiting.join(" and ")}… please keep this page open.`;
+  link.hidden = !(done && completion);
+  if (done && completion) {
+    link.href = completion;
+    state.completion = completion;
   }
 }

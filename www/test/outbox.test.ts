@@ -31,21 +31,25 @@ function world(ids: string[], answers: boolean[]) {
 describe("PostSink", () => {
   test("sends the outbox oldest first, one row per request, and empties it", async () => {
     const w = world(["s/p/0/2", "s/p/0/10", "s/p/0/1"], []);
-    const pending: number[] = [];
-    const sink = new PostSink(w.deps, (n) => pending.push(n));
-    await sink.kick();
+    const pending: [number, boolean][] = [];
+    const sink = new PostSink(w.deps, (n, sending) => pending.push([n, sending]));
+    const run = sink.kick();
+    expect(sink.settled).toBe(false);
+    await run;
     // Row ids sort as text: "…/1" < "…/10" < "…/2".
     expect(w.sent).toEqual(["s/p/0/1", "s/p/0/10", "s/p/0/2"]);
     expect(w.box.size).toBe(0);
-    expect(pending).toEqual([3, 2, 1, 0]);
+    // The last report says it stopped.
+    expect(pending).toEqual([[3, true], [2, true], [1, true], [0, true], [0, false]]);
     expect(sink.pending).toBe(0);
+    expect(sink.settled).toBe(true);
     expect(w.waits).toEqual([]);
   });
 
   test("a failed POST is not delivered: the row stays and is sent again after a backoff", async () => {
     const w = world(["a", "b"], [false, false, true, false, true]);
     const pending: number[] = [];
-    await new PostSink(w.deps, (n) => pending.push(n)).kick();
+    await new PostSink(w.deps, (n, sending) => sending && pending.push(n)).kick();
     expect(w.sent).toEqual(["a", "a", "a", "b", "b"]);
     // Two failures in a row, then success resets the count: 250, 500, then 250 again.
     expect(w.waits).toEqual([250, 500, 250]);
@@ -71,7 +75,35 @@ describe("PostSink", () => {
     const pending: number[] = [];
     await new PostSink(w.deps, (n) => pending.push(n)).kick();
     expect(w.sent).toEqual([]);
-    expect(pending).toEqual([0]);
+    expect(pending).toEqual([0, 0]);
+  });
+
+  test("a row stored while the last read of the outbox was under way is still sent", async () => {
+    // The read that ends the loop began before the row was stored (IndexedDB reads see
+    // what was committed when they began): it finds the outbox empty.
+    const w = world(["a"], []);
+    let reads = 0;
+    let storeDuringRead: (() => void) | null = null;
+    const sink = new PostSink(
+      {
+        ...w.deps,
+        outbox: async () => {
+          const seen = [...w.box.values()];
+          reads += 1;
+          if (reads === 2) storeDuringRead?.();
+          return seen;
+        },
+      },
+      () => undefined,
+    );
+    storeDuringRead = () => {
+      w.box.set(entry("b").row_id, entry("b"));
+      void sink.kick(); // what the page does once the row is durable
+    };
+    await sink.kick();
+    expect(w.sent).toEqual(["a", "b"]);
+    expect(w.box.size).toBe(0);
+    expect(sink.settled).toBe(true);
   });
 });
 

@@ -157,6 +157,11 @@ export class NopaWorker {
     return this.call("checkProtocol", [json]);
   }
 
+  /** The debrief's completion link for the study link's `query`, or `null`; rejects naming a field the link lacks. */
+  completionLink(json: string, query: string): Promise<string | null> {
+    return this.call("completionLink", [json, query]);
+  }
+
   /** A participant's sequence of trials; rejects if the protocol is invalid or the id is refused. */
   assign(json: string, id: string, number?: number): Promise<Assigned> {
     return this.call("assign", number === undefined ? [json, id] : [json, id, number]);

@@ -141,6 +141,8 @@ export interface Ops {
   forTrial: { args: [plan: TrialPlan]; result: Created };
   /** Validates a protocol; fails with "protocol: FIELD: why". */
   checkProtocol: { args: [json: string]; result: CheckedProtocol };
+  /** The debrief's completion link for the study link's query (`location.search`), or `null`; fails naming a missing field. */
+  completionLink: { args: [json: string, query: string]; result: string | null };
   /** A participant's sequence; fails if the id is refused. */
   assign: { args: [json: string, id: string, number?: number]; result: Assigned };
   /** A jsPsych trial's parameters as a checked plan; fails with "jsPsychOwah: parameter 'NAME': why". */
@@ -158,7 +160,7 @@ export type Op = keyof Ops;
 export interface Request<K extends Op = Op> {
   id: number;
   op: K;
-  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `fromRecording`, `forTrial`, `checkProtocol`, `assign`, `trialPlan`, `suggest`, `rowsCsv`, `benchPlanner`, `benchGpn`, `benchNopa`, `diag`). */
+  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `fromRecording`, `forTrial`, `checkProtocol`, `completionLink`, `assign`, `trialPlan`, `suggest`, `rowsCsv`, `benchPlanner`, `benchGpn`, `benchNopa`, `diag`). */
   game?: number;
   args: Ops[K]["args"];
 }

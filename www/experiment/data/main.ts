@@ -23,7 +23,7 @@ async function draw(db: StudyDb): Promise<Row[]> {
     ...sessions.map((s) => {
       const tr = document.createElement("tr");
       const mine = (r: { study: string; participant: string }) => r.study === s.study && r.participant === s.participant;
-      const cells = [s.study, s.participant, s.stage, String(s.trial), String(rows.filter(mine).length), String(outbox.filter((o) => mine(o.row)).length)];
+      const cells = [s.study, s.participant, s.session ?? "(before sessions)", s.stage, String(s.trial), String(rows.filter(mine).length), String(outbox.filter((o) => mine(o.row)).length)];
       tr.append(
         ...cells.map((c) => {
           const td = document.createElement("td");
