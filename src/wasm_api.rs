@@ -92,8 +92,31 @@ pub fn raw_protocol(json: &str) -> Result<JsValue, JsError> {
         "consent_html": p.html(&p.consent),
         "instructions_html": instructions,
         "debrief_html": p.html(&p.debrief),
+        "slots": p.slots(),
+        "assignment_note": p.assignment_note(),
         "protocol": p,
     }))
+}
+
+/// The slot (participant number) for a new participant from the counts kept in JATOS's
+/// batch session (`entries`: a JSON array of `SlotEntry`), by the protocol's cut-off.
+#[wasm_bindgen(js_name = rawNextSlot)]
+pub fn raw_next_slot(protocol: &str, entries: &str, now_ms: f64) -> Result<u32, JsError> {
+    use crate::study::balance;
+    let p = crate::study::Protocol::parse(protocol).map_err(|e| JsError::new(&e.to_string()))?;
+    let slots = p.slots().ok_or_else(|| JsError::new("the seeded scheme has no rows to balance"))?;
+    let entries: Vec<balance::SlotEntry> = serde_json::from_str(entries).map_err(|e| JsError::new(&format!("the batch session's counts: {e}")))?;
+    let cutoff = p.assign.as_ref().map_or(balance::DEFAULT_CUTOFF_MINUTES, |a| a.cutoff_minutes);
+    Ok(balance::next_slot(slots, &entries, now_ms, cutoff as f64 * 60_000.0))
+}
+
+/// What a new session may do when the participant has other sessions (`others`: a JSON
+/// array of their `complete` flags), by the protocol's `repeats` rule.
+#[wasm_bindgen(js_name = rawSecondSession)]
+pub fn raw_second_session(protocol: &str, others: &str) -> Result<JsValue, JsError> {
+    let p = crate::study::Protocol::parse(protocol).map_err(|e| JsError::new(&e.to_string()))?;
+    let others: Vec<bool> = serde_json::from_str(others).map_err(|e| JsError::new(&format!("others: {e}")))?;
+    to_js(&crate::study::balance::second_session(p.repeats, &others))
 }
 
 /// The debrief's completion link with its `{NAME}` fields filled from the study link's

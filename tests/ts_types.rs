@@ -40,6 +40,8 @@ fn export_the_boundary_types_to_www_gen() {
         nopa::study::Protocol,
         nopa::study::TrialPlan,
         nopa::study::Row,
+        nopa::study::balance::SlotEntry,
+        nopa::study::balance::Verdict,
     );
     let after = contents(&dir);
     assert!(after.len() >= 30, "only {} files in www/gen", after.len());

@@ -92,6 +92,31 @@ pub fn second_session(repeats: Repeats, others: &[bool]) -> Verdict {
     }
 }
 
+impl Protocol {
+    /// How participants get their row, in words for `owah protocol check` and the
+    /// researcher's page: exact balance needs a server or JATOS; a hash balances only in
+    /// expectation, with the chance that a study of S, 2S, 4S participants uses every row.
+    pub fn assignment_note(&self) -> String {
+        let Some(s) = self.slots() else {
+            return "assignment: a seeded shuffle per participant (conditions balanced within each participant; nothing to balance across them)".into();
+        };
+        let jatos = self.sinks.iter().any(|k| matches!(k, super::protocol::Sink::Jatos));
+        if let Some(a) = &self.assign {
+            return format!("assignment: balanced by the server at {} (the least-filled of {s} rows; a session that does not complete holds its row for {} minutes)", a.url, a.cutoff_minutes);
+        }
+        let pct = |k: u32| format!("{:.1} %", 100.0 * hash_coverage(s, k));
+        let hash = format!(
+            "a hash of the participant id picks one of {s} rows, so it balances only in expectation: {s} participants use every row with probability {} ({}: {}, {}: {}). For exact balance add \"assign\" (owah collect serves it), run inside JATOS, or give each link its own n=",
+            pct(s), 2 * s, pct(2 * s), 4 * s, pct(4 * s)
+        );
+        if jatos {
+            format!("assignment: inside JATOS, balanced through the batch session (the least-filled of {s} rows); outside JATOS {hash}")
+        } else {
+            format!("assignment: {hash}")
+        }
+    }
+}
+
 /// P(k participants numbered by a uniform hash cover all `slots` slots): the chance that
 /// hash assignment fills every Latin-square row at least once (inclusion–exclusion).
 pub fn hash_coverage(slots: u32, k: u32) -> f64 {
@@ -170,6 +195,18 @@ mod tests {
         assert_eq!(second_session(Exclude, &[false]), Verdict::ContinueThere);
         assert_eq!(second_session(Exclude, &[true]), Verdict::AlreadyComplete);
         assert_eq!(second_session(Exclude, &[]), Verdict::Go);
+    }
+
+    #[test]
+    fn the_note_says_how_rows_are_given() {
+        let mut p = Protocol::parse(include_str!("../../examples/protocols/pilot.json")).unwrap();
+        let n = p.assignment_note();
+        assert!(n.contains("only in expectation") && n.contains("4 participants use every row with probability 9.4 %"), "{n}");
+        p.assign = Some(super::super::AssignServer { url: "/assign".into(), cutoff_minutes: 30 });
+        assert!(p.assignment_note().contains("balanced by the server at /assign"));
+        p.assign = None;
+        p.sinks.push(super::super::Sink::Jatos);
+        assert!(p.assignment_note().starts_with("assignment: inside JATOS, balanced"));
     }
 
     #[test]

@@ -66,6 +66,8 @@ import type { StepRow } from "../gen/StepRow";
 import type { TrialRow } from "../gen/TrialRow";
 import type { TrialPlan } from "../gen/TrialPlan";
 import type { Answer } from "../gen/Answer";
+import type { SlotEntry } from "../gen/SlotEntry";
+import type { Verdict } from "../gen/Verdict";
 
 // The boundary types are generated from the Rust types by ts-rs (`cargo test --test
 // ts_types` writes www/gen/); none is written again by hand here.
@@ -108,6 +110,8 @@ export type {
   Row,
   StepRow,
   TrialRow,
+  SlotEntry,
+  Verdict,
   TrialPlan,
   Answer,
 };

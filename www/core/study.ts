@@ -7,7 +7,7 @@
  */
 import * as raw from "../../pkg/nopa.js";
 import { call } from "./call";
-import type { Protocol, Row, TrialPlan } from "./nopa";
+import type { Protocol, Row, SlotEntry, TrialPlan, Verdict } from "./nopa";
 
 /** A validated study protocol with its texts rendered to safe HTML (raw HTML in the file is shown as text). */
 export interface CheckedProtocol {
@@ -16,6 +16,10 @@ export interface CheckedProtocol {
   /** `[title, body as HTML]` per instructions page. */
   instructions_html: [string, string][];
   debrief_html: string;
+  /** The rows balanced assignment fills (the Latin square's period), or `null` for the seeded scheme. */
+  slots: number | null;
+  /** How participants get their row, in words (the note of `owah protocol check`). */
+  assignment_note: string;
 }
 
 /** A participant's sequence: the id as accepted, the number its assignment is indexed by, and the trials (practice first). */
@@ -42,6 +46,16 @@ export function checkProtocol(json: string): CheckedProtocol {
  */
 export function assignParticipant(protocolJson: string, id: string, number?: number): Assigned {
   return call(() => raw.rawAssign(protocolJson, id, number) as Assigned);
+}
+
+/** The slot for a new participant from counts kept elsewhere (JATOS's batch session), by the protocol's cut-off. */
+export function nextSlot(protocolJson: string, entries: SlotEntry[], nowMs: number): number {
+  return call(() => raw.rawNextSlot(protocolJson, JSON.stringify(entries), nowMs));
+}
+
+/** What a new session may do when the participant has sessions elsewhere (their `complete` flags), by the protocol's `repeats`. */
+export function secondSession(protocolJson: string, others: boolean[]): Verdict {
+  return call(() => raw.rawSecondSession(protocolJson, JSON.stringify(others)) as Verdict);
 }
 
 /**

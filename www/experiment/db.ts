@@ -9,6 +9,7 @@
  */
 import { openDB, type DBSchema, type IDBPDatabase } from "idb";
 import type { Row } from "../core/nopa";
+import type { AssignedBy } from "./balance";
 
 /** Where a participant is in the protocol. */
 export type Stage = "instructions" | "trial" | "questions" | "debrief";
@@ -25,6 +26,10 @@ export interface Progress {
   session?: string;
   /** The number the assignment is indexed by. */
   number: number;
+  /** How the number was chosen (absent for a participant who started before balanced assignment). */
+  assignedBy?: AssignedBy;
+  /** Why the chosen way was not the protocol's (an assignment server that could not be reached). */
+  assignNotice?: string;
   stage: Stage;
   /** Index into the participant's sequence (practice first) of the current trial. */
   trial: number;

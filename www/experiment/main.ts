@@ -15,7 +15,8 @@ import { StudyDb, type Progress } from "./db";
 import { generatedId, idFromUrl, participantNumber, protocolUrl } from "./link";
 import { PostSink, post } from "./outbox";
 import { resume, stepRowsOf } from "./resume";
-import { download, jatos, loadJatos, rowsJson } from "./sinks";
+import { download, jatos, loadJatos, postJson, rowsJson } from "./sinks";
+import { markComplete, place, type BalanceDeps } from "./balance";
 import { draftKey, fillAnswers, questionField, readAnswers } from "./questions";
 import { fail, pageState, show, showSaving } from "./screens";
 import { holdTabLock } from "./tab-lock";
@@ -46,6 +47,8 @@ interface Study {
   postUrls: string[];
   post: PostSink | null;
   progress: Progress;
+  /** The page runs inside JATOS (jatos.js loaded). */
+  inJatos: boolean;
 }
 
 /** The trial being played, with the study and the plan it belongs to. */
@@ -81,6 +84,18 @@ async function store(s: Study, row: Row, progress?: Progress): Promise<void> {
     }
     renderSaving();
   }
+}
+
+/** What balanced assignment needs of the page: the network, JATOS, and the Rust rule in the worker. */
+function balanceDeps(text: string, inJatos: boolean): BalanceDeps {
+  return {
+    post: (url, body) => postJson(new URL(url, location.href).href, body),
+    jatos: inJatos ? (jatos()?.batchSession ?? null) : null,
+    nextSlot: (entries, now) => nw.nextSlot(text, entries, now),
+    secondSession: (others) => nw.secondSession(text, others),
+    now: () => Date.now(),
+    wait: (ms) => new Promise((r) => setTimeout(r, ms)),
+  };
 }
 
 async function saveProgress(s: Study, p: Progress): Promise<void> {
@@ -143,26 +158,30 @@ async function main(): Promise<void> {
     });
     // The other tab may have started or moved on meanwhile.
     progress = (await db.getProgress(p.study_id, pid)) ?? progress;
-    const assigned = await nw.assign(text, pid, number);
-    const s: Study = {
-      text,
-      checked,
-      assigned,
-      db,
-      postUrls,
-      post: null,
-      progress: progress ?? {
-        study: p.study_id,
-        participant: pid,
-        session: newSessionId(crypto.getRandomValues(new Uint8Array(12))),
-        number: assigned.number,
-        stage: "instructions",
-        trial: 0,
-        trialStartedAt: 0,
-        page: 0,
-        trialEndedAt: 0,
-      },
-    };
+    const inJatos = p.sinks.some((x) => x.kind === "jatos") && (await loadJatos());
+    let fresh: Progress | null = null;
+    if (!progress) {
+      byId("s-loading").textContent = "Getting your sequence ready…";
+      show(state, "s-loading");
+      const session = newSessionId(crypto.getRandomValues(new Uint8Array(12)));
+      const who = { study: p.study_id, participant: pid, session };
+      const placed = await place(p, checked.slots, who, number, balanceDeps(text, inJatos));
+      if (placed.stop) {
+        fail(
+          state,
+          placed.stop === "already_complete"
+            ? "You have already completed this study in another browser. Thank you: there is nothing more to do here."
+            : "You have started this study in another browser. Please go on there: a second start would not count.",
+        );
+        return;
+      }
+      const n = (await nw.assign(text, pid, placed.number)).number;
+      fresh = { study: p.study_id, participant: pid, session, number: n, assignedBy: placed.by, assignNotice: placed.notice ?? undefined, stage: "instructions", trial: 0, trialStartedAt: 0, page: 0, trialEndedAt: 0 };
+    }
+    const pr = progress ?? fresh!;
+    // The number kept with the progress, never derived again: a reload plays the same sequence.
+    const assigned = await nw.assign(text, pid, pr.number);
+    const s: Study = { text, checked, assigned, db, postUrls, post: null, progress: pr, inJatos };
     if (postUrls.length) {
       state.sending = true;
       const sink = new PostSink({ outbox: () => db.outbox(), delivered: (k) => db.delivered(k), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) }, (n, sending) => {
@@ -180,7 +199,6 @@ async function main(): Promise<void> {
       });
       void sink.kick();
     }
-    if (p.sinks.some((x) => x.kind === "jatos")) await loadJatos();
     if (!progress) await saveProgress(s, s.progress);
     await run(s);
   };
@@ -214,6 +232,10 @@ function trialLabel(s: Study, t: TrialPlan): string {
 
 async function run(s: Study): Promise<void> {
   const pr = s.progress;
+  // How the sequence was chosen, when it is not the protocol's way: until the first trial starts.
+  const notice = byId("assign-notice");
+  notice.textContent = pr.assignNotice ?? "";
+  notice.hidden = !pr.assignNotice || !(pr.stage === "instructions" || (pr.stage === "trial" && pr.trial === 0 && pr.trialStartedAt === 0));
   const pages = s.checked.instructions_html;
   if (pr.stage === "instructions") {
     if (pr.page >= pages.length) {
@@ -452,6 +474,11 @@ async function debrief(s: Study): Promise<void> {
   state.jatosPending = j !== null;
   show(state, "s-debrief");
   renderSaving();
+  const who = { study: s.progress.study, participant: s.progress.participant, session: s.progress.session ?? "" };
+  // The row stays held for this session after the cut-off (the counts only: the data are the sinks').
+  if (s.progress.assignedBy) {
+    void markComplete(s.checked.protocol, s.progress.assignedBy, who, balanceDeps(s.text, s.inJatos)).catch((e: unknown) => console.warn(`nopa: the assignment count could not be marked complete: ${message(e)}`));
+  }
   const pr = s.progress;
   const name = `${pr.study}_${pr.participant}`;
   byId("dl-csv").onclick = async () => download(`${name}.csv`, await nw.rowsCsv(await s.db.rowsOf(pr.study, pr.participant)), "text/csv");

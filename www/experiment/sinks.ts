@@ -5,11 +5,14 @@
  * @module
  */
 import type { Row } from "../core/nopa";
+import type { JatosBatch } from "./balance";
 
 interface Jatos {
   appendResultData(data: string): Promise<unknown>;
   submitResultData(data: string): Promise<unknown>;
   onLoad?(cb: () => void): void;
+  /** Shared by every participant of a batch (balanced assignment's counts). */
+  batchSession?: JatosBatch;
 }
 
 /** `window.jatos` when the page runs inside JATOS. */
@@ -18,16 +21,28 @@ export function jatos(): Jatos | null {
   return j && typeof j.appendResultData === "function" ? j : null;
 }
 
-/** Loads JATOS's `jatos.js` (served by JATOS next to the page); resolves false outside JATOS. */
-export function loadJatos(): Promise<boolean> {
-  if (jatos()) return Promise.resolve(true);
-  return new Promise((resolve) => {
-    const s = document.createElement("script");
-    s.src = "jatos.js";
-    s.onload = () => resolve(jatos() !== null);
-    s.onerror = () => resolve(false);
-    document.head.appendChild(s);
-  });
+/** Loads JATOS's `jatos.js` (served by JATOS next to the page) and waits for its `onLoad` (the batch session is read by then); resolves false outside JATOS. */
+export async function loadJatos(): Promise<boolean> {
+  if (!jatos()) {
+    const loaded = await new Promise<boolean>((resolve) => {
+      const s = document.createElement("script");
+      s.src = "jatos.js";
+      s.onload = () => resolve(jatos() !== null);
+      s.onerror = () => resolve(false);
+      document.head.appendChild(s);
+    });
+    if (!loaded) return false;
+  }
+  const j = jatos()!;
+  if (j.onLoad) await new Promise<void>((resolve) => j.onLoad!(resolve));
+  return true;
+}
+
+/** POSTs `body` as JSON and reads the JSON answer; rejects with the status or the network error. */
+export async function postJson(url: string, body: unknown): Promise<unknown> {
+  const res = await fetch(url, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body), credentials: "same-origin", cache: "no-store" });
+  if (!res.ok) throw new Error(`${new URL(url, location.href).origin} answered HTTP ${res.status}`);
+  return res.json();
 }
 
 /** Offers `text` as a file download. */

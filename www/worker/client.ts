@@ -16,7 +16,9 @@
  */
 import type {
   Row,
+  SlotEntry,
   TrialPlan,
+  Verdict,
   Action,
   BeliefView,
   Choice,
@@ -160,6 +162,16 @@ export class NopaWorker {
   /** The debrief's completion link for the study link's `query`, or `null`; rejects naming a field the link lacks. */
   completionLink(json: string, query: string): Promise<string | null> {
     return this.call("completionLink", [json, query]);
+  }
+
+  /** The least-filled slot by the counts `entries` (JATOS's batch session) at `nowMs`. */
+  nextSlot(json: string, entries: SlotEntry[], nowMs: number): Promise<number> {
+    return this.call("nextSlot", [json, entries, nowMs]);
+  }
+
+  /** What a second session of a participant may do, by the protocol's `repeats`. */
+  secondSession(json: string, others: boolean[]): Promise<Verdict> {
+    return this.call("secondSession", [json, others]);
   }
 
   /** A participant's sequence of trials; rejects if the protocol is invalid or the id is refused. */

@@ -35,6 +35,8 @@ import type {
   TaskInfo,
   View,
   TrialPlan,
+  SlotEntry,
+  Verdict,
 } from "../core/nopa";
 import type { PlannerSamples } from "../core/bench";
 import type { Assigned, CheckedProtocol } from "../core/study";
@@ -143,6 +145,10 @@ export interface Ops {
   checkProtocol: { args: [json: string]; result: CheckedProtocol };
   /** The debrief's completion link for the study link's query (`location.search`), or `null`; fails naming a missing field. */
   completionLink: { args: [json: string, query: string]; result: string | null };
+  /** The least-filled slot by the counts `entries` at time `nowMs`. */
+  nextSlot: { args: [json: string, entries: SlotEntry[], nowMs: number]; result: number };
+  /** What a second session may do by the protocol's `repeats`. */
+  secondSession: { args: [json: string, others: boolean[]]; result: Verdict };
   /** A participant's sequence; fails if the id is refused. */
   assign: { args: [json: string, id: string, number?: number]; result: Assigned };
   /** A jsPsych trial's parameters as a checked plan; fails with "jsPsychOwah: parameter 'NAME': why". */
@@ -160,7 +166,7 @@ export type Op = keyof Ops;
 export interface Request<K extends Op = Op> {
   id: number;
   op: K;
-  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `fromRecording`, `forTrial`, `checkProtocol`, `completionLink`, `assign`, `trialPlan`, `suggest`, `rowsCsv`, `benchPlanner`, `benchGpn`, `benchNopa`, `diag`). */
+  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `fromRecording`, `forTrial`, `checkProtocol`, `completionLink`, `nextSlot`, `secondSession`, `assign`, `trialPlan`, `suggest`, `rowsCsv`, `benchPlanner`, `benchGpn`, `benchNopa`, `diag`). */
   game?: number;
   args: Ops[K]["args"];
 }

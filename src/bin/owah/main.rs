@@ -573,6 +573,7 @@ mod cli {
                             file.display(), nopa::study::PROTOCOL_FORMAT, p.study_id, p.conditions.len(), p.episodes.len(), p.trials_per_participant,
                             if p.practice.is_some() { " + practice" } else { "" }
                         );
+                        println!("{}", p.assignment_note());
                         ExitCode::SUCCESS
                     }
                     Err(e) => fail(format!("{}: {e}", file.display())),
