@@ -494,3 +494,100 @@ test("inside JATOS, each trial is appended to the result and all rows are submit
   assert.deepEqual(JSON.parse(submitted), rows);
   assertClean(page);
 });
+
+/** Prolific-style ids (24 hex digits) from a seeded generator. */
+function prolificIds(n, seed) {
+  const rnd = lcg(seed);
+  return Array.from({ length: n }, () => Array.from({ length: 24 }, () => Math.floor(rnd() * 16).toString(16)).join(""));
+}
+
+/** A JATOS stand-in whose batch session lives on the test server, versioned as JATOS's is: a write based on an old version is refused. */
+function jatosWithBatch(protocolName, protocol) {
+  const batch = { version: 0, data: {} };
+  const fake = `window.jatos = (() => {
+    let version = 0, data = {};
+    const ready = fetch("/jatos-batch").then((r) => r.json()).then((b) => { version = b.version; data = b.data; });
+    return {
+      appended: [], submitted: null,
+      appendResultData(d) { this.appended.push(d); return Promise.resolve(); },
+      submitResultData(d) { this.submitted = d; return Promise.resolve(); },
+      onLoad(cb) { ready.then(cb); },
+      batchSession: {
+        get(name) { return data[name]; },
+        async set(name, value) {
+          const r = await fetch("/jatos-batch", { method: "POST", body: JSON.stringify({ version, name, value }) });
+          const b = await r.json();
+          version = b.version; data = b.data;
+          if (!r.ok) throw new Error("batch session version conflict");
+        },
+      },
+    };
+  })();`;
+  const protocolRoute = serving(protocolName, protocol);
+  const handle = (req, res) => {
+    const pathname = new URL(req.url, "http://x").pathname;
+    if (pathname === "/experiment/jatos.js") {
+      res.writeHead(200, { "Content-Type": "text/javascript" });
+      res.end(fake);
+      return true;
+    }
+    if (pathname !== "/jatos-batch") return protocolRoute(req, res);
+    let body = "";
+    req.on("data", (c) => (body += c));
+    req.on("end", () => {
+      if (req.method === "POST") {
+        const w = JSON.parse(body);
+        if (w.version !== batch.version) {
+          batch.conflicts = (batch.conflicts ?? 0) + 1;
+          res.writeHead(409, { "Content-Type": "application/json" });
+          res.end(JSON.stringify(batch));
+          return;
+        }
+        batch.data[w.name] = w.value;
+        batch.version += 1;
+      }
+      res.writeHead(200, { "Content-Type": "application/json" });
+      res.end(JSON.stringify(batch));
+    });
+    return true;
+  };
+  return { handle, batch };
+}
+
+test("8 participants with Prolific ids through JATOS's batch session use every Latin-square row exactly twice", { timeout: 600_000 }, async (t) => {
+  const pilot = JSON.parse(await readFile(new URL("../examples/protocols/pilot.json", import.meta.url), "utf8"));
+  const protocol = { ...pilot, study_id: "jatos-balance", sinks: [{ kind: "jatos" }] };
+  const { handle, batch } = jatosWithBatch("jatos-balance", protocol);
+  const server = await serveDist({ handle });
+  t.after(() => server.close());
+  const ids = prolificIds(8, 11);
+  const numbers = [];
+  // Two at a time, so that writes race: the loser reads the winner's counts and chooses again.
+  for (let k = 0; k < 8; k += 2) {
+    const got = await Promise.all(
+      ids.slice(k, k + 2).map(async (id) => {
+        const context = await launch();
+        try {
+          const page = await newPage(context);
+          await page.goto(new URL(`/experiment/?protocol=jatos-balance&PROLIFIC_PID=${id}`, server.url).href);
+          await visible(page, "s-consent");
+          await page.click("#consent-yes");
+          await visible(page, "s-instructions");
+          const a = await page.evaluate(() => window.nopaStudy.assigned);
+          assertClean(page);
+          return a;
+        } finally {
+          await context.close();
+        }
+      }),
+    );
+    numbers.push(...got);
+  }
+  assert.ok(numbers.every((a) => a.by === "jatos"), JSON.stringify(numbers));
+  const counts = [0, 0, 0, 0];
+  for (const a of numbers) counts[a.number % 4] += 1;
+  assert.deepEqual(counts, [2, 2, 2, 2], `rows ${JSON.stringify(numbers.map((a) => a.number))}`);
+  const entries = batch.data["nopa-slots/jatos-balance"];
+  assert.deepEqual(entries.map((e) => e.participant).sort(), [...ids].sort(), "one entry per participant");
+  t.diagnostic(`batch-session write conflicts retried: ${batch.conflicts ?? 0}`);
+});

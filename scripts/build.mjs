@@ -11,6 +11,7 @@
 //   3. print + write dist/sizes.json (wasm bytes/gzip, dist total gzip)
 // Each step is skipped when its inputs (src/, data/, assets/, Cargo.*, the recipe in pkg/.recipe.json; www/, pkg/)
 // are older than its outputs (use --force to rebuild).
+import { collectorOrigins, settingOrigins, withConnectSrc } from "./csp.mjs";
 import { cpSync, existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, copyFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { gzipSync } from "node:zlib";
@@ -188,6 +189,15 @@ async function buildFrontEnd(force) {
   // The study pages (the TypeScript is bundled above) and the shipped protocols (/experiment/?protocol=paper).
   cpSync(need(path.join(WWW, "experiment")), path.join(DIST, "experiment"), { recursive: true, filter: (f) => !TS_RE.test(f) });
   cpSync(need(PROTOCOLS), path.join(DIST, "experiment", "protocols"), { recursive: true });
+  // The study page may reach the collectors the shipped protocols name, and NOPA_CONNECT_SRC's.
+  const origins = [
+    ...readdirSync(PROTOCOLS)
+      .filter((f) => f.endsWith(".json"))
+      .flatMap((f) => collectorOrigins(JSON.parse(readFileSync(path.join(PROTOCOLS, f), "utf8")))),
+    ...settingOrigins(process.env.NOPA_CONNECT_SRC),
+  ];
+  const studyPage = path.join(DIST, "experiment", "index.html");
+  writeFileSync(studyPage, withConnectSrc(readFileSync(studyPage, "utf8"), origins));
   cpSync(need(path.join(WWW, "package", "examples")), path.join(DIST, "examples"), { recursive: true });
   jspsychExample();
   // The guided lessons (/lessons/): their page, and each lesson with its recording as data.

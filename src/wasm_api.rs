@@ -98,6 +98,15 @@ pub fn raw_protocol(json: &str) -> Result<JsValue, JsError> {
     }))
 }
 
+/// Each collector of the protocol (POST sinks, assign server) that the page at
+/// `page_origin` could not reach under its Content-Security-Policy `policy`, named with
+/// its field and origin; empty when all can.
+#[wasm_bindgen(js_name = rawBlockedCollectors)]
+pub fn raw_blocked_collectors(protocol: &str, policy: &str, page_origin: &str) -> Result<Vec<String>, JsError> {
+    let p = crate::study::Protocol::parse(protocol).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(p.blocked_collectors(policy, page_origin))
+}
+
 /// The slot (participant number) for a new participant from the counts kept in JATOS's
 /// batch session (`entries`: a JSON array of `SlotEntry`), by the protocol's cut-off.
 #[wasm_bindgen(js_name = rawNextSlot)]

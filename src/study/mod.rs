@@ -7,6 +7,7 @@
 pub mod analyze;
 mod assign;
 pub mod balance;
+pub mod csp;
 pub mod markdown;
 mod protocol;
 mod rows;

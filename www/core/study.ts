@@ -48,6 +48,11 @@ export function assignParticipant(protocolJson: string, id: string, number?: num
   return call(() => raw.rawAssign(protocolJson, id, number) as Assigned);
 }
 
+/** Each collector of the protocol the page at `pageOrigin` cannot reach under its CSP `policy` ("FIELD: ORIGIN is not in the page's connect-src (…)"). */
+export function blockedCollectors(protocolJson: string, policy: string, pageOrigin: string): string[] {
+  return call(() => raw.rawBlockedCollectors(protocolJson, policy, pageOrigin));
+}
+
 /** The slot for a new participant from counts kept elsewhere (JATOS's batch session), by the protocol's cut-off. */
 export function nextSlot(protocolJson: string, entries: SlotEntry[], nowMs: number): number {
   return call(() => raw.rawNextSlot(protocolJson, JSON.stringify(entries), nowMs));

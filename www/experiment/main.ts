@@ -123,6 +123,13 @@ async function main(): Promise<void> {
     fail(state, message(e));
     return;
   }
+  // A collector the page's CSP would block is named now, before consent: never an endless "Saving…".
+  const policy = document.querySelector('meta[http-equiv="Content-Security-Policy"]')?.getAttribute("content") ?? "";
+  const blocked = await nw.blockedCollectors(text, policy, location.origin);
+  if (blocked.length) {
+    fail(state, `This study cannot send its data: ${blocked.join("; ")}. Nothing was recorded. The study's build must allow that origin (README, "Run a study").`);
+    return;
+  }
   try {
     // Checked before consent: a participant must not play a study that cannot send them back.
     completion = await nw.completionLink(text, location.search);
@@ -182,6 +189,7 @@ async function main(): Promise<void> {
     // The number kept with the progress, never derived again: a reload plays the same sequence.
     const assigned = await nw.assign(text, pid, pr.number);
     const s: Study = { text, checked, assigned, db, postUrls, post: null, progress: pr, inJatos };
+    state.assigned = { number: assigned.number, by: pr.assignedBy ?? "" };
     if (postUrls.length) {
       state.sending = true;
       const sink = new PostSink({ outbox: () => db.outbox(), delivered: (k) => db.delivered(k), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) }, (n, sending) => {

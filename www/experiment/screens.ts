@@ -25,6 +25,8 @@ export interface StudyState {
   jatosPending: boolean;
   /** The completion link, once the debrief shows it (every row stored at every sink). */
   completion: string | null;
+  /** The participant number the sequence is indexed by, and how it was chosen. */
+  assigned: { number: number; by: string } | null;
   /** Set when resuming replayed the stored steps (how many). */
   resumed: number | null;
   /** Every step this page played and stored: trial index, step, state hash. */
@@ -41,7 +43,7 @@ declare global {
 
 /** The page's state, as `window.nopaStudy`. */
 export function pageState(): StudyState {
-  const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, sending: false, jatosPending: false, completion: null, resumed: null, played: [] };
+  const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, sending: false, jatosPending: false, completion: null, assigned: null, resumed: null, played: [] };
   window.nopaStudy = state;
   return state;
 }

@@ -164,6 +164,11 @@ export class NopaWorker {
     return this.call("completionLink", [json, query]);
   }
 
+  /** The protocol's collectors the page at `pageOrigin` cannot reach under its CSP `policy`, each named. */
+  blockedCollectors(json: string, policy: string, pageOrigin: string): Promise<string[]> {
+    return this.call("blockedCollectors", [json, policy, pageOrigin]);
+  }
+
   /** The least-filled slot by the counts `entries` (JATOS's batch session) at `nowMs`. */
   nextSlot(json: string, entries: SlotEntry[], nowMs: number): Promise<number> {
     return this.call("nextSlot", [json, entries, nowMs]);

@@ -145,6 +145,8 @@ export interface Ops {
   checkProtocol: { args: [json: string]; result: CheckedProtocol };
   /** The debrief's completion link for the study link's query (`location.search`), or `null`; fails naming a missing field. */
   completionLink: { args: [json: string, query: string]; result: string | null };
+  /** The protocol's collectors the page cannot reach under its CSP. */
+  blockedCollectors: { args: [json: string, policy: string, pageOrigin: string]; result: string[] };
   /** The least-filled slot by the counts `entries` at time `nowMs`. */
   nextSlot: { args: [json: string, entries: SlotEntry[], nowMs: number]; result: number };
   /** What a second session may do by the protocol's `repeats`. */
@@ -166,7 +168,7 @@ export type Op = keyof Ops;
 export interface Request<K extends Op = Op> {
   id: number;
   op: K;
-  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `fromRecording`, `forTrial`, `checkProtocol`, `completionLink`, `nextSlot`, `secondSession`, `assign`, `trialPlan`, `suggest`, `rowsCsv`, `benchPlanner`, `benchGpn`, `benchNopa`, `diag`). */
+  /** The game number, for the operations on a game (all but `meta`, `parseTask`, `create`, `fromRecording`, `forTrial`, `checkProtocol`, `completionLink`, `blockedCollectors`, `nextSlot`, `secondSession`, `assign`, `trialPlan`, `suggest`, `rowsCsv`, `benchPlanner`, `benchGpn`, `benchNopa`, `diag`). */
   game?: number;
   args: Ops[K]["args"];
 }

@@ -20,7 +20,7 @@ import {
   type View,
 } from "../core/nopa";
 import { benchGpn, benchNopa, benchPlanner } from "../core/bench";
-import { assignParticipant, checkProtocol, completionLink, nextSlot, rowsCsv, secondSession, trialPlan } from "../core/study";
+import { assignParticipant, blockedCollectors, checkProtocol, completionLink, nextSlot, rowsCsv, secondSession, trialPlan } from "../core/study";
 import { message } from "../core/text";
 import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./messages";
 
@@ -134,6 +134,7 @@ const handlers: Handlers = {
   forTrial: (req) => adopt(Game.forTrial(req.args[0])),
   checkProtocol: (req) => checkProtocol(req.args[0]),
   completionLink: (req) => completionLink(req.args[0], req.args[1]),
+  blockedCollectors: (req) => blockedCollectors(req.args[0], req.args[1], req.args[2]),
   nextSlot: (req) => nextSlot(req.args[0], req.args[1], req.args[2]),
   secondSession: (req) => secondSession(req.args[0], req.args[1]),
   assign: (req) => assignParticipant(req.args[0], req.args[1], req.args[2]),

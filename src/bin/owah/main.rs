@@ -254,8 +254,17 @@ mod cli {
 
     #[derive(Subcommand)]
     enum ProtocolCmd {
-        /// Validate a protocol file; the error names the field and why.
-        Check { file: std::path::PathBuf },
+        /// Validate a protocol file; the error names the field and why. With `--site`, also
+        /// that the built study page's Content-Security-Policy lets it reach every collector.
+        Check {
+            file: std::path::PathBuf,
+            /// The built site (dist): its experiment/index.html's connect-src is checked.
+            #[arg(long)]
+            site: Option<std::path::PathBuf>,
+            /// The origin the site is served from (default: collectors given as paths only count as its own).
+            #[arg(long)]
+            origin: Option<String>,
+        },
     }
 
     /// One helper of the registry, or all of them.
@@ -561,7 +570,7 @@ mod cli {
                     Err(e) => fail(format!("{}: {e}", file.display())),
                 }
             }
-            Cmd::Protocol { cmd: ProtocolCmd::Check { file } } => {
+            Cmd::Protocol { cmd: ProtocolCmd::Check { file, site, origin } } => {
                 let text = match std::fs::read_to_string(&file) {
                     Ok(t) => t,
                     Err(e) => return fail(format!("cannot read {}: {e}", file.display())),
@@ -574,6 +583,20 @@ mod cli {
                             if p.practice.is_some() { " + practice" } else { "" }
                         );
                         println!("{}", p.assignment_note());
+                        if let Some(site) = site {
+                            let page = site.join("experiment").join("index.html");
+                            let Ok(html) = std::fs::read_to_string(&page) else { return fail(format!("cannot read {}: is --site a built site (npm run build)?", page.display())) };
+                            let Some(policy) = nopa::study::csp::meta_policy(&html) else { return fail(format!("{}: no Content-Security-Policy meta tag", page.display())) };
+                            let blocked = p.blocked_collectors(&policy, origin.as_deref().unwrap_or("(the site's own origin)"));
+                            if !blocked.is_empty() {
+                                return fail(format!(
+                                    "{}: the built study page would block {}. Rebuild with NOPA_CONNECT_SRC=\"ORIGIN …\" (or put the protocol in examples/protocols/ before building).",
+                                    file.display(),
+                                    blocked.join("; ")
+                                ));
+                            }
+                            println!("{}: the built study page may reach every collector", site.display());
+                        }
                         ExitCode::SUCCESS
                     }
                     Err(e) => fail(format!("{}: {e}", file.display())),
