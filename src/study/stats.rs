@@ -1,4 +1,5 @@
-//! The paired t-test of the paper's human study (NOPA's speedup with humans vs with the
+//! The study's mean ± SE (the sample standard deviation, n − 1, over √n) and the paired
+//! t-test of the paper's human study (NOPA's speedup with humans vs with the
 //! planner, paired over episodes: t(9) = 0.87, p = 0.40), with Student's t distribution
 //! from the regularised incomplete beta function (continued fraction, Numerical Recipes
 //! §6.4) on `libm`, the same bits natively and in wasm.
@@ -14,6 +15,28 @@ pub struct TTest {
     /// Mean difference (A − B).
     pub mean: f64,
     pub n: usize,
+}
+
+/// A mean with its standard error over `n` values (episodes, or answers).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SampleMean {
+    pub mean: f64,
+    /// The sample standard deviation (n − 1) over √n; `None` below n = 2, where the sample
+    /// says nothing about its spread (a 0 would read as certainty).
+    pub se: Option<f64>,
+    pub n: usize,
+}
+
+/// The study's mean ± SE, `None` for no values. Not `eval::metrics::mean_se`: the benchmark's
+/// tables follow the original's numpy SE (ddof 0), a human sample is reported with n − 1.
+pub fn sample_mean_se(v: &[f64]) -> Option<SampleMean> {
+    let n = v.len();
+    if n == 0 {
+        return None;
+    }
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let se = (n >= 2).then(|| (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64 / n as f64).sqrt());
+    Some(SampleMean { mean, se, n })
 }
 
 /// Paired t-test of A − B; `None` with fewer than 2 pairs or no variance.
@@ -105,6 +128,20 @@ mod tests {
         // df = 2 has a closed form: p = 1 − t / √(t² + 2); t = 1 → 1 − 1/√3.
         assert!((t_two_sided(1.0, 2.0) - (1.0 - 1.0 / 3f64.sqrt())).abs() < 1e-12);
         assert_eq!(t_two_sided(0.0, 5.0), 1.0);
+    }
+
+    #[test]
+    fn sample_se_uses_n_minus_one_and_is_undefined_below_two() {
+        // 1, 2, 3, 6: mean 3; squared deviations 4 + 1 + 0 + 9 = 14; sample variance 14/3;
+        // SE = √(14/3 / 4) = √(7/6). (numpy's ddof 0 would give √(14/4 / 4) = √(7/8).)
+        let m = sample_mean_se(&[1.0, 2.0, 3.0, 6.0]).unwrap();
+        assert_eq!((m.mean, m.n), (3.0, 4));
+        assert!((m.se.unwrap() - (7.0f64 / 6.0).sqrt()).abs() < 1e-12);
+        // Two values 4 and 6: variance (1 + 1)/1 = 2, SE √(2/2) = 1.
+        assert!((sample_mean_se(&[4.0, 6.0]).unwrap().se.unwrap() - 1.0).abs() < 1e-12);
+        assert_eq!(sample_mean_se(&[5.0]), Some(SampleMean { mean: 5.0, se: None, n: 1 }));
+        assert_eq!(sample_mean_se(&[]), None);
+        assert_eq!(serde_json::to_value(sample_mean_se(&[5.0]).unwrap()).unwrap(), serde_json::json!({"mean": 5.0, "se": null, "n": 1}));
     }
 
     #[test]
