@@ -4,7 +4,7 @@
 
 use crate::agents::{HelperKind, HelperOptions};
 use crate::rollout::{MainKind, Rollout, RolloutConfig, RolloutError};
-use crate::task::{Episode, WARMUP};
+use crate::task::{Episode, MAX_STEPS, WARMUP};
 use serde::{Deserialize, Serialize};
 
 use crate::rollout::StepRecord;
@@ -51,16 +51,24 @@ pub struct RunConfig {
     /// main with and without a helper). Absent in older files: the planner.
     #[serde(default)]
     pub main: MainKind,
+    /// Step limit (the benchmark's [`MAX_STEPS`]; the human study's planner runs take its
+    /// trials' limit, so a failure counts the same for people and the planner).
+    #[serde(default = "max_steps")]
+    pub max_steps: u32,
+}
+
+fn max_steps() -> u32 {
+    MAX_STEPS
 }
 
 impl Default for RunConfig {
     fn default() -> Self {
-        RunConfig { helper_speed: 1.0, record: false, options: Default::default(), main: MainKind::Planner }
+        RunConfig { helper_speed: 1.0, record: false, options: Default::default(), main: MainKind::Planner, max_steps: MAX_STEPS }
     }
 }
 
 fn rollout_config(helper: HelperKind, seed: u64, cfg: &RunConfig) -> RolloutConfig {
-    RolloutConfig { helper, seed, options: cfg.options.clone(), helper_speed: Some(cfg.helper_speed), ..Default::default() }
+    RolloutConfig { helper, seed, options: cfg.options.clone(), helper_speed: Some(cfg.helper_speed), max_steps: cfg.max_steps }
 }
 
 /// Whether `helper` can be set up with `cfg` (its options, its weights, the speed).

@@ -443,7 +443,7 @@ mod cli {
                     indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}")
                         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
                 );
-                let cfg = nopa::eval::RunConfig { helper_speed, record: false, options, main };
+                let cfg = nopa::eval::RunConfig { helper_speed, record: false, options, main, ..Default::default() };
                 let raw = match nopa::eval::evaluate::play(split, set, &kinds, runs, &cfg, shard, &|| bar.inc(1)) {
                     Ok(r) => r,
                     Err(e) => return fail(e),
@@ -507,7 +507,7 @@ mod cli {
                     _ => return fail("give --episode, or --apartment and --task"),
                 };
                 let t0 = std::time::Instant::now();
-                let cfg = nopa::eval::RunConfig { helper_speed, record: json, options, main };
+                let cfg = nopa::eval::RunConfig { helper_speed, record: json, options, main, ..Default::default() };
                 let traj = match nopa::eval::run_episode(&ep, h, seed, &cfg) {
                     Ok(t) => t,
                     Err(e) => return fail(e),
