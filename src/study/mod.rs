@@ -9,12 +9,13 @@ mod assign;
 pub mod markdown;
 mod protocol;
 mod rows;
+pub mod sessions;
 pub mod stats;
 pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
 pub use protocol::{
-    Assignment, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, ResolvedEpisode, Sink, TextFormat,
+    Assignment, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, Repeats, ResolvedEpisode, Sink, TextFormat,
     PROTOCOL_FORMAT,
 };
 pub use rows::{is_session_id, row_id, to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};
