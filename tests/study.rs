@@ -1,7 +1,8 @@
 //! The human-study pipeline natively: simulated participants (the built-in planner with
 //! noise: now and then it walks to a random room instead) play the pilot protocol's
 //! Latin-square sequences, their rows are exported as CSV, and `owah analyze` turns them
-//! into the table, analysis.json and the Fig. 4d SVG; `owah protocol check` names a bad field.
+//! into the table, analysis.json and the Fig. 4d SVG (one participant's earlier, incomplete
+//! session left out); `owah protocol check` names a bad field.
 #![cfg(not(target_arch = "wasm32"))]
 
 use nopa::rollout::{MainKind, Rollout, RolloutConfig};
@@ -60,6 +61,15 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
         }
     }
     assert_eq!(trials.len(), 16);
+    // sim0 also opened the study in a second browser earlier and played one trial there: that
+    // incomplete session is left out (repeats: first_complete), its row never analysed.
+    let Row::Trial(first) = &trials[0] else { unreachable!() };
+    let mut restart = first.clone();
+    restart.session = "restart0x".into();
+    restart.row_id = row_id(&p.study_id, "sim0", "restart0x", restart.trial_index, None);
+    restart.started_at = 1.0e12;
+    restart.length = 1;
+    trials.push(Row::Trial(restart));
     let dir = std::env::temp_dir().join(format!("nopa-analyze-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (csv, json) = (dir.join("a.csv"), dir.join("b.json"));
@@ -90,9 +100,23 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
     assert_eq!(t["df"], 3);
     assert!((0.0..=1.0).contains(&t["p"].as_f64().unwrap()));
     assert!(md.contains("t(3) = "));
+    assert_eq!(a["participants"], 4);
+    assert_eq!(a["exclusions"], serde_json::json!([{"participant": "sim0", "sessions_dropped": ["restart0x"], "kept": "session0x", "reason": "2 sessions: kept the first complete one (repeats: first_complete)"}]));
+    assert!(md.contains("- `sim0`: kept `session0x`; left out `restart0x`."), "{md}");
     let svg = std::fs::read_to_string(out.join("fig4d.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("HP_GPN") && svg.contains("planner main agent"));
-    assert!(svg.matches("<rect").count() >= 6 + 2, "3 conditions × 2 bars + the legend");
+    // Read back as XML: a human and a planner bar (with titles) per helped condition, and the
+    // legend inside the width.
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let width: f64 = doc.root_element().attribute("width").unwrap().parse().unwrap();
+    for name in ["NOPA", "HP_GPN", "HP_RG"] {
+        let bars = doc.descendants().filter(|n| n.has_tag_name("rect") && n.children().any(|c| c.has_tag_name("title") && c.text().is_some_and(|t| t.starts_with(&format!("{name},"))))).count();
+        assert_eq!(bars, 2, "{name}");
+    }
+    for n in doc.descendants().filter(|n| n.has_tag_name("text") && n.parent_element().and_then(|p| p.attribute("class")) == Some("legend")) {
+        let right = n.attribute("x").unwrap().parse::<f64>().unwrap() + n.attribute("textLength").unwrap().parse::<f64>().unwrap();
+        assert!(right <= width, "the legend ends at {right} > {width}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

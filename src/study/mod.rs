@@ -1,11 +1,13 @@
 //! Human experiments (the paper's §V-C study, Fig. 4d): a versioned [`Protocol`] file and
 //! its validation, the [`assign`]ment of episodes and conditions to a participant, the
 //! per-step and per-trial [`rows`] every browser sink stores (one documented schema,
-//! generated for TypeScript), and the [`analyze`] of exported data. All pure: the page
+//! generated for TypeScript), and the [`analyze`] of exported data (the [`sessions`] it
+//! keeps, Fig. 4d as a [`figure`]). All pure: the page
 //! reaches it through the wasm facade, `owah protocol check` and `owah analyze` natively.
 
 pub mod analyze;
 mod assign;
+pub mod figure;
 pub mod markdown;
 mod protocol;
 mod rows;

@@ -14,7 +14,7 @@ mod gpncli;
 /// `owah analyze`: reads every file (CSV by extension, else JSON rows), writes the outputs.
 #[cfg(not(target_arch = "wasm32"))]
 fn analyze(files: &[std::path::PathBuf], out: &std::path::Path, protocol: Option<&std::path::Path>, planner: bool) -> Result<String, String> {
-    use nopa::study::{analyze as an, trials_from_csv};
+    use nopa::study::{analyze as an, sessions, trials_from_csv};
     let mut trials = Vec::new();
     for f in files {
         let text = std::fs::read_to_string(f).map_err(|e| format!("cannot read {}: {e}", f.display()))?;
@@ -23,22 +23,28 @@ fn analyze(files: &[std::path::PathBuf], out: &std::path::Path, protocol: Option
         } else {
             serde_json::from_str::<Vec<nopa::study::Row>>(&text).map(|v| v.into_iter().filter_map(|r| if let nopa::study::Row::Trial(t) = r { Some(t) } else { None }).collect()).map_err(|e| e.to_string())
         };
-        trials.extend(got.map_err(|e| format!("{}: {e}", f.display()))?);
+        // Checked per file, so the error names the file that holds the bad row.
+        let got = got.and_then(|t| sessions::check_session_ids(&t).map(|_| t)).map_err(|e| format!("{}: {e}", f.display()))?;
+        trials.extend(got);
     }
-    let mut options = std::collections::BTreeMap::new();
-    if let Some(p) = protocol {
-        let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
-        let pr = nopa::study::Protocol::parse(&text).map_err(|e| format!("{}: {e}", p.display()))?;
-        options = pr.conditions.into_iter().map(|c| (c.key, c.options)).collect();
-    }
+    let protocol = match protocol {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            Some(nopa::study::Protocol::parse(&text).map_err(|e| format!("{}: {e}", p.display()))?)
+        }
+        None => None,
+    };
     let run: an::PlannerRun = &an::planner_run;
-    let a = an::analyze(&trials, &options, planner.then_some(run))?;
+    let a = an::analyze(&trials, protocol.as_ref(), planner.then_some(run))?;
+    for w in &a.warnings {
+        eprintln!("warning: {w}");
+    }
     let md = an::markdown(&a);
     let json = serde_json::to_string_pretty(&a).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(out)
         .and_then(|_| std::fs::write(out.join("analysis.json"), json))
         .and_then(|_| std::fs::write(out.join("analysis.md"), &md))
-        .and_then(|_| std::fs::write(out.join("fig4d.svg"), an::figure(&a)))
+        .and_then(|_| std::fs::write(out.join("fig4d.svg"), nopa::study::figure::fig4d(&a)))
         .map_err(|e| format!("cannot write to {}: {e}", out.display()))?;
     Ok(md)
 }
@@ -233,7 +239,8 @@ mod cli {
             data: Vec<std::path::PathBuf>,
             #[arg(long)]
             out: std::path::PathBuf,
-            /// The study's protocol, for each condition's helper options in the planner runs.
+            /// The study's protocol: the repeats rule, the number of test trials, the questions'
+            /// `after` and each condition's helper options for the planner runs.
             #[arg(long)]
             protocol: Option<std::path::PathBuf>,
             /// Skip the planner runs (and the paired test).
