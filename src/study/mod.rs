@@ -1,22 +1,25 @@
 //! Human experiments (the paper's §V-C study, Fig. 4d): a versioned [`Protocol`] file and
 //! its validation, the [`assign`]ment of episodes and conditions to a participant, the
 //! per-step and per-trial [`rows`] every browser sink stores (one documented schema,
-//! generated for TypeScript), and the [`analyze`] of exported data. All pure: the page
+//! generated for TypeScript), and the [`analyze`] of exported data (the [`sessions`] it
+//! keeps, Fig. 4d as a [`figure`]). All pure: the page
 //! reaches it through the wasm facade, `owah protocol check` and `owah analyze` natively.
 
 pub mod analyze;
 mod assign;
 pub mod balance;
 pub mod csp;
+pub mod figure;
 pub mod markdown;
 mod protocol;
 mod rows;
+pub mod sessions;
 pub mod stats;
 pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
 pub use protocol::{
-    AssignServer, Assignment, Completion, Condition, Repeats, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, ResolvedEpisode, Sink, TextFormat,
+    AssignServer, Assignment, Completion, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, Repeats, ResolvedEpisode, Sink, TextFormat,
     PROTOCOL_FORMAT,
 };
 pub use rows::{is_session_id, row_id, to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};
