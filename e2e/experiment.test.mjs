@@ -14,7 +14,9 @@ import { existsSync } from "node:fs";
 import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import path from "node:path";
+import { createServer } from "node:http";
 import { assertClean, launch, newPage, serveDist, studyTake, WAIT } from "./harness.mjs";
+import { withConnectSrc } from "../scripts/csp.mjs";
 
 const PILOT = "/experiment/?protocol=pilot";
 
@@ -424,7 +426,9 @@ test("the completion link appears only once the collector has acknowledged the l
   assert.equal(await page.getAttribute("#complete", "href"), "https://app.prolific.com/submissions/complete?cc=C0DE42&pid=5f1a&study=s%201");
   assert.equal(await page.textContent("#complete"), "Back to Prolific");
   assert.match(await page.textContent("#saved-note"), /All your data are saved/);
-  assertClean(page);
+  // The collector's refusals are 503s on purpose: only page errors and third-party requests count here.
+  assert.deepEqual(page.problems.pageErrors, []);
+  assert.deepEqual([...new Set([...page.problems.externalRequests, ...page.context().nopaExternal])], []);
 
   // A link without the field the completion URL needs is refused before consent.
   const other = await newPage(page.context());
@@ -590,4 +594,80 @@ test("8 participants with Prolific ids through JATOS's batch session use every L
   const entries = batch.data["nopa-slots/jatos-balance"];
   assert.deepEqual(entries.map((e) => e.participant).sort(), [...ids].sort(), "one entry per participant");
   t.diagnostic(`batch-session write conflicts retried: ${batch.conflicts ?? 0}`);
+});
+
+/** A collector on its own origin (another port), answering CORS for `pageOrigin` as `owah collect --allow-origin` does. */
+async function foreignCollector(pageOrigin) {
+  const got = new Map();
+  const server = createServer((req, res) => {
+    const cors = { "Access-Control-Allow-Origin": pageOrigin, Vary: "Origin" };
+    if (req.method === "OPTIONS") {
+      res.writeHead(204, { ...cors, "Access-Control-Allow-Methods": "POST", "Access-Control-Allow-Headers": "Content-Type, Idempotency-Key" });
+      res.end();
+      return;
+    }
+    let body = "";
+    req.on("data", (c) => (body += c));
+    req.on("end", () => {
+      got.set(req.headers["idempotency-key"], JSON.parse(body));
+      res.writeHead(204, cors);
+      res.end();
+    });
+  });
+  await new Promise((r) => server.listen(0, "127.0.0.1", r));
+  return { got, origin: `http://127.0.0.1:${server.address().port}`, close: () => new Promise((r) => server.close(r)) };
+}
+
+test("a collector on another origin works when the build allows it, and is refused at consent, named, when not", { timeout: 600_000 }, async (t) => {
+  let protocol;
+  let allowed = null;
+  const studyPage = await readFile(new URL("../dist/experiment/index.html", import.meta.url), "utf8");
+  const handle = (req, res) => {
+    const pathname = new URL(req.url, "http://x").pathname;
+    if (pathname === "/experiment/protocols/away.json") {
+      res.writeHead(200, { "Content-Type": "application/json" });
+      res.end(JSON.stringify(protocol));
+      return true;
+    }
+    // The study page as the build writes it with NOPA_CONNECT_SRC set to the collector (the build's own function).
+    if (allowed && pathname === "/experiment/") {
+      res.writeHead(200, { "Content-Type": "text/html; charset=utf-8" });
+      res.end(withConnectSrc(studyPage, [allowed]));
+      return true;
+    }
+    return false;
+  };
+  const server = await serveDist({ handle });
+  const pageOrigin = new URL(server.url).origin;
+  const collector = await foreignCollector(pageOrigin);
+  t.after(async () => {
+    await collector.close();
+    await server.close();
+  });
+  protocol = { ...POST_PROTOCOL, study_id: "away", sinks: [{ kind: "download" }, { kind: "post", url: `${collector.origin}/collect` }] };
+
+  // The build as shipped allows only its own origin: refused before consent, the origin named.
+  const context = await launch();
+  t.after(() => context.close());
+  const page = await newPage(context);
+  await page.goto(new URL("/experiment/?protocol=away&pid=far1", server.url).href);
+  await visible(page, "s-error");
+  const why = await page.textContent("#error-text");
+  assert.ok(why.includes(`sinks[1].url: ${collector.origin} is not in the page's connect-src ('self')`), why);
+  assert.match(why, /Nothing was recorded/);
+  assert.equal(collector.got.size, 0);
+
+  // Built with the collector's origin allowed: every row arrives there.
+  allowed = collector.origin;
+  await page.goto(new URL("/experiment/?protocol=away&pid=far2", server.url).href);
+  await visible(page, "s-consent");
+  await page.click("#consent-yes");
+  await page.click("#intro-start");
+  await playTrial(page, lcg(6));
+  await answer(page, 2, "");
+  await visible(page, "s-debrief");
+  await page.waitForFunction(() => /All your data are saved/.test(document.querySelector("#saved-note")?.textContent ?? ""), null, { timeout: WAIT });
+  const rows = JSON.parse(await downloadText(page, "#dl-json"));
+  assert.deepEqual([...collector.got.keys()].sort(), rows.map((r) => r.row_id).sort());
+  assertClean(page);
 });
