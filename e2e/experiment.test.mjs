@@ -193,7 +193,8 @@ test("a participant plays the pilot study; the exported rows are what was played
   const data = await newPage(context);
   await data.goto(new URL("/experiment/data/", server.url).href);
   await data.waitForFunction(() => window.nopaDataReady === true, null, { timeout: WAIT });
-  assert.deepEqual(await data.$$eval("#sessions tbody td", (tds) => tds.map((td) => td.textContent)), ["pilot", "tester01", session, "debrief", "5", String(rows.length), "0"]);
+  assert.deepEqual(await data.$$eval("#sessions tbody td", (tds) => tds.map((td) => td.textContent)), ["pilot", "tester01", session, "link (row 1)", "debrief", "5", String(rows.length), "0"]);
+  assert.equal(await data.isVisible("#balance-note"), false, "n= in the link: nothing to warn about");
   const all = JSON.parse(await downloadText(data, "#export-json"));
   assert.deepEqual(all, rows);
   data.once("dialog", (d) => void d.accept());
@@ -372,6 +373,12 @@ test("the completion link appears only once the collector has acknowledged the l
   const protocol = {
     ...POST_PROTOCOL,
     study_id: "done-test",
+    // Two rows to choose from, so that how the row was chosen matters.
+    episodes: [{ test: 0 }, { test: 22 }],
+    conditions: [
+      { key: "rg", helper: "hp_rg" },
+      { key: "alone", helper: "none" },
+    ],
     debrief: "Thanks. The [study's page](https://example.org/study) says more.",
     completion: { url: "https://app.prolific.com/submissions/complete?cc=C0DE42&pid={PROLIFIC_PID}&study={STUDY_ID}", label: "Back to Prolific" },
   };
@@ -429,6 +436,12 @@ test("the completion link appears only once the collector has acknowledged the l
   // The collector's refusals are 503s on purpose: only page errors and third-party requests count here.
   assert.deepEqual(page.problems.pageErrors, []);
   assert.deepEqual([...new Set([...page.problems.externalRequests, ...page.context().nopaExternal])], []);
+
+  // Its row came from a hash of the id: the researcher's page says what that means for balance.
+  const data = await newPage(page.context());
+  await data.goto(new URL("/experiment/data/", page.url()).href);
+  await data.waitForFunction(() => window.nopaDataReady === true, null, { timeout: WAIT });
+  assert.match(await data.textContent("#balance-note"), /done-test: assignment: a hash of the participant id picks one of 2 rows, so it balances only in expectation: 2 participants use every row with probability 50\.0 %/);
 
   // A link without the field the completion URL needs is refused before consent.
   const other = await newPage(page.context());

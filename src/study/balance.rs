@@ -100,6 +100,9 @@ impl Protocol {
         let Some(s) = self.slots() else {
             return "assignment: a seeded shuffle per participant (conditions balanced within each participant; nothing to balance across them)".into();
         };
+        if s == 1 {
+            return "assignment: one row (one condition and one episode cycle): every participant plays the same sequence, nothing to balance".into();
+        }
         let jatos = self.sinks.iter().any(|k| matches!(k, super::protocol::Sink::Jatos));
         if let Some(a) = &self.assign {
             return format!("assignment: balanced by the server at {} (the least-filled of {s} rows; a session that does not complete holds its row for {} minutes)", a.url, a.cutoff_minutes);

@@ -22,4 +22,4 @@ pub use protocol::{
     AssignServer, Assignment, Completion, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, Repeats, ResolvedEpisode, Sink, TextFormat,
     PROTOCOL_FORMAT,
 };
-pub use rows::{is_session_id, row_id, to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};
+pub use rows::{is_session_id, row_id, rows_from_json, to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};

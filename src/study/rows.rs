@@ -246,6 +246,20 @@ pub fn parse_csv(text: &str) -> Result<Vec<Vec<String>>, String> {
     Ok(recs)
 }
 
+/// Rows from a JSON export: an array of rows (the page's export, `owah collect --export`,
+/// JATOS's result after the debrief), or one row per line (JATOS's result of a participant
+/// who stopped before the debrief: each trial appended as it ended). An error names the line.
+pub fn rows_from_json(text: &str) -> Result<Vec<Row>, String> {
+    if text.trim_start().starts_with('[') {
+        return serde_json::from_str(text).map_err(|e| e.to_string());
+    }
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| serde_json::from_str(l).map_err(|e| format!("line {}: {e}", i + 1)))
+        .collect()
+}
+
 /// The trial rows of a CSV export (step rows are skipped: the analysis needs trials only).
 pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
     let recs = parse_csv(text)?;
@@ -368,6 +382,16 @@ mod tests {
         let t = trials_from_csv(csv).unwrap();
         assert_eq!((t[0].session.as_str(), t[0].row_id.as_str(), t[0].length, t[0].away_ms), ("", "s/p1/1/trial", 40, 0.0));
         assert_eq!(t[0].answers["helpful"], Answer::Rating(6));
+    }
+
+    #[test]
+    fn json_exports_as_an_array_or_a_row_per_line() {
+        let rows = vec![Row::Step(step()), Row::Trial(trial())];
+        assert_eq!(rows_from_json(&serde_json::to_string(&rows).unwrap()).unwrap(), rows);
+        let lines = rows.iter().map(|r| serde_json::to_string(r).unwrap()).collect::<Vec<_>>().join("\n") + "\n\n";
+        assert_eq!(rows_from_json(&lines).unwrap(), rows);
+        let e = rows_from_json(&format!("{}\nnot json\n", serde_json::to_string(&rows[0]).unwrap())).unwrap_err();
+        assert!(e.starts_with("line 2:"), "{e}");
     }
 
     #[test]

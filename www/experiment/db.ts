@@ -30,6 +30,8 @@ export interface Progress {
   assignedBy?: AssignedBy;
   /** Why the chosen way was not the protocol's (an assignment server that could not be reached). */
   assignNotice?: string;
+  /** How the protocol assigns rows, in words (`owah protocol check`'s note), for the researcher's page. */
+  assignmentNote?: string;
   stage: Stage;
   /** Index into the participant's sequence (practice first) of the current trial. */
   trial: number;

@@ -183,7 +183,7 @@ async function main(): Promise<void> {
         return;
       }
       const n = (await nw.assign(text, pid, placed.number)).number;
-      fresh = { study: p.study_id, participant: pid, session, number: n, assignedBy: placed.by, assignNotice: placed.notice ?? undefined, stage: "instructions", trial: 0, trialStartedAt: 0, page: 0, trialEndedAt: 0 };
+      fresh = { study: p.study_id, participant: pid, session, number: n, assignedBy: placed.by, assignNotice: placed.notice ?? undefined, assignmentNote: checked.assignment_note, stage: "instructions", trial: 0, trialStartedAt: 0, page: 0, trialEndedAt: 0 };
     }
     const pr = progress ?? fresh!;
     // The number kept with the progress, never derived again: a reload plays the same sequence.

@@ -21,7 +21,7 @@ fn analyze(files: &[std::path::PathBuf], out: &std::path::Path, protocol: Option
         let got = if f.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")) {
             trials_from_csv(&text)
         } else {
-            serde_json::from_str::<Vec<nopa::study::Row>>(&text).map(|v| v.into_iter().filter_map(|r| if let nopa::study::Row::Trial(t) = r { Some(t) } else { None }).collect()).map_err(|e| e.to_string())
+            nopa::study::rows_from_json(&text).map(|v| v.into_iter().filter_map(|r| if let nopa::study::Row::Trial(t) = r { Some(t) } else { None }).collect())
         };
         // Checked per file, so the error names the file that holds the bad row.
         let got = got.and_then(|t| sessions::check_session_ids(&t).map(|_| t)).map_err(|e| format!("{}: {e}", f.display()))?;

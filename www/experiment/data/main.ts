@@ -23,7 +23,7 @@ async function draw(db: StudyDb): Promise<Row[]> {
     ...sessions.map((s) => {
       const tr = document.createElement("tr");
       const mine = (r: { study: string; participant: string }) => r.study === s.study && r.participant === s.participant;
-      const cells = [s.study, s.participant, s.session ?? "(before sessions)", s.stage, String(s.trial), String(rows.filter(mine).length), String(outbox.filter((o) => mine(o.row)).length)];
+      const cells = [s.study, s.participant, s.session ?? "(before sessions)", s.assignedBy ? `${s.assignedBy} (row ${s.number})` : "—", s.stage, String(s.trial), String(rows.filter(mine).length), String(outbox.filter((o) => mine(o.row)).length)];
       tr.append(
         ...cells.map((c) => {
           const td = document.createElement("td");
@@ -35,6 +35,11 @@ async function draw(db: StudyDb): Promise<Row[]> {
     }),
   );
   byId("summary").textContent = `${sessions.length} participant${sessions.length === 1 ? "" : "s"}, ${rows.length} rows, ${outbox.length} not yet sent.`;
+  // Where a row came from a hash, say plainly what that means for balance (the protocol's own words).
+  const notes = [...new Map(sessions.filter((s) => s.assignedBy === "hash" && s.assignmentNote).map((s) => [s.study, `${s.study}: ${s.assignmentNote}`])).values()];
+  const box = byId("balance-note");
+  box.textContent = notes.join(" ");
+  box.hidden = notes.length === 0;
   return rows;
 }
 
