@@ -9,6 +9,8 @@ fn main() -> std::process::ExitCode {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
+mod collect;
+#[cfg(not(target_arch = "wasm32"))]
 mod gpncli;
 
 /// `owah analyze`: reads every file (CSV by extension, else JSON rows), writes the outputs.
@@ -239,6 +241,33 @@ mod cli {
             /// Skip the planner runs (and the paired test).
             #[arg(long)]
             no_planner: bool,
+        },
+        /// A study's collector: serves the built site (--site) and stores each row POSTed to
+        /// /collect once by its row_id in SQLite (--db), committed before the answer; a row
+        /// that comes again with another body is kept aside (conflicts). Balanced assignment:
+        /// POST /assign, /assign/done. GET /collect/status counts. The first line printed is
+        /// `listening on http://HOST:PORT/`. With --export FILE (.json or .csv): writes every
+        /// stored row for `owah analyze` and stops.
+        Collect {
+            /// The SQLite database (created when serving, if missing).
+            #[arg(long)]
+            db: std::path::PathBuf,
+            /// The built site to serve (npm run build).
+            #[arg(long, default_value = "dist", conflicts_with = "export")]
+            site: std::path::PathBuf,
+            #[arg(long, default_value = "127.0.0.1", conflicts_with = "export")]
+            host: String,
+            /// 0 picks a free port.
+            #[arg(long, default_value_t = 8090, conflicts_with = "export")]
+            port: u16,
+            /// An origin whose pages may POST here (CORS), exactly as the browser sends it,
+            /// e.g. http://127.0.0.1:5173; repeat for several.
+            #[arg(long = "allow-origin", value_name = "ORIGIN", conflicts_with = "export")]
+            allow_origin: Vec<String>,
+            /// Write every stored row to FILE (.json: rows as `owah analyze` reads them; .csv)
+            /// and print a summary with the conflicts, instead of serving.
+            #[arg(long, value_name = "FILE")]
+            export: Option<std::path::PathBuf>,
         },
         /// Generate a procedural apartment and print it as JSON.
         GenApartment {
@@ -582,6 +611,13 @@ mod cli {
                 println!("{md}");
                 ExitCode::SUCCESS
             }),
+            Cmd::Collect { db, site, host, port, allow_origin, export } => match export {
+                Some(file) => super::collect::export(&db, &file).map_or_else(fail, |summary| {
+                    print!("{summary}");
+                    ExitCode::SUCCESS
+                }),
+                None => super::collect::serve(&super::collect::Serve { db, site, host, port, allow_origins: allow_origin }).map_or_else(fail, |()| ExitCode::SUCCESS),
+            },
             Cmd::GenApartment { seed, layout, name } => {
                 let layout = match layout.as_deref() {
                     None => None,
