@@ -541,6 +541,30 @@ function jatosWithBatch(protocolName, protocol) {
     };
   })();`;
   const protocolRoute = serving(protocolName, protocol);
+  const reply = (res, status) => {
+    res.writeHead(status, { "Content-Type": "application/json" });
+    res.end(JSON.stringify(batch));
+  };
+  const write = ({ w, res }) => {
+    if (w.version !== batch.version) {
+      batch.conflicts = (batch.conflicts ?? 0) + 1;
+      return reply(res, 409);
+    }
+    batch.data[w.name] = w.value;
+    batch.version += 1;
+    reply(res, 200);
+  };
+  // A page's first read of the batch session is answered only once a second page has asked
+  // too (or after 30 s): the two read the same version, so their writes race and the
+  // second is refused, as when two participants start at once.
+  let held = [];
+  let timer = null;
+  const flush = () => {
+    clearTimeout(timer);
+    const now = held;
+    held = [];
+    for (const res of now) reply(res, 200);
+  };
   const handle = (req, res) => {
     const pathname = new URL(req.url, "http://x").pathname;
     if (pathname === "/experiment/jatos.js") {
@@ -552,19 +576,10 @@ function jatosWithBatch(protocolName, protocol) {
     let body = "";
     req.on("data", (c) => (body += c));
     req.on("end", () => {
-      if (req.method === "POST") {
-        const w = JSON.parse(body);
-        if (w.version !== batch.version) {
-          batch.conflicts = (batch.conflicts ?? 0) + 1;
-          res.writeHead(409, { "Content-Type": "application/json" });
-          res.end(JSON.stringify(batch));
-          return;
-        }
-        batch.data[w.name] = w.value;
-        batch.version += 1;
-      }
-      res.writeHead(200, { "Content-Type": "application/json" });
-      res.end(JSON.stringify(batch));
+      if (req.method === "POST") return write({ w: JSON.parse(body), res });
+      held.push(res);
+      if (held.length >= 2) flush();
+      else timer = setTimeout(flush, 30_000);
     });
     return true;
   };
@@ -591,7 +606,10 @@ test("8 participants with Prolific ids through JATOS's batch session use every L
           await page.click("#consent-yes");
           await visible(page, "s-instructions");
           const a = await page.evaluate(() => window.nopaStudy.assigned);
-          assertClean(page);
+          // The stand-in's 409s are the race on purpose; nothing else may fail.
+          assert.deepEqual(page.problems.pageErrors, []);
+          assert.deepEqual(page.problems.failedRequests.filter((r) => !/^409 .*\/jatos-batch$/.test(r)), []);
+          assert.deepEqual(page.problems.consoleErrors.filter((e) => !/409/.test(e)), []);
           return a;
         } finally {
           await context.close();
@@ -606,7 +624,8 @@ test("8 participants with Prolific ids through JATOS's batch session use every L
   assert.deepEqual(counts, [2, 2, 2, 2], `rows ${JSON.stringify(numbers.map((a) => a.number))}`);
   const entries = batch.data["nopa-slots/jatos-balance"];
   assert.deepEqual(entries.map((e) => e.participant).sort(), [...ids].sort(), "one entry per participant");
-  t.diagnostic(`batch-session write conflicts retried: ${batch.conflicts ?? 0}`);
+  assert.ok((batch.conflicts ?? 0) >= 1, "no write lost a race: the retry was not exercised");
+  t.diagnostic(`batch-session write conflicts retried: ${batch.conflicts}`);
 });
 
 /** A collector on its own origin (another port), answering CORS for `pageOrigin` as `owah collect --allow-origin` does. */
