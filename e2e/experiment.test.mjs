@@ -703,3 +703,61 @@ test("a collector on another origin works when the build allows it, and is refus
   assert.deepEqual([...collector.got.keys()].sort(), rows.map((r) => r.row_id).sort());
   assertClean(page);
 });
+
+test("rows stored by the page before sessions are listed, exported and analysed as they are", { timeout: 300_000 }, async (t) => {
+  const server = await serveDist();
+  const context = await launch();
+  t.after(async () => {
+    await context.close();
+    await server.close();
+  });
+  const page = await newPage(context);
+  await page.goto(new URL("/experiment/data/", server.url).href);
+  await page.waitForFunction(() => window.nopaDataReady === true, null, { timeout: WAIT });
+  // A participant's progress and trial rows as the page wrote them before sessions existed.
+  const step = (n) => ({
+    trial_type: "nopa-step", row_id: `old/p9/1/${n}`, study: "old", participant: "p9", trial_index: 1, practice: false, episode: "test:0",
+    condition: "alone", helper: "none", step: n, main_action: { type: "noop" }, helper_action: { type: "noop" },
+    main_outcome: { Ok: "nothing" }, helper_outcome: { Ok: "nothing" }, hash: `h${n}`, time_elapsed: 100 * n, rt: 50, helper_ms: null, belief_top3: [],
+  });
+  const trial = (i, condition, helper, length) => ({
+    trial_type: "nopa-trial", row_id: `old/p9/${i}/trial`, study: "old", participant: "p9", trial_index: i, practice: false, episode: "test:0",
+    condition, helper, length, success: true, max_steps: 250, time_elapsed: 9000, answers: {}, hash: "h", recording: "",
+  });
+  const old = [step(1), step(2), trial(1, "alone", "none", 40), trial(2, "nopa", "nopa", 30)];
+  await page.evaluate(
+    (rows) =>
+      new Promise((resolve, reject) => {
+        const open = indexedDB.open("nopa-study");
+        open.onerror = () => reject(open.error);
+        open.onsuccess = () => {
+          const tx = open.result.transaction(["rows", "progress"], "readwrite");
+          for (const r of rows) tx.objectStore("rows").put(r);
+          tx.objectStore("progress").put({ study: "old", participant: "p9", number: 3, stage: "debrief", trial: 2, trialStartedAt: 0, page: 0, trialEndedAt: 0 });
+          tx.oncomplete = () => resolve();
+          tx.onerror = () => reject(tx.error);
+        };
+      }),
+    old,
+  );
+  await page.reload();
+  await page.waitForFunction(() => window.nopaDataReady === true, null, { timeout: WAIT });
+  assert.deepEqual(await page.$$eval("#sessions tbody td", (tds) => tds.map((td) => td.textContent)), ["old", "p9", "(before sessions)", "—", "debrief", "2", "4", "0"]);
+  const all = JSON.parse(await downloadText(page, "#export-json"));
+  assert.deepEqual(all, old);
+  const csv = await downloadText(page, "#export-csv");
+  const owah = new URL("../target/debug/owah", import.meta.url).pathname;
+  const dir = await mkdtemp(path.join(tmpdir(), "nopa-old-"));
+  try {
+    for (const [f, text] of [["old.json", JSON.stringify(all)], ["old.csv", csv]]) {
+      await writeFile(path.join(dir, f), text);
+      const md = execFileSync(owah, ["analyze", path.join(dir, f), "--no-planner", "--out", path.join(dir, f + "-out")], { encoding: "utf8" });
+      // 40 steps alone, 30 with NOPA on the same episode: 40/30 − 1.
+      assert.match(md, /1 participants, 2 test trials, 1 episodes/);
+      assert.match(md, /\| nopa \| NOPA \| 1 \| 100% \| 0\.33 ± n\/a/);
+    }
+  } finally {
+    await rm(dir, { recursive: true, force: true });
+  }
+  assertClean(page);
+});
