@@ -12,7 +12,7 @@ import { cpSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:f
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { createInterface } from "node:readline";
-import { assertClean, DIST, launch, newPage, studyTake, WAIT } from "./harness.mjs";
+import { assertClean, DIST, launch, lcg, newPage, prolificIds, studyActOnce, visible, WAIT } from "./harness.mjs";
 
 const ROOT = new URL("..", import.meta.url).pathname;
 const OWAH = path.join(ROOT, "target/debug/owah");
@@ -57,26 +57,7 @@ function exported(s) {
   return JSON.parse(readFileSync(out, "utf8"));
 }
 
-function lcg(seed) {
-  let x = seed >>> 0;
-  return () => ((x = (Math.imul(x, 1664525) + 1013904223) >>> 0) / 2 ** 32);
-}
-
-const prolificIds = (n, seed) => {
-  const rnd = lcg(seed);
-  return Array.from({ length: n }, () => Array.from({ length: 24 }, () => Math.floor(rnd() * 16).toString(16)).join(""));
-};
-
-async function visible(page, id) {
-  await page.waitForSelector(`#${id}:not([hidden])`, { timeout: WAIT });
-}
-
-async function actOnce(page, rnd) {
-  const sels = await page.$$eval('#plan [data-kind="room"], #plan [data-kind="furniture"]', (els) =>
-    els.map((e) => `#plan [data-kind="${e.getAttribute("data-kind")}"][data-id="${e.getAttribute("data-id")}"]`),
-  );
-  return studyTake(page, sels[Math.floor(rnd() * sels.length)]);
-}
+const actOnce = studyActOnce;
 
 /** From a trial's intro through its questions (answered) to the next screen. */
 async function playTrial(page, rnd) {

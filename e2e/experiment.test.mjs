@@ -15,7 +15,7 @@ import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { createServer } from "node:http";
-import { assertClean, launch, newPage, serveDist, studyTake, WAIT } from "./harness.mjs";
+import { assertClean, launch, lcg, newPage, prolificIds, serveDist, studyActOnce, visible, WAIT } from "./harness.mjs";
 import { withConnectSrc } from "../scripts/csp.mjs";
 
 const PILOT = "/experiment/?protocol=pilot";
@@ -23,23 +23,7 @@ const PILOT = "/experiment/?protocol=pilot";
 /** Every method key and label a participant must never see. */
 const METHOD_WORDS = /\b(nopa|hp_gpn|hp_rg|hp_gt|ours_\w+|af_gpn|empowerment)\b|helper/i;
 
-/** A small seeded generator for the simulated participant's picks (test-side only). */
-function lcg(seed) {
-  let s = seed >>> 0;
-  return () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32);
-}
-
-async function visible(page, id) {
-  await page.waitForSelector(`#${id}:not([hidden])`, { timeout: WAIT });
-}
-
-/** One choice by keyboard: focus a random room or piece of furniture, Enter, take its first action. */
-async function actOnce(page, rnd) {
-  const sels = await page.$$eval('#plan [data-kind="room"], #plan [data-kind="furniture"]', (els) =>
-    els.map((e) => `#plan [data-kind="${e.getAttribute("data-kind")}"][data-id="${e.getAttribute("data-id")}"]`),
-  );
-  return studyTake(page, sels[Math.floor(rnd() * sels.length)]);
-}
+const actOnce = studyActOnce;
 
 /** Plays the trial on screen until its questions come (the pilot's trials end after 6 steps). */
 async function playTrial(page, rnd, { blind = true } = {}) {
@@ -511,12 +495,6 @@ test("inside JATOS, each trial is appended to the result and all rows are submit
   assert.deepEqual(JSON.parse(submitted), rows);
   assertClean(page);
 });
-
-/** Prolific-style ids (24 hex digits) from a seeded generator. */
-function prolificIds(n, seed) {
-  const rnd = lcg(seed);
-  return Array.from({ length: n }, () => Array.from({ length: 24 }, () => Math.floor(rnd() * 16).toString(16)).join(""));
-}
 
 /** A JATOS stand-in whose batch session lives on the test server, versioned as JATOS's is: a write based on an old version is refused. */
 function jatosWithBatch(protocolName, protocol) {

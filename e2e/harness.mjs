@@ -278,3 +278,28 @@ export async function runTimers(page, ms = 5_000) {
   await settled(page);
   return (await replies()) - before;
 }
+
+/** A small seeded generator for simulated participants' picks (test-side only). */
+export function lcg(seed) {
+  let s = seed >>> 0;
+  return () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32);
+}
+
+/** `n` Prolific-style participant ids (24 hex digits) from a seeded generator. */
+export function prolificIds(n, seed) {
+  const rnd = lcg(seed);
+  return Array.from({ length: n }, () => Array.from({ length: 24 }, () => Math.floor(rnd() * 16).toString(16)).join(""));
+}
+
+/** Waits until the study page's screen `#id` is shown. */
+export async function visible(page, id) {
+  await page.waitForSelector(`#${id}:not([hidden])`, { timeout: WAIT });
+}
+
+/** One study choice by keyboard: a random room or piece of furniture, Enter, its first action. */
+export async function studyActOnce(page, rnd) {
+  const sels = await page.$$eval('#plan [data-kind="room"], #plan [data-kind="furniture"]', (els) =>
+    els.map((e) => `#plan [data-kind="${e.getAttribute("data-kind")}"][data-id="${e.getAttribute("data-id")}"]`),
+  );
+  return studyTake(page, sels[Math.floor(rnd() * sels.length)]);
+}

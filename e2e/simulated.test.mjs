@@ -12,7 +12,7 @@ import { existsSync } from "node:fs";
 import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { assertClean, launch, newPage, serveDist, studyTake, WAIT } from "./harness.mjs";
+import { assertClean, launch, lcg, newPage, serveDist, studyTake, WAIT } from "./harness.mjs";
 
 const PROTOCOL = {
   format: "nopa-protocol/1",
@@ -28,10 +28,6 @@ const PROTOCOL = {
   questions: [{ kind: "likert", id: "helpful", text: "How helpful was your partner?" }],
 };
 
-function lcg(seed) {
-  let s = seed >>> 0;
-  return () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32);
-}
 
 /** One choice of the noisy planner: 10 % a random room or piece of furniture, else the planner's. */
 async function choose(page, rnd) {
