@@ -52,14 +52,18 @@ export function isLocalUrl(url) {
  * Launch headless Chromium with a fresh temporary user-data-dir.
  * Returns the playwright BrowserContext; its close() also deletes the profile directory.
  * Requests to non-local hosts are aborted and recorded on every page (see newPage / assertClean).
+ * The site's service worker is blocked unless `serviceWorkers: "allow"`: a test that serves
+ * its own version of a page must get that page, not the precached one (e2e/offline.test.mjs
+ * tests the worker itself).
  */
-export async function launch({ viewport = { width: 1280, height: 800 }, ...options } = {}) {
+export async function launch({ viewport = { width: 1280, height: 800 }, serviceWorkers = "block", ...options } = {}) {
   const userDataDir = await mkdtemp(path.join(tmpdir(), "nopa-chromium-"));
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: CHROMIUM_PATH,
     headless: true,
     args: CHROMIUM_ARGS,
     viewport,
+    serviceWorkers,
     ...options,
   });
   context.nopaExternal = [];

@@ -15,6 +15,7 @@ import { collectorOrigins, settingOrigins, withConnectSrc } from "./csp.mjs";
 import { cpSync, existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, copyFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { gzipSync } from "node:zlib";
+import { createHash } from "node:crypto";
 import { ROOT, WASM_TARGET, run, isMain, mtime } from "./setup.mjs";
 import { API_REPORTS_NEW, ENTRY_POINTS, NPM, pack } from "./pack.mjs";
 
@@ -203,8 +204,47 @@ async function buildFrontEnd(force) {
   // The guided lessons (/lessons/): their page, and each lesson with its recording as data.
   const lessons = need(path.join(WWW, "lessons"));
   for (const f of readdirSync(lessons)) if (!TS_RE.test(f)) copyFileSync(path.join(lessons, f), path.join(DIST, "lessons", f));
+  await offline(esbuild);
   log(`dist/ bundled (${entries.map((e) => path.relative(ROOT, e.in)).join(", ")}) ${secs(t)}`);
   return true;
+}
+
+/**
+ * The web app manifest and the service worker (www/offline/sw.ts), last: the worker gets
+ * the list of every file of dist/ (no source maps) and a hash of their contents, which
+ * names its cache, so a new build is a new cache and never mixes with the old.
+ */
+async function offline(esbuild) {
+  copyFileSync(need(path.join(WWW, "offline", "manifest.webmanifest")), path.join(DIST, "manifest.webmanifest"));
+  const files = [];
+  const walk = (dir) => {
+    for (const e of readdirSync(dir, { withFileTypes: true })) {
+      const p = path.join(dir, e.name);
+      if (e.isDirectory()) walk(p);
+      else if (!/\.(map|tgz)$/.test(e.name)) files.push(path.relative(DIST, p).split(path.sep).join("/"));
+    }
+  };
+  walk(DIST);
+  files.sort();
+  const hash = createHash("sha256");
+  for (const f of files) hash.update(f).update("\0").update(readFileSync(path.join(DIST, f))).update("\0");
+  const version = hash.digest("hex").slice(0, 16);
+  const out = await esbuild.build({
+    absWorkingDir: ROOT,
+    entryPoints: [need(path.join(WWW, "offline", "sw.ts"))],
+    bundle: true,
+    format: "iife",
+    platform: "browser",
+    target: "es2022",
+    minify: true,
+    write: false,
+    logLevel: "warning",
+  });
+  const code = out.outputFiles[0].text;
+  if (!code.includes("__NOPA_PRECACHE__") || !code.includes("__NOPA_VERSION__")) throw new Error("sw.ts: the build's placeholders are gone");
+  const list = JSON.stringify(JSON.stringify(files)).slice(1, -1);
+  writeFileSync(path.join(DIST, "sw.js"), code.replaceAll("__NOPA_PRECACHE__", list).replaceAll("__NOPA_VERSION__", version));
+  log(`offline: ${files.length} files precached, cache nopa-${version}`);
 }
 
 /**

@@ -22,6 +22,7 @@ case "$f" in
   src/rollout.rs) tests="rollout rules metrics determinism recording" ;;
   src/agents/*) tests="registry no_peeking planner help goalinf lessons" ;;
   src/eval/*) tests="metrics eval_protocol gpn figures rules study rollout" ;;
+  src/study/*) tests="study collect" ;;
   *) tests="" ;;
 esac
 args=()

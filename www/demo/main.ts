@@ -27,6 +27,7 @@ import { TeachPanel } from "./teach";
 import { message, steps } from "../core/text";
 import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params } from "./url-state";
 import { NopaWorker, WorkerGame } from "../worker/client";
+import { registerOffline } from "../offline/register";
 
 declare global {
   interface Window {
@@ -521,6 +522,7 @@ async function main(): Promise<void> {
   document.body.classList.add("ready");
 }
 
+registerOffline(new URL("./sw.js", import.meta.url));
 main().catch((e: unknown) => {
   setStatus(`Could not load nopa: ${message(e)}`);
   console.error(e);

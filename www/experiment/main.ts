@@ -25,6 +25,7 @@ import { STEP_MS, TrialRunner } from "../trial/runner";
 import { newSessionId, rowId } from "../trial/step-row";
 import { mountTrial } from "../trial/view";
 import { NopaWorker, WorkerGame } from "../worker/client";
+import { registerOffline } from "../offline/register";
 
 const state = pageState();
 const view = mountTrial(byId("s-trial"));
@@ -498,4 +499,5 @@ async function debrief(s: Study): Promise<void> {
   }
 }
 
+registerOffline(new URL("./sw.js", import.meta.url));
 void main().catch((e: unknown) => fail(state, message(e)));

@@ -10,6 +10,7 @@ import { byId } from "../core/dom";
 import { Plan } from "../plan/plan";
 import { capital, message } from "../core/text";
 import { NopaWorker, WorkerGame } from "../worker/client";
+import { registerOffline } from "../offline/register";
 
 /** One part of a lesson: show the episode after `step` steps, say `text`, highlight a zone of the panel. */
 export interface LessonPart {
@@ -185,4 +186,5 @@ function fail(e: unknown): void {
   console.error(e);
 }
 
+registerOffline(new URL("../sw.js", import.meta.url));
 main().catch(fail);

@@ -4,19 +4,22 @@
 import type { Edge } from "./imports";
 
 const PAGE = ["trial", "plan", "worker", "core", "gen"];
+/** The site's own pages also register its service worker (the plugin runs in someone else's site). */
+const SITE_PAGE = [...PAGE, "offline"];
 
 export const LAYERS: Record<string, string[]> = {
   gen: [],
+  offline: [],
   core: ["gen"],
   worker: ["core", "gen"],
   plan: ["core", "gen"],
   trial: ["plan", "worker", "core", "gen"],
-  demo: PAGE,
-  experiment: PAGE,
-  lessons: PAGE,
+  demo: SITE_PAGE,
+  experiment: SITE_PAGE,
+  lessons: SITE_PAGE,
   jspsych: PAGE,
   package: ["core", "gen"],
-  test: ["gen", "core", "worker", "plan", "trial", "demo", "experiment", "lessons", "jspsych", "package"],
+  test: ["gen", "offline", "core", "worker", "plan", "trial", "demo", "experiment", "lessons", "jspsych", "package"],
 };
 
 /** Each import against {@link LAYERS}, in words. */

@@ -8,6 +8,7 @@ import { StudyDb } from "../db";
 import { download, rowsJson } from "../sinks";
 import { message } from "../../core/text";
 import { NopaWorker } from "../../worker/client";
+import { registerOffline } from "../../offline/register";
 
 declare global {
   interface Window {
@@ -59,6 +60,7 @@ async function main(): Promise<void> {
   window.nopaDataReady = true;
 }
 
+registerOffline(new URL("./sw.js", import.meta.url));
 void main().catch((e: unknown) => {
   byId("summary").textContent = `Could not read this browser's study data: ${message(e)}`;
 });
