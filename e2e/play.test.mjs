@@ -214,3 +214,27 @@ test("keyboard only: Tab to a room, Enter, Enter on Walk to", { timeout: 5 * 60_
     await close();
   }
 });
+
+test("Wait lets one step pass: the helper acts, you do nothing (button and W key)", { timeout: 5 * 60_000 }, async () => {
+  const { page, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1" });
+  try {
+    await ready(page);
+    assert.equal(await stepNow(page), 0);
+    await page.click("#wait");
+    await waitSettled(page, 0);
+    assert.equal(await stepNow(page), 1);
+    assert.equal(await page.textContent("#you-last"), "Wait");
+    assert.notEqual(await page.textContent("#helper-last"), "—", "the helper did not act in the step you waited");
+    // The key does the same, from anywhere but a text field or an open menu.
+    await page.locator("body").focus();
+    await page.keyboard.press("w");
+    await waitSettled(page, 1);
+    assert.equal(await stepNow(page), 2);
+    assert.equal(await page.textContent("#you-last"), "Wait");
+    // Watch mode has no Wait: the planner plays.
+    await page.click("#mode-watch");
+    assert.equal(await page.isVisible("#wait"), false);
+  } finally {
+    await close();
+  }
+});

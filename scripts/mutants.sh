@@ -31,4 +31,5 @@ if [ -z "${ALL:-}" ] && [ -n "$tests" ]; then
   for t in $tests; do args+=("--cargo-arg=--test=$t"); done
 fi
 out=${OUT:-mutants.out.d/$(echo "$f" | tr / _)}
+mkdir -p "$out"
 exec cargo mutants --timeout 90 -f "$f" -o "$out" "${args[@]}" "$@"

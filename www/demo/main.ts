@@ -74,6 +74,7 @@ const ui = {
   hash: byId<HTMLElement>("hash"),
   download: byId<HTMLButtonElement>("download"),
   stepBack: byId<HTMLButtonElement>("step-back"),
+  wait: byId<HTMLButtonElement>("wait"),
   exportRec: byId<HTMLButtonElement>("export"),
   importRec: byId<HTMLInputElement>("import"),
   importError: byId<HTMLElement>("import-error"),
@@ -363,7 +364,7 @@ function renderMode(): void {
 }
 
 function renderTransport(): void {
-  controls.showTransport({ game: !!driver, over: !!view?.finished, running: driver?.running ?? false, step: view?.step ?? 0 });
+  controls.showTransport({ game: !!driver, over: !!view?.finished, running: driver?.running ?? false, step: view?.step ?? 0, busy: !!view?.busy || (driver?.choicePending() ?? false) });
   ui.exportRec.disabled = !driver;
 }
 
@@ -437,6 +438,8 @@ function wire(): void {
     pause: () => driver?.pause(),
     stepOnce: () => driver?.stepOnce(),
     stop,
+    // The world waits while you decide; Wait lets one step pass (the helper acts, you do not).
+    wait: () => choose({ label: "Wait", action: { type: "noop" } }),
     stepBack: () => driver?.stepBack(),
     setSpeed: (s) => {
       speed = s;

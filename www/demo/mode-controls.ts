@@ -1,6 +1,7 @@
 /**
  * The Play/Watch switch and the controls that go with it: Watch mode's Play, Pause and
- * Step, Play mode's Stop, Step back and the speed slider. They only call their
+ * Step, Play mode's Wait (one step without acting, key W) and Stop, Step back and the
+ * speed slider. They only call their
  * {@link ModeActions}; what can be pressed is shown from the state the page passes in
  * ({@link TransportState}).
  *
@@ -20,6 +21,8 @@ export interface ModeElements {
   watchStep: HTMLButtonElement;
   /** Play mode: stop walking (#stop); the page enables it from the view. */
   stop: HTMLButtonElement;
+  /** Play mode: let one step pass without acting (#wait). */
+  wait: HTMLButtonElement;
   stepBack: HTMLButtonElement;
   /** Steps per second, 1 to 20 (#speed), and its value in words (#speed-out). */
   speed: HTMLInputElement;
@@ -33,6 +36,8 @@ export interface ModeActions {
   pause(): void;
   stepOnce(): void;
   stop(): void;
+  /** The main agent waits one step (the helper and the world go on). */
+  wait(): void;
   stepBack(): void;
   /** The speed is now `stepsPerSecond` (also called once by {@link ModeControls.listen}). */
   setSpeed(stepsPerSecond: number): void;
@@ -48,6 +53,8 @@ export interface TransportState {
   running: boolean;
   /** The step count now. */
   step: number;
+  /** Whether a walk or a queued choice is under way (Wait would have to queue behind it). */
+  busy: boolean;
 }
 
 /** The mode switch and transport buttons (see the module comment). */
@@ -67,6 +74,16 @@ export class ModeControls {
     el.watchPause.addEventListener("click", () => actions.pause());
     el.watchStep.addEventListener("click", () => actions.stepOnce());
     el.stop.addEventListener("click", () => actions.stop());
+    el.wait.addEventListener("click", () => actions.wait());
+    document.addEventListener("keydown", (e) => {
+      // W waits, unless the key is typed somewhere or a menu has the keyboard.
+      const t = e.target as HTMLElement | null;
+      if (e.key !== "w" && e.key !== "W") return;
+      if (e.ctrlKey || e.metaKey || e.altKey || t?.closest("input, textarea, select, [role=menu], [contenteditable]")) return;
+      if (el.wait.hidden || el.wait.disabled) return;
+      e.preventDefault();
+      actions.wait();
+    });
     el.stepBack.addEventListener("click", () => actions.stepBack());
     const setSpeed = () => {
       const speed = Math.max(1, Math.min(20, Number(el.speed.value) || 4));
@@ -84,6 +101,7 @@ export class ModeControls {
     this.el.modeWatch.setAttribute("aria-pressed", String(watch));
     this.el.transport.hidden = !watch;
     this.el.stop.hidden = watch;
+    this.el.wait.hidden = watch;
   }
 
   /** Enables what can be pressed in state `s`. */
@@ -94,5 +112,6 @@ export class ModeControls {
     this.el.watchStep.disabled = over;
     this.el.transport.dataset.running = String(s.running);
     this.el.stepBack.disabled = !s.game || s.step === 0;
+    this.el.wait.disabled = over || s.running || s.busy;
   }
 }
