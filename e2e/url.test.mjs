@@ -10,7 +10,11 @@ test("a link with bad values says what it used instead; paper task names are acc
   const { page, url, close } = await openDemo({ pathname: "/?apartment=99&seed=abc&task=get%20snacks&helper=evil" });
   try {
     await ready(page);
-    const status = await page.textContent("#status");
+    // The status line stays short; the notice lists each value on its own line.
+    assert.match(await page.textContent("#status"), /^3 values of the link could not be used: see the notice at the top\.$/);
+    const items = await page.$$eval("#notice li", (lis) => lis.map((li) => li.textContent));
+    assert.equal(items.length, 3, items.join(" | "));
+    const status = items.join(" | ");
     for (const want of [
       "apartment=99 is not an apartment (0–6); apartment 0 is used",
       "seed=abc is not a seed",
@@ -18,7 +22,7 @@ test("a link with bad values says what it used instead; paper task names are acc
       "helper=evil is not a helper",
       "helper nopa is used",
     ]) {
-      assert.ok(status.includes(want), `the status line says "${want}": ${status}`);
+      assert.ok(status.includes(want), `the notice says "${want}": ${status}`);
     }
     assert.doesNotMatch(status, /task=/, "a paper task name is not a bad value");
     // The same, in the notice under the header (it stays; the status line moves on).
@@ -26,6 +30,10 @@ test("a link with bad values says what it used instead; paper task names are acc
     const notice = await page.textContent("#notice");
     assert.ok(notice.includes("apartment=99 is not an apartment (0–6); apartment 0 is used"), notice);
     assert.ok(notice.includes("helper=evil is not a helper"), notice);
+    // Each line is short enough for a phone, and the notice can be dismissed.
+    assert.ok(items.every((t) => t.length <= 120), items.join(" | "));
+    await page.click("#notice .notice-close");
+    assert.equal(await page.isVisible("#notice"), false);
     assert.equal(await page.inputValue("#task"), "watch_tv");
     assert.equal(await page.inputValue("#apartment"), "0");
     assert.equal(await page.inputValue("#seed"), "1");
@@ -46,9 +54,9 @@ test("a link with bad values says what it used instead; paper task names are acc
 
     await page.goto(new URL("/?task=nonsense&mode=xyz&compare=bogus", url).href);
     await ready(page);
-    const status2 = await page.textContent("#status");
+    const status2 = await page.textContent("#notice");
     for (const want of ["task=nonsense is not a task", "task setup_table is used", "mode=xyz is not a mode", "play mode is used", "compare=bogus is not a helper"]) {
-      assert.ok(status2.includes(want), `the status line says "${want}": ${status2}`);
+      assert.ok(status2.includes(want), `the notice says "${want}": ${status2}`);
     }
     const u2 = new URL(page.url());
     assert.equal(u2.searchParams.get("task"), "setup_table");

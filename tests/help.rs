@@ -43,6 +43,11 @@ fn a_certain_goal_edge_is_chosen_and_an_uncertain_target_is_not_guessed() {
     let best = &c[0];
     assert_eq!(best.edge, HelpEdge::Place(Edge { obj: PLATE, furniture: DISHWASHER, rel: Rel::Inside }));
     assert_eq!((best.p, best.l_m, best.disturbance), (1.0, 100.0, 2.0));
+    // Only in the goal: its L_M is the L_max placeholder, and the panel must say so.
+    assert!(best.beyond_plans(&cfg));
+    let seen = Candidate { l_m: 7.0, ..best.clone() };
+    assert!(!seen.beyond_plans(&cfg), "an edge a plan reaches in 7 steps");
+    assert!(!Candidate { back: true, ..best.clone() }.beyond_plans(&cfg), "putting back saves the main agent nothing, it is no placeholder");
     // L_H by hand (stand points 0.35 m off the footprint side with the most space, walks
     // rounded to whole steps): the helper at (8, 2) walks via the door (5, 2) to the
     // table's stand (1.65, 1.95): 3 + √(3.35² + 0.05²) = 6.35 m → 6; grab 1; walk to the

@@ -79,7 +79,7 @@ impl Default for HelpConfig {
             w_r: 1.0,
             w_c: 1.0,
             w_m: 5.0,
-            l_max: 100.0,
+            l_max: L_MAX,
             benefit_cap: 100.0,
             min_p: 0.2,
             threshold: 3.0,
@@ -117,6 +117,10 @@ impl HelpEdge {
     }
 }
 
+/// L_max: the L_M of an edge no predicted plan reaches (it is only in goals): a
+/// placeholder for "later than the plans look", not a count of steps.
+pub const L_MAX: f64 = 100.0;
+
 /// A scored candidate (for the belief panel and tests).
 #[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct Candidate {
@@ -129,6 +133,14 @@ pub struct Candidate {
     pub disturbance: f64,
     pub value: f64,
     pub first: Action,
+}
+
+impl Candidate {
+    /// Whether its L_M is the L_max placeholder (no predicted plan of the main agent reaches
+    /// the edge), so the panel must not show it as steps saved.
+    pub fn beyond_plans(&self, cfg: &HelpConfig) -> bool {
+        !self.back && self.l_m >= cfg.l_max
+    }
 }
 
 /// Goal-class ON/INSIDE edges of a state.

@@ -108,6 +108,8 @@ pub struct CandidateView {
     pub back: bool,
     pub p: f64,
     pub l_m: f64,
+    /// L_M is the L_max placeholder: no predicted plan reaches the edge (show it as such, not as steps).
+    pub l_m_beyond_plans: bool,
     pub l_h: f64,
     pub value: f64,
 }
@@ -129,7 +131,8 @@ impl Session {
                 self.furniture_label(e.furniture)
             ),
         };
-        CandidateView { text, offer: matches!(c.edge, crate::nopa::HelpEdge::Offer(_)), back: c.back, p: c.p, l_m: c.l_m, l_h: c.l_h, value: c.value }
+        let beyond = c.beyond_plans(&crate::nopa::HelpConfig::default());
+        CandidateView { text, offer: matches!(c.edge, crate::nopa::HelpEdge::Offer(_)), back: c.back, p: c.p, l_m: c.l_m, l_m_beyond_plans: beyond, l_h: c.l_h, value: c.value }
     }
 
     fn posterior_rows(&self, b: &Belief, n: usize) -> Vec<PosteriorRow> {

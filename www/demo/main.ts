@@ -149,10 +149,30 @@ function renderBelief(g: WorkerGame): void {
   f1Chart.render(g.lastF1, g.lastView.step);
 }
 
-/** The notice under the header (bad link or form values), or none for "". */
-function showNotice(text: string): void {
-  ui.notice.textContent = text;
-  ui.notice.hidden = text === "";
+/**
+ * The notice under the header: each bad link or form value on its own short line, under
+ * what it was about, with a button to dismiss it (on a phone it must not fill the screen).
+ * No groups: no notice.
+ */
+function showNotice(groups: [string, string[]][]): void {
+  const shown = groups.filter(([, items]) => items.length > 0);
+  const close = document.createElement("button");
+  close.type = "button";
+  close.className = "notice-close";
+  close.setAttribute("aria-label", "Dismiss this notice");
+  close.textContent = "×";
+  close.onclick = () => (ui.notice.hidden = true);
+  ui.notice.replaceChildren(
+    close,
+    ...shown.flatMap(([head, items]) => {
+      const h = document.createElement("p");
+      h.textContent = `${head}:`;
+      const ul = document.createElement("ul");
+      ul.append(...items.map((t) => Object.assign(document.createElement("li"), { textContent: t })));
+      return [h, ul];
+    }),
+  );
+  ui.notice.hidden = shown.length === 0;
 }
 
 
@@ -218,13 +238,13 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
     setStatus("Your turn: click a room, a piece of furniture or an object.");
   }
   const unused = [...notices, ...teach.rejected];
-  if (unused.length) setStatus(`Not used from the link: ${unused.join("; ")}.`);
-  const said = [
-    ...(unused.length ? [`Not used from the link: ${unused.join("; ")}.`] : []),
-    ...(formNotices.length ? [`Not used from the form: ${formNotices.join("; ")}.`] : []),
-  ].join(" ");
-  if (formNotices.length) setStatus(said);
-  showNotice(said);
+  // The status line stays one line: the values are listed in the notice above.
+  if (unused.length) setStatus(`${unused.length === 1 ? "A value" : `${unused.length} values`} of the link could not be used: see the notice at the top.`);
+  if (formNotices.length) setStatus(`${formNotices.length === 1 ? "A value" : `${formNotices.length} values`} of the form could not be used: see the notice at the top.`);
+  showNotice([
+    ["Not used from the link", unused],
+    ["Not used from the form", formNotices],
+  ]);
   form.noticesShown();
   // Said once: a restart later uses the values shown.
   teach.rejected = [];

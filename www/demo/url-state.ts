@@ -86,6 +86,11 @@ function quoted(raw: string): string {
   return raw.length > 40 ? `${raw.slice(0, 40)}…` : raw;
 }
 
+/** A list of ids for a notice: all of them when few, else the first four and where to find the rest. */
+function few(ids: readonly string[], menu: string): string {
+  return ids.length <= 6 ? ids.join(", ") : `${ids.slice(0, 4).join(", ")}, … ${ids.length} in all, listed in the ${menu} menu`;
+}
+
 /**
  * Reads the episode, mode and comparison from a URL query. Missing or empty values take
  * the defaults silently; invalid ones take them with a notice. `parsedTask` is what Rust's
@@ -103,8 +108,8 @@ export function readUrlState(q: URLSearchParams, c: Catalog, parsedTask?: TaskTy
     notices.push(`${key}=${quoted(raw)} ${why}`);
     return dflt;
   };
-  const taskIds = c.tasks.map((t) => t.id).join(", ");
-  const helperIds = c.helpers.join(", ");
+  const taskIds = few(c.tasks.map((t) => t.id), "Task");
+  const helperIds = few(c.helpers, "Helper");
   const last = c.apartmentCount - 1;
   const params: Params = {
     apartment: read("apartment", (s) => int(s, last), DEFAULTS.apartment, `is not an apartment (0–${last}); apartment ${DEFAULTS.apartment} is used`),

@@ -205,7 +205,8 @@ export class BeliefPanel {
       dl.append(dt, el("dd", undefined, v));
     };
     term("p(e)", "probability that the move is part of the goal", pct(c.p));
-    term("L_M", "the main agent's cost saved", num(c.l_m));
+    // L_max is a placeholder for "no predicted plan gets there", not steps saved.
+    term("L_M", "the main agent's cost saved", c.l_m_beyond_plans ? `beyond its predicted plans (L_max ${num(c.l_m)})` : num(c.l_m));
     term("L_H", "the helper's cost", num(c.l_h));
     term("V", "value of the move", num(c.value));
     return [what, dl];

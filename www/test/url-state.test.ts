@@ -83,6 +83,13 @@ describe("readUrlState", () => {
     expect(read("mode=Watch").notices).toEqual(["mode=Watch is not a mode (play or watch); play mode is used"]);
   });
 
+  test("a long list of choices is cut to four and points to its menu", () => {
+    const many = { ...CAT, helpers: ["none", "nopa", "hp_gt", "hp_gpn", "hp_rg", "af_gpn", "empowerment"] as typeof CAT.helpers };
+    expect(readUrlState(new URLSearchParams("helper=x"), many).notices).toEqual([
+      "helper=x is not a helper (none, nopa, hp_gt, hp_gpn, … 7 in all, listed in the Helper menu); helper nopa is used",
+    ]);
+  });
+
   test("a long value is quoted cut at 40 characters", () => {
     const long = "x".repeat(50);
     expect(read(`helper=${long}`).notices[0]).toBe(`helper=${"x".repeat(40)}… is not a helper (none, nopa, hp_gt); helper nopa is used`);
