@@ -242,7 +242,7 @@ impl RawGame {
     /// that differs, if the recording does not replay.
     #[wasm_bindgen(js_name = fromRecording)]
     pub fn from_recording(json: &str, upto: Option<u32>) -> Result<RawGame, JsError> {
-        let rec: crate::session::Recording = serde_json::from_str(json).map_err(|e| JsError::new(&format!("recording: {e}")))?;
+        let rec = crate::session::Recording::parse(json).map_err(|e| JsError::new(&e))?;
         let mut s = Session::replay(&rec, upto.map(|n| n as usize)).map_err(|e| JsError::new(&e))?;
         s.set_clock(now_us);
         Ok(RawGame { s })

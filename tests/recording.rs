@@ -106,3 +106,20 @@ fn goal_parts_list_the_objects_not_in_place() {
     assert!(!v.goal[0].missing.contains(&obj), "{:?}", v.goal[0].missing);
     assert_eq!(v.goal[0].missing.len() + 1, v.objects.iter().filter(|o| o.class == v.goal[0].class).count());
 }
+
+#[test]
+fn a_file_that_is_no_recording_says_what_it_is() {
+    use nopa::session::Recording;
+    let e = Recording::parse("GIF89a\u{1}\u{0}garbage").unwrap_err();
+    assert!(e.starts_with("this file is not a nopa recording: it is not JSON ("), "{e}");
+    let e = Recording::parse(r#"{"apartment": 3, "task": "setup_table"}"#).unwrap_err();
+    assert!(e.contains("JSON but not a nopa recording") && e.contains("nopa-recording/1"), "{e}");
+    let e = Recording::parse(r#"{"format": "nopa-recording/0"}"#).unwrap_err();
+    assert!(e.contains("format 'nopa-recording/0' is not 'nopa-recording/1'"), "{e}");
+    // The right format with a field missing: serde names it.
+    let e = Recording::parse(r#"{"format": "nopa-recording/1"}"#).unwrap_err();
+    assert!(e.starts_with("recording: missing field"), "{e}");
+    // A real one reads back.
+    let json = serde_json::to_string(&played(3).recording().unwrap()).unwrap();
+    assert_eq!(Recording::parse(&json).unwrap().steps.len(), 3);
+}

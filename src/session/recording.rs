@@ -114,3 +114,17 @@ pub struct RecordedStep {
     #[serde(default)]
     pub belief: Option<BeliefSummary>,
 }
+
+impl Recording {
+    /// Reads a recording file, saying in words what is wrong with one that is not: not
+    /// JSON at all (a picture, a text), JSON of something else, another format, or a field
+    /// that does not fit (named by serde).
+    pub fn parse(json: &str) -> Result<Recording, String> {
+        let v: serde_json::Value = serde_json::from_str(json).map_err(|e| format!("this file is not a nopa recording: it is not JSON ({e})"))?;
+        match v.get("format").and_then(|f| f.as_str()) {
+            None => Err(format!("this file is JSON but not a nopa recording: it has no \"format\": \"{RECORDING_FORMAT}\" (Export episode writes one)")),
+            Some(f) if f != RECORDING_FORMAT => Err(format!("recording: format '{f}' is not '{RECORDING_FORMAT}'")),
+            Some(_) => serde_json::from_value(v).map_err(|e| format!("recording: {e}")),
+        }
+    }
+}

@@ -159,6 +159,10 @@ mod tests {
         let mut s = p(4, 10);
         s.assignment = Assignment::Seeded { seed: 1 };
         assert_eq!(s.slots(), None);
+        // A protocol built in code, never validated, with no conditions: no rows, not Some(0).
+        let mut s = p(4, 10);
+        s.conditions.clear();
+        assert_eq!(s.slots(), None);
     }
 
     #[test]
