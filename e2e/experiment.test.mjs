@@ -468,7 +468,8 @@ test("declining consent stores nothing; a refused participant id or a bad protoc
 test("inside JATOS, each trial is appended to the result and all rows are submitted at the end", { timeout: 300_000 }, async (t) => {
   const protocol = { ...POST_PROTOCOL, study_id: "jatos-test", sinks: [{ kind: "jatos" }] };
   // A stand-in for JATOS's jatos.js, recording what the page hands it.
-  const fake = `window.jatos = { appended: [], submitted: null,
+  // JATOS hands the study link's parameters over as urlQueryParameters, not in the page's URL.
+  const fake = `window.jatos = { appended: [], submitted: null, urlQueryParameters: { PROLIFIC_PID: "fromjatos1" },
     appendResultData(d) { this.appended.push(d); return Promise.resolve(); },
     submitResultData(d) { this.submitted = d; return Promise.resolve(); } };`;
   const protocolRoute = serving("jatos-test", protocol);
@@ -480,7 +481,7 @@ test("inside JATOS, each trial is appended to the result and all rows are submit
     }
     return protocolRoute(req, res);
   };
-  const { page } = await start(t, "/experiment/?protocol=jatos-test&pid=jatos1", { handle });
+  const { page } = await start(t, "/experiment/?protocol=jatos-test", { handle });
   await visible(page, "s-consent");
   await page.click("#consent-yes");
   await page.click("#intro-start");
@@ -493,6 +494,7 @@ test("inside JATOS, each trial is appended to the result and all rows are submit
   assert.equal(appended.length, 1, "one append per trial");
   assert.deepEqual(appended[0].trimEnd().split("\n").map((l) => JSON.parse(l)), rows);
   assert.deepEqual(JSON.parse(submitted), rows);
+  assert.ok(rows.every((r) => r.participant === "fromjatos1"), "the id from JATOS's urlQueryParameters");
   assertClean(page);
 });
 
@@ -600,7 +602,7 @@ test("8 participants with Prolific ids through JATOS's batch session use every L
   const counts = [0, 0, 0, 0];
   for (const a of numbers) counts[a.number % 4] += 1;
   assert.deepEqual(counts, [2, 2, 2, 2], `rows ${JSON.stringify(numbers.map((a) => a.number))}`);
-  const entries = batch.data["nopa-slots/jatos-balance"];
+  const entries = batch.data["nopa-slots-jatos-balance"];
   assert.deepEqual(entries.map((e) => e.participant).sort(), [...ids].sort(), "one entry per participant");
   assert.ok((batch.conflicts ?? 0) >= 1, "no write lost a race: the retry was not exercised");
   t.diagnostic(`batch-session write conflicts retried: ${batch.conflicts}`);

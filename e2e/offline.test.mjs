@@ -80,6 +80,10 @@ test("after one visit the site works with the server gone, and a new build waits
   assert.match(await page.textContent("#consent-text"), /five-minute/);
   await page.goto(at("/examples/"));
   assert.match(await page.textContent("h1"), /Scripting a helper/);
+  // A directory without its slash is sent to it, so the page's relative files load.
+  await page.goto(at("/lessons?x=1"));
+  await page.waitForSelector("#lesson-list li", { timeout: WAIT });
+  assert.equal(new URL(page.url()).pathname + new URL(page.url()).search, "/lessons/?x=1");
   assert.deepEqual(page.problems.pageErrors, []);
 
   // A new build on the same origin: the old pages keep the old build until the visitor reloads.

@@ -19,7 +19,7 @@ use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// The failure rule, as the report states it.
-pub const FAILURE_RULE: &str = "A failed trial counts as its step limit (the trial's `max_steps`), for human trials and planner runs alike: the planner runs use the step limit of the human trials of the same episode and condition.";
+pub const FAILURE_RULE: &str = "A failed helped trial counts as its step limit (the trial's `max_steps`), for human trials and planner runs alike (the planner runs use the step limit of the human trials of the same episode and condition); L_alone is the mean of the successful alone trials, so a failed alone trial is left out, and an episode with none has no speedup.";
 
 /// The answer rule, as the report states it.
 pub const ANSWER_RULE: &str = "Answer means count a question only for the conditions whose trials it follows (the protocol's `after`); without a protocol, or for a question the protocol does not list, the alone condition has no answer means (older protocols asked about the partner after alone trials too).";
@@ -418,7 +418,7 @@ mod tests {
         assert_eq!(a.repeats, Repeats::FirstComplete);
         assert_eq!(
             a.exclusions,
-            vec![Exclusion { participant: "p3".into(), sessions_dropped: vec!["p3first0".into()], kept: Some("p3second".into()), reason: "2 sessions: kept the first complete one (repeats: first_complete)".into() }]
+            vec![Exclusion { study: "s".into(), participant: "p3".into(), sessions_dropped: vec!["p3first0".into()], kept: Some("p3second".into()), reason: "2 sessions: kept the first complete one (repeats: first_complete)".into() }]
         );
         assert_eq!(a.conflicting_rows, ["s/p2/p2sessio/1/trial"]);
         assert_eq!(a.warnings.len(), 1);
@@ -535,7 +535,7 @@ mod tests {
         assert_eq!((a.participants, a.trials), (3, 9));
         assert_eq!(
             a.exclusions,
-            vec![Exclusion { participant: "p3".into(), sessions_dropped: vec!["p3first0".into(), "p3second".into()], kept: None, reason: "2 sessions: participant left out (repeats: exclude)".into() }]
+            vec![Exclusion { study: "s".into(), participant: "p3".into(), sessions_dropped: vec!["p3first0".into(), "p3second".into()], kept: None, reason: "2 sessions: participant left out (repeats: exclude)".into() }]
         );
         // NOPA: test:0 50/30 − 1 = 2/3; test:1 no alone trial → none. One episode: 2/3, no SE.
         let nopa = &a.conditions["nopa"];

@@ -10,6 +10,7 @@ use std::collections::{BTreeMap, BTreeSet};
 /// A participant some or all of whose sessions were left out, and why.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Exclusion {
+    pub study: String,
     pub participant: String,
     pub sessions_dropped: Vec<String>,
     /// `None` when the whole participant was left out.
@@ -63,18 +64,19 @@ pub fn dedup(rows: &[TrialRow]) -> (Vec<&TrialRow>, Vec<String>) {
 pub fn select(rows: &[TrialRow], repeats: Repeats, trials_per_participant: Option<u32>) -> Result<Selection, String> {
     check_session_ids(rows)?;
     let (rows, conflicting) = dedup(rows);
-    // participant → session → its rows (practice included: starting again is a repeat even
-    // before the first test trial).
-    let mut by: BTreeMap<&str, BTreeMap<&str, Vec<&TrialRow>>> = BTreeMap::new();
+    // (study, participant) → session → its rows (practice included: starting again is a
+    // repeat even before the first test trial). By study too: one Prolific id in two
+    // studies of an export is two people's worth of sessions, not a repeat.
+    let mut by: BTreeMap<(&str, &str), BTreeMap<&str, Vec<&TrialRow>>> = BTreeMap::new();
     for t in &rows {
-        by.entry(&t.participant).or_default().entry(&t.session).or_default().push(t);
+        by.entry((&t.study, &t.participant)).or_default().entry(&t.session).or_default().push(t);
     }
     let tests = |v: &[&TrialRow]| v.iter().filter(|t| !t.practice).map(|t| t.trial_index).collect::<BTreeSet<_>>().len();
     let target = match trials_per_participant {
         Some(n) => n as usize,
         None => by.values().flat_map(|s| s.values()).map(|v| tests(v)).max().unwrap_or(0),
     };
-    let mut kept: BTreeSet<(&str, &str)> = BTreeSet::new();
+    let mut kept: BTreeSet<((&str, &str), &str)> = BTreeSet::new();
     let mut exclusions = Vec::new();
     for (p, sessions) in &by {
         if sessions.len() == 1 {
@@ -95,13 +97,14 @@ pub fn select(rows: &[TrialRow], repeats: Repeats, trials_per_participant: Optio
         };
         kept.extend(keep.map(|s| (*p, s)));
         exclusions.push(Exclusion {
-            participant: p.to_string(),
+            study: p.0.to_string(),
+            participant: p.1.to_string(),
             sessions_dropped: all.into_iter().filter(|s| Some(s.as_str()) != keep).collect(),
             kept: keep.map(str::to_string),
             reason,
         });
     }
-    let trials = rows.into_iter().filter(|t| !t.practice && kept.contains(&(t.participant.as_str(), t.session.as_str()))).cloned().collect();
+    let trials = rows.into_iter().filter(|t| !t.practice && kept.contains(&((t.study.as_str(), t.participant.as_str()), t.session.as_str()))).cloned().collect();
     Ok(Selection { trials, exclusions, conflicting })
 }
 
@@ -123,6 +126,22 @@ mod tests {
     }
 
     #[test]
+    fn one_id_in_two_studies_is_no_repeat() {
+        // The same Prolific id took part in study "s" and in study "other": one session each.
+        let mut other = vec![t("p1", "sessionB", 1, 9.0), t("p1", "sessionB", 2, 9.0)];
+        for r in &mut other {
+            r.study = "other".into();
+            r.row_id = crate::study::row_id("other", "p1", "sessionB", r.trial_index, None);
+        }
+        let rows: Vec<TrialRow> = [t("p1", "sessionA", 1, 1.0), t("p1", "sessionA", 2, 1.0)].into_iter().chain(other).collect();
+        for repeats in [Repeats::FirstComplete, Repeats::Exclude] {
+            let sel = select(&rows, repeats, Some(2)).unwrap();
+            assert!(sel.exclusions.is_empty(), "{:?}", sel.exclusions);
+            assert_eq!(sel.trials.len(), 4);
+        }
+    }
+
+    #[test]
     fn the_first_complete_session_is_kept_even_when_another_started_earlier() {
         // p1: "earlier1" started at 1 with 1 of 2 test trials; "later002" at 5 with both → later002.
         // p2: one session, no exclusion. p3: neither complete → the earliest, "aaaaaaa3" (at 3).
@@ -140,8 +159,8 @@ mod tests {
         assert_eq!(
             s.exclusions,
             vec![
-                Exclusion { participant: "p1".into(), sessions_dropped: vec!["earlier1".into()], kept: Some("later002".into()), reason: "2 sessions: kept the first complete one (repeats: first_complete)".into() },
-                Exclusion { participant: "p3".into(), sessions_dropped: vec!["zzzzzzz3".into()], kept: Some("aaaaaaa3".into()), reason: "2 sessions, none complete (2 test trials): kept the first one (repeats: first_complete)".into() },
+                Exclusion { study: "s".into(), participant: "p1".into(), sessions_dropped: vec!["earlier1".into()], kept: Some("later002".into()), reason: "2 sessions: kept the first complete one (repeats: first_complete)".into() },
+                Exclusion { study: "s".into(), participant: "p3".into(), sessions_dropped: vec!["zzzzzzz3".into()], kept: Some("aaaaaaa3".into()), reason: "2 sessions, none complete (2 test trials): kept the first one (repeats: first_complete)".into() },
             ]
         );
     }
@@ -170,7 +189,7 @@ mod tests {
         assert!(s.trials.iter().all(|t| t.participant == "p2"));
         assert_eq!(
             s.exclusions,
-            vec![Exclusion { participant: "p1".into(), sessions_dropped: vec!["first001".into(), "second01".into()], kept: None, reason: "2 sessions: participant left out (repeats: exclude)".into() }]
+            vec![Exclusion { study: "s".into(), participant: "p1".into(), sessions_dropped: vec!["first001".into(), "second01".into()], kept: None, reason: "2 sessions: participant left out (repeats: exclude)".into() }]
         );
     }
 

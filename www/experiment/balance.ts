@@ -44,8 +44,11 @@ export interface Placed {
   stop: Exclude<Verdict, "go"> | null;
 }
 
-/** The batch-session key of a study's counts. */
-export const jatosKey = (study: string) => `nopa-slots/${study}`;
+/**
+ * The batch-session key of a study's counts. jatos.js reads keys as JSON Pointer paths, so
+ * no `/` (study ids are letters, digits, `_`, `-`, `.`).
+ */
+export const jatosKey = (study: string) => `nopa-slots-${study}`;
 
 const JATOS_TRIES = 8;
 
@@ -97,10 +100,19 @@ async function placeInJatos(j: JatosBatch, who: Who, d: BalanceDeps): Promise<Pl
   return { number: undefined, by: "hash", notice: `JATOS's batch session could not be updated (${why || "conflicts"}): your sequence comes from your id instead.`, stop: null };
 }
 
-/** Marks the session complete where its row was counted, so its row stays held after the cut-off. */
+/** Marks the session complete where its row was counted, so its row stays held after the cut-off (retried: a lost mark would let the row be given again). */
 export async function markComplete(p: Protocol, by: AssignedBy, who: Who, d: BalanceDeps): Promise<void> {
   if (by === "server" && p.assign) {
-    await d.post(p.assign.url.replace(/\/+$/, "") + "/done", who);
+    const url = p.assign.url.replace(/\/+$/, "") + "/done";
+    for (let i = 0; ; i++) {
+      try {
+        await d.post(url, who);
+        return;
+      } catch (e) {
+        if (i >= JATOS_TRIES - 1) throw e;
+        await d.wait(250 * 2 ** Math.min(i, 5));
+      }
+    }
   } else if (by === "jatos" && d.jatos) {
     const j = d.jatos;
     for (let i = 0; i < JATOS_TRIES; i++) {

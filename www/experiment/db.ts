@@ -50,6 +50,8 @@ export interface Pending {
   row_id: string;
   url: string;
   row: Row;
+  /** The HTTP status the server refused it with for good: kept, never sent again. */
+  refused?: number;
 }
 
 interface Schema extends DBSchema {
@@ -130,6 +132,14 @@ export class StudyDb {
 
   async delivered(key: string): Promise<void> {
     await this.db.delete("outbox", key);
+  }
+
+  /** Marks an outbox entry refused for good (it stays, for the researcher to see and export). */
+  async refused(key: string, status: number): Promise<void> {
+    const tx = this.db.transaction("outbox", "readwrite");
+    const p = await tx.store.get(key);
+    if (p) await tx.store.put({ ...p, refused: status });
+    await tx.done;
   }
 
   /** Deletes everything of this store (the researcher page's "Clear"). */

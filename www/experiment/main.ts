@@ -15,7 +15,7 @@ import { StudyDb, type Progress } from "./db";
 import { generatedId, idFromUrl, participantNumber, protocolUrl } from "./link";
 import { PostSink, post } from "./outbox";
 import { resume, stepRowsOf } from "./resume";
-import { download, jatos, loadJatos, postJson, rowsJson } from "./sinks";
+import { download, jatos, loadJatos, postJson, rowsJson, withJatosQuery } from "./sinks";
 import { markComplete, place, type BalanceDeps } from "./balance";
 import { draftKey, fillAnswers, questionField, readAnswers } from "./questions";
 import { fail, pageState, show, showSaving } from "./screens";
@@ -109,7 +109,10 @@ async function saveProgress(s: Study, p: Progress): Promise<void> {
 async function main(): Promise<void> {
   nw = NopaWorker.start(new URL("./worker.js", import.meta.url));
   window.nopaClient = nw;
-  const q = new URLSearchParams(location.search);
+  let q = new URLSearchParams(location.search);
+  // Inside JATOS the study link's parameters (protocol, PROLIFIC_PID, …) reach the page as
+  // jatos.urlQueryParameters, not in its own URL: a link without a protocol asks jatos.js.
+  if (!q.has("protocol") && (await loadJatos())) q = withJatosQuery(q);
   let text: string;
   let checked: CheckedProtocol;
   try {
@@ -131,9 +134,10 @@ async function main(): Promise<void> {
     fail(state, `This study cannot send its data: ${blocked.join("; ")}. Nothing was recorded. The study's build must allow that origin (README, "Run a study").`);
     return;
   }
+  if (checked.protocol.sinks.some((x) => x.kind === "jatos") && (await loadJatos())) q = withJatosQuery(q);
   try {
     // Checked before consent: a participant must not play a study that cannot send them back.
-    completion = await nw.completionLink(text, location.search);
+    completion = await nw.completionLink(text, q.toString());
   } catch (e) {
     fail(state, `This study link cannot lead back to where you came from when you finish: ${message(e)}. Nothing was recorded; please tell the researcher.`);
     return;
@@ -171,7 +175,10 @@ async function main(): Promise<void> {
     if (!progress) {
       byId("s-loading").textContent = "Getting your sequence ready…";
       show(state, "s-loading");
-      const session = newSessionId(crypto.getRandomValues(new Uint8Array(12)));
+      // Kept before the counts are asked: a reload meanwhile is the same session, not a second one.
+      const sessionKey = `nopa-session/${p.study_id}/${pid}`;
+      const session = localStorage.getItem(sessionKey) ?? newSessionId(crypto.getRandomValues(new Uint8Array(12)));
+      localStorage.setItem(sessionKey, session);
       const who = { study: p.study_id, participant: pid, session };
       const placed = await place(p, checked.slots, who, number, balanceDeps(text, inJatos));
       if (placed.stop) {
@@ -193,11 +200,15 @@ async function main(): Promise<void> {
     state.assigned = { number: assigned.number, by: pr.assignedBy ?? "" };
     if (postUrls.length) {
       state.sending = true;
-      const sink = new PostSink({ outbox: () => db.outbox(), delivered: (k) => db.delivered(k), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) }, (n, sending) => {
-        state.pending = n;
-        state.sending = sending;
-        renderSaving();
-      });
+      const sink = new PostSink(
+        { outbox: () => db.outbox(), delivered: (k) => db.delivered(k), refused: (k, st) => db.refused(k, st), send: post, wait: (ms) => new Promise((r) => setTimeout(r, ms)) },
+        (n, sending, refused) => {
+          state.pending = n;
+          state.sending = sending;
+          state.refused = refused;
+          renderSaving();
+        },
+      );
       s.post = sink;
       // Leaving with rows unsent asks first (they stay in the outbox either way).
       window.addEventListener("beforeunload", (e) => {
@@ -464,12 +475,15 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
     hash: v.hash,
     recording: await game.recordingJson(),
   };
-  await store(s, row, { ...pr, stage: "trial", trial: pr.trial + 1, trialStartedAt: 0, trialEndedAt: 0, awayMs: 0 });
+  // The next trial follows this one (not the progress, which a retry may have moved on already).
+  await store(s, row, { ...pr, stage: "trial", trial: t.trial_index + 1, trialStartedAt: 0, trialEndedAt: 0, awayMs: 0 });
   sessionStorage.removeItem(draftKey(pr.study, pr.participant, pr.session ?? "", t.trial_index));
   const j = jatos();
   if (j) {
+    // The rows are stored here already; the append goes on in the background (jatos.js
+    // retries it), and the debrief's submission carries every row anyway.
     const rows = (await s.db.rowsOf(pr.study, pr.participant)).filter((r) => r.trial_index === t.trial_index);
-    await j.appendResultData(rows.map((r) => JSON.stringify(r)).join("\n") + "\n");
+    void j.appendResultData(rows.map((r) => JSON.stringify(r)).join("\n") + "\n").catch((e: unknown) => console.warn(`nopa: JATOS append of trial ${t.trial_index}: ${message(e)}`));
   }
   await run(s);
 }

@@ -21,6 +21,8 @@ export interface StudyState {
   pending: number;
   /** Whether the HTTP sink is still sending (its count may not include the newest rows yet). */
   sending: boolean;
+  /** Rows the HTTP sink's server refused for good (kept in this browser). */
+  refused: number;
   /** Whether the JATOS sink still has the result to submit (the debrief's). */
   jatosPending: boolean;
   /** The completion link, once the debrief shows it (every row stored at every sink). */
@@ -43,7 +45,7 @@ declare global {
 
 /** The page's state, as `window.nopaStudy`. */
 export function pageState(): StudyState {
-  const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, sending: false, jatosPending: false, completion: null, assigned: null, resumed: null, played: [] };
+  const state: StudyState = { stage: "loading", trial: 0, step: 0, hash: "", accepting: false, stored: 0, pending: 0, sending: false, refused: 0, jatosPending: false, completion: null, assigned: null, resumed: null, played: [] };
   window.nopaStudy = state;
   return state;
 }
@@ -79,8 +81,14 @@ export function showSaving(state: StudyState, writing: number, box: HTMLElement,
     state.pending > 0 ? `to the study's server (${state.pending} ${state.pending === 1 ? "row" : "rows"} left)` : state.sending ? "to the study's server" : "",
     state.jatosPending ? "to the study's server (JATOS)" : "",
   ].filter(Boolean);
-  const done = waiting.length === 0;
   const link = byId<HTMLAnchorElement>("complete");
+  if (state.refused > 0) {
+    // Never "all saved": those rows are only here. The download is what the researcher needs.
+    byId("saved-note").textContent = `The study's server refused ${state.refused} ${state.refused === 1 ? "row" : "rows"} of your data. They are kept in this browser: please download your data below and send the file to the researcher.`;
+    link.hidden = true;
+    return;
+  }
+  const done = waiting.length === 0;
   byId("saved-note").textContent = done
     ? completion
       ? "All your data are saved. Press the button below to finish."

@@ -13,6 +13,15 @@ interface Jatos {
   onLoad?(cb: () => void): void;
   /** Shared by every participant of a batch (balanced assignment's counts). */
   batchSession?: JatosBatch;
+  /** The study link's query parameters (JATOS keeps them off the component's own URL). */
+  urlQueryParameters?: Record<string, unknown>;
+}
+
+/** `q` with the study link's parameters JATOS holds added (those of the page's own URL win). */
+export function withJatosQuery(q: URLSearchParams): URLSearchParams {
+  const out = new URLSearchParams(q);
+  for (const [k, v] of Object.entries(jatos()?.urlQueryParameters ?? {})) if (!out.has(k) && v != null) out.set(k, String(v));
+  return out;
 }
 
 /** `window.jatos` when the page runs inside JATOS. */

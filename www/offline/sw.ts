@@ -40,13 +40,17 @@ self.addEventListener("message", (e) => {
   if ((e.data as { type?: string } | null)?.type === "version") e.ports[0]?.postMessage(VERSION);
 });
 
-/** The cached file a request for `url` means: directories are their index.html; the query is ignored. */
-function cachedPath(url: URL): string | null {
+/**
+ * The cached file a request for `url` means (directories are their index.html; the query
+ * is ignored), or `{ slash }` for a directory asked for without its slash: its page's
+ * relative links need the slash, so the answer is a redirect to it.
+ */
+function cachedPath(url: URL): string | { slash: string } | null {
   if (url.origin !== base.origin || !url.pathname.startsWith(base.pathname)) return null;
   let rel = decodeURIComponent(url.pathname.slice(base.pathname.length));
   if (rel === "" || rel.endsWith("/")) rel += "index.html";
   if (PRECACHE.includes(rel)) return rel;
-  return PRECACHE.includes(`${rel}/index.html`) ? `${rel}/index.html` : null;
+  return PRECACHE.includes(`${rel}/index.html`) ? { slash: `${url.pathname}/${url.search}` } : null;
 }
 
 self.addEventListener("fetch", (e) => {
@@ -54,6 +58,10 @@ self.addEventListener("fetch", (e) => {
   if (req.method !== "GET") return;
   const rel = cachedPath(new URL(req.url));
   if (!rel) return;
+  if (typeof rel !== "string") {
+    e.respondWith(Response.redirect(new URL(rel.slash, base).href, 301));
+    return;
+  }
   const key = new URL(rel, base).href;
   if (/^experiment\/protocols\/[^/]+\.json$/.test(rel)) {
     // Network first: the protocol as the server has it now; the build's copy offline.

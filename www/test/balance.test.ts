@@ -158,3 +158,21 @@ test("the server's completion is a POST to its /done", async () => {
   await markComplete(withServer, "hash", who, d);
   expect(d.posts.length).toBe(1);
 });
+
+test("a lost completion mark is sent again until the server takes it", async () => {
+  let fails = 2;
+  const waits: number[] = [];
+  const d = deps({
+    post: async (url, body) => {
+      d.posts.push([url, body]);
+      if (fails-- > 0) throw new Error("HTTP 503");
+      return {};
+    },
+    wait: async (ms) => void waits.push(ms),
+  });
+  await markComplete(withServer, "server", who, d);
+  expect(d.posts.length).toBe(3);
+  expect(waits).toEqual([250, 500]);
+  const never = deps({ post: async () => Promise.reject(new Error("down")) });
+  await expect(markComplete(withServer, "server", who, never)).rejects.toThrow("down");
+});

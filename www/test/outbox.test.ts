@@ -11,14 +11,15 @@ import { PostSink, backoff, post, type OutboxDeps } from "../experiment/outbox";
 const row = (id: string) => ({ row_id: id }) as unknown as Row;
 const entry = (id: string): Pending => ({ row_id: `http://127.0.0.1/rows ${id}`, url: "http://127.0.0.1/rows", row: row(id) });
 
-/** An outbox in memory and a server that answers each POST as `answers` says (true: 2xx), then acknowledges. */
-function world(ids: string[], answers: boolean[]) {
+/** An outbox in memory and a server that answers each POST as `answers` says (true: 2xx, a number: a refusal for good), then acknowledges. */
+function world(ids: string[], answers: (boolean | number)[]) {
   const box = new Map(ids.map((id) => [entry(id).row_id, entry(id)]));
   const sent: string[] = [];
   const waits: number[] = [];
   const deps: OutboxDeps = {
     outbox: async () => [...box.values()],
     delivered: async (k) => void box.delete(k),
+    refused: async (k, status) => void box.set(k, { ...box.get(k)!, refused: status }),
     send: async (p) => {
       sent.push(p.row.row_id);
       return answers.shift() ?? true;
@@ -66,6 +67,19 @@ describe("PostSink", () => {
     expect(w.sent).toEqual(["a", "b"]);
     // Once it is done, a kick runs again (a row stored later is sent).
     w.box.set(entry("c").row_id, entry("c"));
+    await sink.kick();
+    expect(w.sent).toEqual(["a", "b", "c"]);
+  });
+
+  test("a row refused for good is kept, marked, and does not hold up the rows after it", async () => {
+    const w = world(["a", "b", "c"], [true, 413, true]);
+    const seen: [number, boolean, number][] = [];
+    const sink = new PostSink(w.deps, (n, sending, refused) => seen.push([n, sending, refused]));
+    await sink.kick();
+    expect(w.sent).toEqual(["a", "b", "c"]);
+    expect([...w.box.values()]).toEqual([{ ...entry("b"), refused: 413 }]);
+    expect(seen.at(-1)).toEqual([0, false, 1]);
+    // Never sent again, and never counted as settled-and-stored by the page (it reads `refused`).
     await sink.kick();
     expect(w.sent).toEqual(["a", "b", "c"]);
   });
@@ -132,9 +146,13 @@ describe("post", () => {
     ]);
   });
 
-  test("a non-2xx answer or a failed connection is no acknowledgement", async () => {
+  test("a non-2xx answer or a failed connection is no acknowledgement; a 4xx but 408/425/429 is a refusal for good", async () => {
     vi.stubGlobal("fetch", async () => ({ ok: false, status: 500 }) as Response);
     expect(await post(entry("a"))).toBe(false);
+    for (const [status, want] of [[400, 400], [404, 404], [413, 413], [408, false], [425, false], [429, false], [503, false]] as const) {
+      vi.stubGlobal("fetch", async () => ({ ok: false, status }) as Response);
+      expect(await post(entry("a"))).toBe(want);
+    }
     vi.stubGlobal("fetch", async () => {
       throw new TypeError("Failed to fetch");
     });
