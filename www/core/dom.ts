@@ -21,3 +21,10 @@ export function svgEl<K extends keyof SVGElementTagNameMap>(
   parent?.appendChild(e);
   return e;
 }
+
+/** The element that has the focus, looking into shadow roots (`document.activeElement` stops at their host). */
+export function focusedElement(): Element | null {
+  let a = document.activeElement;
+  while (a?.shadowRoot?.activeElement) a = a.shadowRoot.activeElement;
+  return a;
+}

@@ -157,7 +157,7 @@ function showNotice(text: string): void {
 /** Draws the plan again at the size its box has now (the layout around it changed). */
 function redrawPlan(): void {
   if (!view) return;
-  chooseLayout(view);
+  chooseLayout(view, ui.planBox);
   const size = planSize(ui.planBox);
   const key = focusedKey();
   drawnWidth = size.width;
@@ -245,7 +245,7 @@ function show(g: WorkerGame, v: View): GameDriver {
   view = v;
   episodeJson = g.episodeJson();
   episodeJson.catch(() => undefined);
-  chooseLayout(v);
+  chooseLayout(v, ui.planBox);
   const size = planSize(ui.planBox);
   drawnWidth = size.width;
   plan.draw(v, size);
@@ -477,7 +477,7 @@ function wire(): void {
     if (resizeTimer) clearTimeout(resizeTimer);
     resizeTimer = setTimeout(() => {
       if (!view) return;
-      chooseLayout(view);
+      chooseLayout(view, ui.planBox);
       const size = planSize(ui.planBox);
       if (Math.abs(size.width - drawnWidth) < 24) return;
       const key = focusedKey();

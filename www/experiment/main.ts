@@ -334,7 +334,7 @@ async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<vo
     await saveProgress(s, { ...s.progress, awayMs: (s.progress.awayMs ?? 0) + awayMs });
   }
   show(state, "s-trial");
-  chooseLayout(v);
+  chooseLayout(v, ui.planBox);
   plan.draw(v, planSize(ui.planBox));
   const pr = s.progress;
   const runner = new TrialRunner({

@@ -6,6 +6,7 @@
  *
  * @module
  */
+import { focusedElement } from "../core/dom";
 import type { Entity } from "../core/nopa";
 import { entityKey, entityOf } from "./entity";
 import type { Plan } from "./plan";
@@ -69,7 +70,8 @@ export function wirePlan(svg: SVGSVGElement, plan: Plan, open: OpenEntity, goalK
   });
   document.addEventListener("keydown", (e) => {
     if ((e.key !== "g" && e.key !== "G") || e.altKey || e.ctrlKey || e.metaKey) return;
-    const t = e.target as HTMLElement | null;
+    // The event's first target: from a shadow root, `e.target` here is its host.
+    const t = (e.composedPath()[0] ?? e.target) as HTMLElement | null;
     const typing = t instanceof HTMLInputElement ? !/^(range|checkbox|radio|button|submit)$/.test(t.type) : false;
     if (t && (t.isContentEditable || typing || /^(SELECT|TEXTAREA)$/.test(t.tagName) || t.closest("dialog[open], #menu"))) return;
     const keys = goalKeys().filter((k) => plan.find(k));
@@ -145,7 +147,7 @@ export function wireEntityButtons(box: HTMLElement, open: OpenEntity): void {
 
 /** The key ({@link entityKey}) of the entity that has focus, if any. */
 export function focusedKey(): string | null {
-  const hit = entityOf(document.activeElement);
+  const hit = entityOf(focusedElement());
   return hit ? entityKey(hit.entity) : null;
 }
 
@@ -158,7 +160,7 @@ export function findEntity(plan: Plan, key: string, outside: ParentNode): HTMLEl
 /** After a redraw, puts focus back on entity `key` (found by `find`) if focus was lost. */
 export function restoreFocus(key: string | null, find: (key: string) => HTMLElement | SVGElement | null): void {
   if (!key) return;
-  const a = document.activeElement;
+  const a = focusedElement();
   if (a && a !== document.body && a.isConnected) return;
   find(key)?.focus({ preventScroll: true });
 }

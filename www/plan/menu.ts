@@ -33,10 +33,12 @@ export class ActionMenu {
     this.onChoose = onChoose;
     root.hidden = true;
     root.addEventListener("keydown", (e) => this.key(e));
+    // The event's path, not its target: from inside a shadow root (the jsPsych trial's) the
+    // target seen here is the shadow host, outside the menu even for a press on its items.
     document.addEventListener(
       "pointerdown",
       (e) => {
-        if (this.req && e.target instanceof Node && !root.contains(e.target)) this.close(false);
+        if (this.req && !e.composedPath().includes(root)) this.close(false);
       },
       { signal },
     );
@@ -106,6 +108,7 @@ export class ActionMenu {
     return b;
   }
 
+  /** Beside `a` (a rect in the window), kept in the window. */
   private position(a: DOMRect): void {
     const r = this.root;
     r.style.left = "0px";
@@ -118,13 +121,28 @@ export class ActionMenu {
     if (left + mw > vw - 8) left = Math.max(8, a.left - 8 - mw);
     let top = a.top;
     if (top + mh > vh - 8) top = Math.max(8, vh - 8 - mh);
-    r.style.left = `${Math.round(left + window.scrollX)}px`;
-    r.style.top = `${Math.round(top + window.scrollY)}px`;
+    const o = this.origin();
+    r.style.left = `${Math.round(left - o.x)}px`;
+    r.style.top = `${Math.round(top - o.y)}px`;
+  }
+
+  /**
+   * Where the menu's `left: 0; top: 0` is in the window: the page's corner for a menu in
+   * `<body>` (the demo, the study page), else the box it is positioned in (the jsPsych
+   * trial's root), whose scrolling and border count too.
+   */
+  private origin(): { x: number; y: number } {
+    const box = this.root.offsetParent;
+    if (!box || box === document.body) return { x: -window.scrollX, y: -window.scrollY };
+    const b = box.getBoundingClientRect();
+    return { x: b.left + box.clientLeft - box.scrollLeft, y: b.top + box.clientTop - box.scrollTop };
   }
 
   private key(e: KeyboardEvent): void {
     const items = [...this.root.querySelectorAll<HTMLButtonElement>("button.menu-item")];
-    const i = items.indexOf(document.activeElement as HTMLButtonElement);
+    // The focus as the menu's own tree sees it (a shadow root's, inside the jsPsych trial).
+    const focused = (this.root.getRootNode() as Document | ShadowRoot).activeElement;
+    const i = items.indexOf(focused as HTMLButtonElement);
     const go = (k: number) => {
       e.preventDefault();
       items[(k + items.length) % items.length]?.focus();

@@ -5,7 +5,7 @@
 // at the same places when objects move or something opens/closes; the agents layer (dots
 // with what they hold) moves every step.
 import type { AgentView, FurnitureView, ObjectView, RoomView, View } from "../core/nopa";
-import { svgEl as el } from "../core/dom";
+import { focusedElement, svgEl as el } from "../core/dom";
 import { entityKey, entityOf } from "./entity";
 import { defineIcons, drawFurnitureShape, iconId } from "./icons";
 import { CHIP_PAD, DOOR_W, ICON, PITCH, layoutLabels, type BlockLayout, type Box, type Layout } from "./labels";
@@ -132,7 +132,7 @@ export class Plan {
     const sig = JSON.stringify([v.objects.map((o) => o.place), v.apartment.furniture.map((f) => f.open)]);
     if (sig !== this.labelSig) {
       this.labelSig = sig;
-      const focused = entityOf(document.activeElement);
+      const focused = entityOf(focusedElement());
       const focusKey = focused && this.svg.contains(focused.el) ? entityKey(focused.entity) : null;
       this.drawFurnitureState(v);
       this.drawLabels(v, this.layers.labels);
