@@ -7,66 +7,13 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { assertClean, openDemo, WAIT } from "./harness.mjs";
-
-/** A page next to the example's vendor/ files: jsPsych + plugins as script tags, the O-WAH plugin imported. */
-const PAGE = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>jsPsych test</title>
-<link rel="icon" href="data:,">
-<link rel="stylesheet" href="vendor/jspsych.css">
-<script src="vendor/jspsych.js"></script>
-<script src="vendor/plugin-instructions.js"></script>
-<script src="vendor/plugin-survey-likert.js"></script>
-<script type="module">
-  import jsPsychOwah from "../../npm/jspsych.js";
-  window.jsPsychOwah = jsPsychOwah;
-  window.pluginReady = true;
-</script></head><body></body></html>`;
-
-/** The test page at /examples/jspsych/test.html (same origin as the package's files). */
-async function openPage() {
-  const d = await openDemo({ pathname: "/" });
-  await d.page.route("**/examples/jspsych/test.html", (r) => r.fulfill({ status: 200, contentType: "text/html", body: PAGE }));
-  await d.page.goto(new URL("/examples/jspsych/test.html", d.url).href);
-  await d.page.waitForFunction(() => window.pluginReady === true, null, { timeout: WAIT });
-  return d;
-}
-
-/** Resolves once every worker of the page has closed (Playwright lists a worker until its close event). */
-async function noWorkers(page, what = "each trial stops its worker") {
-  const closed = Promise.all(page.workers().map((w) => new Promise((res) => w.once("close", res))));
-  await Promise.race([closed, new Promise((res) => setTimeout(res, 30_000))]);
-  assert.equal(page.workers().length, 0, what);
-}
+import { accepting, HOST, move, noWorkers, openPage, playToEnd } from "./jspsych-page.mjs";
 
 /** The fields `info.data` declares. */
-const FIELDS = ["episode", "condition", "helper", "length", "success", "max_steps", "hash", "recording", "steps", "error"];
-
-/** Waits until the O-WAH trial on screen takes input (its root says so) and returns its step. */
-async function accepting(page) {
-  await page.waitForSelector(".nopa-owah[data-accepting=true]", { timeout: WAIT });
-  return Number(await page.getAttribute(".nopa-owah", "data-step"));
-}
-
-/** Plays a short trial as a person: a room on the plan, then the menu's first choice, until that trial ends. */
-async function playToEnd(page) {
-  await accepting(page);
-  const root = await page.$(".nopa-owah");
-  let moves = 0;
-  for (;;) {
-    const state = await page.waitForFunction((r) => (!r.isConnected ? "ended" : r.dataset.accepting === "true" ? "turn" : null), root, { timeout: WAIT });
-    if ((await state.jsonValue()) === "ended") return moves;
-    // Rooms in turn, so each move walks somewhere new.
-    const rooms = await root.$$("#plan [data-kind=room].ent");
-    assert.ok(rooms.length >= 2, "the plan shows its rooms");
-    await rooms[moves % rooms.length].click();
-    await page.waitForSelector("#menu:not([hidden]) .menu-item", { timeout: WAIT });
-    await page.click("#menu .menu-item");
-    moves += 1;
-    assert.ok(moves < 50, "the trial should end within its step limit");
-  }
-}
+const FIELDS = ["episode", "condition", "helper", "length", "success", "max_steps", "hash", "recording", "steps", "unsaved_steps", "error"];
 
 test("a timeline of instructions, two O-WAH trials and a Likert survey runs to the end as a participant plays it", { timeout: 5 * 60_000 }, async () => {
-  const { page, close } = await openPage();
+  const { page, close, wasmRequests } = await openPage();
   try {
     const saved = await page.evaluate(() => {
       window.rows = [];
@@ -114,7 +61,9 @@ test("a timeline of instructions, two O-WAH trials and a Likert survey runs to t
       // One row per step, numbered 1…length, the last one's hash the trial's.
       assert.deepEqual(d.steps.map((r) => r.step), [1, 2, 3, 4]);
       assert.equal(d.steps.at(-1).hash, d.hash);
-      assert.equal(d.steps[0].row_id, `s1/p1/${d.trial_index}/1`);
+      // The page load's session (random, 16 letters and digits) is in every row's id.
+      assert.match(d.steps[0].session, /^[0-9A-Za-z]{16}$/);
+      assert.equal(d.steps[0].row_id, `s1/p1/${d.steps[0].session}/${d.trial_index}/1`);
       assert.equal(d.steps[0].rt > 0, true, "the first step of a move has the participant's think time");
       const rec = JSON.parse(d.recording);
       assert.equal(rec.steps.length, 4);
@@ -129,9 +78,12 @@ test("a timeline of instructions, two O-WAH trials and a Likert survey runs to t
     const csv = await page.evaluate(() => window.jsPsych.data.get().filter({ trial_type: "owah" }).csv());
     const head = csv.split("\r\n")[0].split(",").map((h) => h.replace(/"/g, ""));
     assert.deepEqual(FIELDS.filter((f) => !head.includes(f)), [], `CSV header: ${head.join(", ")}`);
-    // After the trials: no worker left, no menu left in <body>.
-    await page.waitForFunction(() => document.querySelectorAll(".nopa-owah-menu-host").length === 0, null, { timeout: WAIT });
-    await noWorkers(page);
+    // After the trials: nothing of them left on the page; the page's one worker stays for
+    // any later trial.
+    assert.equal(await page.evaluate(() => document.querySelectorAll(".nopa-owah-host").length), 0);
+    assert.equal(page.workers().length, 1, "one worker, the page's");
+    assert.equal(await page.evaluate(() => window.workersStarted), 1, "both trials had the same worker");
+    assert.equal(wasmRequests.length, 1, `the wasm fetched once: ${wasmRequests.join(", ")}`);
   } finally {
     await close();
   }
@@ -160,6 +112,7 @@ test("simulate: data-only and visual play the same episode to success with the s
     assert.equal(b.hash, a.hash);
     assert.equal(b.length, a.length);
     assert.equal(a.lastRow.hash, a.hash);
+    assert.deepEqual(a.unsaved_steps, []);
     // The episode as a file (here the one the recording carries) plays the same trajectory.
     const file = await page.evaluate(async (recording) => {
       document.body.replaceChildren();
@@ -171,7 +124,7 @@ test("simulate: data-only and visual play the same episode to success with the s
     assert.match(file.episode, /^file:[0-9a-f]{16}$/);
     assert.equal(file.hash, a.hash, "the file's episode is the test episode it was exported from");
     assert.equal(file.length, a.length);
-    await noWorkers(page);
+    assert.equal(page.workers().length, 1, "the three trials had the page's one worker");
   } finally {
     await close();
   }
@@ -203,14 +156,16 @@ test("a bad parameter fails the trial with a message naming it", { timeout: 3 * 
           await jsPsych.run([{ type: window.jsPsychOwah, ...params }]);
           return { ok: true };
         } catch (e) {
-          return { ok: false, error: e.message, shown: document.querySelector(".nopa-owah-error")?.textContent ?? "" };
+          const stage = document.querySelector(".nopa-owah-host")?.shadowRoot;
+          return { ok: false, error: e.message, shown: stage?.querySelector(".nopa-owah-error")?.textContent ?? "" };
         }
       }, params);
       assert.equal(r.ok, false, `${JSON.stringify(params)} should fail`);
       assert.match(r.error, re);
       assert.match(r.shown, re, "and the message is on screen");
     }
-    await noWorkers(page, "a failed trial stops its worker too");
+    // A bad parameter is no fault of the worker: the page keeps its one.
+    assert.ok(page.workers().length <= 1, `${page.workers().length} workers`);
   } finally {
     await close();
   }
@@ -246,36 +201,35 @@ test("on_step is awaited before the next input, and a failed save is retried, ne
       ]).then(() => "done");
     });
     await accepting(page);
+    const host = await page.$(HOST);
     // Working alone (helper "none"): no partner on the plan, in the legend or the agents card.
-    assert.equal(await page.isVisible(".nopa-owah #plan .agent-main"), true);
-    assert.equal(await page.isVisible(".nopa-owah #plan .agent-helper"), false);
-    assert.equal(await page.isVisible(".nopa-owah [data-part=partner-name]"), false);
-    assert.equal(await page.isVisible(".nopa-owah [data-part=legend-partner]"), false);
+    assert.equal(await page.isVisible(`${HOST} #plan .agent-main`), true);
+    assert.equal(await page.isVisible(`${HOST} #plan .agent-helper`), false);
+    assert.equal(await page.isVisible(`${HOST} [data-part=partner-name]`), false);
+    assert.equal(await page.isVisible(`${HOST} [data-part=legend-partner]`), false);
+    await recordStatus(page);
     // A move to another room: a walk of several steps; the first step waits for its store.
-    const rooms = await page.$$(".nopa-owah #plan [data-kind=room].ent");
-    await rooms[1].click();
-    await page.waitForSelector("#menu:not([hidden]) .menu-item", { timeout: WAIT });
-    await page.click("#menu .menu-item");
+    await move(page, host, 1);
     await page.waitForFunction(() => window.releases.length === 1, null, { timeout: WAIT });
-    assert.equal(await page.getAttribute(".nopa-owah", "data-accepting"), "false");
-    assert.equal(await page.getAttribute(".nopa-owah", "data-step"), "1");
-    // The store fails: the trial says so and offers to try again; nothing goes on meanwhile.
+    assert.equal(await page.getAttribute(HOST, "data-accepting"), "false");
+    assert.equal(await page.getAttribute(HOST, "data-step"), "1");
     // Input is not taken while the row is being stored: a click opens no menu.
-    await (await page.$$(".nopa-owah #plan [data-kind=room].ent"))[0].click();
-    assert.equal(await page.isVisible("#menu"), false, "no menu while a row is being stored");
+    await (await host.$$("#plan [data-kind=room].ent"))[0].click();
+    assert.equal(await page.isVisible(`${HOST} #menu`), false, "no menu while a row is being stored");
+    // The store fails: the trial says so and tries again by itself a second later.
     await page.evaluate(() => window.releases.shift()());
-    await page.waitForSelector(".nopa-owah .status button", { timeout: WAIT });
-    assert.match(await page.textContent(".nopa-owah .status"), /Could not save step 1: network down/);
-    assert.equal(await page.getAttribute(".nopa-owah", "data-step"), "1");
-    await page.click(".nopa-owah .status button");
+    await page.waitForFunction(() => window.releases.length === 1, null, { timeout: WAIT });
+    assert.ok(
+      (await page.evaluate(() => window.statusLog)).some((t) => /^Could not save step 1: network down\. Trying again in 1 s \(attempt 2 of 5\)\. Try again now$/.test(t)),
+      "the participant saw the failure and the retry coming",
+    );
+    assert.equal(await page.getAttribute(HOST, "data-step"), "1");
     // Each later store succeeds as the test releases it.
     for (let i = 0; i < 3; i++) {
-      await page.waitForFunction(() => window.releases.length === 1 || document.querySelector(".nopa-owah")?.dataset.accepting === "true", null, { timeout: WAIT });
+      await page.waitForFunction((h) => window.releases.length === 1 || h.dataset.accepting === "true", host, { timeout: WAIT });
       if ((await page.evaluate(() => window.releases.length)) === 0) {
         // The walk ended before the step limit: another move.
-        await (await page.$$(".nopa-owah #plan [data-kind=room].ent"))[2].click();
-        await page.waitForSelector("#menu:not([hidden]) .menu-item", { timeout: WAIT });
-        await page.click("#menu .menu-item");
+        await move(page, host, 2);
         await page.waitForFunction(() => window.releases.length === 1, null, { timeout: WAIT });
       }
       await page.evaluate(() => window.releases.shift()());
@@ -284,10 +238,71 @@ test("on_step is awaited before the next input, and a failed save is retried, ne
     assert.equal(await page.evaluate(() => window.finished), "done");
     const d = await page.evaluate(() => window.jsPsych.data.get().values()[0]);
     assert.deepEqual(await page.evaluate(() => window.stored), d.steps.map((r) => r.row_id), "each step stored once, in order");
+    assert.equal(d.error, null);
+    assert.deepEqual(d.unsaved_steps, []);
   } finally {
     await close();
   }
 });
+
+test("a store that keeps failing is retried with backoff, the participant can try at once, and the trial ends with its row kept", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    await page.evaluate(() => {
+      window.calls = [];
+      const jsPsych = initJsPsych();
+      window.jsPsych = jsPsych;
+      const trial = { type: window.jsPsychOwah, apartment: 3, task: "setup_table", seed: 1, helper: "none", max_steps: 3 };
+      const down = (row) => {
+        window.calls.push({ step: row.step, at: performance.now() });
+        return Promise.reject(new Error("server down"));
+      };
+      window.finished = jsPsych.run([{ ...trial, on_step: down }, { ...trial, seed: 2 }]).then(() => "done", (e) => `failed: ${e.message}`);
+    });
+    await accepting(page);
+    const host = await page.$(HOST);
+    await recordStatus(page);
+    await move(page, host, 1);
+    // The fourth failure is followed by the longest wait (8 s): the participant does not wait.
+    await page.waitForFunction(() => window.statusLog.some((t) => /\(attempt 5 of 5\)/.test(t)), null, { timeout: WAIT });
+    const shownAt = await page.evaluate(() => window.statusTimes[window.statusLog.findIndex((t) => /\(attempt 5 of 5\)/.test(t))]);
+    await page.click(`${HOST} #status button`);
+    // The trial ends, and the timeline goes on to the next one.
+    const next = await accepting(page);
+    assert.equal(next, 0, "the next trial starts");
+    const calls = await page.evaluate(() => window.calls);
+    assert.deepEqual(calls.map((c) => c.step), [1, 1, 1, 1, 1], "five attempts at the row of step 1, no more");
+    assert.ok(calls[4].at - shownAt < 7000, `the last attempt came with the click, ${Math.round(calls[4].at - shownAt)} ms after the wait began, not after the wait`);
+    const log = await page.evaluate(() => window.statusLog);
+    for (const [n, secs] of [[2, 1], [3, 2], [4, 4], [5, 8]]) {
+      assert.ok(log.some((t) => t.includes(`Could not save step 1: server down. Trying again in ${secs} s (attempt ${n} of 5).`)), `attempt ${n} announced`);
+    }
+    assert.ok(log.some((t) => t.startsWith("Saving step 1 again")), "each retry is shown");
+    assert.ok(log.some((t) => /^The trial cannot go on: .*on_step failed at step 1 after 5 attempts: server down/.test(t)), "and the end, with why");
+    const d = await page.evaluate(() => window.jsPsych.data.get().values()[0]);
+    assert.match(d.error, /^jsPsychOwah: on_step failed at step 1 after 5 attempts: server down$/);
+    assert.deepEqual(d.steps.map((r) => r.step), [1], "the row on_step never took is in the data");
+    assert.deepEqual(d.unsaved_steps, [1]);
+    assert.equal(JSON.parse(d.recording).steps.length, 1, "and so is the recording");
+    assert.equal(d.length, 1);
+    assertClean(page, { allowConsoleErrors: [/on_step failed at step 1 after 5 attempts: server down/] });
+  } finally {
+    await close({ check: false });
+  }
+});
+
+/** Keeps every text the trial's status line shows (`window.statusLog`, and when: `statusTimes`), as a person reads them. */
+async function recordStatus(page) {
+  await page.evaluate((sel) => {
+    window.statusLog = [];
+    window.statusTimes = [];
+    const status = document.querySelector(sel).shadowRoot.querySelector("#status");
+    new MutationObserver(() => {
+      window.statusLog.push(status.textContent);
+      window.statusTimes.push(performance.now());
+    }).observe(status, { childList: true, characterData: true, subtree: true });
+  }, HOST);
+}
 
 test("the example study runs to its data download, helpers counterbalanced, every step kept as it was played", { timeout: 8 * 60_000 }, async () => {
   const { page, close } = await openDemo({ pathname: "/examples/jspsych/?n=1&participant=p7&simulate=visual" });
@@ -344,7 +359,7 @@ test("a trial jsPsych ends itself stops at once: no more steps, rows, worker or 
     });
     assert.match(out.shown, /Stopped by the test\./);
     await noWorkers(page, "the ended trial stopped its worker");
-    const later = await page.evaluate(() => document.querySelectorAll(".nopa-owah-menu-host, .nopa-owah").length);
+    const later = await page.evaluate(() => document.querySelectorAll(".nopa-owah-host").length);
     assert.equal(later, 0, "nothing of the trial is left on the page");
     assert.deepEqual(out.rows, [1, 2], "no row after the end");
     assert.ok(out.data.every((d) => !("hash" in d)), "the ended trial finished with jsPsych's data only, never ours on top");
@@ -353,26 +368,47 @@ test("a trial jsPsych ends itself stops at once: no more steps, rows, worker or 
   }
 });
 
-test("a trial that cannot go on mid-way is finished with its steps so far and the reason, and the timeline goes on", { timeout: 3 * 60_000 }, async () => {
+test("in simulation too, a failing store is retried with backoff: a row taken late is kept once, one never taken ends the trial with its steps, and the timeline goes on", { timeout: 5 * 60_000 }, async () => {
   const { page, close } = await openPage();
   try {
-    const d = await page.evaluate(async () => {
-      const jsPsych = initJsPsych();
-      const failing = (r) => {
-        if (r.step === 3) throw new Error("disk full");
-      };
-      await jsPsych.simulate([{ type: window.jsPsychOwah, apartment: 3, task: "setup_table", seed: 1, helper: "hp_gt", on_step: failing }, { type: window.jsPsychOwah, apartment: 3, task: "setup_table", seed: 2, helper: "none", max_steps: 2 }], "data-only");
-      return jsPsych.data.get().values();
-    });
-    assert.equal(d.length, 2, "the second trial ran");
-    assert.match(d[0].error, /on_step failed at step 3: disk full/);
-    assert.equal(d[0].success, false);
-    assert.deepEqual(d[0].steps.map((r) => r.step), [1, 2, 3]);
-    assert.equal(d[0].length, 3);
-    assert.equal(d[1].error, null);
-    assert.equal(d[1].length, 2);
+    for (const mode of ["data-only", "visual"]) {
+      const out = await page.evaluate(async (mode) => {
+        document.body.replaceChildren();
+        const jsPsych = initJsPsych();
+        const stored = [];
+        let failures = 0;
+        // Step 2's row is refused twice, then taken.
+        const flaky = (r) => {
+          if (r.step === 2 && failures++ < 2) return Promise.reject(new Error("busy"));
+          stored.push(r.row_id);
+        };
+        const calls = [];
+        const failing = (r) => {
+          calls.push(r.step);
+          if (r.step === 3) throw new Error("disk full");
+        };
+        const ep = { type: window.jsPsychOwah, apartment: 3, task: "setup_table", seed: 1, helper: "hp_gt", max_steps: 6 };
+        await jsPsych.simulate([{ ...ep, on_step: flaky }, { ...ep, on_step: failing }, { ...ep, seed: 2, helper: "none", max_steps: 2 }], mode);
+        return { d: jsPsych.data.get().values(), stored, calls };
+      }, mode);
+      const { d, stored, calls } = out;
+      assert.equal(d.length, 3, `${mode}: the third trial ran`);
+      assert.equal(d[0].error, null, `${mode}: a row taken at the third attempt is no error`);
+      assert.deepEqual(d[0].unsaved_steps, []);
+      assert.deepEqual(stored, d[0].steps.map((r) => r.row_id), `${mode}: each row stored once, in order`);
+      assert.match(d[1].error, /^jsPsychOwah: on_step failed at step 3 after 5 attempts: disk full$/, mode);
+      assert.deepEqual(calls, [1, 2, 3, 3, 3, 3, 3], `${mode}: step 3's row offered five times, nothing after it`);
+      assert.equal(d[1].success, false);
+      assert.deepEqual(d[1].steps.map((r) => r.step), [1, 2, 3], `${mode}: every row played is in the data`);
+      assert.deepEqual(d[1].unsaved_steps, [3]);
+      assert.equal(d[1].length, 3);
+      assert.equal(JSON.parse(d[1].recording).steps.length, 3, `${mode}: the recording is kept too`);
+      assert.equal(d[1].hash, d[1].steps.at(-1).hash);
+      assert.equal(d[2].error, null);
+      assert.equal(d[2].length, 2);
+    }
     // The reason also goes to the console, for the researcher piloting the study.
-    assertClean(page, { allowConsoleErrors: [/on_step failed at step 3: disk full/] });
+    assertClean(page, { allowConsoleErrors: [/on_step failed at step 3 after 5 attempts: disk full/] });
   } finally {
     await close({ check: false });
   }

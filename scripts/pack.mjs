@@ -58,7 +58,7 @@ export async function pack() {
     ],
   });
   // The jsPsych plugin (nopa-owah/jspsych): no bare import, so it also loads unbundled;
-  // its worker next to the glue, where core/nopa.ts finds nopa_bg.wasm; its scoped stylesheet.
+  // its worker next to the glue, where core/nopa.ts finds nopa_bg.wasm; its stylesheet.
   await esbuild.build({
     absWorkingDir: ROOT,
     entryPoints: [path.join(ROOT, "www", "jspsych", "index.ts")],
@@ -213,9 +213,11 @@ async function publicTypes() {
 const SCOPE = ".nopa-owah";
 
 /**
- * The demo's style.css scoped under `.nopa-owah` (postcss-prefix-selector), so a jsPsych
- * page keeps its own look: `:root`, `html` and `body` become the plugin's root element,
- * `body.study …` its `.nopa-owah.study …`. Then www/jspsych/plugin.css.
+ * The demo's style.css scoped under `.nopa-owah` (postcss-prefix-selector), then
+ * www/jspsych/plugin.css. The trial links it inside its shadow root, where the page's
+ * rules never reach; the prefix maps the page-level selectors onto the trial's root
+ * element (`:root`, `html` and `body` become it, `body.study …` its `.nopa-owah.study …`),
+ * and `:host` rules style the shadow host as they are.
  */
 export async function pluginCss() {
   const postcss = (await import("postcss")).default;
@@ -226,7 +228,7 @@ export async function pluginCss() {
       prefixer({
         prefix: SCOPE,
         transform(prefix, selector, prefixed) {
-          if (selector.startsWith(SCOPE) || selector.startsWith(".jspsych-")) return selector;
+          if (selector.startsWith(SCOPE) || selector.startsWith(":host")) return selector;
           if (selector === ":root" || selector === "html" || selector === "body") return prefix;
           const m = /^body((?:\.[\w-]+)*)(.*)$/.exec(selector);
           if (m) return `${prefix}${m[1]}${m[2]}`;

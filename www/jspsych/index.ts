@@ -12,10 +12,15 @@
  * jsPsych.data.get().csv(); // episode, condition, helper, length, success, hash, recording, steps, …
  * ```
  *
- * The episode runs in a Web Worker of the trial's own (`pkg/worker.js` of the package),
- * stopped with the trial's listeners when it ends. Parameters are checked by the same Rust
- * code as the experiment mode's protocol files; a wrong one fails the trial with
+ * The episode runs in the page's Web Worker (`pkg/worker.js` of the package), started by
+ * the first O-WAH trial and lent to each later one, so the wasm module is fetched once per
+ * page; a trial jsPsych ends from outside stops it (the next trial starts another). The
+ * trial draws in an open shadow root of its own in jsPsych's display element, so the host
+ * page's styles and ids and the trial's never meet. Parameters are checked by the same
+ * Rust code as the experiment mode's protocol files; a wrong one fails the trial with
  * "jsPsychOwah: parameter 'NAME': why" (shown, and the rejection of `jsPsych.run`).
+ * A row `on_step` rejects is offered again after 1, 2, 4 and 8 s; then the trial ends
+ * with `error` set and every row played in its data.
  *
  * `simulate` plays the built-in planner as the participant: in `data-only` mode without a
  * screen, in `visual` mode by clicking through the real floor plan and menus. Both modes
@@ -28,7 +33,8 @@ import type { Choice, Entity } from "../core/nopa";
 import { info, PAGE_PARAMETERS } from "./info";
 import { STEP_MS } from "../trial/runner";
 import { newSessionId } from "../trial/step-row";
-import { OwahRun, TrialEnded, showError, type OwahData, type RunSettings } from "./run";
+import { OwahRun, TrialEnded, type OwahData, type RunSettings } from "./run";
+import { showError } from "./stage";
 
 /** The plugin's `info`: its name, version, parameters and data. */
 export type OwahInfo = typeof info;
@@ -99,7 +105,7 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
   constructor(private readonly jsPsych: JsPsych) {}
 
   /** The run's settings; throws "jsPsychOwah: parameter 'NAME': why" (shown in `display`). */
-  private settings(trial: OwahTrial, display: HTMLElement | null, stepMs: number, retry: boolean): RunSettings {
+  private settings(trial: OwahTrial, display: HTMLElement | null, stepMs: number): RunSettings {
     const t = trial as OwahTrial & Record<string, unknown>;
     try {
       checkPageParams(t, this.jsPsych.getCurrentTrial() as Record<string, unknown> | undefined);
@@ -118,12 +124,11 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
       showHelperName: t.show_helper_name as boolean,
       onStep: t.on_step as RunSettings["onStep"],
       stepMs,
-      retry,
     };
   }
 
   async trial(display_element: HTMLElement, trial: OwahTrial, on_load?: () => void): Promise<void> {
-    const run = await OwahRun.start(this.settings(trial, display_element, STEP_MS, true)).catch(ignoreEnded);
+    const run = await OwahRun.start(this.settings(trial, display_element, STEP_MS)).catch(ignoreEnded);
     if (!run) return;
     on_load?.();
     await this.finishWith(run);
@@ -131,23 +136,28 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
 
   /**
    * Waits for the run's end and finishes the trial with its data. A trial jsPsych ended
-   * itself gets nothing more; one whose worker failed mid-way is finished with the steps
-   * played so far and `error` set, so the study (and its data) goes on.
+   * itself gets nothing more; one that could not go on mid-way (`on_step` kept failing,
+   * or the worker did) is finished with the steps played so far and `error` set, so the
+   * study (and its data) goes on.
    */
   private async finishWith(run: OwahRun, extra?: (d: OwahData) => Record<string, unknown>): Promise<void> {
-    let data: OwahData;
+    let data: OwahData | null = null;
     try {
       data = await run.done;
     } catch (e) {
-      if (e instanceof TrialEnded) return;
-      const partial = run.failedData(e);
-      if (!partial) throw e;
-      console.error(e);
-      data = partial;
-    } finally {
-      run.destroy();
+      if (!(e instanceof TrialEnded)) {
+        data = await run.failedData(e);
+        if (!data) {
+          run.destroy();
+          throw e;
+        }
+        console.error(e);
+      }
     }
-    this.jsPsych.finishTrial(extra ? { ...data, ...extra(data) } : data);
+    // Destroyed before this line: jsPsych ended the trial meanwhile, and has its own data.
+    const ended = run.isDestroyed;
+    run.destroy();
+    if (data && !ended) this.jsPsych.finishTrial(extra ? { ...data, ...extra(data) } : data);
   }
 
   simulate(trial: OwahTrial, simulation_mode: SimulationMode, simulation_options: { data?: Record<string, unknown> } & Record<string, unknown>, load_callback?: () => void): Promise<void> {
@@ -156,7 +166,7 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
 
   /** The planner plays through the worker; nothing is drawn. */
   private async simulateData(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
-    const run = await OwahRun.start(this.settings(trial, null, 0, false)).catch(ignoreEnded);
+    const run = await OwahRun.start(this.settings(trial, null, 0)).catch(ignoreEnded);
     if (!run) return;
     load?.();
     void this.play(run, async (s) => run.choose(s.choice));
@@ -166,7 +176,7 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
   /** The planner's moves as clicks on the drawn plan and its menus. */
   private async simulateVisual(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
     const display = this.jsPsych.getDisplayElement();
-    const run = await OwahRun.start(this.settings(trial, display, 0, false)).catch(ignoreEnded);
+    const run = await OwahRun.start(this.settings(trial, display, 0)).catch(ignoreEnded);
     if (!run) return;
     load?.();
     const api = this.jsPsych.pluginAPI;

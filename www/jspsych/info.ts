@@ -36,7 +36,11 @@ export const info = {
   parameters: {
     /** Canonical apartment 0–6 (3 and 6 are the test apartments). With `task` and `seed`; or give `episode`. */
     apartment: { type: T.INT, default: null as number | null },
-    /** Task type: setup_table, put_dishwasher, put_fridge, prepare_food, watch_tv (or the paper's names). */
+    /**
+     * Task type: setup_table, put_dishwasher, put_fridge, prepare_food, watch_tv, or the
+     * paper's names set_table (or "Set table"), stock_fridge, prepare_meal, get_snacks; any
+     * case, with spaces or hyphens for underscores. The data names the task by its code name.
+     */
     task: { type: T.STRING, default: null as string | null },
     /** Episode seed (0 … 2³² − 1): the same apartment, task and seed is the same episode as on the demo page and in `owah run`. */
     seed: { type: T.INT, default: null as number | null },
@@ -76,7 +80,9 @@ export const info = {
     /**
      * Called with each step's row as soon as the step is played; a returned Promise is
      * awaited before the participant's next input is taken (so a row can be stored first).
-     * If it rejects, the trial says so and waits for a retry.
+     * If it rejects (or throws), the row is offered again after 1, 2, 4 and 8 s (a live
+     * trial shows this, with a button to try at once); after the fifth failure the trial
+     * ends with `error` set, the row kept in `steps` and named in `unsaved_steps`.
      */
     on_step: { type: T.FUNCTION, default: (() => undefined) as (row: import("../gen/StepRow").StepRow) => void | Promise<void> },
   },
@@ -99,7 +105,9 @@ export const info = {
     recording: { type: T.STRING },
     /** One row per step, the experiment mode's `StepRow` schema. */
     steps: { type: T.OBJECT, array: true },
-    /** `null`, or why the trial stopped early (its worker failed; `recording` is then empty). */
+    /** The steps whose row `on_step` never took, after its retries (their rows are in `steps`); empty unless `error` is set. */
+    unsaved_steps: { type: T.INT, array: true },
+    /** `null`, or why the trial stopped early (`on_step` kept failing, or the worker did; then `recording` is empty). */
     error: { type: T.STRING },
   },
 } as const;

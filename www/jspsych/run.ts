@@ -1,8 +1,9 @@
 /**
- * One O-WAH trial inside jsPsych: a worker of its own (the helper thinks there, never on
- * the page's thread), the trial screen of the experiment mode mounted into jsPsych's
- * display element (or nothing, for data-only simulation), the participant's choices, and
- * one {@link StepRow} per step handed to `on_step` and awaited before the next input.
+ * One O-WAH trial inside jsPsych: the page's worker lent to it (the helper thinks there,
+ * never on the page's thread), the trial screen of the experiment mode drawn on a stage
+ * of its own in jsPsych's display element (or nothing, for data-only simulation), the
+ * participant's choices, and one {@link StepRow} per step handed to `on_step` and awaited
+ * before the next input.
  *
  * @module
  */
@@ -14,7 +15,11 @@ import { wireEntityButtons, wirePlan } from "../plan/input";
 import { message } from "../core/text";
 import { TrialRunner, type TrialScreen } from "../trial/runner";
 import { mountTrial } from "../trial/view";
-import { NopaWorker, WorkerGame } from "../worker/client";
+import { WorkerGame, type NopaWorker } from "../worker/client";
+import { startWorker, stylesheetUrl } from "./files";
+import { handOver, type Failure } from "./hand-over";
+import { leaseWorker, type WorkerLease } from "./page-worker";
+import { openStage, showError, type Stage } from "./stage";
 
 /** What the plugin writes to jsPsych's data for one trial (`info.data`). */
 export interface OwahData {
@@ -27,7 +32,9 @@ export interface OwahData {
   hash: string;
   recording: string;
   steps: StepRow[];
-  /** Why the trial stopped before its end (the worker failed), else `null`. */
+  /** The steps whose row `on_step` never took (their rows are in `steps`); empty unless `error` says why. */
+  unsaved_steps: number[];
+  /** Why the trial stopped before its end (`on_step` kept failing, or the worker did), else `null`. */
   error: string | null;
 }
 
@@ -53,53 +60,6 @@ export interface RunSettings {
   onStep: (row: StepRow) => void | Promise<void>;
   /** Milliseconds between the steps of a walk (each is animated); 0 without a screen. */
   stepMs: number;
-  /** Whether a failed `on_step` offers the participant a retry (else the trial fails: simulation). */
-  retry: boolean;
-}
-
-/** Shows `e` in `display` as the trial's error. */
-export function showError(display: HTMLElement, e: unknown): void {
-  const err = document.createElement("p");
-  err.className = "nopa-owah-error";
-  err.setAttribute("role", "alert");
-  err.textContent = message(e);
-  display.replaceChildren(err);
-}
-
-/** The worker's script: next to this bundle's `pkg/` (npm/pkg/worker.js). */
-function startWorker(): NopaWorker {
-  // Written out in full so bundlers (Vite, webpack 5) see and bundle the worker.
-  return NopaWorker.from(new Worker(new URL("./pkg/worker.js", import.meta.url), { type: "module", name: "nopa" }));
-}
-
-/** The plugin's stylesheet, linked once per page (a file, so a page with a strict CSP keeps it). */
-function linkStyles(): Promise<void> {
-  const id = "nopa-owah-css";
-  const have = document.getElementById(id) as HTMLLinkElement | null;
-  if (have) {
-    if (have.dataset.loaded) return Promise.resolve();
-    return new Promise((res, rej) => {
-      have.addEventListener("load", () => res(), { once: true });
-      have.addEventListener("error", () => rej(new Error(`jsPsychOwah: its stylesheet ${have.href} could not be loaded`)), { once: true });
-    });
-  }
-  const link = document.createElement("link");
-  link.id = id;
-  link.rel = "stylesheet";
-  link.href = new URL("./jspsych.css", import.meta.url).href;
-  const loaded = new Promise<void>((res, rej) => {
-    link.addEventListener("load", () => {
-      link.dataset.loaded = "1";
-      res();
-    });
-    link.addEventListener("error", () => {
-      // Gone again, so the next trial tries anew instead of waiting on a dead link.
-      link.remove();
-      rej(new Error(`jsPsychOwah: its stylesheet ${link.href} could not be loaded`));
-    });
-  });
-  document.head.appendChild(link);
-  return loaded;
 }
 
 const pause = (ms: number) => new Promise<void>((res) => setTimeout(res, ms));
@@ -110,25 +70,36 @@ export class OwahRun {
   readonly done: Promise<OwahData>;
   private finish!: (d: OwahData) => void;
   private fail!: (e: Error) => void;
+  /** Whether the run came to an end of its own (its data, or a failure), not ended from outside. */
+  private settled = false;
   private readonly abort = new AbortController();
-  private screen: { root: HTMLElement; trial: TrialScreen; menuHost: HTMLElement } | null = null;
+  private readonly nw: NopaWorker;
+  private stage: Stage | null = null;
+  private screen: { root: HTMLElement; trial: TrialScreen } | null = null;
   private game: WorkerGame | null = null;
   private plan: TrialPlan | null = null;
   private runner: TrialRunner | null = null;
   private readonly steps: StepRow[] = [];
+  /** How many of {@link steps} `on_step` has taken. */
+  private handed = 0;
   private menuWaiters: ((menu: HTMLElement | null) => void)[] = [];
   private destroyed = false;
   private observer: MutationObserver | null = null;
-  /** What this run last put into the display element (while it is there, the trial is on). */
-  private mine: Element | null = null;
 
   private constructor(
     private readonly s: RunSettings,
-    private readonly nw: NopaWorker,
+    private readonly lease: WorkerLease,
   ) {
+    this.nw = lease.worker;
     this.done = new Promise((res, rej) => {
-      this.finish = res;
-      this.fail = rej;
+      this.finish = (d) => {
+        this.settled = true;
+        res(d);
+      };
+      this.fail = (e) => {
+        this.settled = true;
+        rej(e);
+      };
     });
     this.done.catch(() => undefined);
   }
@@ -138,25 +109,26 @@ export class OwahRun {
    * display, draws it. Rejects with "jsPsychOwah: parameter 'NAME': why" on a bad one.
    */
   static async start(s: RunSettings): Promise<OwahRun> {
-    const run = new OwahRun(s, startWorker());
+    const run = new OwahRun(s, leaseWorker(startWorker));
     try {
       if (s.display) {
-        s.display.replaceChildren();
+        run.stage = openStage(s.display, stylesheetUrl());
         const note = document.createElement("p");
         note.className = "nopa-owah-loading";
         note.textContent = "Getting the episode ready…";
-        s.display.appendChild(note);
+        run.stage.root.appendChild(note);
+        run.watch(s.display, run.stage.host);
       }
-      if (s.display) run.watch(s.display);
-      await Promise.all([run.nw.ready, s.display ? linkStyles() : null]);
+      await Promise.all([run.nw.ready, run.stage?.styled]);
       run.check();
       const plan = await run.nw.trialPlan(s.params, s.trialIndex);
       run.check();
       run.plan = plan;
       run.game = await WorkerGame.forTrial(run.nw, plan);
       run.check();
-      if (s.display) await run.mount(s.display);
+      if (run.stage) await run.mount(run.stage);
       run.check();
+      const host = run.stage?.host;
       run.runner = new TrialRunner({
         game: run.game,
         owner: { study: s.study, participant: s.participant, session: s.session },
@@ -166,10 +138,10 @@ export class OwahRun {
         stepMs: s.stepMs,
         store: (row) => run.keep(row),
         onAccepting: (on) => {
-          if (run.screen) run.screen.root.dataset.accepting = String(on);
+          if (host) host.dataset.accepting = String(on);
         },
         onDraw: (v) => {
-          if (run.screen) run.screen.root.dataset.step = String(v.step);
+          if (host) host.dataset.step = String(v.step);
         },
         stopped: () => run.destroyed,
       });
@@ -178,6 +150,8 @@ export class OwahRun {
       return run;
     } catch (e) {
       const ended = run.destroyed;
+      // A bad parameter is no fault of the worker: it stays for the next trial.
+      run.settled = true;
       run.destroy();
       if (ended) throw new TrialEnded();
       if (s.display) showError(s.display, e);
@@ -186,10 +160,9 @@ export class OwahRun {
   }
 
   /** Ends this run if jsPsych empties its display element (the trial was ended from outside). */
-  private watch(display: HTMLElement): void {
-    this.mine = display.firstElementChild;
+  private watch(display: HTMLElement, mine: HTMLElement): void {
     this.observer = new MutationObserver(() => {
-      if (this.mine && !this.mine.isConnected) this.destroy();
+      if (!mine.isConnected) this.destroy();
     });
     this.observer.observe(display, { childList: true });
   }
@@ -199,7 +172,7 @@ export class OwahRun {
     if (this.destroyed) throw new TrialEnded();
   }
 
-  private async mount(display: HTMLElement): Promise<void> {
+  private async mount(stage: Stage): Promise<void> {
     const s = this.s;
     const plan = this.plan!;
     const root = document.createElement("div");
@@ -207,8 +180,8 @@ export class OwahRun {
     const layout = document.createElement("div");
     layout.className = "layout";
     root.appendChild(layout);
-    this.mine = root;
-    display.replaceChildren(root);
+    stage.root.querySelector(".nopa-owah-loading")?.remove();
+    stage.root.appendChild(root);
     const tv = mountTrial(layout);
     let belief: BeliefPanel | null = null;
     if (s.showBelief) {
@@ -233,19 +206,16 @@ export class OwahRun {
     }
     tv.namePartner(name);
     tv.setAlone(plan.helper === "none");
-    // The menu lives at the end of <body> (it is placed in page coordinates), inside a
-    // scoping element so the plugin's stylesheet reaches it.
-    const menuHost = document.createElement("div");
-    menuHost.className = "nopa-owah nopa-owah-menu-host";
+    // The menu is placed over the plan, in the coordinates of the trial's root (the stylesheet
+    // positions that root), so it stays on the stage and under its stylesheet.
     const menuEl = document.createElement("div");
     menuEl.id = "menu";
     menuEl.className = "menu";
     menuEl.setAttribute("role", "menu");
-    menuHost.appendChild(menuEl);
-    document.body.appendChild(menuHost);
+    root.appendChild(menuEl);
     const signal = this.abort.signal;
     const menu = new ActionMenu(menuEl, (c) => void this.choose(c), signal);
-    this.screen = { root, trial: { view: tv, menu, belief }, menuHost };
+    this.screen = { root, trial: { view: tv, menu, belief } };
     tv.plan.stepMs = s.stepMs;
     tv.plan.draw(this.game!.lastView, planSize(tv.planBox));
     const open = (entity: Entity, anchor: DOMRect) => void this.openMenu(entity, anchor);
@@ -316,36 +286,61 @@ export class OwahRun {
   }
 
   /**
-   * The data of a trial that stopped early (its worker failed): the steps played and
-   * stored so far, the state they reached, and why; no recording (the worker is gone).
+   * The data of a trial that stopped early: the steps played so far (those `on_step` did
+   * not take among them, named in `unsaved_steps`), the state they reached, and why; the
+   * recording too while the worker can still give it (a store failed, not the worker).
    */
-  failedData(e: unknown): OwahData | null {
+  async failedData(e: unknown): Promise<OwahData | null> {
     const p = this.plan;
-    if (!p || !this.game) return null;
+    const game = this.game;
+    if (!p || !game) return null;
     const v = this.lastView;
-    return { episode: p.episode.id, condition: p.condition, helper: p.helper, length: v.step, success: false, max_steps: p.max_steps, hash: v.hash, recording: "", steps: this.steps.slice(), error: message(e) };
+    const recording = this.nw.alive ? await game.recordingJson().catch(() => "") : "";
+    return {
+      episode: p.episode.id,
+      condition: p.condition,
+      helper: p.helper,
+      length: v.step,
+      success: false,
+      max_steps: p.max_steps,
+      hash: v.hash,
+      recording,
+      steps: this.steps.slice(),
+      unsaved_steps: this.steps.slice(this.handed).map((r) => r.step),
+      error: message(e),
+    };
   }
 
-  /** Hands the row to `on_step` and waits for it; a failure is shown and retried on the participant's click. */
+  /** Hands the row to `on_step` and waits until it takes it (retried; see hand-over.ts). */
   private async keep(row: StepRow): Promise<void> {
     this.steps.push(row);
-    for (;;) {
-      if (this.destroyed) return;
-      try {
-        await this.s.onStep(row);
-        return;
-      } catch (e) {
-        const status = this.screen?.trial.view.status;
-        if (!status || !this.s.retry) throw new Error(`jsPsychOwah: on_step failed at step ${row.step}: ${message(e)}`);
-        status.replaceChildren(`Could not save step ${row.step}: ${message(e)}. `);
-        const retry = document.createElement("button");
-        retry.type = "button";
-        retry.textContent = "Try again";
-        status.appendChild(retry);
-        await new Promise<void>((res) => retry.addEventListener("click", () => res(), { once: true }));
-        status.textContent = "Saving…";
-      }
-    }
+    if (await handOver(row, this.s.onStep, (f) => this.retryPause(f), () => this.destroyed)) this.handed = this.steps.length;
+  }
+
+  /**
+   * The wait before `on_step` is tried again: on screen, what failed, when it is tried
+   * again, and a button to try at once. Ends early if the trial is ended.
+   */
+  private retryPause(f: Failure): Promise<void> {
+    const status = this.screen?.trial.view.status;
+    const signal = this.abort.signal;
+    return new Promise((res) => {
+      const go = () => {
+        clearTimeout(timer);
+        signal.removeEventListener("abort", go);
+        if (status && !this.destroyed) status.textContent = `Saving step ${f.step} again…`;
+        res();
+      };
+      const timer = setTimeout(go, f.delayMs);
+      signal.addEventListener("abort", go);
+      if (!status) return;
+      status.replaceChildren(`Could not save step ${f.step}: ${f.error}. Trying again in ${Math.round(f.delayMs / 1000)} s (attempt ${f.attempt + 1} of ${f.attempts}). `);
+      const now = document.createElement("button");
+      now.type = "button";
+      now.textContent = "Try again now";
+      now.addEventListener("click", go, { once: true });
+      status.appendChild(now);
+    });
   }
 
   private async end(v: View): Promise<void> {
@@ -360,6 +355,7 @@ export class OwahRun {
       hash: v.hash,
       recording: await this.game!.recordingJson(),
       steps: this.steps.slice(),
+      unsaved_steps: [],
       error: null,
     };
     if (this.destroyed) return;
@@ -376,18 +372,22 @@ export class OwahRun {
   }
 
   /**
-   * Removes the menu and the document listeners and stops the worker (idempotent). Before
-   * the trial's end (jsPsych ended it) `done` rejects with {@link TrialEnded}.
+   * Removes the document listeners and gives the worker back (idempotent). Before the
+   * trial's end (jsPsych ended it) `done` rejects with {@link TrialEnded}, and the worker
+   * is stopped, whatever it was computing; after its end, it waits for the next trial.
    */
   destroy(): void {
-    if (!this.destroyed) this.fail(new TrialEnded());
+    if (this.destroyed) return;
+    const fromOutside = !this.settled;
+    if (fromOutside) this.fail(new TrialEnded());
     this.destroyed = true;
     this.observer?.disconnect();
     for (const w of this.menuWaiters.splice(0)) w(null);
     this.runner?.stop();
     this.abort.abort();
-    this.screen?.menuHost.remove();
     this.screen = null;
-    this.nw.terminate();
+    // Its memory back until the next trial's game replaces it.
+    if (!fromOutside && this.nw.alive) void this.game?.free().catch(() => undefined);
+    this.lease.release(fromOutside);
   }
 }

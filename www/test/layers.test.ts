@@ -41,7 +41,7 @@ describe("where a script may find its neighbours", () => {
   // The pages' shared code is bundled into chunks (dist/chunks/), so `import.meta.url` in a
   // shared module names the chunk, not the page: the worker or the wasm would be looked for
   // in the wrong folder. Only the modules that stay where their bundle is loaded may use it.
-  const ENTRIES = ["demo/main.ts", "worker/worker.ts", "experiment/main.ts", "experiment/data/main.ts", "lessons/lessons.ts", "package/api.ts", "jspsych/run.ts"];
+  const ENTRIES = ["demo/main.ts", "worker/worker.ts", "experiment/main.ts", "experiment/data/main.ts", "lessons/lessons.ts", "package/api.ts", "jspsych/files.ts"];
 
   test("import.meta.url only in the bundles' entry modules", () => {
     const users = tsFiles()

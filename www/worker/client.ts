@@ -5,7 +5,7 @@
  * loaded only in the worker: this file imports nothing but types from `./nopa`.
  *
  * ```ts
- * const nw = NopaWorker.start(new URL("./worker.js", import.meta.url));
+ * const nw = NopaWorker.start(workerUrl); // the worker's URL, made in the page's entry module
  * const { inWorker } = await nw.ready;
  * const game = await WorkerGame.create(nw, 0, "setup_table", 1, "hp_gt");
  * await game.choose(choices[0].action);
@@ -58,6 +58,8 @@ export class NopaWorker {
   private nextId = 1;
   private readonly pending = new Map<number, Pending>();
   private dead: Error | null = null;
+  /** Set when the worker said its wasm module failed to load (every request would fail). */
+  private unloaded = false;
   /** Resolves with what the worker reported once its wasm module is loaded; rejects if it failed to load. */
   readonly ready: Promise<{ inWorker: boolean }>;
 
@@ -75,7 +77,10 @@ export class NopaWorker {
       const m = e.data;
       if (isHello(m)) {
         if (m.ready) ok({ inWorker: m.inWorker });
-        else fail(new Error(`nopa did not load in the worker: ${m.error}`));
+        else {
+          this.unloaded = true;
+          fail(new Error(`nopa did not load in the worker: ${m.error}`));
+        }
         return;
       }
       const p = this.pending.get(m.id);
@@ -100,15 +105,17 @@ export class NopaWorker {
   /**
    * Starts the module worker.
    *
-   * @param url the bundled worker script: `new URL("./worker.js", import.meta.url)` written in
-   *   the page's entry module, whose bundle stays where the page loads it (this module may
-   *   end up in a shared chunk elsewhere, so it cannot say where the worker is)
+   * @param url the bundled worker script, resolved against `import.meta.url` in the page's
+   *   entry module, whose bundle stays where the page loads it (this module may end up in a
+   *   shared chunk elsewhere, so it cannot say where the worker is). No URL expression is
+   *   spelled out in these comments: the plugin's bundle carries them, and a bundler that
+   *   scans it for such expressions would look for files that are not in the package.
    */
   static start(url: string | URL): NopaWorker {
     return new NopaWorker(new Worker(url, { type: "module", name: "nopa" }));
   }
 
-  /** Talks to a worker started elsewhere (one running `worker.ts`; bundlers need the `new Worker(new URL(…))` written where the file is). */
+  /** Talks to a worker started elsewhere (one running `worker.ts`; bundlers find the worker's file only where its URL is written next to `new Worker`). */
   static from(w: Worker): NopaWorker {
     return new NopaWorker(w);
   }
@@ -127,6 +134,11 @@ export class NopaWorker {
       this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject });
       this.w.postMessage(req);
     });
+  }
+
+  /** Whether requests can still be answered: not stopped, not failed, its wasm module not refused. */
+  get alive(): boolean {
+    return this.dead === null && !this.unloaded;
   }
 
   /** The apartments, tasks and helpers, for the selectors. */
