@@ -18,7 +18,7 @@ import { NPM, tarball } from "../scripts/pack.mjs";
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const HEX16 = /^[0-9a-f]{16}$/;
 
-let tmp, tgz, app, out, files, browser, appServer, outServer;
+let tmp, tgz, app, out, files, browser, appServer, outServer, cspServers;
 
 /** Runs a command; throws with its output if it fails. npm_* variables are dropped so an
  * `npm test` parent (npm_config_local_prefix, ...) cannot point npm at the repository. */
@@ -43,6 +43,13 @@ try {
   window.nopaResult = { pageError: String(e?.stack ?? e) };
 }`;
 
+/**
+ * The policy www/package/README.md gives for the plugin: nothing but these sources. The
+ * CSP pages carry it in a <meta> tag, and their server sends it with every file too, so the
+ * worker (whose policy is its own script's response's, never the page's tag) has it as well.
+ */
+const POLICY = "default-src 'none'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; style-src 'self'; connect-src 'self'";
+
 // One plugin trial, simulated (data-only); jsPsych comes from `jspsychImport` or the global.
 const pluginPage = (plugin, jspsychImport) => `
 ${jspsychImport}
@@ -55,7 +62,23 @@ try {
   window.nopaResult = { pageError: String(e?.stack ?? e) };
 }`;
 
-const html = (body) => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>nopa-owah</title></head><body>${body}</body></html>\n`;
+// One plugin trial simulated on screen (the stylesheet, the plan, the menus clicked), every
+// violation of the page's policy kept.
+const cspPage = (plugin, jspsychImport) => `
+${jspsychImport}
+import jsPsychOwah from "${plugin}";
+const violations = [];
+document.addEventListener("securitypolicyviolation", (e) => violations.push(\`\${e.effectiveDirective} \${e.blockedURI}\`));
+try {
+  const jsPsych = initJsPsych({ display_element: document.getElementById("jspsych") });
+  await jsPsych.simulate([{ type: jsPsychOwah, apartment: 3, task: "setup_table", seed: 2, helper: "nopa", max_steps: 6 }], "visual");
+  window.nopaResult = { ...jsPsych.data.get().values()[0], violations };
+} catch (e) {
+  window.nopaResult = { pageError: String(e?.stack ?? e), violations };
+}`;
+
+const html = (body, head = "") => `<!doctype html><html lang="en"><head><meta charset="utf-8">${head}<title>nopa-owah</title></head><body>${body}</body></html>\n`;
+const cspMeta = `<meta http-equiv="Content-Security-Policy" content="${POLICY}">`;
 const moduleTag = (src) => `<script type="module" src="${src}"></script>`;
 
 before(async () => {
@@ -85,29 +108,66 @@ before(async () => {
     path.join(app, "jspsych-plain.html"),
     html(`<div id="jspsych"></div><script src="node_modules/jspsych/dist/index.browser.min.js"></script><script type="module">${pluginPage("./node_modules/nopa-owah/jspsych.js", "")}</script>`),
   );
+  // Under the policy: scripts from files only (no inline script), bundled or not.
+  await writeFile(path.join(app, "jspsych-csp.html"), html(`<div id="jspsych"></div>${moduleTag("./jspsych-csp-main.js")}`, cspMeta));
+  await writeFile(path.join(app, "jspsych-csp-main.js"), cspPage("nopa-owah/jspsych", 'import { initJsPsych } from "jspsych";'));
+  await writeFile(
+    path.join(app, "jspsych-csp-plain.html"),
+    html(`<div id="jspsych"></div><script src="node_modules/jspsych/dist/index.browser.min.js"></script>${moduleTag("./jspsych-csp-plain.js")}`, cspMeta),
+  );
+  await writeFile(path.join(app, "jspsych-csp-plain.js"), cspPage("./node_modules/nopa-owah/jspsych.js", ""));
 
   browser = await launch();
   appServer = await serveDist({ root: app });
 });
 
-// One Vite build for both bundled cases, on first use (so a failing build fails those cases
+// One Vite build for the bundled cases, on first use (so a failing build fails those cases
 // only). No alias and no config: "nopa-owah" must resolve from app/node_modules through the
-// manifest's "exports".
+// manifest's "exports". Every warning it prints is kept (`viteWarnings`).
 let vite;
+const viteWarnings = [];
 function viteServer() {
   vite ??= (async () => {
-    const { build } = await import("vite");
-    const input = { index: path.join(app, "index.html"), jspsych: path.join(app, "jspsych.html") };
-    await build({ root: app, configFile: false, logLevel: "warn", build: { outDir: out, emptyOutDir: true, rollupOptions: { input } } });
+    const { build, createLogger } = await import("vite");
+    const logger = createLogger("warn");
+    for (const k of ["warn", "warnOnce"]) {
+      const print = logger[k].bind(logger);
+      logger[k] = (msg, options) => {
+        viteWarnings.push(msg.trim());
+        print(msg, options);
+      };
+    }
+    const input = { index: path.join(app, "index.html"), jspsych: path.join(app, "jspsych.html"), "jspsych-csp": path.join(app, "jspsych-csp.html") };
+    await build({
+      root: app,
+      configFile: false,
+      customLogger: logger,
+      build: { outDir: out, emptyOutDir: true, rollupOptions: { input, onwarn: (w) => viteWarnings.push(w.message) } },
+    });
     return (outServer = await serveDist({ root: out }));
   })();
   return vite;
+}
+
+/** `root` served with {@link POLICY} on every file (as a server that sends the policy would), never cached. */
+async function cspServer(root) {
+  const server = await serveDist({
+    root,
+    handle: (_req, res) => {
+      res.setHeader("Content-Security-Policy", POLICY);
+      res.setHeader("Cache-Control", "no-store");
+      return false;
+    },
+  });
+  (cspServers ??= []).push(server);
+  return server;
 }
 
 after(async () => {
   await browser?.close();
   await appServer?.close();
   await outServer?.close();
+  for (const s of cspServers ?? []) await s.close();
   if (tmp) await rm(tmp, { recursive: true, force: true });
 });
 
@@ -244,4 +304,46 @@ test("installed, the jsPsych plugin runs a trial unbundled, next to jsPsych's br
   checkTrial(d);
   assert.ok(pluginVite, "the Vite case did not run");
   for (const k of ["success", "length", "hash"]) assert.equal(d[k], pluginVite[k], `${k}: same trial, bundled or not`);
+});
+
+test("every file URL the shipped scripts make names a file of the package", () => {
+  // A bundler resolves each `new URL("…", import.meta.url)` against the script it is in and
+  // warns about (or fails on) one that names no file: a default URL copied into a bundle
+  // from a module that lives elsewhere (the glue's "nopa_bg.wasm" in jspsych.js, say) would.
+  const rel = new Set(files.map((f) => f.slice("package/".length)));
+  const made = [];
+  for (const script of [...rel].filter((f) => f.endsWith(".js"))) {
+    const code = readFileSync(path.join(app, "node_modules", "nopa-owah", script), "utf8");
+    for (const m of code.matchAll(/new URL\(\s*(["'`])([^"'`]+)\1\s*,\s*import\.meta\.url\s*\)/g)) {
+      made.push(`${script} -> ${path.posix.join(path.posix.dirname(script), m[2])}`);
+    }
+  }
+  const missing = made.filter((m) => !rel.has(m.split(" -> ")[1]));
+  assert.deepEqual(missing, [], "URLs naming no file of the package");
+  assert.deepEqual(made.filter((m) => m.startsWith("jspsych.js")).sort(), ["jspsych.js -> jspsych.css", "jspsych.js -> pkg/worker.js"]);
+});
+
+test("a Vite build of a host app using the plugin prints no warning", { timeout: 5 * 60_000 }, async () => {
+  await viteServer();
+  assert.deepEqual(viteWarnings, [], "Vite's warnings");
+});
+
+/** What the CSP page must have got: the trial on screen, with no part of it refused. */
+function checkCspTrial(r) {
+  assert.deepEqual(r.violations, [], "nothing the policy refuses");
+  assert.equal(r.error, null);
+  assert.equal(r.length, 6, "the trial played to its step limit");
+  assert.deepEqual(r.steps.map((s) => s.step), [1, 2, 3, 4, 5, 6]);
+  assert.match(r.hash, HEX16);
+}
+
+test(`installed and bundled by Vite, the plugin runs on screen under the policy ${POLICY}`, { timeout: 5 * 60_000 }, async () => {
+  await viteServer();
+  const server = await cspServer(out);
+  checkCspTrial(await result(new URL("jspsych-csp.html", server.url).href));
+});
+
+test("installed, the plugin runs on screen unbundled under the same policy", { timeout: 5 * 60_000 }, async () => {
+  const server = await cspServer(app);
+  checkCspTrial(await result(new URL("jspsych-csp-plain.html", server.url).href));
 });

@@ -87,8 +87,9 @@ export function startServer({ port = 8080, root = DIST, host = "127.0.0.1", quie
       "Content-Length": size,
       "Cache-Control": "no-cache",
       "X-Content-Type-Options": "nosniff",
-      // A worker gets its policy from its own response, not from the page's <meta> tag.
-      ...(path.basename(file) === "worker.js" ? { "Content-Security-Policy": WORKER_CSP } : {}),
+      // A worker gets its policy from its own response, not from the page's <meta> tag
+      // (unless a test's `handle` set one of its own for every file).
+      ...(path.basename(file) === "worker.js" && !res.hasHeader("Content-Security-Policy") ? { "Content-Security-Policy": WORKER_CSP } : {}),
     });
     if (req.method === "HEAD") return res.end();
     createReadStream(file)
