@@ -36,7 +36,7 @@ const KEY = "owah-example-steps";
 function keepStep(row) {
   const rows = JSON.parse(localStorage.getItem(KEY) ?? "[]");
   rows.push(row);
-  localStorage.setItem(KEY, JSON.stringify(rows)); // throws when full: the trial offers a retry
+  localStorage.setItem(KEY, JSON.stringify(rows)); // throws when full: the trial retries, then ends with the row in its data
 }
 
 const consent = {
