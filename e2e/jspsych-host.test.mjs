@@ -103,3 +103,35 @@ test("in a page with its own #status, #menu, #plan, #step and #side and rules fo
     await close();
   }
 });
+
+test("inside the trial's shadow root the keyboard works as on the study page: arrows between entities, Enter opens the menu on its first item, Escape gives the focus back", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openPage(HOSTILE);
+  try {
+    await startTrials(page, 1);
+    await accepting(page);
+    const focused = () =>
+      page.evaluate((h) => {
+        const a = document.querySelector(h).shadowRoot.activeElement;
+        return a ? { kind: a.getAttribute("data-kind"), menuItem: a.classList.contains("menu-item"), text: a.textContent } : null;
+      }, HOST);
+    await page.focus(`${HOST} #plan .ent[data-kind=room]`);
+    assert.equal((await focused())?.kind, "room");
+    await page.keyboard.press("ArrowRight");
+    const entity = await focused();
+    assert.ok(entity?.kind, "an arrow moves the focus to another entity of the plan");
+    await page.keyboard.press("Enter");
+    await page.waitForFunction((h) => document.querySelector(h).shadowRoot.activeElement?.classList.contains("menu-item"), HOST, { timeout: WAIT });
+    assert.equal(await page.isVisible(`${HOST} #menu`), true);
+    await page.keyboard.press("Escape");
+    assert.equal(await page.isHidden(`${HOST} #menu`), true);
+    assert.deepEqual(await focused(), entity, "the focus is back where the menu came from");
+    // A press outside the menu closes it (a press on its items does not: every move() clicks one).
+    await page.keyboard.press("Enter");
+    await page.waitForSelector(`${HOST} #menu:not([hidden])`, { timeout: WAIT });
+    await page.mouse.click(2, 2);
+    assert.equal(await page.isHidden(`${HOST} #menu`), true);
+    assert.deepEqual(await hostElements(page), IDS.map((id) => [id, 1, `the host's ${id}`]), "the page's own elements are left alone");
+  } finally {
+    await close();
+  }
+});
