@@ -1,5 +1,6 @@
-// The plugin in someone else's page: the host page has elements with the trial's ids
-// (status, menu, plan, step, side) and rules for h2, #status and svg. Two trials played as a
+// The plugin in someone else's page: the host page, under the strict policy the package
+// README gives, has elements with the trial's ids (status, menu, plan, step, side) and rules
+// for h2, #status and svg. Two trials played as a
 // person leave the host's elements as they were, and look exactly as they do in a plain
 // page: the trial draws in a shadow root of its own (www/jspsych/stage.ts).
 //
@@ -12,8 +13,12 @@ import { accepting, HOST, move, openPage, playToEnd } from "./jspsych-page.mjs";
 const RULES = "h2 { color: rgb(255, 0, 0) } #status { display: none } svg { background: rgb(0, 255, 0) }";
 const IDS = ["status", "menu", "plan", "step", "side"];
 /** The host page's own elements, one per id the trial uses too, and jsPsych's place below them. */
+/** The policy the package README gives, on top of nothing allowed (font-src for jsPsych's own stylesheet, which embeds its fonts). */
+const STRICT = "default-src 'none'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; style-src 'self'; connect-src 'self'; img-src 'self' data:; font-src data:";
 const HOSTILE = {
-  head: `<style>${RULES}</style>`,
+  csp: STRICT,
+  css: RULES,
+  head: `<link rel="stylesheet" href="host.css">`,
   body: `<header>${IDS.map((id) => `<div id="${id}">the host's ${id}</div>`).join("")}<h2>The host's heading</h2><svg width="20" height="20"></svg></header><main id="target"></main>`,
 };
 const PLAIN = { body: `<main id="target"></main>` };
@@ -99,6 +104,9 @@ test("in a page with its own #status, #menu, #plan, #step and #side and rules fo
     assert.deepEqual(await hostElements(page), before);
     const data = await page.evaluate(() => window.jsPsych.data.get().values());
     assert.deepEqual(data.map((d) => d.length), [3, 3], "both trials played to their step limit");
+    // Under the strict policy nothing was blocked, and both trials shared one worker.
+    assert.deepEqual(await page.evaluate(() => window.cspViolations), []);
+    assert.equal(await page.evaluate(() => window.workersStarted), 1, "one worker for both trials");
   } finally {
     await close();
   }

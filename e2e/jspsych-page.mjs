@@ -9,18 +9,21 @@ import assert from "node:assert/strict";
 import { openDemo, WAIT } from "./harness.mjs";
 
 /** The page: jsPsych + plugins as script tags, the O-WAH plugin imported; `head` and `body` are the host page's own. */
-export const pageHtml = ({ head = "", body = "" } = {}) => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>jsPsych test</title>
+/** The module that loads the plugin, served as a file (a strict CSP allows no inline script). */
+const BOOT = `import jsPsychOwah from "../../npm/jspsych.js";
+window.jsPsychOwah = jsPsychOwah;
+window.pluginReady = true;
+`;
+
+export const pageHtml = ({ head = "", body = "", csp = "" } = {}) => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>jsPsych test</title>
+${csp ? `<meta http-equiv="Content-Security-Policy" content="${csp}">` : ""}
 <link rel="icon" href="data:,">
 <link rel="stylesheet" href="vendor/jspsych.css">
 ${head}
 <script src="vendor/jspsych.js"></script>
 <script src="vendor/plugin-instructions.js"></script>
 <script src="vendor/plugin-survey-likert.js"></script>
-<script type="module">
-  import jsPsychOwah from "../../npm/jspsych.js";
-  window.jsPsychOwah = jsPsychOwah;
-  window.pluginReady = true;
-</script></head><body>${body}</body></html>`;
+<script type="module" src="test-boot.js"></script></head><body>${body}</body></html>`;
 
 /**
  * Opens the page at /examples/jspsych/test.html (same origin as the package's files).
@@ -43,7 +46,13 @@ export async function openPage(host = {}) {
       }
     };
   });
+  await d.page.addInitScript(() => {
+    window.cspViolations = [];
+    document.addEventListener("securitypolicyviolation", (e) => window.cspViolations.push(`${e.violatedDirective} ${e.blockedURI}`));
+  });
   await d.page.route("**/examples/jspsych/test.html", (r) => r.fulfill({ status: 200, contentType: "text/html", body: pageHtml(host) }));
+  await d.page.route("**/examples/jspsych/test-boot.js", (r) => r.fulfill({ status: 200, contentType: "text/javascript", body: BOOT }));
+  if (host.css) await d.page.route("**/examples/jspsych/host.css", (r) => r.fulfill({ status: 200, contentType: "text/css", body: host.css }));
   await d.page.goto(new URL("/examples/jspsych/test.html", d.url).href);
   await d.page.waitForFunction(() => window.pluginReady === true, null, { timeout: WAIT });
   return { ...d, wasmRequests };

@@ -122,6 +122,10 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
     for (const k of ["k", "t_prop", "sims", "inverse_planning"]) assert.equal(await page.isDisabled(`#teach-${k}`), false, `AF_GPN takes ${k}`);
     for (const k of ["w_r", "w_m", "uniform", "offer_edges"]) assert.equal(await page.isDisabled(`#teach-${k}`), true, `AF_GPN does not take ${k}`);
     assert.equal(new URL(page.url()).searchParams.get("t_prop"), "7", "AF_GPN runs with T_prop = 7 too");
+    // The card names them as the paper does, not by their URL keys.
+    const note = await page.textContent("#teach-note");
+    assert.match(note, /takes: K, T_prop, .*inverse planning/);
+    assert.doesNotMatch(note, /\bt_prop\b|inverse_planning/);
     // Back to NOPA: the setting is still there.
     await page.selectOption("#helper", "nopa");
     await restarted(page, { helper: "nopa" });

@@ -163,6 +163,9 @@ mod tests {
         let mut s = p(4, 10);
         s.conditions.clear();
         assert_eq!(s.slots(), None);
+        let mut s = p(4, 10);
+        s.episodes.clear();
+        assert_eq!(s.slots(), None);
     }
 
     #[test]
@@ -179,7 +182,10 @@ mod tests {
         assert_eq!(slot_counts(4, &e, now, 30.0 * min), vec![1, 0, 1, 1]);
         assert_eq!(next_slot(4, &e, now, 30.0 * min), 1);
         // Entries of a slot outside the range (a changed protocol) are not counted.
-        assert_eq!(slot_counts(2, &[entry(5, now, true)], now, 1.0), vec![0, 0]);
+        assert_eq!(slot_counts(2, &[entry(5, now, true), entry(2, now, true)], now, 1.0), vec![0, 0]);
+        // Exactly the cut-off old: no longer held (it holds for less than the cut-off).
+        assert_eq!(slot_counts(2, &[entry(1, now - 30.0 * min, false)], now, 30.0 * min), vec![0, 0]);
+        assert_eq!(slot_counts(2, &[entry(1, now - 30.0 * min + 1.0, false)], now, 30.0 * min), vec![0, 1]);
     }
 
     #[test]

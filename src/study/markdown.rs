@@ -41,9 +41,9 @@ fn inline(s: &str) -> String {
 fn link(s: &str) -> Option<(&str, &str, &str, &str)> {
     let mut from = 0;
     while let Some(i) = s[from..].find('[').map(|i| i + from) {
-        let Some(j) = s[i..].find("](").map(|j| j + i) else { return None };
+        let j = s[i..].find("](").map(|j| j + i)?;
         let text = &s[i + 1..j];
-        let Some(k) = s[j + 2..].find(')').map(|k| k + j + 2) else { return None };
+        let k = s[j + 2..].find(')').map(|k| k + j + 2)?;
         let href = &s[j + 2..k];
         let web = href.starts_with("https://") || href.starts_with("http://");
         if web && !text.is_empty() && !text.contains('[') && !href.contains(char::is_whitespace) && href.len() > 8 {

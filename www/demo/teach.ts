@@ -217,8 +217,10 @@ export class TeachPanel {
     this.fields.disabled = !on;
     this.root.dataset.enabled = String(on);
     const info = this.registry.get(this.helper);
+    // The paper's names (K, T_prop, w_r …) from the registry, not the URL keys.
+    const names = (info?.options ?? []).map((k) => this.specs.find((s) => s.key === k)?.label ?? k);
     this.note.textContent = on
-      ? `Changing a setting starts the episode again with it (same apartment, task, seed and helper). ${info?.label ?? this.helper} takes: ${info?.options.join(", ")}.`
+      ? `Changing a setting starts the episode again with it (same apartment, task, seed and helper). ${info?.label ?? this.helper} takes: ${names.join(", ")}.`
       : `${info?.label ?? this.helper} takes no settings; they apply to NOPA and its variants, and some to AF_GPN.`;
     // Options this helper does not take show NOPA's values, greyed out.
     const base = this.registry.get("nopa")?.defaults ?? {};
