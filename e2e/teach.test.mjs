@@ -96,7 +96,8 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
     // The ranges are the Rust ones: sims 15 is fine, 5000 is not.
     await page.goto(new URL(`${NOPA_EPISODE}&k=0&w_m=abc&uniform=maybe&t_prop=7&sims=5000`, page.url()).href);
     await ready(page);
-    const status = await page.textContent("#status");
+    assert.match(await page.textContent("#status"), /^4 values of the link could not be used/);
+    const status = await page.textContent("#notice");
     for (const bad of ["k=0 must be a whole number from 1 to 200", "w_m=abc", "uniform=maybe", "sims=5000 must be a whole number from 1 to 2000"]) {
       assert.ok(status.includes(bad), `the notice names ${bad}: ${status}`);
     }
@@ -123,9 +124,9 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
     for (const k of ["w_r", "w_m", "uniform", "offer_edges"]) assert.equal(await page.isDisabled(`#teach-${k}`), true, `AF_GPN does not take ${k}`);
     assert.equal(new URL(page.url()).searchParams.get("t_prop"), "7", "AF_GPN runs with T_prop = 7 too");
     // The card names them as the paper does, not by their URL keys.
-    const note = await page.textContent("#teach-note");
-    assert.match(note, /takes: K, T_prop, .*inverse planning/);
-    assert.doesNotMatch(note, /\bt_prop\b|inverse_planning/);
+    const card = await page.textContent("#teach-note");
+    assert.match(card, /takes: K, T_prop, .*inverse planning/);
+    assert.doesNotMatch(card, /\bt_prop\b|inverse_planning/);
     // Back to NOPA: the setting is still there.
     await page.selectOption("#helper", "nopa");
     await restarted(page, { helper: "nopa" });
