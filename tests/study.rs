@@ -101,7 +101,7 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
     assert!((0.0..=1.0).contains(&t["p"].as_f64().unwrap()));
     assert!(md.contains("t(3) = "));
     assert_eq!(a["participants"], 4);
-    assert_eq!(a["exclusions"], serde_json::json!([{"participant": "sim0", "sessions_dropped": ["restart0x"], "kept": "session0x", "reason": "2 sessions: kept the first complete one (repeats: first_complete)"}]));
+    assert_eq!(a["exclusions"], serde_json::json!([{"study": "pilot", "participant": "sim0", "sessions_dropped": ["restart0x"], "kept": "session0x", "reason": "2 sessions: kept the first complete one (repeats: first_complete)"}]));
     assert!(md.contains("- `sim0`: kept `session0x`; left out `restart0x`."), "{md}");
     let svg = std::fs::read_to_string(out.join("fig4d.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("HP_GPN") && svg.contains("planner main agent"));
