@@ -10,7 +10,9 @@
 //! [`super::assign`]). Ties go to the lowest slot, so participants fill 0, 1, 2, … in
 //! order, which is what makes E consecutive participants cover every cell.
 
-use super::protocol::{Assignment, Protocol, Repeats};
+use super::protocol::{Protocol, Repeats};
+#[cfg(test)]
+use super::protocol::Assignment;
 use serde::{Deserialize, Serialize};
 
 /// A session as the counts keep it.
@@ -25,30 +27,7 @@ pub struct SlotEntry {
     pub complete: bool,
 }
 
-/// The default cut-off: a session that started more than this long ago and did not
-/// complete no longer holds its slot (psiTurk's default is 30 minutes too).
-pub const DEFAULT_CUTOFF_MINUTES: u32 = 30;
-
-fn gcd(a: usize, b: usize) -> usize {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
-}
-
-impl Protocol {
-    /// The number of slots balanced assignment fills: the Latin square's period
-    /// lcm(conditions, episodes); `None` for the seeded scheme (its sequences never repeat,
-    /// and it balances conditions within each participant).
-    pub fn slots(&self) -> Option<u32> {
-        let (c, e) = (self.conditions.len(), self.episodes.len());
-        match self.assignment {
-            Assignment::LatinSquare if c > 0 && e > 0 => Some((c / gcd(c, e) * e) as u32),
-            _ => None,
-        }
-    }
-}
+pub use super::protocol::DEFAULT_CUTOFF_MINUTES;
 
 /// How many sessions hold each slot now: complete ones, and incomplete ones that
 /// started less than `cutoff_ms` before `now_ms`.

@@ -281,8 +281,20 @@ pub struct AssignServer {
     pub cutoff_minutes: u32,
 }
 
+/// The default cut-off: a session that started more than this long ago and did not
+/// complete no longer holds its slot (psiTurk's default is 30 minutes too).
+pub const DEFAULT_CUTOFF_MINUTES: u32 = 30;
+
 fn default_cutoff() -> u32 {
-    super::balance::DEFAULT_CUTOFF_MINUTES
+    DEFAULT_CUTOFF_MINUTES
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }
 
 /// What the analysis does with a participant who has several sessions.
@@ -512,6 +524,17 @@ impl Protocol {
             }
         }
         Ok(())
+    }
+
+    /// The number of slots balanced assignment fills (`super::balance`): the Latin square's
+    /// period lcm(conditions, episodes); `None` for the seeded scheme (its sequences never
+    /// repeat, and it balances conditions within each participant).
+    pub fn slots(&self) -> Option<u32> {
+        let (c, e) = (self.conditions.len(), self.episodes.len());
+        match self.assignment {
+            Assignment::LatinSquare if c > 0 && e > 0 => Some((c / gcd(c, e) * e) as u32),
+            _ => None,
+        }
     }
 
     /// The episodes, resolved (validated protocols only).
