@@ -331,6 +331,21 @@ fn assign_balances_slots_repeats_the_answer_and_lists_other_sessions() {
     let a = c.post_json("/assign/done", &json!({"study": "s", "participant": "p0", "session": "never-assigned"}));
     assert_eq!(a.status, 404, "{}", a.body);
 
+    // With the protocol's repeats rule, a session the rule would not count gets no slot and
+    // holds none: p0 completed elsewhere; p1 has one under way and the rule excludes repeats.
+    let count = c.status()["assignments"].as_u64().unwrap();
+    let ask = |p: &str, s: &str, repeats: &str| c.post_json("/assign", &json!({"study": "s", "participant": p, "session": s, "slots": 4, "repeats": repeats})).json();
+    let late = ask("p0", "third-session", "first_complete");
+    assert_eq!((&late["slot"], &late["started_at"]), (&Value::Null, &Value::Null), "{late}");
+    assert_eq!(late["others"], json!([{"session": session(0), "complete": true}, {"session": "second-session", "complete": false}]));
+    assert_eq!(ask("p1", "another-one", "exclude")["slot"], Value::Null);
+    assert_eq!(c.status()["assignments"].as_u64(), Some(count), "a refused session is not recorded");
+    // first_complete lets a second start in while the first is unfinished; it is recorded.
+    assert!(ask("p1", "another-one", "first_complete")["slot"].is_u64());
+    assert_eq!(c.status()["assignments"].as_u64(), Some(count + 1));
+    let bad = c.post_json("/assign", &json!({"study": "s", "participant": "p5", "session": session(5), "slots": 4, "repeats": "never"}));
+    assert!(bad.status == 400 && bad.body.contains("repeats: \"never\""), "{}", bad.body);
+
     // The cut-off comes from the request: with 0 minutes an incomplete session holds no slot,
     // so everyone gets slot 0 until one completes.
     let quick: Vec<u64> = (0..3).map(|k| assign(&c, "quick", &format!("q{k}"), &session(k), 4, 0)["slot"].as_u64().unwrap()).collect();

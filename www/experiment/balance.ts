@@ -58,12 +58,15 @@ export async function place(p: Protocol, slots: number | null, who: Who, linkNum
   if (slots === null) return { number: undefined, by: "hash", notice: null, stop: null };
   if (p.assign) {
     try {
-      const r = (await d.post(p.assign.url, { ...who, slots, cutoff_minutes: p.assign.cutoff_minutes })) as { slot?: unknown; others?: unknown };
-      if (typeof r.slot !== "number" || !Number.isInteger(r.slot) || r.slot < 0 || r.slot >= slots || !Array.isArray(r.others)) {
+      // With the repeats rule the server gives a session it would not count no slot (`null`), so a refused start holds no row.
+      const r = (await d.post(p.assign.url, { ...who, slots, cutoff_minutes: p.assign.cutoff_minutes, repeats: p.repeats })) as { slot?: unknown; others?: unknown };
+      const slot = r.slot;
+      if (!Array.isArray(r.others) || (slot !== null && (typeof slot !== "number" || !Number.isInteger(slot) || slot < 0 || slot >= slots))) {
         throw new Error(`it answered ${JSON.stringify(r).slice(0, 120)}, not {slot, others}`);
       }
       const verdict = await d.secondSession(r.others.map((o) => (o as { complete?: unknown }).complete === true));
-      return { number: r.slot, by: "server", notice: null, stop: verdict === "go" ? null : verdict };
+      if (slot === null && verdict === "go") throw new Error("it gave no slot to a session the protocol's rule lets start");
+      return { number: slot ?? undefined, by: "server", notice: null, stop: verdict === "go" ? null : verdict };
     } catch (e) {
       return { number: undefined, by: "hash", notice: `The study's assignment server could not be reached (${e instanceof Error ? e.message : String(e)}): your sequence comes from your id instead.`, stop: null };
     }

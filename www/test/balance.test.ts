@@ -11,7 +11,7 @@ import { jatosKey, markComplete, place, type BalanceDeps, type JatosBatch } from
 
 const who = { study: "s", participant: "p1", session: "abcdefgh12345678" };
 const base = { study_id: "s", sinks: [] } as unknown as Protocol;
-const withServer = { ...base, assign: { url: "/assign", cutoff_minutes: 30 } } as Protocol;
+const withServer = { ...base, repeats: "first_complete", assign: { url: "/assign", cutoff_minutes: 30 } } as Protocol;
 
 function deps(over: Partial<BalanceDeps> = {}): BalanceDeps & { posts: [string, unknown][]; asked: SlotEntry[][] } {
   const posts: [string, unknown][] = [];
@@ -47,12 +47,15 @@ describe("place", () => {
   test("the server is asked with the session, the rows and the cut-off, and its slot is taken", async () => {
     const d = deps();
     expect(await place(withServer, 4, who, undefined, d)).toEqual({ number: 2, by: "server", notice: null, stop: null });
-    expect(d.posts).toEqual([["/assign", { ...who, slots: 4, cutoff_minutes: 30 }]]);
+    expect(d.posts).toEqual([["/assign", { ...who, slots: 4, cutoff_minutes: 30, repeats: "first_complete" }]]);
   });
 
-  test("another complete session elsewhere stops this one", async () => {
-    const d = deps({ post: async () => ({ slot: 1, others: [{ session: "x", complete: true }] }) });
-    expect((await place(withServer, 4, who, undefined, d)).stop).toBe("already_complete");
+  test("another complete session elsewhere stops this one; the server gave it no slot", async () => {
+    const d = deps({ post: async () => ({ slot: null, others: [{ session: "x", complete: true }] }) });
+    expect(await place(withServer, 4, who, undefined, d)).toEqual({ number: undefined, by: "server", notice: null, stop: "already_complete" });
+    // No slot for a session the rule lets in is a broken server: the hash, said so.
+    const odd = await place(withServer, 4, who, undefined, deps({ post: async () => ({ slot: null, others: [] }) }));
+    expect([odd.by, odd.notice]).toEqual(["hash", expect.stringMatching(/no slot to a session/)]);
   });
 
   test("a server that is down or answers nonsense falls back to the hash, and says so", async () => {

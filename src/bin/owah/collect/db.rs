@@ -4,7 +4,8 @@
 //! `synchronous=FULL`, or the rollback journal where WAL is unavailable) before the call
 //! returns, so before the request is answered.
 
-use nopa::study::balance::{next_slot, SlotEntry};
+use nopa::study::balance::{next_slot, second_session, SlotEntry, Verdict};
+use nopa::study::Repeats;
 use nopa::study::Row;
 use rusqlite::{params, Connection, OpenFlags, OptionalExtension, TransactionBehavior};
 use std::path::Path;
@@ -37,8 +38,9 @@ pub enum Put {
 
 /// A session's slot as `/assign` answers it.
 pub struct Assigned {
-    pub slot: u32,
-    pub started_at: i64,
+    /// `None`: the protocol's repeats rule refused this session (it holds no slot).
+    pub slot: Option<u32>,
+    pub started_at: Option<i64>,
     /// The participant's other sessions in the study: (session, complete), oldest first.
     pub others: Vec<(String, bool)>,
 }
@@ -132,12 +134,27 @@ impl Store {
     /// The session's slot: the one it was given, or (its first request) the least-filled slot
     /// of the study's sessions now, recorded as started now and incomplete. One IMMEDIATE
     /// transaction, so no two sessions are counted against the same snapshot.
-    pub fn assign(&mut self, (study, participant, session): SessionKey<'_>, slots: u32, cutoff_minutes: u32, now_ms: i64) -> Result<Assigned, String> {
+    /// With `repeats`, a new session the rule would not count (the participant completed
+    /// elsewhere, or has one under way and the rule excludes repeats) is answered with its
+    /// others and no slot, and nothing is recorded: it never holds a row.
+    pub fn assign(&mut self, (study, participant, session): SessionKey<'_>, slots: u32, cutoff_minutes: u32, now_ms: i64, repeats: Option<Repeats>) -> Result<Assigned, String> {
         let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).map_err(db_err)?;
         let had: Option<(u32, i64)> = tx
             .query_row("SELECT slot, started_at FROM assignments WHERE study = ?1 AND participant = ?2 AND session = ?3", params![study, participant, session], |r| Ok((r.get(0)?, r.get(1)?)))
             .optional()
             .map_err(db_err)?;
+        let others = {
+            let mut q = tx
+                .prepare("SELECT session, complete FROM assignments WHERE study = ?1 AND participant = ?2 AND session <> ?3 ORDER BY started_at, session")
+                .map_err(db_err)?;
+            let it = q.query_map(params![study, participant, session], |r| Ok((r.get(0)?, r.get(1)?))).map_err(db_err)?;
+            it.collect::<Result<Vec<(String, bool)>, _>>().map_err(db_err)?
+        };
+        let refused = had.is_none() && repeats.is_some_and(|r| second_session(r, &others.iter().map(|o| o.1).collect::<Vec<_>>()) != Verdict::Go);
+        if refused {
+            tx.commit().map_err(db_err)?;
+            return Ok(Assigned { slot: None, started_at: None, others });
+        }
         let (slot, started_at) = match had {
             Some(s) => s,
             None => {
@@ -157,15 +174,8 @@ impl Store {
                 (slot, now_ms)
             }
         };
-        let others = {
-            let mut q = tx
-                .prepare("SELECT session, complete FROM assignments WHERE study = ?1 AND participant = ?2 AND session <> ?3 ORDER BY started_at, session")
-                .map_err(db_err)?;
-            let it = q.query_map(params![study, participant, session], |r| Ok((r.get(0)?, r.get(1)?))).map_err(db_err)?;
-            it.collect::<Result<Vec<_>, _>>().map_err(db_err)?
-        };
         tx.commit().map_err(db_err)?;
-        Ok(Assigned { slot, started_at, others })
+        Ok(Assigned { slot: Some(slot), started_at: Some(started_at), others })
     }
 
     /// Marks a session complete; false when it was never assigned.

@@ -131,7 +131,7 @@ impl App {
     }
 
     fn assign(&self, req: &Request) -> Response {
-        let f = match Fields::parse(&req.body, &["study", "participant", "session", "slots", "cutoff_minutes"]) {
+        let f = match Fields::parse(&req.body, &["study", "participant", "session", "slots", "cutoff_minutes", "repeats"]) {
             Ok(f) => f,
             Err(e) => return Response::text(400, &e),
         };
@@ -139,7 +139,15 @@ impl App {
             Ok(c) => c,
             Err(e) => return Response::text(400, &e),
         };
-        let got = self.store().assign((study, participant, session), slots, cutoff, now_ms());
+        // The protocol's rule for a second session, if the page sends it: a refused one holds no slot.
+        let repeats = match f.0.get("repeats") {
+            None => None,
+            Some(v) => match serde_json::from_value::<nopa::study::Repeats>(v.clone()) {
+                Ok(r) => Some(r),
+                Err(_) => return Response::text(400, &format!("repeats: {v} is not \"first_complete\" or \"exclude\"")),
+            },
+        };
+        let got = self.store().assign((study, participant, session), slots, cutoff, now_ms(), repeats);
         match got {
             Ok(a) => Response::json(
                 200,
