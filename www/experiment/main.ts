@@ -219,7 +219,11 @@ async function main(): Promise<void> {
       });
       void sink.kick();
     }
-    if (!progress) await saveProgress(s, s.progress);
+    if (!progress) {
+      await saveProgress(s, s.progress);
+      // From now on the progress holds the session; a later fresh start (after a Clear) is a new one.
+      localStorage.removeItem(`nopa-session/${p.study_id}/${pid}`);
+    }
     await run(s);
   };
   const progress = id === null ? undefined : await db.getProgress(p.study_id, id);
