@@ -28,13 +28,15 @@ ${head}
 /**
  * Opens the page at /examples/jspsych/test.html (same origin as the package's files).
  * It counts the workers the page starts (`window.workersStarted`) and the requests for a
- * `.wasm` file, the workers' included (`wasmRequests`).
+ * package's `.wasm` file, the workers' included (`wasmRequests`).
  */
 export async function openPage(host = {}) {
   const d = await openDemo({ pathname: "/" });
   const wasmRequests = [];
   d.context.on("request", (r) => {
-    if (new URL(r.url()).pathname.endsWith(".wasm")) wasmRequests.push(r.url());
+    // The package's wasm only: the demo page opened first may still be fetching its own copy.
+    const { pathname } = new URL(r.url());
+    if (pathname.startsWith("/npm/") && pathname.endsWith(".wasm")) wasmRequests.push(r.url());
   });
   await d.page.addInitScript(() => {
     const Native = window.Worker;
