@@ -193,6 +193,13 @@ async function longPilot() {
   return { ...p, study_id: "resume-test", max_steps: 20 };
 }
 
+/** Calls `then` with the request's whole body as text. */
+function withBody(req, then) {
+  let body = "";
+  req.on("data", (c) => (body += c));
+  req.on("end", () => then(body));
+}
+
 /** Serves `protocol` at /experiment/protocols/NAME.json. */
 function serving(name, protocol) {
   return (req, res) => {
@@ -306,9 +313,7 @@ test("a flaky POST endpoint (refusals, dropped connections) receives every row e
       return true;
     }
     if (path !== "/collect") return false;
-    let body = "";
-    req.on("data", (c) => (body += c));
-    req.on("end", () => {
+    withBody(req, (body) => {
       log.requests += 1;
       if (log.requests <= 3) {
         log.refused += 1;
@@ -368,17 +373,11 @@ test("the completion link appears only once the collector has acknowledged the l
   };
   let open = false;
   const got = new Set();
+  const protocolRoute = serving("done-test", protocol);
   const handle = (req, res) => {
-    const path = new URL(req.url, "http://x").pathname;
-    if (path === "/experiment/protocols/done-test.json") {
-      res.writeHead(200, { "Content-Type": "application/json" });
-      res.end(JSON.stringify(protocol));
-      return true;
-    }
-    if (path !== "/collect") return false;
-    let body = "";
-    req.on("data", (c) => (body += c));
-    req.on("end", () => {
+    if (protocolRoute(req, res)) return true;
+    if (new URL(req.url, "http://x").pathname !== "/collect") return false;
+    withBody(req, (body) => {
       // The collector is down until the test lets it answer.
       if (!open) {
         res.writeHead(503);
@@ -553,9 +552,7 @@ function jatosWithBatch(protocolName, protocol) {
       return true;
     }
     if (pathname !== "/jatos-batch") return protocolRoute(req, res);
-    let body = "";
-    req.on("data", (c) => (body += c));
-    req.on("end", () => {
+    withBody(req, (body) => {
       if (req.method === "POST") return write({ w: JSON.parse(body), res });
       held.push(res);
       if (held.length >= 2) flush();
@@ -618,9 +615,7 @@ async function foreignCollector(pageOrigin) {
       res.end();
       return;
     }
-    let body = "";
-    req.on("data", (c) => (body += c));
-    req.on("end", () => {
+    withBody(req, (body) => {
       got.set(req.headers["idempotency-key"], JSON.parse(body));
       res.writeHead(204, cors);
       res.end();
