@@ -24,6 +24,7 @@ import { wireHowto } from "./howto";
 import { Plan } from "../plan/plan";
 import { copyLink, recordingOptions, recordingParams, wireFiles } from "./share";
 import { TeachPanel } from "./teach";
+import { InversePlanningCard } from "./ip-card";
 import { message, steps } from "../core/text";
 import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params } from "./url-state";
 import { NopaWorker, WorkerGame } from "../worker/client";
@@ -105,6 +106,16 @@ const teach = new TeachPanel(() => void start(params, { run: driver?.running ?? 
 /** The worker script, next to this page's bundle. */
 const WORKER_URL = new URL("./worker.js", import.meta.url);
 const compare = new Compare(() => speed, WORKER_URL);
+// The Teach card's inverse-planning note: measures the episode shown (NOPA's if its helper has no inverse planning).
+new InversePlanningCard(
+  WORKER_URL,
+  () => ({ ...params, helper: teach.takesOption("inverse_planning") ? params.helper : "nopa" }),
+  () => (teach.takesOption("inverse_planning") ? teach.options() : {}),
+  (ep) => {
+    teach.clear();
+    return start({ ...params, ...ep });
+  },
+);
 /** The helper of the side-by-side game ("Compare with"), or null. */
 let compareWith: HelperKind | null = null;
 

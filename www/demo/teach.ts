@@ -153,6 +153,17 @@ export class TeachPanel {
     this.show();
   }
 
+  /** Whether the helper shown takes option `k` (e.g. "inverse_planning"). */
+  takesOption(k: string): boolean {
+    return this.takes(k as Key);
+  }
+
+  /** Drops every setting the visitor made (the helper's own values again), without restarting. */
+  clear(): void {
+    this.overrides = {};
+    this.show();
+  }
+
   private takes(k: Key): boolean {
     return this.registry.get(this.helper)?.options.includes(k) ?? false;
   }

@@ -14,6 +14,11 @@ function num(x: number): string {
   return Number.isFinite(x) ? (Math.abs(x) >= 100 ? x.toFixed(0) : x.toFixed(2)) : String(x);
 }
 
+/** A count of steps (L_M, L_H, and V, which weighs them): "1 step", "2.50 steps". */
+function stepsOf(x: number): string {
+  return `${num(x)} ${x === 1 ? "step" : "steps"}`;
+}
+
 function el<K extends keyof HTMLElementTagNameMap>(tag: K, cls?: string, text?: string): HTMLElementTagNameMap[K] {
   const e = document.createElement(tag);
   if (cls) e.className = cls;
@@ -60,7 +65,7 @@ const BELIEF_HTML = `
     <dt>p(e)</dt><dd>share of hypotheses for which this move is part of the goal</dd>
     <dt>L_M</dt><dd>steps it saves you (the main agent)</dd>
     <dt>L_H</dt><dd>steps it costs the helper</dd>
-    <dt>V</dt><dd>value of the move: high when likely, saving you much and cheap for the helper</dd>
+    <dt>V</dt><dd>value of the move, in steps (weighted): high when likely, saving you much and cheap for the helper</dd>
   </dl>
   <figure class="f1">
     <svg id="f1-chart" class="f1-chart" role="img" aria-label="F1 of the helper's hypotheses against the true goal over the episode" xmlns="http://www.w3.org/2000/svg"></svg>
@@ -206,9 +211,10 @@ export class BeliefPanel {
     };
     term("p(e)", "probability that the move is part of the goal", pct(c.p));
     // L_max is a placeholder for "no predicted plan gets there", not steps saved.
-    term("L_M", "the main agent's cost saved", c.l_m_beyond_plans ? `beyond its predicted plans (L_max ${num(c.l_m)})` : num(c.l_m));
-    term("L_H", "the helper's cost", num(c.l_h));
-    term("V", "value of the move", num(c.value));
+    term("L_M", "the main agent's cost saved", c.l_m_beyond_plans ? `beyond its predicted plans (counted as L_max = ${stepsOf(c.l_m)})` : stepsOf(c.l_m));
+    term("L_H", "the helper's cost", stepsOf(c.l_h));
+    // V = w_r·(L_M − L_H)·p − …: the weights have no unit, so V counts steps too.
+    term("V", "value of the move, in steps saved (weighted)", stepsOf(c.value));
     return [what, dl];
   }
 

@@ -48,7 +48,7 @@ export class F1Chart {
     }
     el("line", { x1: L, x2: L, y1: T, y2: H - B, class: "f1-axis" }, axes);
     const t0 = el("text", { x: L, y: H - B + 13, class: "f1-tick", "text-anchor": "start" }, axes);
-    t0.textContent = "0";
+    t0.textContent = "step 0";
     const tn = el("text", { x: W - R, y: H - B + 13, class: "f1-tick", "text-anchor": "end" }, axes);
     tn.textContent = `step ${n}`;
     const pts = f1.map((v, i) => `${x(i + 1).toFixed(1)},${y(v).toFixed(1)}`);
@@ -65,6 +65,6 @@ export class F1Chart {
     svg.setAttribute("aria-label", `F1 of the helper's hypotheses against the true goal over the episode: ${words}`);
     this.caption.dataset.last = svg.dataset.last;
     const now = this.caption.querySelector<HTMLElement>(".f1-now");
-    if (now) now.textContent = last === undefined ? "" : ` Now: ${last.toFixed(2)}.`;
+    if (now) now.textContent = last === undefined ? "" : ` Now: F1 ${last.toFixed(2)} of 1.`;
   }
 }

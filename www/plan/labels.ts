@@ -57,12 +57,15 @@ export interface Metrics {
 export interface BlockLayout {
   f: FurnitureView;
   headerW: number;
-  /** The header (and, unless `onFurniture`, the tray of slots under it). */
+  /** The whole block: the header and, unless `onFurniture`, the tray of slots beside it. */
   at: Box;
-  /** Icons drawn on the furniture's own rectangle (at `slot0`, absolute) rather than under the header. */
+  /** The header, absolute: it always overlaps or touches its furniture's rectangle. */
+  head: Box;
+  /** Icons drawn on the furniture's own rectangle rather than in a tray by the header. */
   onFurniture: boolean;
   cols: number;
-  /** The first icon slot: absolute if `onFurniture`, else relative to `at`. */
+  rows: number;
+  /** The first icon slot, absolute. */
   slot0: { x: number; y: number };
   /** The header sits inside the furniture's rectangle. */
   inside: boolean;
@@ -142,62 +145,52 @@ export function layoutLabels(v: View, m: Metrics): Layout {
     const fb = furnBoxes[f.id]!;
     const fcols = Math.floor((fb.w - 2) / PITCH);
     const frows = Math.floor((fb.h - 2) / PITCH);
+    const head = { x: 0, y: 0, w: headerW, h: m.chipH };
     // On or in the furniture itself when every slot fits there.
     if (fcols * frows >= cap) {
       const cols = Math.min(fcols, cap);
       const rows = Math.ceil(cap / cols);
       const x0 = fb.x + (fb.w - cols * PITCH) / 2 + (PITCH - ICON) / 2;
       const y0 = fb.y + (fb.h - rows * PITCH) / 2 + (PITCH - ICON) / 2;
-      return { f, headerW, at: { x: 0, y: 0, w: headerW, h: m.chipH }, onFurniture: true, cols, slot0: { x: x0, y: y0 }, inside: false };
+      return { f, headerW, at: { ...head }, head, onFurniture: true, cols, rows, slot0: { x: x0, y: y0 }, inside: false };
     }
     const cols = Math.min(cap, Math.max(3, Math.floor((headerW - INDENT) / PITCH)));
     const rows = Math.ceil(cap / cols);
     const w = Math.max(headerW, INDENT + cols * PITCH);
-    return { f, headerW, at: { x: 0, y: 0, w, h: m.chipH + 2 + rows * PITCH }, onFurniture: false, cols, slot0: { x: INDENT, y: m.chipH + 2 }, inside: false };
+    return { f, headerW, at: { x: 0, y: 0, w, h: m.chipH + 2 + rows * PITCH }, head, onFurniture: false, cols, rows, slot0: { x: 0, y: 0 }, inside: false };
   });
+  // Icons drawn on a piece of furniture are obstacles for every header.
+  const iconAreas = blocks.filter((bl) => bl.onFurniture).map((bl) => ({ x: bl.slot0.x - 2, y: bl.slot0.y - 2, w: bl.cols * PITCH + 1, h: bl.rows * PITCH + 1 }));
 
   const taken = new Map<number, Box>();
-  const bestFor = (bl: BlockLayout): { b: Box; inside: boolean } => {
+  const bestFor = (bl: BlockLayout): Placement => {
     const fb = furnBoxes[bl.f.id]!;
     const room = roomOfFurniture(v, bl.f);
     const rb = room ? grow(m.box(room.rect), -3) : canvas;
     const otherRooms = v.apartment.rooms.filter((r) => r.id !== room?.id).map((r) => grow(m.box(r.rect), 3));
-    const { w, h } = bl.at;
-    const cx = fb.x + fb.w / 2;
-    const cy = fb.y + fb.h / 2;
     const others: Box[] = [];
     for (const [id, bx] of taken) if (id !== bl.f.id) others.push(bx);
-    // Icons drawn on a piece of furniture are obstacles too.
-    const cands: { b: Box; cost: number; inside: boolean }[] = [];
-    if (!bl.onFurniture && w <= fb.w - 4 && h <= fb.h - 4) cands.push({ b: { x: cx - w / 2, y: cy - h / 2, w, h }, cost: -80, inside: true });
-    for (const gap of [3, 10, 20, 34, 52, 76]) {
-      const gc = (gap - 3) * 10;
-      for (let k = -8; k <= 8; k++) {
-        const slide = Math.abs(k) * 10;
-        cands.push({ b: { x: fb.x + fb.w + gap, y: cy - h / 2 + k * 10, w, h }, cost: gc + slide, inside: false });
-        cands.push({ b: { x: fb.x - gap - w, y: cy - h / 2 + k * 10, w, h }, cost: gc + slide, inside: false });
-        cands.push({ b: { x: cx - w / 2 + k * 14, y: fb.y + fb.h + gap, w, h }, cost: gc + slide, inside: false });
-        cands.push({ b: { x: cx - w / 2 + k * 14, y: fb.y - gap - h, w, h }, cost: gc + slide, inside: false });
-      }
-    }
-    let best = cands[0]!;
+    let best: Placement | null = null;
     let bestCost = Infinity;
-    for (const c of cands) {
-      const cb = c.b;
+    for (const c of candidates(bl, fb, m.chipH)) {
+      const cb = c.at;
       let cost = c.cost + outside(cb, canvas) * 60;
       const out = outside(cb, rb);
       if (out > 0) {
         let inOther = 0;
         for (const ob of otherRooms) inOther += overlap(cb, ob);
-        cost += inOther * 10 + Math.max(0, out - inOther) * 1.5;
+        // A label in the next room reads as that room's: far worse than crowding its own.
+        cost += inOther * 30 + Math.max(0, out - inOther) * 1.5;
       }
       if (cost >= bestCost) continue;
       for (const p of placed) cost += overlap(cb, p) * 40;
       for (const p of others) cost += overlap(cb, p) * 20;
+      for (const a of iconAreas) cost += overlap(cb, a) * 20;
       if (cost >= bestCost) continue;
       for (let i = 0; i < furnBoxes.length; i++) {
         if (i === bl.f.id && c.inside) continue;
-        cost += overlap(cb, grow(furnBoxes[i]!, 2)) * (i === bl.f.id ? 3 : 5);
+        // Lying on its own furniture's edge still says which it is; on another's, it does not.
+        cost += overlap(cb, grow(furnBoxes[i]!, 2)) * (i === bl.f.id ? 1 : 5);
       }
       for (const d of doorBoxes) cost += overlap(cb, d) * 2;
       if (cost < bestCost) {
@@ -205,20 +198,78 @@ export function layoutLabels(v: View, m: Metrics): Layout {
         best = c;
       }
     }
-    return best;
+    return best!;
   };
   const order = [...blocks].sort((a, b) => b.at.w * b.at.h - a.at.w * a.at.h || a.f.id - b.f.id);
   for (let pass = 0; pass < 3; pass++) {
     let moved = false;
     for (const bl of order) {
       const chosen = bestFor(bl);
-      if (chosen.b.x !== bl.at.x || chosen.b.y !== bl.at.y) moved = true;
-      bl.at = chosen.b;
+      if (chosen.at.x !== bl.at.x || chosen.at.y !== bl.at.y) moved = true;
+      bl.at = chosen.at;
+      bl.head = chosen.head;
       bl.inside = chosen.inside;
-      taken.set(bl.f.id, grow(chosen.b, 2));
+      if (!bl.onFurniture) bl.slot0 = chosen.slot0;
+      taken.set(bl.f.id, grow(chosen.at, 2));
     }
     if (!moved) break;
   }
   return { rooms, blocks };
 }
 
+
+/** One place a block may go, with its cost before obstacles. */
+interface Placement {
+  at: Box;
+  head: Box;
+  slot0: { x: number; y: number };
+  inside: boolean;
+  cost: number;
+}
+
+/**
+ * Where a block may go: inside its furniture when it fits, else with its header touching
+ * (1 px off) or lying across one of the furniture's edges, slid along that edge but never
+ * past it, and its tray of slots on the far side of the header. No candidate leaves the
+ * header apart from its furniture, so whatever the crowding, a label stays attached.
+ */
+function candidates(bl: BlockLayout, fb: Box, chipH: number): Placement[] {
+  const out: Placement[] = [];
+  const hw = bl.headerW;
+  const { w, h } = bl.at;
+  const tray = bl.onFurniture ? 0 : h - chipH;
+  const cx = fb.x + fb.w / 2;
+  const cy = fb.y + fb.h / 2;
+  // The header at (hx, hy); the tray under it (`up`: above it), left-aligned with it
+  // (`right`: its right end under the header's right end).
+  const put = (hx: number, hy: number, up: boolean, right: boolean, cost: number, inside = false): void => {
+    const head = { x: hx, y: hy, w: hw, h: chipH };
+    const at = { x: right ? hx + hw - w : hx, y: up ? hy - tray : hy, w, h };
+    const slot0 = { x: at.x + INDENT, y: up ? at.y + 1 : hy + chipH + 2 };
+    out.push({ at, head, slot0, inside, cost });
+  };
+  if (!bl.onFurniture && w <= fb.w - 4 && h <= fb.h - 4) put(cx - w / 2, cy - h / 2, false, false, -80, true);
+  // Outside the edge, or half across it.
+  for (const [depth, dc] of [[0, 0], [chipH / 2, 25]] as const) {
+    // Along a horizontal edge: slid in 6 px steps while at least 8 px of it stays over the furniture.
+    const lo = Math.min(cx - hw / 2, fb.x - hw + 8);
+    const hi = Math.max(cx - hw / 2, fb.x + fb.w - 8);
+    for (let hx = lo; hx <= hi + 0.01; hx += 6) {
+      const slide = Math.abs(hx - (cx - hw / 2)) * 0.8 + dc;
+      put(hx, fb.y + fb.h + 1 - depth, false, false, slide);
+      put(hx, fb.y - chipH - 1 + depth, true, false, slide + 4);
+    }
+    // Along a vertical edge: the header's height over the furniture's, 4 px at least.
+    const vlo = Math.min(cy - chipH / 2, fb.y - chipH + 4);
+    const vhi = Math.max(cy - chipH / 2, fb.y + fb.h - 4);
+    const dx = Math.min(depth, hw / 3);
+    for (let hy = vlo; hy <= vhi + 0.01; hy += 4) {
+      const slide = Math.abs(hy - (cy - chipH / 2)) * 0.8 + dc + 8;
+      for (const up of [false, true]) {
+        put(fb.x + fb.w + 1 - dx, hy, up, false, slide + (up ? 4 : 0));
+        put(fb.x - hw - 1 + dx, hy, up, true, slide + (up ? 4 : 0));
+      }
+    }
+  }
+  return out;
+}

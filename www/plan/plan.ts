@@ -8,7 +8,7 @@ import type { AgentView, FurnitureView, ObjectView, RoomView, View } from "../co
 import { focusedElement, svgEl as el } from "../core/dom";
 import { entityKey, entityOf } from "./entity";
 import { defineIcons, drawFurnitureShape, iconId } from "./icons";
-import { CHIP_PAD, DOOR_W, ICON, PITCH, layoutLabels, type BlockLayout, type Box, type Layout } from "./labels";
+import { CHIP_PAD, DOOR_W, ICON, PITCH, grow, layoutLabels, outside, overlap, type BlockLayout, type Box, type Layout } from "./labels";
 import { HELPER_NAMES, openWord, placeIn, placeWords, roomOfFurniture, type AgentNames, type Rect } from "./words";
 
 
@@ -20,6 +20,10 @@ const ROOM_FONT = 15;
 const SMALL_FONT = 11;
 const SMALL_ROOM_FONT = 13;
 const CHIP_H_BIG = 18;
+/** The smallest target a finger or a pointer gets, CSS px (WCAG 2.2, target size minimum). */
+const MIN_TARGET = 24;
+/** How far an agent's dot may move off its spot to keep clear of the labels, px. */
+const DOT_REACH = 64;
 /** An agent's dot, and the icons in its hands, px. */
 const AGENT_R = 9;
 const HELD = 13;
@@ -58,6 +62,10 @@ export class Plan {
   /** The one plan entity in the Tab order (roving tabindex); arrow keys move it. */
   private rovingKey: string | null = null;
   private agentEls: SVGGElement[] = [];
+  /** The drawn labels' boxes (room names, headers, icons), which the agents' dots keep off. */
+  private labelBoxes: Box[] = [];
+  /** The smallest hit area, in drawing units: 24 CSS px once the page has shrunk the drawing to its box. */
+  private hit = MIN_TARGET;
   private measureCtx: CanvasRenderingContext2D | null = null;
   private family = "sans-serif";
   private widthCache = new Map<string, number>();
@@ -90,6 +98,8 @@ export class Plan {
     this.oy = W - inner < 80 ? 44 : 0;
     const H = Math.ceil(ah * this.scale + 2 * MARGIN + 2 * this.oy);
     this.canvasW = W;
+    // style.css shrinks a drawing wider than its box (max-width: 100%): targets shrink with it.
+    this.hit = Math.ceil((MIN_TARGET + 2) / Math.min(1, Math.floor(opt.width) / W));
     const svg = this.svg;
     svg.replaceChildren();
     svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
@@ -246,6 +256,8 @@ export class Plan {
   }
 
   private drawFurniture(v: View, g: SVGGElement): void {
+    // Under every piece of furniture, so a neighbour's own rectangle still wins where they meet.
+    for (const f of v.apartment.furniture) this.hitRect(this.box(f.rect), g, { "data-ref": `furniture:${f.id}` });
     for (const f of v.apartment.furniture) {
       const b = this.box(f.rect);
       el(
@@ -278,6 +290,7 @@ export class Plan {
   /** Room names, furniture headers and object icons, at the places {@link layoutLabels} chose. */
   private drawLabels(v: View, g: SVGGElement): void {
     g.replaceChildren();
+    this.labelBoxes = [];
     const layout = this.layout;
     if (!layout) return;
     const at = new Map<number, ObjectView[]>();
@@ -317,35 +330,24 @@ export class Plan {
           },
           g,
         );
+        this.hitRect(lb, gr);
         el("rect", { ...xywh(lb), rx: 4, class: "bg" }, gr);
+        this.labelBoxes.push(lb);
         el("text", { x: lb.x + 6, y: lb.y + lb.h / 2, class: "room-name" }, gr, room.label.toUpperCase());
       }
       const list = (furnIn.get(rid) ?? []).slice().sort((a, b) => a.rect[1] - b.rect[1] || a.rect[0] - b.rect[0]);
       for (const f of list) {
         const bl = layout.blocks[f.id];
-        if (bl) this.emitBlock(v, g, bl, at.get(f.id) ?? [], room, this.box(f.rect));
+        if (bl) this.emitBlock(v, g, bl, at.get(f.id) ?? [], room);
       }
     }
   }
 
-  private emitBlock(v: View, g: SVGGElement, bl: BlockLayout, objs: ObjectView[], room: RoomView | undefined, fb: Box): void {
+  private emitBlock(v: View, g: SVGGElement, bl: BlockLayout, objs: ObjectView[], room: RoomView | undefined): void {
     const f = v.apartment.furniture[bl.f.id] ?? bl.f;
-    const at = bl.at;
     const roomWords = room ? `, in the ${room.label}` : "";
     const header = f.openable ? `${f.label} (${openWord(f)})` : f.label;
-    const hb: Box = { x: at.x, y: at.y, w: bl.headerW, h: this.chipH };
-    // A leader line when the header does not touch its furniture.
-    if (!bl.inside) {
-      const gapX = Math.max(fb.x - (hb.x + hb.w), hb.x - (fb.x + fb.w), 0);
-      const gapY = Math.max(fb.y - (hb.y + hb.h), hb.y - (fb.y + fb.h), 0);
-      if (gapX > 6 || gapY > 6) {
-        const px = clamp(fb.x + fb.w / 2, hb.x, hb.x + hb.w);
-        const py = clamp(fb.y + fb.h / 2, hb.y, hb.y + hb.h);
-        const qx = clamp(px, fb.x, fb.x + fb.w);
-        const qy = clamp(py, fb.y, fb.y + fb.h);
-        el("line", { x1: px, y1: py, x2: qx, y2: qy, class: "leader" }, g);
-      }
-    }
+    const hb = bl.head;
     const state = openWord(f);
     const gf = el(
       "g",
@@ -363,9 +365,11 @@ export class Plan {
       },
       g,
     );
+    this.hitRect(hb, gf);
     el("rect", { x: hb.x, y: hb.y, width: hb.w, height: this.chipH, rx: 3, class: "bg" }, gf);
+    this.labelBoxes.push(hb);
     el("text", { x: hb.x + CHIP_PAD, y: hb.y + this.chipH / 2, class: "furn-name" }, gf, header);
-    const base = bl.onFurniture ? bl.slot0 : { x: at.x + bl.slot0.x, y: at.y + bl.slot0.y };
+    const base = bl.slot0;
     objs.forEach((o, i) => {
       const x = base.x + (i % bl.cols) * PITCH;
       const y = base.y + Math.floor(i / bl.cols) * PITCH;
@@ -388,16 +392,71 @@ export class Plan {
         g,
       );
       el("title", {}, go, `${o.label}, ${placeWords(v, o, this.names)}`);
-      el("rect", { x: x - 1.5, y: y - 1.5, width: ICON + 3, height: ICON + 3, rx: 4, class: "bg" }, go);
+      const ib = { x: x - 1.5, y: y - 1.5, w: ICON + 3, h: ICON + 3 };
+      this.hitRect(ib, go);
+      el("rect", { ...xywh(ib), rx: 4, class: "bg" }, go);
+      this.labelBoxes.push(ib);
       el("use", { href: `#${iconId(this.svg, o.class)}`, x, y, width: ICON, height: ICON, class: "icon" }, go);
     });
   }
 
+  /**
+   * Where to draw a dot of `shape` standing at (x, y): there if it covers none of `keepOff`,
+   * else the nearest free spot within {@link DOT_REACH} px (rings of 4 px, 16 directions,
+   * inside the drawing); if none is free, the one that covers the least.
+   */
+  private freeSpot(x: number, y: number, shape: Box, keepOff: readonly Box[]): [number, number] {
+    const W = this.canvasW;
+    const H = Number(this.svg.getAttribute("height")) || Infinity;
+    const cost = (cx: number, cy: number): number => {
+      const b = { x: cx + shape.x, y: cy + shape.y, w: shape.w, h: shape.h };
+      let c = outside(b, { x: 0, y: 0, w: W, h: H }) * 10;
+      for (const o of keepOff) c += overlap(b, o);
+      return c;
+    };
+    let best: [number, number] = [x, y];
+    let bestCost = cost(x, y);
+    if (bestCost === 0) return best;
+    for (let d = 4; d <= DOT_REACH; d += 4) {
+      for (let k = 0; k < 16; k++) {
+        const a = (k * Math.PI) / 8;
+        const cx = x + d * Math.cos(a);
+        const cy = y + d * Math.sin(a);
+        const c = cost(cx, cy);
+        if (c < bestCost) {
+          bestCost = c;
+          best = [cx, cy];
+        }
+      }
+      if (bestCost === 0) return best;
+    }
+    return best;
+  }
+
+  /**
+   * An invisible rectangle around `b` at least {@link hit} a side, in `parent` (the
+   * entity's group, or with `attrs` naming the entity), so a small picture is still a
+   * target a finger can hit; none when `b` is that big already.
+   */
+  private hitRect(b: Box, parent: SVGElement, attrs: Record<string, string> = {}): void {
+    const w = Math.max(b.w, this.hit);
+    const h = Math.max(b.h, this.hit);
+    if (w === b.w && h === b.h) return;
+    el("rect", { x: b.x - (w - b.w) / 2, y: b.y - (h - b.h) / 2, width: w, height: h, class: "hit", ...attrs }, parent);
+  }
+
   private drawAgents(v: View, g: SVGGElement): void {
     const r = AGENT_R;
-    const pos = v.agents.map((a) => [this.x(a.pos[0]), this.y(a.pos[1])] as const);
-    // Both on one spot: side by side, so neither hides the other.
-    const close = this.showPartner && pos.length === 2 && Math.hypot(pos[0]![0] - pos[1]![0], pos[0]![1] - pos[1]![1]) < 2 * r + 2;
+    // Each dot (with what it holds) goes to the nearest free spot: off every label and off
+    // the dot placed before it, so neither hides a name, an icon or the other agent.
+    const keepOff = [...this.labelBoxes];
+    const pos = v.agents.map((a, i) => {
+      const held = a.hands.filter((h) => h !== null).length;
+      const shape = dotBox(held);
+      const spot = this.freeSpot(this.x(a.pos[0]), this.y(a.pos[1]), shape, keepOff);
+      if (i === 0 || this.showPartner) keepOff.push(grow({ x: spot[0] + shape.x, y: spot[1] + shape.y, w: shape.w, h: shape.h }, 1));
+      return spot;
+    });
     v.agents.forEach((a: AgentView, i) => {
       let ag = this.agentEls[i];
       const main = a.id === "main";
@@ -423,8 +482,7 @@ export class Plan {
           el("use", { href: `#${iconId(this.svg, o?.class ?? "")}`, x: hx, y: r - HELD / 2, width: HELD, height: HELD, class: "held-icon", "data-held": h }, hands);
         });
       }
-      let [x, y] = pos[i]!;
-      if (close) x += main ? -r - 1 : r + 1;
+      const [x, y] = pos[i]!;
       if (!main) ag.setAttribute("visibility", this.showPartner ? "visible" : "hidden");
       ag.dataset.x = x.toFixed(1);
       ag.dataset.y = y.toFixed(1);
@@ -434,10 +492,15 @@ export class Plan {
   }
 }
 
-function xywh(b: Box): Record<string, number> {
-  return { x: b.x, y: b.y, width: b.w, height: b.h };
+/** The box a dot covers around its centre, stroke included, with `held` icons beside it (see drawAgents). */
+function dotBox(held: number): Box {
+  const r = AGENT_R + 1.5;
+  const left = held >= 1 ? AGENT_R + HELD - 2 : r;
+  const right = held >= 2 ? AGENT_R + HELD - 2 : r;
+  const bottom = held >= 1 ? AGENT_R + HELD / 2 + 1 : r;
+  return { x: -left, y: -r, w: left + right, h: r + bottom };
 }
 
-function clamp(x: number, lo: number, hi: number): number {
-  return Math.max(lo, Math.min(hi, x));
+function xywh(b: Box): Record<string, number> {
+  return { x: b.x, y: b.y, width: b.w, height: b.h };
 }
