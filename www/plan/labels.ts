@@ -189,8 +189,14 @@ export function layoutLabels(v: View, m: Metrics): Layout {
       if (cost >= bestCost) continue;
       for (let i = 0; i < furnBoxes.length; i++) {
         if (i === bl.f.id && c.inside) continue;
-        // Lying on its own furniture's edge still says which it is; on another's, it does not.
-        cost += overlap(cb, grow(furnBoxes[i]!, 2)) * (i === bl.f.id ? 1 : 5);
+        const fg = grow(furnBoxes[i]!, 2);
+        const all = overlap(cb, fg);
+        // A header lying on its own furniture's edge still says which it is (its icons
+        // there hide the picture); on another's, it does not.
+        if (i === bl.f.id) {
+          const head = overlap(c.head, fg);
+          cost += head + (all - head) * 5;
+        } else cost += all * 5;
       }
       for (const d of doorBoxes) cost += overlap(cb, d) * 2;
       if (cost < bestCost) {
