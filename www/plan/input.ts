@@ -85,7 +85,7 @@ export function wirePlan(svg: SVGSVGElement, plan: Plan, open: OpenEntity, goalK
     let hit = entityOf(e.target as Element);
     if (!hit) return;
     // A tap on the floor next to a label or icon (within 22 px: a 44 px target) means that thing.
-    if (hit.entity.kind === "room" && !hit.el.classList.contains("ent")) {
+    if (hit.entity.kind === "room" && !hit.el.classList.contains("ent") && !hit.el.classList.contains("hit")) {
       const near = nearestWithin(svg, e.clientX, e.clientY, TOUCH_SLOP);
       if (near) hit = entityOf(near);
     }

@@ -55,7 +55,7 @@ export class Plan {
   private oy = 0;
   private canvasW = 0;
   private b: Rect = [0, 0, 1, 1];
-  private layers: Record<"rooms" | "furniture" | "doors" | "labels" | "agents", SVGGElement> | null = null;
+  private layers: Record<"rooms" | "furniture" | "doors" | "hits" | "labels" | "agents", SVGGElement> | null = null;
   private labelSig = "";
   /** Where the labels go, for the whole episode (see {@link layoutLabels}). */
   private layout: Layout | null = null;
@@ -113,6 +113,8 @@ export class Plan {
       rooms: el("g", { class: "rooms" }, svg),
       doors: el("g", { class: "doors", "aria-hidden": "true" }, svg),
       furniture: el("g", { class: "furniture" }, svg),
+      // Under the labels: a label's hit area never takes a tap from a neighbour's picture.
+      hits: el("g", { class: "hits" }, svg),
       labels: el("g", { class: "labels" }, svg),
       agents: el("g", { class: "agents", "aria-hidden": "true" }, svg),
     };
@@ -290,6 +292,7 @@ export class Plan {
   /** Room names, furniture headers and object icons, at the places {@link layoutLabels} chose. */
   private drawLabels(v: View, g: SVGGElement): void {
     g.replaceChildren();
+    this.layers?.hits.replaceChildren();
     this.labelBoxes = [];
     const layout = this.layout;
     if (!layout) return;
@@ -330,7 +333,7 @@ export class Plan {
           },
           g,
         );
-        this.hitRect(lb, gr);
+        this.hitRect(lb, this.layers!.hits, { "data-ref": `room:${room.id}` });
         el("rect", { ...xywh(lb), rx: 4, class: "bg" }, gr);
         this.labelBoxes.push(lb);
         el("text", { x: lb.x + 6, y: lb.y + lb.h / 2, class: "room-name" }, gr, room.label.toUpperCase());
@@ -365,7 +368,7 @@ export class Plan {
       },
       g,
     );
-    this.hitRect(hb, gf);
+    this.hitRect(hb, this.layers!.hits, { "data-ref": `furniture:${f.id}` });
     el("rect", { x: hb.x, y: hb.y, width: hb.w, height: this.chipH, rx: 3, class: "bg" }, gf);
     this.labelBoxes.push(hb);
     el("text", { x: hb.x + CHIP_PAD, y: hb.y + this.chipH / 2, class: "furn-name" }, gf, header);
@@ -393,7 +396,7 @@ export class Plan {
       );
       el("title", {}, go, `${o.label}, ${placeWords(v, o, this.names)}`);
       const ib = { x: x - 1.5, y: y - 1.5, w: ICON + 3, h: ICON + 3 };
-      this.hitRect(ib, go);
+      this.hitRect(ib, this.layers!.hits, { "data-ref": `object:${o.id}`, "data-furniture": String(f.id) });
       el("rect", { ...xywh(ib), rx: 4, class: "bg" }, go);
       this.labelBoxes.push(ib);
       el("use", { href: `#${iconId(this.svg, o.class)}`, x, y, width: ICON, height: ICON, class: "icon" }, go);
@@ -434,9 +437,9 @@ export class Plan {
   }
 
   /**
-   * An invisible rectangle around `b` at least {@link hit} a side, in `parent` (the
-   * entity's group, or with `attrs` naming the entity), so a small picture is still a
-   * target a finger can hit; none when `b` is that big already.
+   * An invisible rectangle around `b` at least {@link hit} a side, in `parent`, naming its
+   * entity by `attrs` (`data-ref`), so a small picture is still a target a finger can hit;
+   * none when `b` is that big already.
    */
   private hitRect(b: Box, parent: SVGElement, attrs: Record<string, string> = {}): void {
     const w = Math.max(b.w, this.hit);
