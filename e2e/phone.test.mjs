@@ -205,14 +205,15 @@ test("every number in the belief panel has its unit; the Teach card measures inv
     // Every number in the panel's text (not the chart's axis, whose ticks the caption names),
     // with what follows or comes before it.
     const bare = await page.evaluate(() => {
-      const unitAfter = /^\s*(%|steps?\b|hypothes[ie]s\b|proposal rounds?\b|of \d+ hypotheses\b|of 1\b)/;
+      // A unit or a thing counted after it ("42%", "3 steps", "2 plates", "3 of 20 hypotheses"), or a name before it ("Step 3", "F1 0.44", "Hypotheses (20)").
+      const unitAfter = /^\s*(%|of \d+ hypotheses\b|of 1\b|(?!of\b)[a-z]{2,})/i;
       const unitBefore = /(\b[Ss]teps?|\bF1|\(|L_max =)\s*$/;
       const out = [];
       const walker = document.createTreeWalker(document.querySelector("#belief"), NodeFilter.SHOW_TEXT);
       for (let n = walker.nextNode(); n; n = walker.nextNode()) {
-        if (n.parentElement.closest("svg, .terms-key, .key, #belief-about")) continue;
-        // A readout's unit may be in the next text node ("1 proposal round"): read the element's text.
-        const text = n.parentElement.textContent;
+        if (!/\d/.test(n.textContent) || n.parentElement.closest("svg, .terms-key, .key, #belief-about")) continue;
+        // A readout's unit may be in the next text node or element: read the whole line or item.
+        const text = (n.parentElement.closest("li, p, dd, dt, summary, figcaption, h3") ?? n.parentElement).textContent;
         const re = /(?<![\w.])\d+(\.\d+)?(?![\w.])/g;
         for (let m = re.exec(text); m; m = re.exec(text)) {
           const before = text.slice(0, m.index);

@@ -12,10 +12,11 @@ import { message } from "../core/text";
 import { f1At, measureInversePlanning, type InversePlanningRuns, type MeasuredEpisode } from "./ip-measure";
 
 /**
- * A shipped episode where NOPA without inverse planning ends with the lower F1: measured
- * with the built-in planner playing the main agent (e2e/phone.test.mjs checks it still is).
+ * A shipped episode where NOPA without inverse planning ends with the lower F1, the planner
+ * playing the main agent: about even at step 5, far lower from step 10 to 30, still lower
+ * at 40 (e2e/phone.test.mjs checks that it still ends lower).
  */
-export const IP_CASE: Readonly<MeasuredEpisode> = Object.freeze({ apartment: 2, task: "setup_table", seed: 3, helper: "nopa" });
+export const IP_CASE: Readonly<MeasuredEpisode> = Object.freeze({ apartment: 5, task: "setup_table", seed: 1, helper: "nopa" });
 
 /** How many steps each run plays at most, and the steps whose F1 the table shows. */
 export const IP_STEPS = 40;
