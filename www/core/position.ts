@@ -13,8 +13,8 @@
  *      └ the number of steps
  * ```
  *
- * Tokens: `n` noop; `w` + `r|f|o|a` + id a walk towards a room, furniture, object or
- * agent; `g` grab, `v` give (object id); `o` open, `c` close (furniture id); `bp` putback
+ * Tokens: `n` noop; `w` + `r|f|o` + id a walk towards a room, furniture or object,
+ * `wah` / `wam` towards the helper / the main agent; `g` grab, `v` give (object id); `o` open, `c` close (furniture id); `bp` putback
  * and `bi` putin (object id, `f`, furniture id); any of them with `*count` for a run.
  * A fragment that does not read is an error naming the piece that is wrong.
  *
@@ -41,7 +41,7 @@ function token(a: Action): string {
       if ("room" in t) return `wr${t.room}`;
       if ("furniture" in t) return `wf${t.furniture}`;
       if ("object" in t) return `wo${t.object}`;
-      return `wa${t.agent}`;
+      return t.agent === "main" ? "wam" : "wah";
     }
     case "grab":
       return `g${a.obj}`;
@@ -62,10 +62,10 @@ function token(a: Action): string {
 function action(t: string): Action | null {
   let m: RegExpMatchArray | null;
   if (t === "n") return { type: "noop" };
-  if ((m = t.match(/^w([rfoa])(\d{1,6})$/))) {
+  if (t === "wam" || t === "wah") return { type: "walktowards", target: { agent: t === "wam" ? "main" : "helper" } };
+  if ((m = t.match(/^w([rfo])(\d{1,6})$/))) {
     const id = Number(m[2]);
-    const target = m[1] === "r" ? { room: id } : m[1] === "f" ? { furniture: id } : m[1] === "o" ? { object: id } : { agent: id };
-    return { type: "walktowards", target } as Action;
+    return { type: "walktowards", target: m[1] === "r" ? { room: id } : m[1] === "f" ? { furniture: id } : { object: id } };
   }
   if ((m = t.match(/^([gvoc])(\d{1,6})$/))) {
     const id = Number(m[2]);

@@ -28,6 +28,8 @@ import { message, steps } from "../core/text";
 import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params } from "./url-state";
 import { NopaWorker, WorkerGame } from "../worker/client";
 import { registerOffline } from "../offline/register";
+import { readPositionFragment, type Position } from "../core/position";
+import { currentFragment, replayPosition } from "./resume";
 
 declare global {
   interface Window {
@@ -122,6 +124,8 @@ let startToken = 0;
 /** Bumped by every click that opens a menu, so a slow options reply cannot open a stale menu. */
 let menuToken = 0;
 let episodeJson: Promise<string> | null = null;
+/** The position the link opened with (`#at=…`), replayed by the first start only. */
+let linkPosition: Position | null = null;
 
 const hooks: DriverHooks = {
   mode: () => mode,
@@ -195,6 +199,8 @@ function setStatus(text: string): void {
 
 function writeUrl(): void {
   const u = new URL(location.href);
+  // The position (#at=…) is the link's until the episode starts; Copy link writes the one of now.
+  u.hash = "";
   writeUrlState(u.searchParams, { params, mode, compare: compareWith });
   teach.writeUrl(u.searchParams);
   history.replaceState(null, "", u);
@@ -222,6 +228,17 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
   let v: View;
   try {
     g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper, teach.options());
+    const pos = linkPosition;
+    linkPosition = null;
+    if (pos) {
+      setStatus(`Replaying the link's ${steps(pos.actions.length)}…`);
+      const why = await replayPosition(g, pos);
+      document.body.dataset.position = why ? "failed" : "replayed";
+      if (why) {
+        notices = [...notices, `The position in the link did not replay (${why}); the episode starts from step 0`];
+        g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper, teach.options());
+      }
+    }
     v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
   } catch (e) {
     if (token === startToken) setStatus(`Could not start this episode: ${message(e)}`);
@@ -478,9 +495,16 @@ function wire(): void {
     void compare.reset(params, compareWith);
     if (view) compare.follow(view);
   });
-  ui.copyLink.addEventListener("click", () => {
+  ui.copyLink.addEventListener("click", async () => {
     writeUrl();
-    void copyLink(location.href, ui.linkField, ui.linkNote);
+    const g = driver?.game;
+    let at = "";
+    try {
+      if (g) at = await currentFragment(g);
+    } catch (e) {
+      setStatus(`The link has no position: ${message(e)}`);
+    }
+    void copyLink(location.href + at, ui.linkField, ui.linkNote);
   });
   const name = (p: Params) => `nopa-apartment${p.apartment}-${p.task}-seed${p.seed}`;
   wireFiles(ui, {
@@ -534,11 +558,17 @@ async function main(): Promise<void> {
   const parsedTask = rawTask !== null && rawTask.trim() !== "" ? await nw.parseTask(rawTask) : undefined;
   const link = readUrlState(q, catalog, parsedTask);
   teach.readUrl(q);
+  const notices = [...link.notices];
+  try {
+    linkPosition = readPositionFragment(location.hash);
+  } catch (e) {
+    notices.push(`${message(e)}; the episode starts from step 0`);
+  }
   mode = link.mode;
   compareWith = link.compare;
   renderMode();
   form.compareWith = compareWith;
-  await start(link.params, { notices: link.notices });
+  await start(link.params, { notices });
   window.nopaReady = true;
   // For `scripts`/benchmarks: when the first plan was drawn (never asserted in tests).
   performance.mark("nopa-first-plan");

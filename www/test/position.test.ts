@@ -38,7 +38,8 @@ describe("encodePosition", () => {
       { type: "walktowards", target: { room: 3 } },
       { type: "walktowards", target: { furniture: 14 } },
       { type: "walktowards", target: { object: 21 } },
-      { type: "walktowards", target: { agent: 1 } },
+      { type: "walktowards", target: { agent: "helper" } },
+      { type: "walktowards", target: { agent: "main" } },
       { type: "grab", obj: 0 },
       { type: "give", obj: 12 },
       { type: "open", furniture: 7 },
@@ -48,7 +49,7 @@ describe("encodePosition", () => {
       { type: "putin", obj: 5, furniture: 13 },
     ];
     const s = encodePosition({ actions, hash: HASH });
-    expect(s).toBe(`13.${HASH}.n*2.wr3.wf14.wo21.wa1.g0.v12.o7.c7.bp3f14.bi5f13*2`);
+    expect(s).toBe(`14.${HASH}.n*2.wr3.wf14.wo21.wah.wam.g0.v12.o7.c7.bp3f14.bi5f13*2`);
     expect(decodePosition(s)).toEqual({ actions, hash: HASH });
     expect(readPositionFragment(`#at=${s}`)).toEqual({ actions, hash: HASH });
   });
