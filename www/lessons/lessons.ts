@@ -7,44 +7,46 @@
 // helper, not a picture of it.
 import { BeliefPanel } from "../plan/belief";
 import { byId } from "../core/dom";
+import { F1Chart } from "../plan/f1chart";
 import { Plan } from "../plan/plan";
 import { capital, message } from "../core/text";
+import type { Meta } from "../worker/messages";
 import { NopaWorker, WorkerGame } from "../worker/client";
 import { registerOffline } from "../offline/register";
-
-/** One part of a lesson: show the episode after `step` steps, say `text`, highlight a zone of the panel. */
-export interface LessonPart {
-  step: number;
-  text: string;
-  /** "posterior", "chosen", "particles" or "log" (the belief panel's zones), or none. */
-  highlight?: "posterior" | "chosen" | "particles" | "log";
-}
-
-/** A lesson file. */
-export interface Lesson {
-  id: string;
-  title: string;
-  intro: string;
-  /** The recording's file name, next to the lesson. */
-  recording: string;
-  parts: LessonPart[];
-  question: { text: string; choices: string[]; answer: number; explain: string };
-}
+import { ZONES, checkLesson, countOf, evaluate, type Check, type CheckResult, type Exercise, type Lesson, type Shown } from "./format";
+import { demoHref, differingSettings, recordingInfo, valueWords, type RecordingInfo, type Setting } from "./links";
 
 const ui = {
   list: byId<HTMLOListElement>("lesson-list"),
+  card: byId<HTMLElement>("lesson-card"),
   title: byId<HTMLElement>("lesson-title"),
   intro: byId<HTMLElement>("lesson-intro"),
+  settings: byId<HTMLElement>("lesson-settings"),
   step: byId<HTMLElement>("lesson-step"),
   part: byId<HTMLElement>("lesson-part"),
   parts: byId<HTMLElement>("lesson-parts"),
   say: byId<HTMLElement>("lesson-say"),
+  checkFailed: byId<HTMLElement>("lesson-check-failed"),
+  checked: byId<HTMLElement>("lesson-checked"),
+  open: byId<HTMLAnchorElement>("lesson-open"),
   back: byId<HTMLButtonElement>("lesson-back"),
   next: byId<HTMLButtonElement>("lesson-next"),
   quiz: byId<HTMLElement>("quiz"),
   quizQ: byId<HTMLElement>("quiz-q"),
   quizChoices: byId<HTMLElement>("quiz-choices"),
   quizResult: byId<HTMLElement>("quiz-result"),
+  exercise: byId<HTMLElement>("exercise"),
+  exerciseQ: byId<HTMLElement>("exercise-q"),
+  exerciseOpen: byId<HTMLAnchorElement>("exercise-open"),
+  exerciseForm: byId<HTMLFormElement>("exercise-form"),
+  exerciseAnswer: byId<HTMLInputElement>("exercise-answer"),
+  exerciseResult: byId<HTMLElement>("exercise-result"),
+  teacher: byId<HTMLDetailsElement>("teacher"),
+  teacherBody: byId<HTMLElement>("teacher-body"),
+  sheetParts: byId<HTMLOListElement>("sheet-parts"),
+  sheetQ: byId<HTMLElement>("sheet-q"),
+  sheetChoices: byId<HTMLUListElement>("sheet-choices"),
+  sheetExercise: byId<HTMLElement>("sheet-exercise"),
   error: byId<HTMLElement>("lesson-error"),
   planBox: byId<HTMLElement>("plan-box"),
   youLast: byId<HTMLElement>("you-last"),
@@ -55,6 +57,8 @@ declare global {
   interface Window {
     /** Lesson part shown (0-based) once drawn, for tests. */
     nopaLessonPart?: number;
+    /** The checks of the part shown, evaluated against the page, for tests. */
+    nopaLessonChecks?: CheckResult[];
   }
 }
 
@@ -62,54 +66,164 @@ const plan = new Plan(document.getElementById("plan") as unknown as SVGSVGElemen
 plan.stepMs = 0;
 // The lessons mark zones of the panel, so they keep their own markup of it.
 const belief = new BeliefPanel(byId<HTMLElement>("belief"));
-const ZONES = { posterior: "hl-posterior", chosen: "hl-chosen", particles: "hl-particles", log: "hl-log" } as const;
+const f1Chart = new F1Chart(document.getElementById("f1-chart") as unknown as SVGSVGElement, byId<HTMLElement>("f1-caption"));
+/** One column (phones, narrow windows): the text card stays on top and the zone it talks about is scrolled under it. */
+const narrow = window.matchMedia("(max-width: 1100px)");
 
-async function getJson<T>(url: string): Promise<T> {
-  const r = await fetch(url);
-  if (!r.ok) throw new Error(`${url}: ${r.status} ${r.statusText}`);
-  return (await r.json()) as T;
+async function getJson<T>(url: URL | string, what: string): Promise<T> {
+  let r: Response;
+  try {
+    r = await fetch(url);
+  } catch (e) {
+    throw new Error(`${what} could not be loaded (${message(e)})`);
+  }
+  if (!r.ok) throw new Error(`${what} could not be loaded (HTTP ${r.status} ${r.statusText})`);
+  const text = await r.text();
+  try {
+    return JSON.parse(text) as T;
+  } catch {
+    throw new Error(`${what} is not JSON`);
+  }
 }
 
-/** Checks a lesson file's shape, naming the first thing wrong. */
-export function checkLesson(l: Lesson): string | null {
-  if (!l || typeof l.title !== "string" || typeof l.recording !== "string") return "a lesson needs a title and a recording";
-  if (!Array.isArray(l.parts) || !l.parts.length) return "a lesson needs parts";
-  for (const [i, p] of l.parts.entries()) {
-    if (!Number.isInteger(p.step) || p.step < 0 || typeof p.text !== "string") return `part ${i + 1} needs a step (a whole number) and a text`;
-    if (p.highlight && !(p.highlight in ZONES)) return `part ${i + 1}: highlight "${p.highlight}" is not one of ${Object.keys(ZONES).join(", ")}`;
+/**
+ * Where the lesson file is: `?src=URL` (a lesson of this site added without a rebuild;
+ * another origin is refused by name), else `?lesson=ID` of index.json, else its first.
+ */
+function lessonUrl(q: URLSearchParams, index: { lessons: { id: string }[] }): { url: URL; name: string; id: string | null } {
+  const src = q.get("src");
+  if (src !== null) {
+    let url: URL;
+    try {
+      url = new URL(src, location.href);
+    } catch {
+      throw new Error(`src=${src} is not a URL`);
+    }
+    if (url.protocol !== "http:" && url.protocol !== "https:") throw new Error(`src=${src} is not an http(s) URL`);
+    if (url.origin !== location.origin) throw new Error(`src=${src} is on another site (${url.origin}); a lesson must come from this site (${location.origin}), as a path such as /lessons/mine.json`);
+    return { url, name: src, id: null };
   }
-  const q = l.question;
-  if (!q || !Array.isArray(q.choices) || !Number.isInteger(q.answer) || q.answer < 0 || q.answer >= q.choices.length) return "the question needs choices and the index of the right one";
-  return null;
+  const id = q.get("lesson") ?? index.lessons[0]?.id ?? "";
+  if (!index.lessons.some((l) => l.id === id)) throw new Error(`lesson=${id} is not a lesson here; pick one above`);
+  return { url: new URL(`./${encodeURIComponent(id)}.json`, location.href), name: `${id}.json`, id };
+}
+
+function li(text: string): HTMLLIElement {
+  const e = document.createElement("li");
+  e.textContent = text;
+  return e;
+}
+
+/** The settings line: what the recording ran with that the demo does not, and a link with them. */
+function showSettings(settings: Setting[], href: string): void {
+  ui.settings.replaceChildren();
+  const a = document.createElement("a");
+  a.id = "lesson-settings-open";
+  a.href = href;
+  if (!settings.length) {
+    ui.settings.append("Recorded with the demo's own settings. ");
+    a.textContent = "Watch it in the demo";
+  } else {
+    const words = settings.map((s) => `${s.label} ${valueWords(s.value)} (demo: ${valueWords(s.demo)})`).join(", ");
+    ui.settings.append(`Recorded with settings that are not the demo's: ${words}. `);
+    a.textContent = "Open the demo with these settings";
+  }
+  ui.settings.append(a, ".");
+  ui.settings.hidden = false;
+}
+
+function showTeacher(l: Lesson): void {
+  const t = l.teacher;
+  ui.teacher.hidden = !t;
+  if (!t) return;
+  const p = (text: string) => Object.assign(document.createElement("p"), { textContent: text });
+  const h = (text: string) => Object.assign(document.createElement("h4"), { textContent: text });
+  const list = (items: string[]) => {
+    const ol = document.createElement("ol");
+    ol.append(...items.map(li));
+    return ol;
+  };
+  ui.teacherBody.replaceChildren(p(`Goal: ${t.goal}`), p(`Time: about ${t.minutes} minutes.`), h("Questions to ask"), list(t.ask), h("Answers"), list(t.answers));
+}
+
+/** The paper worksheet (print only): every part's text, the question with boxes, the exercise. */
+function showWorksheet(l: Lesson): void {
+  ui.sheetParts.replaceChildren(...l.parts.map((p) => li(`Step ${p.step}: ${p.text}`)));
+  ui.sheetQ.textContent = l.question.text;
+  ui.sheetChoices.replaceChildren(...l.question.choices.map((c) => li(`☐ ${c}`)));
+  ui.sheetExercise.textContent = l.exercise ? `Exercise: ${l.exercise.text} Step: ______` : "";
+}
+
+/**
+ * The exercise's answer, computed in a worker of its own (the lesson's stays on its
+ * part): the recording's episode with the exercise's settings in Watch mode, stepped
+ * until `until` holds; `null` if it never does before the episode ends.
+ */
+async function exerciseAnswer(r: RecordingInfo, settings: Setting[], e: Exercise): Promise<number | null> {
+  const nw = NopaWorker.start(new URL("../worker.js", import.meta.url));
+  try {
+    await nw.ready;
+    const options: Record<string, number | boolean> = {};
+    for (const s of settings) options[s.key] = s.value;
+    Object.assign(options, e.options);
+    const g = await WorkerGame.create(nw, r.apartment, r.task, r.seed, r.helper as never, options);
+    await g.setAutopilot(true);
+    for (;;) {
+      const shown: Shown = { view: g.lastView, belief: g.lastBelief, f1: g.lastF1, text: () => null };
+      if (countOf(e.until, shown) === e.until.equals) return g.lastView.step;
+      if (g.lastView.finished) return null;
+      if (!(await g.tick())) return null;
+    }
+  } finally {
+    nw.terminate();
+  }
 }
 
 async function main(): Promise<void> {
-  const index = await getJson<{ lessons: { id: string; title: string }[] }>("./index.json");
+  const index = await getJson<{ lessons: { id: string; title: string }[] }>("./index.json", "index.json");
   const q = new URLSearchParams(location.search);
-  const id = q.get("lesson") ?? index.lessons[0]?.id ?? "";
+  const src = lessonUrl(q, index);
   ui.list.replaceChildren(
     ...index.lessons.map((l, i) => {
-      const li = document.createElement("li");
+      const item = document.createElement("li");
       const a = document.createElement("a");
       a.href = `?lesson=${encodeURIComponent(l.id)}`;
       a.textContent = `${i + 1}. ${l.title}`;
-      if (l.id === id) a.setAttribute("aria-current", "page");
-      li.append(a);
-      return li;
+      if (l.id === src.id) a.setAttribute("aria-current", "page");
+      item.append(a);
+      return item;
     }),
   );
-  if (!index.lessons.some((l) => l.id === id)) throw new Error(`lesson=${id} is not a lesson here; pick one above`);
-  const lesson = await getJson<Lesson>(`./${encodeURIComponent(id)}.json`);
+  const lesson = await getJson<Lesson>(src.url, src.name);
   const bad = checkLesson(lesson);
-  if (bad) throw new Error(`${id}.json: ${bad}`);
-  const res = await fetch(`./${lesson.recording}`);
-  if (!res.ok) throw new Error(`${id}.json: its recording ${lesson.recording} could not be loaded (HTTP ${res.status})`);
+  if (bad) throw new Error(`${src.name}: ${bad}`);
+  const recUrl = new URL(lesson.recording, src.url);
+  let res: Response;
+  try {
+    res = await fetch(recUrl);
+  } catch (e) {
+    throw new Error(`${src.name}: its recording ${lesson.recording} could not be loaded (${message(e)})`);
+  }
+  if (!res.ok) throw new Error(`${src.name}: its recording ${lesson.recording} could not be loaded (HTTP ${res.status})`);
   const rec = await res.text();
+  let info: RecordingInfo;
+  try {
+    info = recordingInfo(rec);
+  } catch (e) {
+    throw new Error(`${src.name}: its recording ${lesson.recording}: ${message(e)}`);
+  }
   ui.title.textContent = lesson.title;
   ui.intro.textContent = lesson.intro;
   ui.parts.textContent = String(lesson.parts.length);
+  showTeacher(lesson);
+  showWorksheet(lesson);
   const nw = NopaWorker.start(new URL("../worker.js", import.meta.url));
   await nw.ready;
+  const meta: Meta = await nw.meta();
+  const defaults = (meta.helpers.find((h) => h.kind === info.helper)?.defaults ?? {}) as Record<string, unknown>;
+  const settings = differingSettings(info.options, meta.options, defaults);
+  const demo = new URL("../", location.href);
+  showSettings(settings, demoHref(demo, info, settings, { mode: "watch" }));
 
   let at = -1;
   let token = 0;
@@ -136,6 +250,7 @@ async function main(): Promise<void> {
     } else plan.update(v);
     belief.reset();
     belief.render(g.lastBelief, g.lastLog);
+    f1Chart.render(g.lastF1, v.step);
     ui.youLast.textContent = `You: ${capital(v.agents[0]?.last?.text ?? "—")}`;
     ui.helperLast.textContent = `Helper: ${capital(v.agents[1]?.last?.text ?? "—")}`;
     for (const [k, zid] of Object.entries(ZONES)) {
@@ -146,10 +261,16 @@ async function main(): Promise<void> {
     ui.step.textContent = `Step ${v.step}`;
     ui.part.textContent = String(i + 1);
     ui.say.textContent = part.text;
+    ui.open.href = demoHref(demo, info, settings, { position: { actions: info.steps.slice(0, part.step).map((s) => s.main), hash: v.hash } });
     at = i;
+    const last = i === lesson.parts.length - 1;
     ui.back.disabled = i === 0;
-    ui.next.disabled = i === lesson.parts.length - 1;
-    ui.quiz.hidden = i !== lesson.parts.length - 1;
+    ui.next.disabled = last;
+    ui.quiz.hidden = !last;
+    ui.exercise.hidden = !last || !lesson.exercise;
+    const checks: Check[] = [...(part.checks ?? []), ...(last && lesson.question.check ? [lesson.question.check] : [])];
+    showChecks(checks.map((c) => evaluate(c, { view: v, belief: g.lastBelief, f1: g.lastF1, text: (sel) => document.querySelector(sel)?.textContent ?? null })));
+    if (narrow.matches) bringIntoView(part.highlight ? byId<HTMLElement>(ZONES[part.highlight]) : null, last);
     window.nopaLessonPart = i;
   };
   // A part that cannot be shown says why and leaves the other parts reachable.
@@ -177,7 +298,61 @@ async function main(): Promise<void> {
       return b;
     }),
   );
+  const ex = lesson.exercise;
+  if (ex) {
+    ui.exerciseQ.textContent = ex.text;
+    ui.exerciseOpen.href = demoHref(demo, info, settings, { mode: "watch", over: ex.options });
+    let answer: Promise<number | null> | null = null;
+    ui.exerciseForm.addEventListener("submit", (e) => {
+      e.preventDefault();
+      const typed = Number(ui.exerciseAnswer.value);
+      ui.exerciseResult.className = "quiz-result";
+      ui.exerciseResult.textContent = "Checking in the worker…";
+      answer ??= exerciseAnswer(info, settings, ex);
+      answer.then(
+        (n) => {
+          const right = n !== null && typed === n;
+          ui.exerciseResult.className = `quiz-result ${right ? "ok" : "bad"}`;
+          ui.exerciseResult.textContent =
+            n === null
+              ? "This exercise has no answer: what it asks for never happens in this episode (tell the lesson's author)."
+              : right
+                ? `Right: step ${n}. ${ex.explain}`
+                : `Not quite: step ${typed} is not it. Step through the episode in the demo and watch the panel.`;
+          ui.exerciseResult.dataset.answered = String(right);
+        },
+        (err: unknown) => {
+          answer = null;
+          ui.exerciseResult.className = "quiz-result bad";
+          ui.exerciseResult.textContent = `Could not check the answer: ${message(err)}`;
+        },
+      );
+    });
+  }
   await show(0);
+}
+
+/** The part's checks: a visible notice naming each failed one (for the lesson's author), a quiet line when all hold. */
+function showChecks(results: CheckResult[]): void {
+  window.nopaLessonChecks = results;
+  const failed = results.filter((r) => !r.ok);
+  ui.checkFailed.hidden = failed.length === 0;
+  ui.checkFailed.textContent = failed.length
+    ? `This part's text does not match the page: ${failed.map((r) => `it says ${r.want}, the page shows ${r.got}`).join("; ")}.`
+    : "";
+  ui.checked.textContent = results.length && !failed.length ? `✓ ${results.length === 1 ? "1 fact" : `${results.length} facts`} of this part checked against the page.` : "";
+}
+
+/**
+ * One column: the text card is sticky at the top (CSS), so the zone the part talks about
+ * is scrolled to just under it, and on the last part the card shows its question.
+ */
+function bringIntoView(zone: HTMLElement | null, last: boolean): void {
+  if (last) ui.card.scrollTop = ui.quiz.offsetTop - ui.say.offsetTop;
+  else ui.card.scrollTop = 0;
+  if (!zone) return;
+  const below = ui.card.getBoundingClientRect().height + 8;
+  window.scrollTo({ top: Math.max(0, zone.getBoundingClientRect().top + window.scrollY - below), behavior: "instant" });
 }
 
 function fail(e: unknown): void {
