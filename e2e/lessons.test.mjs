@@ -1,7 +1,11 @@
 // Guided lessons (/lessons/): every lesson in www/lessons/index.json plays to its end in
 // the built page: each part replays the recording to its step (the worker checks every
-// state hash), says its sentence and highlights its zone of the belief panel; the last part
-// asks the "your turn" question, whose right answer the panel shows (the lesson's `check`).
+// state hash), says its sentence, highlights its zone of the belief panel and passes every
+// check of its text against what the page shows; the last part asks the "your turn"
+// question and, where there is one, the exercise, whose answer the page computes in the
+// worker. Also: a lesson loaded at run time (?src=), the notices for bad ones, a lesson
+// whose text claims a wrong count, "Open this step in the demo", the demo's own link with
+// its position, the worksheet in print, and the zone on screen with the text on a phone.
 //
 //   node --test e2e/lessons.test.mjs
 import { test } from "node:test";
@@ -9,21 +13,42 @@ import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { openDemo, WAIT } from "./harness.mjs";
+import { assertClean, launch, newPage, openDemo, serveDist, stepNow, WAIT } from "./harness.mjs";
 
 const LESSONS = path.join(path.dirname(fileURLToPath(import.meta.url)), "..", "www", "lessons");
 const index = JSON.parse(await readFile(path.join(LESSONS, "index.json"), "utf8"));
-const ZONE = { posterior: "#hl-posterior", chosen: "#hl-chosen", particles: "#hl-particles", log: "#hl-log" };
+const ZONE = { posterior: "#hl-posterior", chosen: "#hl-chosen", particles: "#hl-particles", log: "#hl-log", f1: "#hl-f1" };
+const readLesson = async (id) => JSON.parse(await readFile(path.join(LESSONS, `${id}.json`), "utf8"));
+const readRecording = async (l) => JSON.parse(await readFile(path.join(LESSONS, l.recording), "utf8"));
 
 const waitPart = (page, i) => page.waitForFunction((i) => window.nopaLessonPart === i, i, { timeout: WAIT });
+const failedOrLoaded = (page) => page.waitForFunction(() => window.nopaLessonPart !== undefined || !document.querySelector("#lesson-error").hidden, null, { timeout: WAIT });
+
+/** The part's checks as the page evaluated them: there are some, and every one holds. */
+async function checksHold(page, label) {
+  const results = await page.evaluate(() => window.nopaLessonChecks);
+  assert.ok(results.length > 0, `${label} has checks`);
+  assert.deepEqual(results.filter((r) => !r.ok), [], `${label}: every check holds`);
+  assert.equal(await page.isVisible("#lesson-check-failed"), false, `${label} shows no failed check`);
+}
+
+/** The demo's step and state hash once the page (opened by a link) has drawn its episode. */
+async function demoAt(page) {
+  await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
+  return { step: await stepNow(page), hash: (await page.textContent("#hash")).trim(), position: await page.evaluate(() => document.body.dataset.position ?? null) };
+}
 
 for (const { id } of index.lessons) {
-  test(`lesson ${id} plays to its end and its question is answered from the panel`, { timeout: 5 * 60_000 }, async () => {
-    const lesson = JSON.parse(await readFile(path.join(LESSONS, `${id}.json`), "utf8"));
+  test(`lesson ${id} plays to its end, every part's text holds on the page, its question is answered from the panel`, { timeout: 5 * 60_000 }, async () => {
+    const lesson = await readLesson(id);
+    const rec = await readRecording(lesson);
     const { page, close } = await openDemo({ pathname: `/lessons/?lesson=${id}` });
     try {
       await waitPart(page, 0);
       assert.equal(await page.textContent("#lesson-title"), lesson.title);
+      // The recording's settings are named, with a link that opens them in the demo.
+      const settingsLink = new URL(await page.getAttribute("#lesson-settings-open", "href"));
+      for (const [k, v] of Object.entries({ apartment: rec.apartment, task: rec.task, seed: rec.seed, helper: rec.helper })) assert.equal(settingsLink.searchParams.get(k), String(v), `settings link ${k}`);
       for (const [i, part] of lesson.parts.entries()) {
         if (i > 0) {
           await page.click("#lesson-next");
@@ -34,25 +59,248 @@ for (const { id } of index.lessons) {
         const lit = await page.$$eval(".hl-focus", (els) => els.map((e) => `#${e.id}`));
         assert.deepEqual(lit, part.highlight ? [ZONE[part.highlight]] : [], `part ${i + 1} highlights ${part.highlight}`);
         assert.equal(await page.isVisible("#quiz"), i === lesson.parts.length - 1);
+        await checksHold(page, `${id} part ${i + 1}`);
+        // "Open this step in the demo": the recording's actions up to the part's step and the hash there.
+        const open = new URL(await page.getAttribute("#lesson-open", "href"));
+        const [n, hash] = new URLSearchParams(open.hash.slice(1)).get("at").split(".");
+        assert.equal(Number(n), part.step);
+        if (part.step > 0) assert.equal(hash, rec.steps[part.step - 1].hash, `part ${i + 1}'s link names the recording's hash at step ${part.step}`);
       }
       assert.equal(await page.isDisabled("#lesson-next"), true, "the last part");
-      // The panel shows what the right answer says.
       const q = lesson.question;
-      const shown = await page.textContent(q.check.selector);
-      assert.ok(shown.includes(q.check.contains), `${q.check.selector} says "${q.check.contains}": ${shown}`);
       const wrong = q.choices.findIndex((_, k) => k !== q.answer);
       await page.click(`#quiz-choices button[data-index="${wrong}"]`);
       assert.match(await page.textContent("#quiz-result"), /^Not quite/);
       await page.click(`#quiz-choices button[data-index="${q.answer}"]`);
       assert.match(await page.textContent("#quiz-result"), /^Right\./);
+      assert.equal(await page.isVisible("#exercise"), Boolean(lesson.exercise));
+      if (lesson.exercise) {
+        // Step 0 never answers an exercise (each asks for something the helper does).
+        await page.fill("#exercise-answer", "0");
+        await page.click("#exercise-check");
+        await page.waitForFunction(() => document.querySelector("#exercise-result").dataset.answered !== undefined, null, { timeout: WAIT });
+        assert.match(await page.textContent("#exercise-result"), /^Not quite: step 0 is not it/);
+      }
       // Back goes to the part before.
       if (lesson.parts.length > 1) {
         await page.click("#lesson-back");
         await waitPart(page, lesson.parts.length - 2);
         assert.equal(await page.textContent("#lesson-say"), lesson.parts.at(-2).text);
       }
+      // The teacher notes are there on demand.
+      assert.equal(await page.isVisible("#teacher"), Boolean(lesson.teacher));
+      assert.ok(lesson.teacher, `${id} has teacher notes`);
+      assert.equal(await page.isVisible("#teacher-body"), false, "closed until asked for");
+      await page.click("#teacher summary");
+      assert.ok((await page.textContent("#teacher-body")).includes(lesson.teacher.answers[0]));
     } finally {
       await close();
     }
   });
 }
+
+/** A server of dist/ that also serves `files` ({ "/lessons/x.json": text }). */
+const extra = (files) => ({
+  handle: (req, res) => {
+    const body = files[new URL(req.url, "http://x").pathname];
+    if (body === undefined) return false;
+    res.writeHead(200, { "content-type": "application/json" });
+    res.end(body);
+    return true;
+  },
+});
+
+test("a lesson added at run time (?src=) plays, and one whose text claims a wrong count shows the failed check", { timeout: 4 * 60_000 }, async () => {
+  const lesson = await readLesson("goal-proposals");
+  // The same lesson from another folder, its recording next to it; its second part claims a plate too many.
+  const wrong = structuredClone(lesson);
+  const claim = wrong.parts[2].checks.find((c) => c.count === "on");
+  assert.ok(claim, "goal-proposals part 3 counts objects on a piece of furniture");
+  claim.equals += 1;
+  const server = await serveDist(
+    extra({
+      "/mine/right.json": JSON.stringify(lesson),
+      "/mine/wrong.json": JSON.stringify(wrong),
+      [`/mine/${lesson.recording}`]: await readFile(path.join(LESSONS, lesson.recording), "utf8"),
+    }),
+  );
+  const context = await launch();
+  try {
+    const page = await newPage(context);
+    await page.goto(new URL("/lessons/?src=/mine/right.json", server.url).href);
+    await waitPart(page, 0);
+    assert.equal(await page.textContent("#lesson-title"), lesson.title);
+    await checksHold(page, "the runtime lesson's part 1");
+    await page.goto(new URL("/lessons/?src=/mine/wrong.json", server.url).href);
+    await waitPart(page, 0);
+    await page.click("#lesson-next");
+    await waitPart(page, 1);
+    await page.click("#lesson-next");
+    await waitPart(page, 2);
+    const results = await page.evaluate(() => window.nopaLessonChecks);
+    assert.equal(results.filter((r) => !r.ok).length, 1, "the wrong count fails, the others hold");
+    assert.ok(await page.isVisible("#lesson-check-failed"));
+    const notice = await page.textContent("#lesson-check-failed");
+    assert.match(notice, new RegExp(`it says ${claim.equals} × ${claim.object} on the ${claim.place}, the page shows ${claim.equals - 1} × ${claim.object}`));
+    assertClean(page);
+  } finally {
+    await context.close();
+    await server.close();
+  }
+});
+
+test("a bad src= gets a notice naming what is wrong", { timeout: 3 * 60_000 }, async () => {
+  const server = await serveDist(extra({ "/mine/bad.json": JSON.stringify({ title: "T", recording: "x.json", parts: [{ step: 1, text: "t", checks: [{ count: "plates", equals: 3 }] }] }) }));
+  const context = await launch();
+  try {
+    const page = await newPage(context);
+    const cases = [
+      ["https://lessons.example/x.json", /src=https:\/\/lessons\.example\/x\.json is on another site \(https:\/\/lessons\.example\); a lesson must come from this site/],
+      ["/mine/none.json", /\/mine\/none\.json could not be loaded \(HTTP 404/],
+      ["/mine/bad.json", /\/mine\/bad\.json: part 1, check 1: count "plates" is not one of alive/],
+    ];
+    for (const [src, want] of cases) {
+      await page.goto(new URL(`/lessons/?src=${encodeURIComponent(src)}`, server.url).href);
+      await failedOrLoaded(page);
+      assert.ok(await page.isVisible("#lesson-error"), `${src} is refused`);
+      assert.match(await page.textContent("#lesson-error"), want);
+    }
+    assert.deepEqual(context.nopaExternal, [], "the other site was never asked");
+  } finally {
+    await context.close();
+    await server.close();
+  }
+});
+
+test("Open this step in the demo reopens the demo at the part's step with the recording's hash", { timeout: 4 * 60_000 }, async () => {
+  const lesson = await readLesson("put-back");
+  const rec = await readRecording(lesson);
+  const last = lesson.parts.length - 1;
+  const { page, close } = await openDemo({ pathname: `/lessons/?lesson=put-back` });
+  try {
+    for (let i = 0; i <= last; i++) {
+      if (i > 0) await page.click("#lesson-next");
+      await waitPart(page, i);
+    }
+    const step = lesson.parts[last].step;
+    await page.click("#lesson-open");
+    const at = await demoAt(page);
+    assert.deepEqual(at, { step, hash: rec.steps[step - 1].hash, position: "replayed" });
+    assert.equal(await page.isVisible("#notice"), false, "no notice: everything in the link was used");
+  } finally {
+    await close();
+  }
+});
+
+test("the demo's Copy link carries the position: step 30 of a watched episode and a whole 250-step one reopen with the same hash", { timeout: 5 * 60_000 }, async () => {
+  const { page, context, url, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&helper=nopa&mode=watch" });
+  try {
+    await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
+    for (let s = 1; s <= 30; s++) {
+      await page.click("#watch-step");
+      await page.waitForFunction((s) => document.querySelector("#step").textContent.startsWith(`Step ${s}`), s, { timeout: WAIT });
+    }
+    const hash30 = (await page.textContent("#hash")).trim();
+    const link30 = await copiedLink(page);
+    assert.match(new URL(link30).hash, /^#at=30\.[0-9a-f]{16}\./);
+    const other = await newPage(context);
+    await other.goto(link30);
+    assert.deepEqual(await demoAt(other), { step: 30, hash: hash30, position: "replayed" });
+    // A link whose position does not replay (one hash digit changed) says so and starts at step 0.
+    const bent = link30.replace(/#at=30\.(.)/, (_, c) => `#at=30.${c === "0" ? "1" : "0"}`);
+    const bad = await newPage(context);
+    await bad.goto(bent);
+    assert.deepEqual((await demoAt(bad)).step, 0);
+    assert.match(await bad.textContent("#notice"), /The position in the link did not replay \(after 30 steps the state hash is [0-9a-f]{16}, the link's is/);
+    await bad.close();
+
+    // 250 steps (the episode's limit): the main agent walks between two rooms with no helper,
+    // played in the page's worker, imported as a recording, then linked.
+    const json = await page.evaluate(async () => {
+      const nw = window.nopaClient;
+      const c = await nw.call("create", [0, "setup_table", 1, "none", {}]);
+      const rooms = c.view.apartment.rooms.map((_, i) => i);
+      let r = 0;
+      let step = 0;
+      while (step < 250) {
+        r = (r + 1) % rooms.length;
+        const t = await nw.call("exchange", [{ inputs: [{ kind: "choose", action: { type: "walktowards", target: { room: rooms[r] } } }], step: true }], c.game);
+        if (t.applied[0].ok === false || !t.record) continue;
+        step = t.view.step;
+        for (let k = 0; k < 40 && t.view.busy && step < 250; k++) step = (await nw.call("exchange", [{ inputs: [], step: true }], c.game)).view.step;
+      }
+      return nw.call("recordingJson", [], c.game);
+    });
+    const recording = JSON.parse(json);
+    assert.equal(recording.steps.length, 250);
+    await page.setInputFiles("#import", { name: "walks.json", mimeType: "application/json", buffer: Buffer.from(json) });
+    await page.waitForFunction(() => /Imported walks\.json/.test(document.querySelector("#status").textContent), null, { timeout: WAIT });
+    const link250 = await copiedLink(page);
+    assert.ok(link250.length < 2000, `the 250-step link is ${link250.length} characters`);
+    const again = await newPage(context);
+    await again.goto(link250);
+    assert.deepEqual(await demoAt(again), { step: 250, hash: recording.steps[249].hash, position: "replayed" });
+    assert.ok(link250.startsWith(url));
+    assertClean(other);
+    assertClean(again);
+  } finally {
+    await close();
+  }
+});
+
+/** Clicks Copy link and reads the link (the clipboard, or the field shown without one). */
+async function copiedLink(page) {
+  await page.evaluate(() => (document.querySelector("#link-note").textContent = ""));
+  await page.click("#copy-link");
+  await page.waitForFunction(() => document.querySelector("#link-note").textContent !== "", null, { timeout: WAIT });
+  return page.inputValue("#link-field");
+}
+
+test("print: one worksheet page per lesson, without the panel or the buttons", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openDemo({ pathname: "/lessons/?lesson=put-back" });
+  try {
+    const lesson = await readLesson("put-back");
+    await waitPart(page, 0);
+    await page.emulateMedia({ media: "print" });
+    for (const sel of ["#belief", "#plan-box", "#lesson-next", "#quiz", "#teacher", "#lesson-open"]) assert.equal(await page.isVisible(sel), false, `${sel} is not printed`);
+    for (const sel of ["#lesson-title", "#lesson-intro", "#worksheet", "#sheet-q"]) assert.equal(await page.isVisible(sel), true, `${sel} is printed`);
+    assert.deepEqual(await page.$$eval("#sheet-parts li", (els) => els.map((e) => e.textContent)), lesson.parts.map((p) => `Step ${p.step}: ${p.text}`));
+    const pdf = await page.pdf({ format: "A4" });
+    const pages = (pdf.toString("latin1").match(/\/Type\s*\/Page[^s]/g) ?? []).length;
+    assert.equal(pages, 1, "one page");
+  } finally {
+    await close();
+  }
+});
+
+test("on a phone the zone a part talks about is on screen with its text, and the question with its zone", { timeout: 4 * 60_000 }, async () => {
+  const lesson = await readLesson("put-back");
+  const { page, close } = await openDemo({ pathname: "/lessons/?lesson=put-back", viewport: { width: 390, height: 844 } });
+  try {
+    const onScreen = (sel) =>
+      page.$eval(sel, (e) => {
+        const r = e.getBoundingClientRect();
+        return r.height > 0 && r.top < window.innerHeight - 24 && r.bottom > 24;
+      });
+    const clear = () =>
+      page.evaluate(() => {
+        // The zone's top is under the text card, not hidden behind it.
+        const z = document.querySelector(".hl-focus").getBoundingClientRect();
+        const card = document.querySelector("#lesson-card").getBoundingClientRect();
+        return z.top >= card.bottom - 2;
+      });
+    for (const [i, part] of lesson.parts.entries()) {
+      if (i > 0) await page.click("#lesson-next");
+      await waitPart(page, i);
+      assert.ok(await onScreen("#lesson-say"), `part ${i + 1}: its text is on screen`);
+      if (part.highlight) {
+        assert.ok(await onScreen(".hl-focus"), `part ${i + 1}: ${part.highlight} is on screen`);
+        assert.ok(await clear(), `part ${i + 1}: ${part.highlight} is not under the text`);
+      }
+    }
+    assert.ok(await onScreen("#quiz-q"), "the question is on screen");
+    assert.ok(await onScreen(".hl-focus"), "with its zone");
+  } finally {
+    await close();
+  }
+});

@@ -25,7 +25,18 @@ export type CountKind = (typeof COUNTS)[number];
 export type Check =
   | { selector: string; contains: string }
   | { selector: string; lacks: string }
-  | { count: CountKind; object?: string; place?: string; by?: "main" | "helper"; equals: number };
+  | CountCheck;
+
+/** A number the page shows, compared with exactly one of `equals`, `atLeast` or `atMost`. */
+export interface CountCheck {
+  count: CountKind;
+  object?: string;
+  place?: string;
+  by?: "main" | "helper";
+  equals?: number;
+  atLeast?: number;
+  atMost?: number;
+}
 
 /** One part: the episode after `step` steps, a sentence, a zone of the panel, the facts it states. */
 export interface LessonPart {
@@ -44,7 +55,7 @@ export interface Exercise {
   text: string;
   /** Settings over the recording's, by their URL keys (`k`, `t_prop`, `inverse_planning` …). */
   options: Record<string, number | boolean>;
-  until: Extract<Check, { count: CountKind }>;
+  until: CountCheck;
   /** Said once answered right (the step is added). */
   explain: string;
 }
@@ -86,7 +97,7 @@ export interface CheckResult {
 }
 
 /** The number a count check reads from what is shown. */
-export function countOf(c: Extract<Check, { count: CountKind }>, s: Shown): number {
+export function countOf(c: CountCheck, s: Shown): number {
   const v = s.view;
   const furniture = (id: number) => v.apartment.furniture.find((f) => f.id === id)?.label;
   const ofClass = v.objects.filter((o) => o.class === c.object);
@@ -108,8 +119,8 @@ export function countOf(c: Extract<Check, { count: CountKind }>, s: Shown): numb
   }
 }
 
-/** A count check in words: "2 live hypotheses", "3 plates on the kitchen table". */
-export function describeCount(c: Extract<Check, { count: CountKind }>, n: number | string): string {
+/** A count check in words: "2 live hypotheses", "3 × plate on the kitchen table", "F1 ≥ 0.50". */
+export function describeCount(c: CountCheck, n: number | string): string {
   switch (c.count) {
     case "alive":
       return `${n} live hypotheses`;
@@ -127,7 +138,21 @@ export function describeCount(c: Extract<Check, { count: CountKind }>, n: number
   }
 }
 
-/** Whether the page shows what `c` says. F1 is compared at the two decimals the chart shows. */
+/** The comparison of a count check: the bound's name and number. */
+function bound(c: CountCheck): { op: "=" | "≥" | "≤"; to: number } {
+  if (c.atLeast !== undefined) return { op: "≥", to: c.atLeast };
+  if (c.atMost !== undefined) return { op: "≤", to: c.atMost };
+  return { op: "=", to: c.equals ?? NaN };
+}
+
+/** Whether the number `n` shown meets a count check (F1 at the two decimals the chart shows). */
+export function meets(c: CountCheck, n: number): boolean {
+  const { op, to } = bound(c);
+  const [a, b] = c.count === "f1" ? [Math.round(n * 100), Math.round(to * 100)] : [n, to];
+  return op === "=" ? a === b : op === "≥" ? a >= b : a <= b;
+}
+
+/** Whether the page shows what `c` says. */
 export function evaluate(c: Check, s: Shown): CheckResult {
   if ("selector" in c) {
     const t = s.text(c.selector);
@@ -136,14 +161,14 @@ export function evaluate(c: Check, s: Shown): CheckResult {
     return { ok: t !== null && !t.includes(c.lacks), want: `${c.selector} does not show "${c.lacks}"`, got: shown };
   }
   const n = countOf(c, s);
-  const f1 = c.count === "f1";
-  const ok = f1 ? n.toFixed(2) === c.equals.toFixed(2) : n === c.equals;
-  return { ok, want: describeCount(c, f1 ? c.equals.toFixed(2) : c.equals), got: describeCount(c, f1 ? n.toFixed(2) : n) };
+  const { op, to } = bound(c);
+  const f = (x: number) => (c.count === "f1" ? x.toFixed(2) : String(x));
+  return { ok: meets(c, n), want: describeCount(c, op === "=" ? f(to) : `${op} ${f(to)}`), got: describeCount(c, f(n)) };
 }
 
 const KEYS = {
   selector: ["selector", "contains", "lacks"],
-  count: ["count", "object", "place", "by", "equals"],
+  count: ["count", "object", "place", "by", "equals", "atLeast", "atMost"],
 };
 
 /** Why `c` is not a check (`null` if it is one). */
@@ -160,15 +185,16 @@ export function badCheck(c: unknown): string | null {
   }
   if ("count" in o) {
     const extra = Object.keys(o).filter((k) => !KEYS.count.includes(k));
-    if (extra.length) return `a count check has no field "${extra[0]}" (it takes count, object, place, by and equals)`;
+    if (extra.length) return `a count check has no field "${extra[0]}" (it takes count, object, place, by and one of equals, atLeast, atMost)`;
     if (!(COUNTS as readonly string[]).includes(o.count as string)) return `count "${String(o.count)}" is not one of ${COUNTS.join(", ")}`;
-    if (typeof o.equals !== "number" || !Number.isFinite(o.equals)) return `the ${o.count} check needs "equals": a number`;
+    const bounds = ["equals", "atLeast", "atMost"].filter((k) => k in o);
+    if (bounds.length !== 1 || typeof o[bounds[0]!] !== "number" || !Number.isFinite(o[bounds[0]!])) return `the ${o.count} check needs exactly one of "equals", "atLeast" or "atMost": a number`;
     if (["on", "in", "held"].includes(o.count as string) && typeof o.object !== "string") return `the ${o.count} check needs "object": an object class such as "plate"`;
     if ((o.count === "on" || o.count === "in") && typeof o.place !== "string") return `the ${o.count} check needs "place": a piece of furniture such as "kitchen table"`;
     if (o.count === "held" && o.by !== "main" && o.by !== "helper") return `the held check needs "by": "main" or "helper"`;
     return null;
   }
-  return 'a check has either "selector" (with contains or lacks) or "count" (with equals)';
+  return 'a check has either "selector" (with contains or lacks) or "count" (with equals, atLeast or atMost)';
 }
 
 /** Checks a lesson file's shape, naming the first thing wrong. */

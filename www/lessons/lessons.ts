@@ -10,10 +10,11 @@ import { byId } from "../core/dom";
 import { F1Chart } from "../plan/f1chart";
 import { Plan } from "../plan/plan";
 import { capital, message } from "../core/text";
+import type { HelperKind } from "../core/nopa";
 import type { Meta } from "../worker/messages";
 import { NopaWorker, WorkerGame } from "../worker/client";
 import { registerOffline } from "../offline/register";
-import { ZONES, checkLesson, countOf, evaluate, type Check, type CheckResult, type Exercise, type Lesson, type Shown } from "./format";
+import { ZONES, checkLesson, countOf, evaluate, meets, type Check, type CheckResult, type Exercise, type Lesson, type Shown } from "./format";
 import { demoHref, differingSettings, recordingInfo, valueWords, type RecordingInfo, type Setting } from "./links";
 
 const ui = {
@@ -166,11 +167,11 @@ async function exerciseAnswer(r: RecordingInfo, settings: Setting[], e: Exercise
     const options: Record<string, number | boolean> = {};
     for (const s of settings) options[s.key] = s.value;
     Object.assign(options, e.options);
-    const g = await WorkerGame.create(nw, r.apartment, r.task, r.seed, r.helper as never, options);
+    const g = await WorkerGame.create(nw, r.apartment, r.task, r.seed, r.helper as HelperKind, options);
     await g.setAutopilot(true);
     for (;;) {
       const shown: Shown = { view: g.lastView, belief: g.lastBelief, f1: g.lastF1, text: () => null };
-      if (countOf(e.until, shown) === e.until.equals) return g.lastView.step;
+      if (meets(e.until, countOf(e.until, shown))) return g.lastView.step;
       if (g.lastView.finished) return null;
       if (!(await g.tick())) return null;
     }
@@ -221,7 +222,12 @@ async function main(): Promise<void> {
   await nw.ready;
   const meta: Meta = await nw.meta();
   const defaults = (meta.helpers.find((h) => h.kind === info.helper)?.defaults ?? {}) as Record<string, unknown>;
-  const settings = differingSettings(info.options, meta.options, defaults);
+  // The settings the worker replays the recording with (every one, ε included for a
+  // recording made before ε existed), not only those the file names.
+  const g0 = await WorkerGame.fromRecording(nw, rec, 0);
+  const used = recordingInfo(await g0.recordingJson()).options;
+  await g0.free();
+  const settings = differingSettings(used, meta.options, defaults);
   const demo = new URL("../", location.href);
   showSettings(settings, demoHref(demo, info, settings, { mode: "watch" }));
 

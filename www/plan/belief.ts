@@ -26,11 +26,14 @@ function el<K extends keyof HTMLElementTagNameMap>(tag: K, cls?: string, text?: 
  * exploring (its move serves less than half of them) or helping with what most agree on.
  */
 export function nowWords(b: BeliefView): string {
-  if (b.particles.length === 0 || b.alive === 0) return "Waiting: no hypotheses yet, the helper needs to see what your actions change.";
   const c = b.chosen;
+  // Putting back needs no hypothesis: it is what the helper does when none wants the object.
+  if (c?.back) return `Tidying up: ${c.text} (no hypothesis needs it where it is).`;
+  if (b.rounds === 0) return "Waiting: no hypotheses yet, the helper needs to see what your actions change.";
+  if (b.particles.length === 0) return `Waiting: its last proposal round (round ${b.rounds}) gave no hypothesis.`;
+  if (b.alive === 0) return "Waiting: what you did rejected every hypothesis.";
   if (!c) return "Waiting: no move is worth its cost for the current hypotheses.";
   const share = pct(c.p);
-  if (c.back) return `Tidying up: ${c.text} (no hypothesis needs it where it is).`;
   if (c.offer) return `Handing over: ${share} of its hypotheses need this object but disagree on where, so it brings it to you: ${c.text}.`;
   if (c.p < 0.5) return `Exploring: no confident hypothesis yet; it is fetching what ${share} of its hypotheses need: ${c.text}.`;
   return `Helping: ${share} of its hypotheses agree on this: ${c.text}.`;
@@ -152,7 +155,9 @@ export class BeliefPanel {
     const total = b.particles.length;
     this.summary.textContent =
       total === 0
-        ? "No hypotheses yet (the helper waits for the first proposals)."
+        ? b.rounds === 0
+          ? "No hypotheses yet (the helper waits for the first proposals)."
+          : `No hypotheses: proposal round ${b.rounds} gave none.`
         : `${b.alive} of ${total} hypotheses alive · ${b.rounds} proposal round${b.rounds === 1 ? "" : "s"}`;
 
     this.posterior.replaceChildren(
@@ -174,7 +179,8 @@ export class BeliefPanel {
         return li;
       }),
     );
-    if (!b.posterior.length) this.posterior.replaceChildren(el("li", "muted", "No hypotheses yet: they come from what your first actions change."));
+    if (!b.posterior.length)
+      this.posterior.replaceChildren(el("li", "muted", b.rounds === 0 ? "No hypotheses yet: they come from what your first actions change." : "No live hypothesis, so no goal part."));
 
     this.chosen.replaceChildren(...this.candidate(b.chosen));
 

@@ -27,7 +27,7 @@ describe("checkLesson", () => {
     expect(checkLesson(withPart({ step: 1, text: "", checks: [{ count: "cups", equals: 1 }] }))).toBe(
       'part 1, check 1: count "cups" is not one of alive, hypotheses, on, in, held, f1, done',
     );
-    expect(checkLesson(withPart({ step: 1, text: "", checks: [{ count: "alive", equals: 1 }, { count: "alive" }] }))).toBe('part 1, check 2: the alive check needs "equals": a number');
+    expect(checkLesson(withPart({ step: 1, text: "", checks: [{ count: "alive", equals: 1 }, { count: "alive" }] }))).toBe('part 1, check 2: the alive check needs exactly one of "equals", "atLeast" or "atMost": a number');
     expect(checkLesson(withPart({ step: 1, text: "", checks: [{ count: "on", object: "plate", equals: 1 }] }))).toBe(
       'part 1, check 1: the on check needs "place": a piece of furniture such as "kitchen table"',
     );
@@ -74,6 +74,14 @@ describe("evaluate", () => {
     expect(evaluate({ count: "alive", equals: 2 }, shown()).ok).toBe(true);
     expect(evaluate({ count: "hypotheses", equals: 3 }, shown()).ok).toBe(true);
     expect(evaluate({ count: "done", equals: 0 }, shown()).ok).toBe(true);
+  });
+
+  test("bounds", () => {
+    expect(evaluate({ count: "alive", atLeast: 2 }, shown())).toEqual({ ok: true, want: "≥ 2 live hypotheses", got: "2 live hypotheses" });
+    expect(evaluate({ count: "alive", atMost: 1 }, shown()).ok).toBe(false);
+    expect(evaluate({ count: "f1", atLeast: 0.67 }, shown()).ok).toBe(true);
+    expect(evaluate({ count: "f1", atLeast: 0.68 }, shown()).ok).toBe(false);
+    expect(checkLesson(withPart({ step: 1, text: "", checks: [{ count: "alive", equals: 1, atLeast: 1 }] }))).toMatch(/exactly one of "equals", "atLeast" or "atMost"/);
   });
 
   test("F1 at the chart's two decimals", () => {
