@@ -39,7 +39,7 @@ async function demoAt(page) {
 }
 
 for (const { id } of index.lessons) {
-  test(`lesson ${id} plays to its end, every part's text holds on the page, its question is answered from the panel`, { timeout: 5 * 60_000 }, async () => {
+  test(`lesson ${id} plays to its end, every part's text holds on the page, its question is answered from the panel`, { timeout: 5 * 60_000 }, async (t) => {
     const lesson = await readLesson(id);
     const rec = await readRecording(lesson);
     const { page, close } = await openDemo({ pathname: `/lessons/?lesson=${id}` });
@@ -80,6 +80,13 @@ for (const { id } of index.lessons) {
         await page.click("#exercise-check");
         await page.waitForFunction(() => document.querySelector("#exercise-result").dataset.answered !== undefined, null, { timeout: WAIT });
         assert.match(await page.textContent("#exercise-result"), /^Not quite: step 0 is not it/);
+        // The right answer, found as a student would: open the exercise's link in the demo and play.
+        const n = await exerciseInDemo(page, lesson.exercise);
+        t.diagnostic(`${id}: the exercise's answer, found in the demo, is step ${n}`);
+        await page.fill("#exercise-answer", String(n));
+        await page.click("#exercise-check");
+        await page.waitForFunction(() => document.querySelector("#exercise-result").dataset.answered === "true", null, { timeout: WAIT });
+        assert.match(await page.textContent("#exercise-result"), new RegExp(`^Right: step ${n}\\.`));
       }
       // Back goes to the part before.
       if (lesson.parts.length > 1) {
@@ -97,6 +104,39 @@ for (const { id } of index.lessons) {
       await close();
     }
   });
+}
+
+/**
+ * Opens the exercise's demo link next to the lesson (Watch mode, the exercise's settings)
+ * and steps until the demo shows what the exercise asks for; resolves with that step.
+ */
+async function exerciseInDemo(lessonPage, ex) {
+  const href = await lessonPage.getAttribute("#exercise-open", "href");
+  const u = new URL(href);
+  assert.equal(u.searchParams.get("mode"), "watch");
+  for (const [k, v] of Object.entries(ex.options)) assert.equal(u.searchParams.get(k), typeof v === "boolean" ? (v ? "1" : "0") : String(v));
+  const demo = await newPage(lessonPage.context());
+  try {
+    await demo.goto(href);
+    await demo.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
+    assert.equal(await demo.isVisible("#notice"), false, "every value of the exercise's link is used");
+    // What the demo shows: the F1 caption's value, or the success dialog.
+    assert.ok(["f1", "done"].includes(ex.until.count), `the test reads ${ex.until.count} in the demo`);
+    const reached = (c) => {
+      const n = { f1: () => Number(document.querySelector("#f1-caption").dataset.last || 0), done: () => (document.querySelector("#success").open ? 1 : 0) }[c.count]();
+      const [a, b] = c.count === "f1" ? [Math.round(n * 100), Math.round((c.atLeast ?? c.atMost ?? c.equals) * 100)] : [n, c.atLeast ?? c.atMost ?? c.equals];
+      return c.atLeast !== undefined ? a >= b : c.atMost !== undefined ? a <= b : a === b;
+    };
+    for (;;) {
+      if (await demo.evaluate(reached, ex.until)) return await stepNow(demo);
+      assert.equal(await demo.isDisabled("#watch-step"), false, `the episode ended before ${JSON.stringify(ex.until)}`);
+      const s0 = await stepNow(demo);
+      await demo.click("#watch-step");
+      await demo.waitForFunction((s) => Number(/Step (\d+)/.exec(document.querySelector("#step").textContent)?.[1]) > s, s0, { timeout: WAIT });
+    }
+  } finally {
+    await demo.close();
+  }
 }
 
 /** A server of dist/ that also serves `files` ({ "/lessons/x.json": text }). */
