@@ -150,7 +150,7 @@ const extra = (files) => ({
   },
 });
 
-test("a lesson added at run time (?src=) plays, and one whose text claims a wrong count shows the failed check", { timeout: 4 * 60_000 }, async () => {
+test("a lesson added at run time (?src=) plays under the service worker, and one whose text claims a wrong count shows the failed check", { timeout: 4 * 60_000 }, async () => {
   const lesson = await readLesson("goal-proposals");
   // The same lesson from another folder, its recording next to it; its second part claims a plate too many.
   const wrong = structuredClone(lesson);
@@ -164,11 +164,15 @@ test("a lesson added at run time (?src=) plays, and one whose text claims a wron
       [`/mine/${lesson.recording}`]: await readFile(path.join(LESSONS, lesson.recording), "utf8"),
     }),
   );
-  const context = await launch();
+  // With the site's service worker in control: a file it did not precache goes to the network.
+  const context = await launch({ serviceWorkers: "allow" });
   try {
     const page = await newPage(context);
+    await page.goto(new URL("/lessons/", server.url).href);
+    await page.evaluate(() => navigator.serviceWorker.ready);
     await page.goto(new URL("/lessons/?src=/mine/right.json", server.url).href);
     await waitPart(page, 0);
+    assert.ok(await page.evaluate(() => navigator.serviceWorker.controller !== null), "the service worker serves the page");
     assert.equal(await page.textContent("#lesson-title"), lesson.title);
     await checksHold(page, "the runtime lesson's part 1");
     await page.goto(new URL("/lessons/?src=/mine/wrong.json", server.url).href);

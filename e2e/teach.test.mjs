@@ -89,7 +89,10 @@ test("Teach: K set with the slider goes into the URL and comes back from it", { 
     await page.waitForFunction(() => /\S/.test(document.querySelector("#link-note")?.textContent ?? ""), null, { timeout: WAIT });
     const note = await page.textContent("#link-note");
     assert.match(note, /Link copied|Ctrl\+C/);
-    if (await page.isVisible("#link-field")) assert.equal(await page.inputValue("#link-field"), page.url());
+    // The link is the page's URL and, after "#at=", the position (e2e/lessons.test.mjs reopens one).
+    const copied = await page.inputValue("#link-field");
+    assert.equal(copied.split("#")[0], page.url());
+    assert.match(new URL(copied).hash, /^#at=\d+\.[0-9a-f]{16}/);
     await screenshot(page, "teach-k5", { fullPage: true });
 
     // Invalid values in a link are not used, and the page says which and why; valid ones are kept.

@@ -23,8 +23,8 @@ export type CountKind = (typeof COUNTS)[number];
 
 /** A fact a part's text states, checked against the page when the part is shown. */
 export type Check =
-  | { selector: string; contains: string }
-  | { selector: string; lacks: string }
+  | { selector: string; attribute?: string; contains: string }
+  | { selector: string; attribute?: string; lacks: string }
   | CountCheck;
 
 /** A number the page shows, compared with exactly one of `equals`, `atLeast` or `atMost`. */
@@ -85,8 +85,8 @@ export interface Shown {
   view: View;
   belief: BeliefView | null;
   f1: readonly number[];
-  /** The text of the element `selector` names, or `null` if there is none. */
-  text(selector: string): string | null;
+  /** The text (or the `attribute`) of the element `selector` names, or `null` if there is none. */
+  text(selector: string, attribute?: string): string | null;
 }
 
 /** A check's result: `ok`, and in words what was expected and what the page shows. */
@@ -155,10 +155,11 @@ export function meets(c: CountCheck, n: number): boolean {
 /** Whether the page shows what `c` says. */
 export function evaluate(c: Check, s: Shown): CheckResult {
   if ("selector" in c) {
-    const t = s.text(c.selector);
-    const shown = t === null ? `no element ${c.selector}` : `${c.selector} shows "${t.trim().slice(0, 160)}"`;
-    if ("contains" in c) return { ok: t !== null && t.includes(c.contains), want: `${c.selector} shows "${c.contains}"`, got: shown };
-    return { ok: t !== null && !t.includes(c.lacks), want: `${c.selector} does not show "${c.lacks}"`, got: shown };
+    const t = s.text(c.selector, c.attribute);
+    const what = c.attribute ? `${c.selector} [${c.attribute}]` : c.selector;
+    const shown = t === null ? `no ${what}` : `${what} shows "${t.trim().slice(0, 160)}"`;
+    if ("contains" in c) return { ok: t !== null && t.includes(c.contains), want: `${what} shows "${c.contains}"`, got: shown };
+    return { ok: t !== null && !t.includes(c.lacks), want: `${what} does not show "${c.lacks}"`, got: shown };
   }
   const n = countOf(c, s);
   const { op, to } = bound(c);
@@ -167,7 +168,7 @@ export function evaluate(c: Check, s: Shown): CheckResult {
 }
 
 const KEYS = {
-  selector: ["selector", "contains", "lacks"],
+  selector: ["selector", "attribute", "contains", "lacks"],
   count: ["count", "object", "place", "by", "equals", "atLeast", "atMost"],
 };
 
@@ -177,8 +178,9 @@ export function badCheck(c: unknown): string | null {
   const o = c as Record<string, unknown>;
   if ("selector" in o) {
     const extra = Object.keys(o).filter((k) => !KEYS.selector.includes(k));
-    if (extra.length) return `a selector check has no field "${extra[0]}" (it takes selector and contains or lacks)`;
+    if (extra.length) return `a selector check has no field "${extra[0]}" (it takes selector, attribute and contains or lacks)`;
     if (typeof o.selector !== "string" || !o.selector) return "a check's selector must be a CSS selector (text)";
+    if (o.attribute !== undefined && (typeof o.attribute !== "string" || !o.attribute)) return `the check on ${o.selector}: attribute must be an attribute's name`;
     const n = ["contains", "lacks"].filter((k) => typeof o[k] === "string").length;
     if (n !== 1) return `the check on ${o.selector} needs exactly one of contains or lacks (a text)`;
     return null;

@@ -275,7 +275,10 @@ async function main(): Promise<void> {
     ui.quiz.hidden = !last;
     ui.exercise.hidden = !last || !lesson.exercise;
     const checks: Check[] = [...(part.checks ?? []), ...(last && lesson.question.check ? [lesson.question.check] : [])];
-    showChecks(checks.map((c) => evaluate(c, { view: v, belief: g.lastBelief, f1: g.lastF1, text: (sel) => document.querySelector(sel)?.textContent ?? null })));
+    showChecks(checks.map((c) => evaluate(c, { view: v, belief: g.lastBelief, f1: g.lastF1, text: (sel, attr) => {
+      const e = document.querySelector(sel);
+      return e === null ? null : attr ? e.getAttribute(attr) : e.textContent;
+    } })));
     if (narrow.matches) bringIntoView(part.highlight ? byId<HTMLElement>(ZONES[part.highlight]) : null, last);
     window.nopaLessonPart = i;
   };

@@ -33,7 +33,7 @@ describe("checkLesson", () => {
     );
     expect(checkLesson(withPart({ step: 1, text: "", checks: [{ selector: "#events" }] }))).toBe("part 1, check 1: the check on #events needs exactly one of contains or lacks (a text)");
     expect(checkLesson(withPart({ step: 1, text: "", checks: [{ selector: "#events", contains: "x", colour: 1 }] }))).toBe(
-      'part 1, check 1: a selector check has no field "colour" (it takes selector and contains or lacks)',
+      'part 1, check 1: a selector check has no field "colour" (it takes selector, attribute and contains or lacks)',
     );
     expect(checkLesson(withPart({ step: 1, text: "", checks: {} }))).toBe("part 1: checks must be a list");
     expect(checkLesson(withPart({ step: 1, text: "", checks: ["alive"] }))).toBe("part 1, check 1: a check is an object");
@@ -92,7 +92,8 @@ describe("evaluate", () => {
   test("texts", () => {
     expect(evaluate({ selector: "#events", contains: "putting the plate back" }, shown("Step 26: putting the plate back")).ok).toBe(true);
     expect(evaluate({ selector: "#events", lacks: "No hypotheses" }, shown("No hypotheses yet")).ok).toBe(false);
-    expect(evaluate({ selector: "#none", contains: "x" }, shown(null))).toEqual({ ok: false, want: '#none shows "x"', got: "no element #none" });
+    expect(evaluate({ selector: "#none", contains: "x" }, shown(null))).toEqual({ ok: false, want: '#none shows "x"', got: "no #none" });
+    expect(evaluate({ selector: "#f1-chart", attribute: "aria-label", contains: "highest 0.95" }, shown("F1 0.95 after step 48, highest 0.95")).want).toBe('#f1-chart [aria-label] shows "highest 0.95"');
   });
 });
 
