@@ -321,10 +321,13 @@ test("on a phone the zone a part talks about is on screen with its text, and the
   const lesson = await readLesson("put-back");
   const { page, close } = await openDemo({ pathname: "/lessons/?lesson=put-back", viewport: { width: 390, height: 844 } });
   try {
+    // On screen: inside the window and, for what is in the text card, not scrolled out of the card.
     const onScreen = (sel) =>
       page.$eval(sel, (e) => {
         const r = e.getBoundingClientRect();
-        return r.height > 0 && r.top < window.innerHeight - 24 && r.bottom > 24;
+        const card = document.querySelector("#lesson-card");
+        const c = card.contains(e) ? card.getBoundingClientRect() : { top: 0, bottom: window.innerHeight };
+        return r.height > 0 && r.top >= Math.max(0, c.top) - 1 && r.bottom <= Math.min(window.innerHeight, c.bottom) + 1;
       });
     const clear = () =>
       page.evaluate(() => {
@@ -336,13 +339,15 @@ test("on a phone the zone a part talks about is on screen with its text, and the
     for (const [i, part] of lesson.parts.entries()) {
       if (i > 0) await page.click("#lesson-next");
       await waitPart(page, i);
-      assert.ok(await onScreen("#lesson-say"), `part ${i + 1}: its text is on screen`);
+      // The last part's card shows its question (below); the others their text.
+      if (i < lesson.parts.length - 1) assert.ok(await onScreen("#lesson-say"), `part ${i + 1}: its text is on screen`);
       if (part.highlight) {
         assert.ok(await onScreen(".hl-focus"), `part ${i + 1}: ${part.highlight} is on screen`);
         assert.ok(await clear(), `part ${i + 1}: ${part.highlight} is not under the text`);
       }
     }
     assert.ok(await onScreen("#quiz-q"), "the question is on screen");
+    assert.ok(await onScreen("#quiz-choices button:first-child"), "and its first answer");
     assert.ok(await onScreen(".hl-focus"), "with its zone");
   } finally {
     await close();

@@ -129,7 +129,7 @@ function showSettings(settings: Setting[], href: string): void {
     ui.settings.append(`Recorded with settings that are not the demo's: ${words}. `);
     a.textContent = "Open the demo with these settings";
   }
-  ui.settings.append(a, ".");
+  ui.settings.append(a);
   ui.settings.hidden = false;
 }
 
@@ -357,8 +357,12 @@ function showChecks(results: CheckResult[]): void {
  * is scrolled to just under it, and on the last part the card shows its question.
  */
 function bringIntoView(zone: HTMLElement | null, last: boolean): void {
-  if (last) ui.card.scrollTop = ui.quiz.offsetTop - ui.say.offsetTop;
-  else ui.card.scrollTop = 0;
+  // The card is the quiz's offsetParent (sticky is positioned).
+  // The part's own lines first (the title and intro are above, in the card's scroll); on
+  // the last part, as much of them as leaves the whole question in view.
+  const from = ui.step.parentElement!.offsetTop - 8;
+  const quizEnd = ui.quiz.offsetTop + ui.quiz.offsetHeight + 8 - ui.card.clientHeight;
+  ui.card.scrollTop = last ? Math.max(from, quizEnd) : from;
   if (!zone) return;
   const below = ui.card.getBoundingClientRect().height + 8;
   window.scrollTo({ top: Math.max(0, zone.getBoundingClientRect().top + window.scrollY - below), behavior: "instant" });
