@@ -256,6 +256,11 @@ test("the demo's Copy link carries the position: step 30 of a watched episode an
     await bad.goto(bent);
     assert.deepEqual((await demoAt(bad)).step, 0);
     assert.match(await bad.textContent("#notice"), /The position in the link did not replay \(after 30 steps the state hash is [0-9a-f]{16}, the link's is/);
+    // One that does not read is named too, also when pasted into the open demo (only the fragment changes: no reload).
+    await bad.goto(link30.replace(/#at=.*$/, "#at=30.c2ddc48c"));
+    await bad.waitForFunction(() => /is not a state hash/.test(document.querySelector("#notice").textContent), null, { timeout: WAIT });
+    assert.equal(await stepNow(bad), 0);
+    assert.match(await bad.textContent("#notice"), /position: "c2ddc48c" is not a state hash \(16 hex digits\); the episode starts from step 0/);
     await bad.close();
 
     // 250 steps (the episode's limit): the main agent walks between two rooms with no helper,

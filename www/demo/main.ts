@@ -520,6 +520,16 @@ function wire(): void {
     replay: importRecording,
     status: setStatus,
   });
+  // A position pasted into the address bar of an open demo changes only the fragment: no reload.
+  window.addEventListener("hashchange", () => {
+    const notices: string[] = [];
+    try {
+      linkPosition = readPositionFragment(location.hash);
+    } catch (e) {
+      notices.push(`${message(e)}; the episode starts from step 0`);
+    }
+    if (linkPosition || notices.length) void start(params, { notices });
+  });
   let resizeTimer: ReturnType<typeof setTimeout> | null = null;
   window.addEventListener("resize", () => {
     if (resizeTimer) clearTimeout(resizeTimer);
