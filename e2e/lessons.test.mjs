@@ -236,7 +236,7 @@ test("Open this step in the demo reopens the demo at the part's step with the re
   }
 });
 
-test("the demo's Copy link carries the position: step 30 of a watched episode and a whole 250-step one reopen with the same hash", { timeout: 5 * 60_000 }, async () => {
+test("the demo's Copy link carries the position: step 30 of a watched episode and a whole 250-step one reopen with the same hash", { timeout: 5 * 60_000 }, async (t) => {
   const { page, context, url, close } = await openDemo({ pathname: "/?apartment=0&task=setup_table&seed=1&helper=nopa&mode=watch" });
   try {
     await page.waitForFunction(() => window.nopaReady === true, null, { timeout: WAIT });
@@ -286,6 +286,7 @@ test("the demo's Copy link carries the position: step 30 of a watched episode an
     await page.waitForFunction(() => /Imported walks\.json/.test(document.querySelector("#status").textContent), null, { timeout: WAIT });
     const link250 = await copiedLink(page);
     assert.ok(link250.length < 2000, `the 250-step link is ${link250.length} characters`);
+    t.diagnostic(`the 250-step link: ${link250.length} characters, its fragment ${new URL(link250).hash.length}`);
     const again = await newPage(context);
     await again.goto(link250);
     assert.deepEqual(await demoAt(again), { step: 250, hash: recording.steps[249].hash, position: "replayed" });
