@@ -16,6 +16,7 @@ import { openDemo, ready, stepNow, WAIT } from "./harness.mjs";
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const golden = JSON.parse(await readFile(path.join(ROOT, "tests", "golden", "helpers.json"), "utf8"));
 const helpers = Object.keys(golden[0].helpers).sort();
+const external = JSON.parse(await readFile(path.join(ROOT, "tests", "golden", "external_helper.json"), "utf8"));
 
 test("the npm package gives the golden trajectory of every helper", { timeout: 10 * 60_000 }, async () => {
   const { page, close } = await openDemo({ pathname: "/examples/" });
@@ -49,6 +50,37 @@ test("the npm package gives the golden trajectory of every helper", { timeout: 1
       assert.equal(g.pieces, want.final_hash, `${g.helper} on ${g.task}: World + Planner + Helper`);
       assert.equal(g.piecesSteps, want.steps);
     }
+  } finally {
+    await close();
+  }
+});
+
+test("the npm package's Rollout with an external helper plays the golden action list to its trajectory", { timeout: 5 * 60_000 }, async () => {
+  const c = golden[external.case];
+  const want = c.helpers[external.same_as];
+  const { page, close } = await openDemo({ pathname: "/examples/" });
+  try {
+    const got = await page.evaluate(async ({ c, actions }) => {
+      const api = await import("/npm/api.js");
+      await api.init();
+      const ep = api.Episode.sample(c.apartment, c.task, c.seed);
+      const r = new api.Rollout(ep, { seed: c.seed, external_helper: true });
+      const waits = [];
+      for (const a of actions) {
+        if (r.end()) break;
+        waits.push(r.awaiting());
+        if (r.steps >= 2) r.chooseHelper(a);
+        r.step();
+      }
+      // A script that chooses nothing is waited for, and the step plays nothing.
+      const out = { steps: r.steps, success: r.success(), final: r.hash(), trajectory: r.trajectoryHash(), waits };
+      [r, ep].forEach((x) => x.free());
+      return out;
+    }, { c, actions: external.actions });
+    assert.equal(got.trajectory, want.trajectory_hash, `the actions of ${external.same_as}, chosen from outside`);
+    assert.equal(got.final, want.final_hash);
+    assert.equal(got.steps, want.steps);
+    assert.deepEqual(got.waits.slice(0, 3), [null, null, "helper"], "the warm-up plays by itself; then the helper seat is waited for");
   } finally {
     await close();
   }
@@ -105,8 +137,8 @@ test("Step back then Step repeats the same step, in Watch and in Play mode", { t
       await atStep(page, n);
       assert.equal(await page.textContent("#hash"), first, `watch: step ${n} differs after Step back`);
     }
-    // Play: a long walk goes on by itself; Step back in the middle of it stops it, and
-    // choosing the walk again replays the undone step exactly.
+    // Play: a long walk goes on by itself; Step back in the middle of it undoes the whole
+    // walk (one choice of the visitor's), and choosing the walk again replays it exactly.
     await page.goto(new URL(`${base}&mode=play`, page.url()).href);
     await ready(page);
     // Every (step, hash) the page draws, as it draws them.
@@ -137,15 +169,22 @@ test("Step back then Step repeats the same step, in Watch and in Play mode", { t
     await atStep(page, 2);
     await page.click("#step-back");
     await page.waitForFunction(() => /Stepped back to step/.test(document.querySelector("#status")?.textContent ?? ""), null, { timeout: WAIT });
-    // Stopped: nothing is in progress, and the step stays where Step back left it.
+    // Stopped: nothing is in progress, and the walk is undone from its first step.
     await page.waitForFunction(() => document.querySelector("#stop")?.disabled === true, null, { timeout: WAIT, polling: 50 });
-    const k = await stepNow(page);
     const seen = await page.evaluate(() => window.__seen);
-    assert.ok(k >= 1 && seen[k + 1], `stepped back from step ${k + 1} (seen: ${Object.keys(seen)})`);
-    assert.equal(await page.textContent("#hash"), seen[k], "Step back shows the state of the step before");
+    assert.ok(seen[2], `the walk had played 2 steps (seen: ${Object.keys(seen)})`);
+    assert.equal(await stepNow(page), 0, "one press undoes the whole walk");
+    assert.equal(await page.textContent("#hash"), seen[0], "Step back shows the state before the walk");
     await walk();
-    await atStep(page, k + 1);
-    assert.equal(await page.textContent("#hash"), seen[k + 1], `play: step ${k + 1} differs after Step back`);
+    await atStep(page, 2);
+    assert.equal(await page.textContent("#hash"), seen[2], "play: the walk's step 2 differs after Step back");
+    // A wait is one choice of one step.
+    await page.click("#stop");
+    const at = await stepNow(page);
+    await page.keyboard.press("w");
+    await atStep(page, at + 1);
+    await page.click("#step-back");
+    await atStep(page, at);
   } finally {
     await close();
   }

@@ -27,6 +27,8 @@ test("the example page scripts a NOPA helper from plain JavaScript", { timeout: 
     assert.match(out.text, /^Goal: Put /);
     assert.match(out.hash, /^[0-9a-f]{16}$/);
     assert.match(out.text, /Belief: \d+ of \d+ particles alive/);
+    // The second part: a script in the helper seat, beside the planner, to the end.
+    assert.match(out.text, /Helper seat \(a script that follows the main agent\): (success|step_limit|stuck) after \d+ steps; trajectory [0-9a-f]{16}/);
     // Playing it again from the same inputs gives the same trajectory.
     await page.click("#run");
     await page.waitForFunction((h) => document.querySelector("#out")?.textContent.startsWith("Goal") && document.querySelector("#out").dataset.hash === h, out.hash, { timeout: WAIT });

@@ -8,7 +8,7 @@
 #[path = "golden/helpers.rs"]
 mod helpers;
 
-use helpers::{cases, episode, play, Outcome};
+use helpers::{cases, episode, external_helper, play, play_external, Outcome};
 use nopa::agents::HelperKind;
 use nopa::session::Session;
 
@@ -37,6 +37,26 @@ fn every_helper_replays_its_golden_trajectory_through_the_rollout() {
         changed.len(),
         changed.join("\n")
     );
+}
+
+/// The external-helper golden (tests/golden/external_helper.json): a fixed action list in
+/// the helper seat, played from outside, gives the trajectory of the helper that chose it.
+#[test]
+fn the_golden_action_list_in_the_external_seat_is_the_trajectory_of_the_helper_that_chose_it() {
+    let cs = cases();
+    let mut g = external_helper();
+    let c = &cs[g.case];
+    let h = HelperKind::parse(&g.same_as).expect("helper key");
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        let cfg = nopa::rollout::RolloutConfig { helper: h, seed: c.seed, ..Default::default() };
+        let mut r = nopa::rollout::Rollout::new(&episode(c), nopa::rollout::MainKind::Planner, cfg).expect("rollout");
+        g.actions = r.run().iter().map(|s| s.actions[1]).collect();
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/external_helper.json");
+        std::fs::write(path, serde_json::to_string(&g).expect("serialises") + "\n").expect("writes");
+        return;
+    }
+    assert!(g.actions.iter().any(|a| matches!(a, nopa::world::Action::Grab { .. })), "the list does something: it grabs");
+    assert_eq!(play_external(c, &g.actions), c.helpers[&g.same_as], "the external seat with {}'s actions", g.same_as);
 }
 
 #[test]

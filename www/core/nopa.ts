@@ -59,6 +59,9 @@ import type { Target } from "../gen/Target";
 import type { TaskInfo } from "../gen/TaskInfo";
 import type { TaskType } from "../gen/TaskType";
 import type { View } from "../gen/View";
+import type { HelperView } from "../gen/HelperView";
+import type { SceneView } from "../gen/SceneView";
+import type { MainKind } from "../gen/MainKind";
 import type { Protocol } from "../gen/Protocol";
 import type { Question } from "../gen/Question";
 import type { Row } from "../gen/Row";
@@ -105,6 +108,9 @@ export type {
   TaskInfo,
   TaskType,
   View,
+  HelperView,
+  SceneView,
+  MainKind,
   Protocol,
   Question,
   Row,
@@ -343,9 +349,9 @@ export class Game {
   }
 
   /**
-   * Undoes the last step exactly (the world, both agents' planners and the helper's
-   * belief are as they were before it, so stepping again repeats it); watch mode stays
-   * as it is; in play mode a walk under way stops.
+   * Undoes the visitor's last choice exactly: a whole walk, or one action (in watch mode,
+   * one step). The world, both agents' planners and the helper's belief are as they were
+   * before it, so choosing again repeats it; watch mode stays as it is.
    *
    * @returns the step count now
    */
@@ -354,6 +360,156 @@ export class Game {
   }
 
   /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */
+  free(): void {
+    this.g?.free();
+    this.g = null;
+  }
+}
+
+/** How a whole episode played by the one episode loop ended ({@link playEpisode}). */
+export interface WholeRun {
+  /** Steps counted for the speedup: the step of success, else the step limit. */
+  length: number;
+  success: boolean;
+  /** `owah run --json`'s `trajectory_hash`. */
+  trajectoryHash: string;
+}
+
+/**
+ * Plays a whole episode with `helper` beside `main` (the `Rollout` of `owah run` for the
+ * same apartment, task, seed and main): what a person's help is set against, e.g. the
+ * main agent alone (`"none"`) and NOPA on the same episode and seed.
+ */
+export function playEpisode(apartment: number, task: TaskType | string, seed: number, helper: HelperKind, main: MainKind = "planner"): WholeRun {
+  return call(() => {
+    const ep = raw.RawEpisode.sample(apartment, task, seed >>> 0);
+    try {
+      const r = new raw.RawRollout(ep, main, JSON.stringify({ helper, seed: seed >>> 0 }));
+      try {
+        r.run();
+        return { length: r.length(), success: r.success(), trajectoryHash: r.trajectoryHash() };
+      } finally {
+        r.free();
+      }
+    } finally {
+      ep.free();
+    }
+  });
+}
+
+/**
+ * One interactive episode with the visitor in the helper seat: the built-in planner (or a
+ * noisy, human-like main, docs/mains.md) plays the main agent towards a goal the visitor
+ * is never told. What this class hands out is what a helper may see: the scene and the
+ * main agent's actions ({@link HelperView}); it has no method that returns the goal. The
+ * helper waits during the first 2 steps, as every helper does; after that the world waits
+ * for the visitor's choice each step ({@link HelperSeat.wait} lets it move on), and a walk
+ * goes on by itself until it arrives.
+ *
+ * ```ts
+ * const seat = HelperSeat.create(0, "setup_table", 1);
+ * while (seat.busy) seat.tick();          // the warm-up
+ * seat.choose(seat.options({ kind: "furniture", id: 3 })[0].action);
+ * ```
+ */
+export class HelperSeat {
+  private g: raw.RawGame | null;
+
+  private constructor(g: raw.RawGame) {
+    this.g = g;
+  }
+
+  private get raw(): raw.RawGame {
+    if (!this.g) throw new Error("this game was freed");
+    return this.g;
+  }
+
+  /**
+   * Samples the episode (as {@link Game.create}: the same apartment, task and seed give the
+   * same episode and the same main agent) and seats the visitor as the helper.
+   *
+   * @param main who plays the main agent: `"planner"` (default) or a noisy main
+   * @throws Error if the apartment, task or main is unknown or no episode could be sampled
+   */
+  static create(apartment: number, task: TaskType | string, seed: number, main: MainKind = "planner"): HelperSeat {
+    return call(() => new HelperSeat(raw.RawGame.asHelper(apartment, task, seed >>> 0, main)));
+  }
+
+  /** Replays a recording of the helper seat ({@link HelperSeat.recordingJson}), every hash checked. */
+  static fromRecording(json: string, upto?: number): HelperSeat {
+    const n = upto === undefined ? undefined : Math.max(0, Math.trunc(upto)) >>> 0;
+    const g = call(() => raw.RawGame.fromRecording(json, n));
+    if (!(g.helperView() as HelperView).external_helper) {
+      g.free();
+      throw new Error("this recording's helper was a helper policy, not a person: open it with Game.fromRecording");
+    }
+    return new HelperSeat(g);
+  }
+
+  /** What the helper seat sees now: the scene and the main agent's actions; no goal. */
+  view(): HelperView {
+    return call(() => this.raw.helperView() as HelperView);
+  }
+
+  /** The helper's actions that make sense at `entity` right now (may be empty). */
+  options(entity: Entity): Choice[] {
+    return call(() => this.raw.helperOptions(entity.kind, entity.id) as Choice[]);
+  }
+
+  /**
+   * Queues the helper's next action (replacing a walk in progress); chosen during the
+   * warm-up it waits for its turn.
+   *
+   * @throws Error saying why it cannot be done now
+   */
+  choose(a: Action): void {
+    call(() => this.raw.chooseHelper(a));
+  }
+
+  /** Lets one step pass without acting. */
+  wait(): void {
+    this.choose({ type: "noop" } as Action);
+  }
+
+  /** Cancels the queued action (stops a walk). */
+  cancel(): void {
+    this.raw.cancel();
+  }
+
+  /** Plays one step unless the seat waits for a choice; returns its record, or `null`. */
+  tick(): StepRecord | null {
+    return call(() => (this.raw.tick() as StepRecord | null) ?? null);
+  }
+
+  /** Whether ticking would play a step (the warm-up, a walk under way, a queued action). */
+  get busy(): boolean {
+    return this.raw.busy();
+  }
+
+  hash(): string {
+    return this.raw.hash();
+  }
+
+  /** Undoes the visitor's last choice (a whole walk, or one action). @returns the step count now */
+  stepBack(): number {
+    return call(() => this.raw.stepBack());
+  }
+
+  /** The episode so far as a replayable recording (both agents' actions, every hash). */
+  recordingJson(): string {
+    return call(() => this.raw.recordingJson());
+  }
+
+  /** The helper's own actions in words from entry `from` on ("Helper grabbed the plate."). */
+  log(from = 0): LogEntry[] {
+    return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
+  }
+
+  /** The goal in words once the episode is over (the end card's reveal); `null` while it goes on. */
+  revealedGoal(): string | null {
+    return this.raw.revealedGoal() ?? null;
+  }
+
   free(): void {
     this.g?.free();
     this.g = null;

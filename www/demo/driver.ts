@@ -17,23 +17,23 @@
  * @module
  */
 import type { Choice, StepRecord, View } from "../core/nopa";
-import type { Input, TickResult } from "../worker/messages";
+import type { AnyView, Input, TickResult } from "../worker/messages";
 import type { Mode } from "./url-state";
 import type { WorkerGame } from "../worker/client";
 import { message } from "../core/text";
 
 /** What the driver asks of the page, and tells it. */
-export interface DriverHooks {
+export interface DriverHooks<V extends AnyView = View> {
   /** The page's mode now. */
   mode(): Mode;
   /** Steps per second when the world plays on. */
   speed(): number;
   /** A reply brought a fresh view: after a tick, or after a step back (`back`). */
-  onView(v: View, back: boolean): void;
+  onView(v: V, back: boolean): void;
   /** The helper's belief, log and F1 of that reply are in the game's `last*` getters. */
-  onBelief(g: WorkerGame): void;
+  onBelief(g: WorkerGame<V>): void;
   /** A step was played (and no choice sent with it was refused). */
-  onRecord(rec: StepRecord, v: View): void;
+  onRecord(rec: StepRecord, v: V): void;
   /** A line for the status bar. */
   onStatus(text: string): void;
   /** What can be pressed may have changed ({@link GameDriver.running}, the step count, the game over). */
@@ -47,12 +47,16 @@ interface Queued {
   label?: string;
 }
 
-/** The input queue and tick loop of one game (see the module comment). */
-export class GameDriver {
+/**
+ * The input queue and tick loop of one game (see the module comment): the main agent's
+ * seat (`V` = {@link View}) or the helper seat (a `HelperView`, where Play mode's
+ * choices are the helper's and the world plays on while the warm-up or a walk goes on).
+ */
+export class GameDriver<V extends AnyView = View> {
   /** The game driven. */
-  readonly game: WorkerGame;
-  private readonly hooks: DriverHooks;
-  private v: View;
+  readonly game: WorkerGame<V>;
+  private readonly hooks: DriverHooks<V>;
+  private v: V;
   private queue: Queued[] = [];
   /** Steps asked for (a choice in Play mode, a Step press, the timer) and not yet sent. */
   private stepsWanted = 0;
@@ -65,14 +69,14 @@ export class GameDriver {
   private disposed = false;
 
   /** Drives `game` from its last view; sends nothing until asked. */
-  constructor(game: WorkerGame, hooks: DriverHooks) {
+  constructor(game: WorkerGame<V>, hooks: DriverHooks<V>) {
     this.game = game;
     this.hooks = hooks;
     this.v = game.lastView;
   }
 
   /** The view of the last reply. */
-  get view(): View {
+  get view(): V {
     return this.v;
   }
 
@@ -149,7 +153,7 @@ export class GameDriver {
     this.submit(null, true);
   }
 
-  /** Undoes the last step exactly (the worker restores its snapshot from before it); stops playing on. */
+  /** Undoes the visitor's last choice (a whole walk, or one action; one step in Watch mode) exactly; stops playing on. */
   stepBack(): void {
     if (this.v.step === 0) return;
     this.on = false;
@@ -202,7 +206,8 @@ export class GameDriver {
   private playsOn(): boolean {
     const v = this.v;
     if (v.finished || !v.busy) return false;
-    return this.hooks.mode() === "play" ? !v.autopilot : this.on;
+    // The helper seat's view has no watch mode: its world plays on whenever it is busy.
+    return this.hooks.mode() === "play" ? !("autopilot" in v && v.autopilot) : this.on;
   }
 
   private schedule(): void {
@@ -221,7 +226,7 @@ export class GameDriver {
     if (step) this.stepsWanted -= 1;
     this.sending = true;
     this.sentAt = performance.now();
-    let r: TickResult;
+    let r: TickResult<V>;
     try {
       r = await this.game.exchange(
         sent.map((q) => q.input),

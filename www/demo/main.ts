@@ -26,7 +26,10 @@ import { copyLink, recordingOptions, recordingParams, wireFiles } from "./share"
 import { TeachPanel } from "./teach";
 import { InversePlanningCard } from "./ip-card";
 import { message, steps } from "../core/text";
-import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params } from "./url-state";
+import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params, type Role } from "./url-state";
+import { Seat } from "./seat";
+import { HELPER_NAMES, SEAT_NAMES } from "../plan/words";
+import type { HelperView } from "../core/nopa";
 import { NopaWorker, WorkerGame } from "../worker/client";
 import { registerOffline } from "../offline/register";
 import { readPositionFragment, type Position } from "../core/position";
@@ -93,11 +96,14 @@ const ui = {
   nowLast: byId<HTMLElement>("now-last"),
   notice: byId<HTMLElement>("notice"),
   howto: byId<HTMLElement>("howto"),
+  roleMain: byId<HTMLButtonElement>("role-main"),
+  roleHelper: byId<HTMLButtonElement>("role-helper"),
+  seatHolds: byId<HTMLElement>("seat-holds"),
 };
 
 const svg = document.getElementById("plan") as unknown as SVGSVGElement;
 const plan = new Plan(svg);
-const menu = new ActionMenu(byId<HTMLElement>("menu"), (c) => choose(c));
+const menu = new ActionMenu(byId<HTMLElement>("menu"), (c) => (role === "helper" ? seat.choose(c) : choose(c)));
 const panel = new SidePanel(ui);
 const form = new EpisodeForm(ui);
 const controls = new ModeControls(ui);
@@ -108,6 +114,20 @@ const teach = new TeachPanel(() => void start(params, { run: driver?.running ?? 
 /** The worker script, next to this page's bundle. */
 const WORKER_URL = new URL("./worker.js", import.meta.url);
 const compare = new Compare(() => speed, WORKER_URL);
+const seat = new Seat(
+  {
+    card: byId<HTMLElement>("seat-card"),
+    partnerNow: byId<HTMLElement>("partner-now"),
+    partnerLog: byId<HTMLOListElement>("partner-log"),
+    end: byId<HTMLElement>("seat-end"),
+    score: byId<HTMLElement>("seat-score"),
+    goal: byId<HTMLElement>("seat-goal"),
+  },
+  { draw: (v, fresh) => drawSeat(v, fresh), status: (t) => setStatus(t), controls: () => renderTransport(), speed: () => speed },
+  WORKER_URL,
+);
+/** The helper seat's last view (role=helper), or null. */
+let seatView: HelperView | null = null;
 // The Teach card's inverse-planning note: measures the episode shown (NOPA's if its helper has no inverse planning).
 new InversePlanningCard(
   WORKER_URL,
@@ -127,6 +147,8 @@ let driver: GameDriver | null = null;
 let view: View | null = null;
 let params: Params = { ...DEFAULTS };
 let mode: Mode = "play";
+/** The visitor's seat: the main agent (the usual game) or the helper ({@link Seat}). */
+let role: Role = "main";
 let speed = 4;
 let drawnWidth = 0;
 let catalog: Catalog = { apartmentCount: 7, tasks: [], helpers: ["nopa"] };
@@ -212,7 +234,7 @@ function writeUrl(): void {
   const u = new URL(location.href);
   // The position (#at=…) is the link's until the episode starts; Copy link writes the one of now.
   u.hash = "";
-  writeUrlState(u.searchParams, { params, mode, compare: compareWith });
+  writeUrlState(u.searchParams, { params, mode, compare: compareWith, role });
   teach.writeUrl(u.searchParams);
   history.replaceState(null, "", u);
 }
@@ -235,6 +257,10 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
   // Anything queued was meant for the old episode; its driver drops the replies.
   forget();
   if (!nw) return;
+  if (role === "helper") {
+    await startSeat(nw, p, token, notices, formNotices);
+    return;
+  }
   let g: WorkerGame;
   let v: View;
   try {
@@ -265,6 +291,11 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
   } else {
     setStatus("Your turn: click a room, a piece of furniture or an object.");
   }
+  startNotices(notices, formNotices);
+}
+
+/** The link's and the form's values that were not used, in the notice (the status line says where). */
+function startNotices(notices: string[], formNotices: string[]): void {
   const unused = [...notices, ...teach.rejected];
   // The status line stays one line: the values are listed in the notice above.
   if (unused.length) setStatus(`${unused.length === 1 ? "A value" : `${unused.length} values`} of the link could not be used: see the notice at the top.`);
@@ -278,10 +309,72 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
   teach.rejected = [];
 }
 
+/**
+ * Starts the helper seat's game (see seat.ts). Nothing of the main seat's game stays in
+ * the page: the task card, the belief panel and the F1 chart are emptied, not just hidden,
+ * since this seat is not told the goal.
+ */
+async function startSeat(n: NopaWorker, p: Params, token: number, notices: string[], formNotices: string[]): Promise<void> {
+  ui.taskTitle.textContent = "Task";
+  ui.goalText.textContent = "";
+  ui.goal.replaceChildren();
+  panel.reset();
+  beliefPanel.reset();
+  f1Chart.reset();
+  seatView = null;
+  document.body.dataset.episode = "";
+  if (linkPosition) notices = [...notices, "The position in the link is the main agent's; the helper seat starts from step 0"];
+  linkPosition = null;
+  try {
+    await seat.start(n, p);
+  } catch (e) {
+    if (token === startToken) setStatus(`Could not start this episode: ${message(e)}`);
+    return;
+  }
+  if (token !== startToken) return;
+  startNotices(notices, formNotices);
+}
+
+/** Draws the helper seat's view: the plan as the helper sees it, and what each agent holds. */
+function drawSeat(v: HelperView, fresh: boolean): void {
+  window.nopaReplies = (window.nopaReplies ?? 0) + 1;
+  const key = focusedKey();
+  if (fresh) {
+    chooseLayout(v, ui.planBox);
+    const size = planSize(ui.planBox);
+    drawnWidth = size.width;
+    plan.draw(v, size);
+  } else plan.update(v);
+  keepFocus(key);
+  seatView = v;
+  const held = (i: number) => v.agents[i]?.hands.filter((h): h is number => h !== null).map((h) => v.objects[h]?.label ?? "?") ?? [];
+  const words = (xs: string[]) => (xs.length ? xs.map((x) => `the ${x}`).join(" and ") : "nothing");
+  ui.seatHolds.textContent = `You hold ${words(held(1))}; your partner holds ${words(held(0))}.`;
+  const last = (i: number) => {
+    const l = v.agents[i]?.last;
+    return l ? `${l.text}${l.ok ? "" : " (failed)"}` : "—";
+  };
+  ui.nowLast.textContent = `Step ${v.step} · You: ${last(1)} · Your partner: ${last(0)}`;
+  ui.failure.hidden = !(v.finished && !v.success);
+  ui.step.textContent = `Step ${v.step}`;
+  ui.stepMax.textContent = `of ${v.max_steps}`;
+  ui.hash.textContent = v.hash;
+  ui.stop.disabled = !v.busy || v.step < 2;
+  svg.dataset.busy = String(v.busy);
+  if (fresh) {
+    const b = document.body.dataset;
+    b.episode = `${params.apartment}/${params.task}/${params.seed}/seat`;
+    b.episodes = String(Number(b.episodes ?? 0) + 1);
+    b.link = location.search;
+  }
+  renderTransport();
+}
+
 /** Drops the current game on the page's side (its driver, the belief panel). */
 function forget(): void {
   driver?.dispose();
   driver = null;
+  seat.dispose();
   episodeJson = null;
   beliefPanel.reset();
   f1Chart.reset();
@@ -319,6 +412,12 @@ function show(g: WorkerGame, v: View): GameDriver {
  */
 async function importRecording(json: string, name: string): Promise<void> {
   if (!nw) return;
+  // A recording is shown from the main agent's seat, goal and belief included.
+  if (role === "helper") {
+    seat.dispose();
+    role = "main";
+    renderRole();
+  }
   const token = ++startToken;
   driver?.stopTimer();
   menu.close(false);
@@ -403,8 +502,9 @@ function setMode(m: Mode): void {
 }
 
 function renderMode(): void {
-  const watch = mode === "watch";
-  controls.showMode(mode);
+  // The helper seat has no watch mode: the planner always plays the partner.
+  const watch = mode === "watch" && role === "main";
+  controls.showMode(watch ? "watch" : "play");
   document.body.classList.toggle("watching", watch);
   ui.youWho.textContent = watch ? "the main agent: the planner plays it (watch mode)" : "the main agent: you choose its actions";
   ui.playAgain.textContent = watch ? "Watch again" : "Play again";
@@ -412,6 +512,13 @@ function renderMode(): void {
 }
 
 function renderTransport(): void {
+  if (role === "helper") {
+    const d = seat.driver;
+    const v = seatView;
+    controls.showTransport({ game: !!d, over: !!v?.finished, running: false, step: v?.step ?? 0, busy: !v || v.busy || (d?.choicePending() ?? false) });
+    ui.exportRec.disabled = !d;
+    return;
+  }
   controls.showTransport({ game: !!driver, over: !!view?.finished, running: driver?.running ?? false, step: view?.step ?? 0, busy: !!view?.busy || (driver?.choicePending() ?? false) });
   ui.exportRec.disabled = !driver;
 }
@@ -429,6 +536,7 @@ function keepFocus(key: string | null): void {
 // ---- menu --------------------------------------------------------------------------
 
 async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
+  if (role === "helper") return openSeatMenu(entity, anchor);
   const d = driver;
   if (!d || !view) return;
   const token = ++menuToken;
@@ -470,6 +578,52 @@ async function openMenu(entity: Entity, anchor: DOMRect): Promise<void> {
   });
 }
 
+/** The helper seat's menu: the helper's actions at `entity` (the worker answers for the seat). */
+async function openSeatMenu(entity: Entity, anchor: DOMRect): Promise<void> {
+  const d = seat.driver;
+  const v = seatView;
+  if (!d || !v) return;
+  const token = ++menuToken;
+  const key = entityKey(entity);
+  const h = menuHeading(v, entity, plan.names);
+  if (!h) return;
+  let empty = h.empty;
+  let choices: Choice[] = [];
+  if (v.finished) empty = v.success ? "The task is done." : "The episode is over (out of steps).";
+  else if (v.step < 2) empty = "Your partner starts: the helper waits for the first 2 steps.";
+  else {
+    try {
+      choices = await d.game.options(entity);
+    } catch (e) {
+      if (d === seat.driver) setStatus(`Error: ${message(e)}`);
+      return;
+    }
+    if (token !== menuToken || d !== seat.driver) return;
+  }
+  const extra = v.busy && v.step >= 2 ? [{ label: "Stop walking", run: () => d.stop() }] : [];
+  menu.open({ title: h.title, detail: h.detail, choices, empty, extra, anchor, restoreFocus: () => find(key)?.focus({ preventScroll: true }) });
+}
+
+/** Switches the visitor's seat; the same episode starts again in it. */
+function setRole(r: Role): void {
+  if (r === role) return;
+  role = r;
+  renderRole();
+  void start(params);
+}
+
+function renderRole(): void {
+  const helper = role === "helper";
+  ui.roleMain.setAttribute("aria-pressed", String(!helper));
+  ui.roleHelper.setAttribute("aria-pressed", String(helper));
+  document.body.classList.toggle("seat", helper);
+  document.body.dataset.role = role;
+  byId<HTMLElement>("seat-card").hidden = !helper;
+  plan.names = helper ? SEAT_NAMES : HELPER_NAMES;
+  panel.names = plan.names;
+  renderMode();
+}
+
 // ---- wiring ------------------------------------------------------------------------
 
 function wire(): void {
@@ -485,15 +639,17 @@ function wire(): void {
     play: () => driver?.play(),
     pause: () => driver?.pause(),
     stepOnce: () => driver?.stepOnce(),
-    stop,
-    // The world waits while you decide; Wait lets one step pass (the helper acts, you do not).
-    wait: () => choose({ label: "Wait", action: { type: "noop" } }),
-    stepBack: () => driver?.stepBack(),
+    stop: () => (role === "helper" ? seat.driver?.stop() : stop()),
+    // The world waits while you decide; Wait lets one step pass (the other agent acts, you do not).
+    wait: () => (role === "helper" ? seat.choose({ label: "Wait", action: { type: "noop" } }) : choose({ label: "Wait", action: { type: "noop" } })),
+    stepBack: () => (role === "helper" ? seat.driver?.stepBack() : driver?.stepBack()),
     setSpeed: (s) => {
       speed = s;
       plan.stepMs = Math.min(400, 1000 / s);
     },
   });
+  ui.roleMain.addEventListener("click", () => setRole("main"));
+  ui.roleHelper.addEventListener("click", () => setRole("helper"));
   ui.playAgain.addEventListener("click", () => void start(params, { run: mode === "watch" }));
   ui.nextSeed.addEventListener("click", () => void start({ ...params, seed: (params.seed + 1) >>> 0 }, { run: mode === "watch" }));
   document
@@ -587,7 +743,8 @@ async function main(): Promise<void> {
   }
   mode = link.mode;
   compareWith = link.compare;
-  renderMode();
+  role = link.role;
+  renderRole();
   form.compareWith = compareWith;
   await start(link.params, { notices });
   window.nopaReady = true;

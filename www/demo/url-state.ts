@@ -1,5 +1,5 @@
 /**
- * The episode in the page's URL (apartment, task, seed, helper, mode, compare), so a link
+ * The episode in the page's URL (apartment, task, seed, helper, mode, compare, role), so a link
  * reproduces it. Pure functions over `URLSearchParams` and the lists of valid ids the
  * worker sent ({@link Catalog}, from `meta`): no DOM, no history. A value that is not
  * valid is replaced by the default and named in a notice, so the page can say so.
@@ -15,6 +15,9 @@ import type { HelperKind, TaskType, TaskInfo } from "../core/nopa";
 
 /** "play": the visitor chooses the main agent's actions; "watch": the built-in planner does. */
 export type Mode = "play" | "watch";
+
+/** The visitor's seat: the main agent (with the goal), or the helper (without it: `role=helper`). */
+export type Role = "main" | "helper";
 
 /** The episode, as the selectors show it. */
 export interface Params {
@@ -44,6 +47,8 @@ export interface UrlState {
   mode: Mode;
   /** The helper of the side-by-side game ("Compare with"), or `null`. */
   compare: HelperKind | null;
+  /** Which seat the visitor plays. */
+  role: Role;
 }
 
 /** {@link readUrlState}'s answer: the state, and one notice per value that was not used. */
@@ -119,7 +124,8 @@ export function readUrlState(q: URLSearchParams, c: Catalog, parsedTask?: TaskTy
   };
   const mode = read<Mode>("mode", (s) => (s === "play" || s === "watch" ? s : null), "play", "is not a mode (play or watch); play mode is used");
   const compare = read<HelperKind | null>("compare", (s) => helperOf(s, c.helpers), null, `is not a helper (${helperIds}); no comparison is shown`);
-  return { params, mode, compare, notices };
+  const role = read<Role>("role", (s) => (s === "main" || s === "helper" ? s : null), "main", "is not a seat (main or helper); you play the main agent");
+  return { params, mode, compare, role, notices };
 }
 
 /** Writes the episode, mode and comparison into `q` (other keys are kept). */
@@ -132,4 +138,6 @@ export function writeUrlState(q: URLSearchParams, s: UrlState): void {
   q.set("mode", s.mode);
   if (s.compare) q.set("compare", s.compare);
   else q.delete("compare");
+  if (s.role === "helper") q.set("role", "helper");
+  else q.delete("role");
 }

@@ -174,7 +174,20 @@ export class Rollout {
   choose(a: Action): void {
     this.raw.choose(a);
   }
-  /** Plays one step; `null` once the episode has ended (or no action is queued). */
+  /**
+   * Queues the helper's next action (`config.external_helper: true`: your script or a
+   * person plays the helper, `config.helper` stays `"none"`); `{type: "noop"}` waits a
+   * step. The helper waits during the 2 warm-up steps; a choice made then is played
+   * after them. A walk goes on by itself until it arrives. Throws if it cannot be done now.
+   */
+  chooseHelper(a: Action): void {
+    this.raw.chooseHelper(a);
+  }
+  /** The seat whose action the next {@link Rollout.step} waits for, or `null` if it can play. */
+  awaiting(): "main" | "helper" | null {
+    return (this.raw.awaiting() as "main" | "helper" | undefined) ?? null;
+  }
+  /** Plays one step; `null` once the episode has ended (or an external seat has no action queued: see {@link Rollout.awaiting}). */
   step(): StepRecord | null {
     return (this.raw.step() as StepRecord | null) ?? null;
   }

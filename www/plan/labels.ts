@@ -5,7 +5,7 @@
  *
  * @module
  */
-import type { FurnitureView, RoomView, View } from "../core/nopa";
+import type { FurnitureView, GoalView, RoomView, SceneView } from "../core/nopa";
 import { placeIn, roomOfFurniture, type Rect } from "./words";
 
 /** Header padding and the indent of a tray of icons under it, px. */
@@ -76,6 +76,9 @@ export interface Layout {
   blocks: BlockLayout[];
 }
 
+/** What the plan draws: the scene, and the goal's parts where the seat may know them (a `View`). */
+export type PlanView = SceneView & { goal?: readonly Pick<GoalView, "furniture" | "need">[] };
+
 /**
  * Where every label goes, computed once per draw (apartment and size) and kept for the
  * whole episode: room names, furniture headers, and a tray of icon slots per piece of
@@ -83,7 +86,7 @@ export interface Layout {
  * Only the icons in the slots change when objects move; a header's width is reserved
  * for its longest text, so opening or closing changes its look, not its place.
  */
-export function layoutLabels(v: View, m: Metrics): Layout {
+export function layoutLabels(v: PlanView, m: Metrics): Layout {
   const S = m.scale;
   const canvas = m.canvas;
   const furnBoxes = v.apartment.furniture.map((f) => m.box(f.rect));
@@ -130,13 +133,14 @@ export function layoutLabels(v: View, m: Metrics): Layout {
     placed.push(grow(best, 2));
   }
 
-  // Slots per piece of furniture: what is there now plus what the goal will bring.
+  // Slots per piece of furniture: what is there now plus what the goal will bring (the
+  // main agent's seat; the helper seat's view has no goal, and no slot gives it away).
   const count = new Map<number, number>();
   for (const o of v.objects) {
     const p = placeIn(o.place);
     if (p) count.set(p.furniture, (count.get(p.furniture) ?? 0) + 1);
   }
-  for (const g of v.goal) count.set(g.furniture, (count.get(g.furniture) ?? 0) + g.need);
+  for (const g of v.goal ?? []) count.set(g.furniture, (count.get(g.furniture) ?? 0) + g.need);
 
   const blocks: BlockLayout[] = v.apartment.furniture.map((f) => {
     const headers = f.openable ? [`${f.label} (closed)`, `${f.label} (open)`] : [f.label];

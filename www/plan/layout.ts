@@ -4,7 +4,7 @@
  *
  * @module
  */
-import type { View } from "../core/nopa";
+import type { SceneView } from "../core/nopa";
 
 /** Height kept for the panels under a wide plan, px. */
 const WIDE_PANELS = 250;
@@ -42,7 +42,7 @@ function panelWidth(box: HTMLElement): number {
  * (`body.wide`): whichever draws the plan of `v` bigger, keeping the task card on screen in
  * the second case.
  */
-export function chooseLayout(v: View, box: HTMLElement): void {
+export function chooseLayout(v: SceneView, box: HTMLElement): void {
   const [x0, y0, x1, y1] = v.apartment.bounds;
   const aw = Math.max(1, x1 - x0);
   const ah = Math.max(1, y1 - y0);

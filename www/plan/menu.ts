@@ -2,7 +2,7 @@
 // Keyboard: the first item is focused on open; ArrowUp/ArrowDown/Home/End move; Enter or
 // Space chooses; Escape (or Tab) closes and gives focus back to where the menu came from.
 // menuHeading says what the menu of an entity is headed with, from the View alone.
-import type { Choice, Entity, View } from "../core/nopa";
+import type { Choice, Entity, SceneView } from "../core/nopa";
 import { openWord, placeWords, roomOfFurniture, type AgentNames } from "./words";
 import { capital } from "../core/text";
 
@@ -177,8 +177,8 @@ export interface MenuHeading {
  * The heading of the menu of `entity` in `v` (from the main agent's side), or `null` if `v`
  * has no such entity; the other agent is called as `names` say.
  */
-export function menuHeading(v: View, entity: Entity, names: AgentNames): MenuHeading | null {
-  const me = v.agents[0];
+export function menuHeading(v: SceneView, entity: Entity, names: AgentNames): MenuHeading | null {
+  const me = v.agents.find((a) => a.id === names.me);
   const empty = "Nothing you can do with it right now.";
   if (entity.kind === "room") {
     const r = v.apartment.rooms[entity.id];
@@ -201,7 +201,7 @@ export function menuHeading(v: View, entity: Entity, names: AgentNames): MenuHea
   if ("in" in o.place) {
     const f = v.apartment.furniture[o.place.in];
     if (f?.openable && !f.open) h.empty = `It is inside the closed ${f.label}: walk there and open it first.`;
-  } else if ("held" in o.place && o.place.held[0] === "main") {
+  } else if ("held" in o.place && o.place.held[0] === names.me) {
     h.empty = "Walk to a piece of furniture to put it there.";
   } else if ("held" in o.place) {
     h.empty = `${capital(names.thePartner)} is holding it.`;

@@ -51,6 +51,11 @@ export class SidePanel {
     this.el = el;
   }
 
+  /** Forgets what it drew of the goal, so the next {@link SidePanel.render} draws it again (the helper seat emptied it). */
+  reset(): void {
+    this.goalSig = "";
+  }
+
   /** Shows `v`. */
   render(v: View): void {
     const el = this.el;

@@ -4,11 +4,11 @@
 // (room names, furniture headers, slots for object icons): the labels layer is re-emitted
 // at the same places when objects move or something opens/closes; the agents layer (dots
 // with what they hold) moves every step.
-import type { AgentView, FurnitureView, ObjectView, RoomView, View } from "../core/nopa";
+import type { AgentView, FurnitureView, ObjectView, RoomView } from "../core/nopa";
 import { focusedElement, svgEl as el } from "../core/dom";
 import { entityKey, entityOf } from "./entity";
 import { defineIcons, drawFurnitureShape, iconId } from "./icons";
-import { CHIP_PAD, DOOR_W, ICON, PITCH, grow, layoutLabels, outside, overlap, type BlockLayout, type Box, type Layout } from "./labels";
+import { CHIP_PAD, DOOR_W, ICON, PITCH, grow, layoutLabels, outside, overlap, type BlockLayout, type Box, type Layout, type PlanView } from "./labels";
 import { HELPER_NAMES, openWord, placeIn, placeWords, roomOfFurniture, type AgentNames, type Rect } from "./words";
 
 
@@ -77,7 +77,7 @@ export class Plan {
   }
 
   /** Draws a new episode (or the same one at a new size) from scratch. */
-  draw(v: View, opt: PlanOptions): void {
+  draw(v: PlanView, opt: PlanOptions): void {
     const b = v.apartment.bounds;
     this.b = b;
     const aw = b[2] - b[0];
@@ -139,7 +139,7 @@ export class Plan {
   }
 
   /** Brings the dynamic layers up to date with `v` (same episode as the last draw). */
-  update(v: View): void {
+  update(v: PlanView): void {
     if (!this.layers) return;
     const sig = JSON.stringify([v.objects.map((o) => o.place), v.apartment.furniture.map((f) => f.open)]);
     if (sig !== this.labelSig) {
@@ -156,7 +156,7 @@ export class Plan {
     this.svg.dataset.busy = String(v.busy);
     for (const f of this.layers.furniture.querySelectorAll<SVGRectElement>("rect.furn")) {
       const id = Number(f.dataset.fid);
-      f.classList.toggle("near-main", v.agents[0]?.near === id);
+      f.classList.toggle("near-main", v.agents.find((a) => a.id === this.names.me)?.near === id);
     }
   }
 
@@ -225,7 +225,7 @@ export class Plan {
     return w;
   }
 
-  private drawRooms(v: View, g: SVGGElement): void {
+  private drawRooms(v: PlanView, g: SVGGElement): void {
     for (const r of v.apartment.rooms) {
       const b = this.box(r.rect);
       el("rect", { ...xywh(b), class: `room room-${roomKind(r.label)}`, "data-ref": `room:${r.id}` }, g);
@@ -237,7 +237,7 @@ export class Plan {
     }
   }
 
-  private drawDoors(v: View, g: SVGGElement): void {
+  private drawDoors(v: PlanView, g: SVGGElement): void {
     const half = (DOOR_W / 2) * this.scale;
     for (const [dx, dy] of v.apartment.doors) {
       const vertical = v.apartment.rooms.some(
@@ -257,7 +257,7 @@ export class Plan {
     }
   }
 
-  private drawFurniture(v: View, g: SVGGElement): void {
+  private drawFurniture(v: PlanView, g: SVGGElement): void {
     // Under every piece of furniture, so a neighbour's own rectangle still wins where they meet.
     for (const f of v.apartment.furniture) this.hitRect(this.box(f.rect), g, { "data-ref": `furniture:${f.id}` });
     for (const f of v.apartment.furniture) {
@@ -278,7 +278,7 @@ export class Plan {
     }
   }
 
-  private drawFurnitureState(v: View): void {
+  private drawFurnitureState(v: PlanView): void {
     if (!this.layers) return;
     for (const r of this.layers.furniture.querySelectorAll<SVGRectElement>("rect.furn")) {
       const f = v.apartment.furniture[Number(r.dataset.fid)];
@@ -290,7 +290,7 @@ export class Plan {
   }
 
   /** Room names, furniture headers and object icons, at the places {@link layoutLabels} chose. */
-  private drawLabels(v: View, g: SVGGElement): void {
+  private drawLabels(v: PlanView, g: SVGGElement): void {
     g.replaceChildren();
     this.layers?.hits.replaceChildren();
     this.labelBoxes = [];
@@ -346,7 +346,7 @@ export class Plan {
     }
   }
 
-  private emitBlock(v: View, g: SVGGElement, bl: BlockLayout, objs: ObjectView[], room: RoomView | undefined): void {
+  private emitBlock(v: PlanView, g: SVGGElement, bl: BlockLayout, objs: ObjectView[], room: RoomView | undefined): void {
     const f = v.apartment.furniture[bl.f.id] ?? bl.f;
     const roomWords = room ? `, in the ${room.label}` : "";
     const header = f.openable ? `${f.label} (${openWord(f)})` : f.label;
@@ -448,27 +448,27 @@ export class Plan {
     el("rect", { x: b.x - (w - b.w) / 2, y: b.y - (h - b.h) / 2, width: w, height: h, class: "hit", ...attrs }, parent);
   }
 
-  private drawAgents(v: View, g: SVGGElement): void {
+  private drawAgents(v: PlanView, g: SVGGElement): void {
     const r = AGENT_R;
     // Each dot (with what it holds) goes to the nearest free spot: off every label and off
     // the dot placed before it, so neither hides a name, an icon or the other agent.
     const keepOff = [...this.labelBoxes];
-    const pos = v.agents.map((a, i) => {
+    const pos = v.agents.map((a) => {
       const held = a.hands.filter((h) => h !== null).length;
       const shape = dotBox(held);
       const spot = this.freeSpot(this.x(a.pos[0]), this.y(a.pos[1]), shape, keepOff);
-      if (i === 0 || this.showPartner) keepOff.push(grow({ x: spot[0] + shape.x, y: spot[1] + shape.y, w: shape.w, h: shape.h }, 1));
+      if (a.id === this.names.me || this.showPartner) keepOff.push(grow({ x: spot[0] + shape.x, y: spot[1] + shape.y, w: shape.w, h: shape.h }, 1));
       return spot;
     });
     v.agents.forEach((a: AgentView, i) => {
       let ag = this.agentEls[i];
-      const main = a.id === "main";
+      const mine = a.id === this.names.me;
       if (!ag) {
-        ag = el("g", { class: `agent agent-${a.id}`, "data-agent": a.id }, g);
+        ag = el("g", { class: `agent agent-${a.id}${mine ? " agent-you" : ""}`, "data-agent": a.id }, g);
         el("circle", { cx: 0, cy: 0, r, class: "body" }, ag);
-        const name = main ? "You" : this.names.partner;
+        const name = mine ? "You" : this.names.partner;
         el("title", {}, ag, name);
-        el("text", { x: 0, y: 0.5, "text-anchor": "middle", class: "agent-letter" }, ag, main ? "Y" : this.names.letter);
+        el("text", { x: 0, y: 0.5, "text-anchor": "middle", class: "agent-letter" }, ag, mine ? "Y" : this.names.letter);
         el("g", { class: "hands" }, ag);
         this.agentEls[i] = ag;
       }
@@ -486,7 +486,7 @@ export class Plan {
         });
       }
       const [x, y] = pos[i]!;
-      if (!main) ag.setAttribute("visibility", this.showPartner ? "visible" : "hidden");
+      if (!mine) ag.setAttribute("visibility", this.showPartner ? "visible" : "hidden");
       ag.dataset.x = x.toFixed(1);
       ag.dataset.y = y.toFixed(1);
       ag.style.transitionDuration = `${Math.round(this.stepMs)}ms`;

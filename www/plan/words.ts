@@ -1,11 +1,11 @@
 /**
  * The plan's words: what the other agent is called and where things are, in English.
- * Pure functions of a {@link View} and an {@link AgentNames}, so each surface (the demo,
+ * Pure functions of a {@link SceneView} and an {@link AgentNames}, so each surface (the demo,
  * a study's trial, each jsPsych trial) names its partner without touching the others'.
  *
  * @module
  */
-import type { FurnitureView, ObjectView, Placement, RoomView, View } from "../core/nopa";
+import type { AgentId, FurnitureView, ObjectView, Placement, RoomView, SceneView } from "../core/nopa";
 import { capital } from "../core/text";
 
 /**
@@ -13,6 +13,8 @@ import { capital } from "../core/text";
  * protocol says ("Your partner", never by its method). `letter` is drawn in its dot.
  */
 export interface AgentNames {
+  /** The agent the person plays ("You"): the main agent, or the helper in the helper seat. */
+  readonly me: AgentId;
   /** As a label: "Helper", "Your partner". */
   readonly partner: string;
   /** In a sentence: "the helper", "your partner". */
@@ -21,7 +23,10 @@ export interface AgentNames {
 }
 
 /** The demo's names: the helper is a helper. */
-export const HELPER_NAMES: AgentNames = Object.freeze({ partner: "Helper", thePartner: "the helper", letter: "H" });
+export const HELPER_NAMES: AgentNames = Object.freeze({ me: "main", partner: "Helper", thePartner: "the helper", letter: "H" });
+
+/** The helper seat's names: you are the helper, the main agent is your partner. */
+export const SEAT_NAMES: AgentNames = Object.freeze({ me: "helper", partner: "Your partner", thePartner: "your partner", letter: "P" });
 
 /**
  * The names of a study's partner, from the protocol's wording ("your partner",
@@ -29,7 +34,7 @@ export const HELPER_NAMES: AgentNames = Object.freeze({ partner: "Helper", thePa
  */
 export function partnerNames(name: string): AgentNames {
   const letter = (name.trim().split(/\s+/).pop() ?? "").charAt(0).toUpperCase() || "P";
-  return Object.freeze({ partner: capital(name), thePartner: name, letter });
+  return Object.freeze({ me: "main", partner: capital(name), thePartner: name, letter });
 }
 
 export type Rect = [number, number, number, number];
@@ -45,7 +50,7 @@ export function inRect(x: number, y: number, r: Rect): boolean {
 }
 
 /** The room a piece of furniture stands in (by its centre). */
-export function roomOfFurniture(v: View, f: FurnitureView): RoomView | undefined {
+export function roomOfFurniture(v: SceneView, f: FurnitureView): RoomView | undefined {
   const cx = (f.rect[0] + f.rect[2]) / 2;
   const cy = (f.rect[1] + f.rect[3]) / 2;
   return v.apartment.rooms.find((r) => inRect(cx, cy, r.rect));
@@ -57,9 +62,9 @@ export function openWord(f: FurnitureView): string {
 }
 
 /** Where an object is, in words: "on the kitchen table", "inside the fridge (closed)", "held by you". */
-export function placeWords(v: View, o: ObjectView, names: AgentNames): string {
+export function placeWords(v: SceneView, o: ObjectView, names: AgentNames): string {
   const p = o.place;
-  if ("held" in p) return p.held[0] === "main" ? "held by you" : `held by ${names.thePartner}`;
+  if ("held" in p) return p.held[0] === names.me ? "held by you" : `held by ${names.thePartner}`;
   const where = placeIn(p);
   if (!where) return "";
   const f = v.apartment.furniture[where.furniture];

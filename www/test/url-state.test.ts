@@ -25,7 +25,7 @@ describe("readUrlState", () => {
   });
 
   test("an empty link is the defaults, silently", () => {
-    expect(read("")).toEqual({ params: { apartment: 0, task: "setup_table", seed: 1, helper: "nopa" }, mode: "play", compare: null, notices: [] });
+    expect(read("")).toEqual({ params: { apartment: 0, task: "setup_table", seed: 1, helper: "nopa" }, mode: "play", compare: null, role: "main", notices: [] });
     expect(read("apartment=&seed=%20").notices).toEqual([]);
   });
 
@@ -100,18 +100,27 @@ describe("readUrlState", () => {
 describe("writeUrlState", () => {
   test("writes every key, keeps others, drops compare when there is none", () => {
     const q = new URLSearchParams("k=5&compare=none");
-    writeUrlState(q, { params: { apartment: 3, task: "watch_tv", seed: 10056, helper: "hp_gt" }, mode: "watch", compare: null });
+    writeUrlState(q, { params: { apartment: 3, task: "watch_tv", seed: 10056, helper: "hp_gt" }, mode: "watch", compare: null, role: "main" });
     expect(q.toString()).toBe("k=5&apartment=3&task=watch_tv&seed=10056&helper=hp_gt&mode=watch");
-    writeUrlState(q, { params: DEFAULTS, mode: "play", compare: "none" });
+    writeUrlState(q, { params: DEFAULTS, mode: "play", compare: "none", role: "main" });
     expect(q.get("compare")).toBe("none");
     expect(q.get("mode")).toBe("play");
   });
 
   test("what it writes reads back as the same state", () => {
-    const s = { params: { apartment: 5, task: "put_fridge" as const, seed: 0, helper: "none" as const }, mode: "watch" as const, compare: "nopa" as const };
+    const s = { params: { apartment: 5, task: "put_fridge" as const, seed: 0, helper: "none" as const }, mode: "watch" as const, compare: "nopa" as const, role: "main" as const };
     const q = new URLSearchParams();
     writeUrlState(q, s);
     expect(readUrlState(q, CAT)).toEqual({ ...s, notices: [] });
+    writeUrlState(q, { ...s, role: "helper" });
+    expect(q.get("role")).toBe("helper");
+    expect(readUrlState(q, CAT).role).toBe("helper");
+  });
+
+  test("role: the main agent by default; a seat that is not one is named in a notice", () => {
+    expect(read("").role).toBe("main");
+    expect(read("role=helper").role).toBe("helper");
+    expect(read("role=boss")).toMatchObject({ role: "main", notices: ["role=boss is not a seat (main or helper); you play the main agent"] });
   });
 });
 

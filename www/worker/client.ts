@@ -29,11 +29,15 @@ import type {
   StepRecord,
   TaskType,
   View,
+  HelperView,
+  MainKind,
+  WholeRun,
 } from "../core/nopa";
 import type { PlannerSamples } from "../core/bench";
 import type { Assigned, CheckedProtocol } from "../core/study";
 import {
   isHello,
+  type AnyView,
   type Created,
   type Diag,
   type Input,
@@ -201,6 +205,11 @@ export class NopaWorker {
     return this.call("trialPlan", [params, trialIndex]);
   }
 
+  /** A whole episode played in the worker (the `Rollout` of `owah run`), e.g. alone or with NOPA; replaces no game. */
+  playEpisode(apartment: number, task: TaskType | string, seed: number, helper: HelperKind, main: MainKind = "planner"): Promise<WholeRun> {
+    return this.call("playEpisode", [apartment, task, seed >>> 0, helper, main]);
+  }
+
   /** What the built-in planner would do next as the main agent in the worker's game, or `null`. */
   suggest(seed: number): Promise<{ entity: Entity; choice: Choice } | null> {
     return this.call("suggest", [seed]);
@@ -227,21 +236,22 @@ export class NopaWorker {
 }
 
 /**
- * One episode living in the worker: the methods of the facade's `Game`, returning
- * Promises. The worker holds one game at a time, so creating another one makes this one
- * unusable (its calls reject). State-changing calls resolve with the fresh {@link View},
- * which is also kept in {@link WorkerGame.lastView}.
+ * One episode living in the worker: the methods of the facade's `Game` (or, for a helper
+ * seat, its `HelperSeat`), returning Promises. The worker holds one game at a time, so
+ * creating another one makes this one unusable (its calls reject). State-changing calls
+ * resolve with the fresh view — a {@link View} for the main agent's seat, a
+ * {@link HelperView} (no goal) for the helper seat — also kept in {@link WorkerGame.lastView}.
  */
-export class WorkerGame {
+export class WorkerGame<V extends AnyView = View> {
   private readonly nw: NopaWorker;
   /** The game number in the worker. */
   readonly game: number;
-  private v: View;
+  private v: V;
   private b: BeliefView | null;
   private f: number[] = [];
   private readonly entries: LogEntry[] = [];
 
-  private constructor(nw: NopaWorker, c: Created) {
+  private constructor(nw: NopaWorker, c: Created<V>) {
     this.nw = nw;
     this.game = c.game;
     this.v = c.view;
@@ -266,6 +276,20 @@ export class WorkerGame {
     return new WorkerGame(nw, await nw.call("create", [apartment, task, seed >>> 0, helper, options]));
   }
 
+  /**
+   * Seats the visitor as the helper beside `main` in the worker (replacing its previous
+   * game): every reply carries a {@link HelperView}, and nothing of the goal until
+   * {@link WorkerGame.revealedGoal} at the end.
+   */
+  static async createSeat(nw: NopaWorker, apartment: number, task: TaskType | string, seed: number, main: MainKind = "planner"): Promise<WorkerGame<HelperView>> {
+    return new WorkerGame<HelperView>(nw, await nw.call("createSeat", [apartment, task, seed >>> 0, main]));
+  }
+
+  /** Replays a recording of the helper seat in the worker into a new seat game; every hash is checked. */
+  static async seatFromRecording(nw: NopaWorker, json: string, upto?: number): Promise<WorkerGame<HelperView>> {
+    return new WorkerGame<HelperView>(nw, await nw.call("seatFromRecording", upto === undefined ? [json] : [json, upto]));
+  }
+
   /** Starts a study trial in the worker (replacing the worker's previous game). */
   static async forTrial(nw: NopaWorker, plan: TrialPlan): Promise<WorkerGame> {
     return new WorkerGame(nw, await nw.call("forTrial", [plan]));
@@ -283,8 +307,9 @@ export class WorkerGame {
   }
 
   /** Keeps the view, belief and log of a reply. */
-  private note(s: Snapshot): void {
-    this.v = s.view;
+  private note(s: Snapshot<AnyView>): void {
+    // The worker answers a game with the view of its seat (see `createSeat`).
+    this.v = s.view as V;
     this.b = s.belief;
     this.f = s.f1;
     if (s.logFrom === 0) this.entries.length = 0;
@@ -296,13 +321,13 @@ export class WorkerGame {
     return this.nw.call(op, args, this.game);
   }
 
-  private keep<T extends View>(v: T): T {
-    this.v = v;
-    return v;
+  private keep(v: AnyView): V {
+    this.v = v as V;
+    return this.v;
   }
 
   /** The view of the last reply (no round trip). */
-  get lastView(): View {
+  get lastView(): V {
     return this.v;
   }
 
@@ -327,7 +352,7 @@ export class WorkerGame {
   }
 
   /** Everything to draw, now. */
-  async view(): Promise<View> {
+  async view(): Promise<V> {
     return this.keep(await this.call("view", []));
   }
 
@@ -337,17 +362,17 @@ export class WorkerGame {
   }
 
   /** Queues an action for the main agent; rejects with the reason if it cannot be done now. */
-  async choose(a: Action): Promise<View> {
+  async choose(a: Action): Promise<V> {
     return this.keep(await this.call("choose", [a]));
   }
 
   /** Cancels the queued action (e.g. stops a walk). */
-  async cancel(): Promise<View> {
+  async cancel(): Promise<V> {
     return this.keep(await this.call("cancel", []));
   }
 
   /** Watch mode on or off (the built-in planner plays the main agent). */
-  async setAutopilot(on: boolean): Promise<View> {
+  async setAutopilot(on: boolean): Promise<V> {
     return this.keep(await this.call("setAutopilot", [on]));
   }
 
@@ -360,17 +385,22 @@ export class WorkerGame {
    * Applies `inputs` in order, then (if `step`) plays one step, in one round trip: how the
    * page sends what the visitor did while the previous step was being computed.
    */
-  async exchange(inputs: Input[], step: boolean): Promise<TickResult> {
+  async exchange(inputs: Input[], step: boolean): Promise<TickResult<V>> {
     const r = await this.call("exchange", [{ inputs, step }]);
     this.note(r);
-    return r;
+    return r as TickResult<V>;
   }
 
   /** Goes back one step (the worker restores its snapshot from before that step); resolves with the view, belief and whole log. */
-  async stepBack(): Promise<SteppedBack> {
+  async stepBack(): Promise<SteppedBack<V>> {
     const r = await this.call("stepBack", []);
     this.note(r);
-    return r;
+    return r as SteppedBack<V>;
+  }
+
+  /** A helper seat's goal in words once its episode is over, else `null`. */
+  revealedGoal(): Promise<string | null> {
+    return this.call("revealedGoal", []);
   }
 
   /** The helper's belief now, or `null` for helpers that infer no goal. */

@@ -11,6 +11,10 @@
  *   and returns a new game number; every game request carries the number of the game it
  *   is meant for (`game`), so requests for a replaced game fail instead of acting on the
  *   new one.
+ * - A game is the main agent's seat (`create`, `fromRecording`, `forTrial`: its replies carry
+ *   the {@link View}, goal included) or the helper seat (`createSeat`, `seatFromRecording`:
+ *   its replies carry the {@link HelperView}, which has no goal; requests that would tell the
+ *   goal, such as `episodeJson`, fail for it).
  * - Every state-changing request (`create`, `choose`, `cancel`, `setAutopilot`, `exchange`)
  *   answers with the fresh {@link View}, so the page redraws from the reply alone.
  *   `create`, `fromRecording`, `exchange` and `stepBack` also carry the helper's belief, the new
@@ -34,10 +38,13 @@ import type {
   TaskType,
   TaskInfo,
   View,
+  HelperView,
+  MainKind,
   TrialPlan,
   SlotEntry,
   Verdict,
 } from "../core/nopa";
+import type { WholeRun } from "../core/nopa";
 import type { PlannerSamples } from "../core/bench";
 import type { Assigned, CheckedProtocol } from "../core/study";
 
@@ -55,8 +62,11 @@ export interface Meta {
  * page has not had yet. `logFrom` is the index of `log[0]` in the whole log: 0 means
  * "this is the whole log" (replace), anything else "append these".
  */
-export interface Snapshot {
-  view: View;
+/** A reply's view: the main seat's {@link View} or the helper seat's {@link HelperView}. */
+export type AnyView = View | HelperView;
+
+export interface Snapshot<V extends AnyView = View> {
+  view: V;
   /** `null` for helpers that infer no goal. */
   belief: BeliefView | null;
   log: LogEntry[];
@@ -66,7 +76,7 @@ export interface Snapshot {
 }
 
 /** The reply to `create` and `fromRecording`: the new game's number, its first view and belief. */
-export interface Created extends Snapshot {
+export interface Created<V extends AnyView = View> extends Snapshot<V> {
   game: number;
 }
 
@@ -87,7 +97,7 @@ export interface TickArgs {
 }
 
 /** The reply to `exchange`: with the view, the belief after the step and the new log entries. */
-export interface TickResult extends Snapshot {
+export interface TickResult<V extends AnyView = View> extends Snapshot<V> {
   /** One per input, in order. */
   applied: InputResult[];
   /** The step played, or `null` if none was (not asked, or nothing queued, or the episode is over). */
@@ -99,7 +109,7 @@ export interface TickResult extends Snapshot {
 }
 
 /** The reply to `stepBack`: the step count now, and the whole log as it was before the undone step. */
-export interface SteppedBack extends Snapshot {
+export interface SteppedBack<V extends AnyView = View> extends Snapshot<V> {
   step: number;
 }
 
@@ -122,15 +132,24 @@ export interface Ops {
   create: { args: [apartment: number, task: string, seed: number, helper: HelperKind, options?: HelperOptions]; result: Created };
   /** Replays a recording (replacing the current game); fails with the message naming the step that differs. */
   fromRecording: { args: [json: string, upto?: number]; result: Created };
-  view: { args: []; result: View };
+  /** Seats the visitor as the helper beside `main` (replacing the current game). */
+  createSeat: { args: [apartment: number, task: string, seed: number, main: MainKind]; result: Created<HelperView> };
+  /** Replays a recording of the helper seat into a new seat game; fails naming the step that differs. */
+  seatFromRecording: { args: [json: string, upto?: number]; result: Created<HelperView> };
+  /** The helper seat's goal in words once its episode is over, else `null`. */
+  revealedGoal: { args: []; result: string | null };
+  /** A whole episode played by the one episode loop (no game is replaced). */
+  playEpisode: { args: [apartment: number, task: string, seed: number, helper: HelperKind, main: MainKind]; result: WholeRun };
+  view: { args: []; result: AnyView };
+  /** The visitor's seat's choices at `entity` (the main agent's, or the helper's in a seat game). */
   options: { args: [entity: Entity]; result: Choice[] };
-  choose: { args: [action: Action]; result: View };
-  cancel: { args: []; result: View };
+  choose: { args: [action: Action]; result: AnyView };
+  cancel: { args: []; result: AnyView };
   setAutopilot: { args: [on: boolean]; result: View };
-  exchange: { args: [tick: TickArgs]; result: TickResult };
+  exchange: { args: [tick: TickArgs]; result: TickResult<AnyView> };
   episodeJson: { args: []; result: string };
   recordingJson: { args: []; result: string };
-  stepBack: { args: []; result: SteppedBack };
+  stepBack: { args: []; result: SteppedBack<AnyView> };
   belief: { args: []; result: BeliefView | null };
   log: { args: [from: number]; result: LogEntry[] };
   f1: { args: []; result: number[] };

@@ -9,6 +9,8 @@
  */
 import {
   Game,
+  HelperSeat,
+  playEpisode,
   apartments,
   helperOptions,
   helpers,
@@ -17,28 +19,38 @@ import {
   tasks,
   type HelperKind,
   type Row,
+  type HelperView,
   type View,
 } from "../core/nopa";
 import { benchGpn, benchNopa, benchPlanner } from "../core/bench";
 import { assignParticipant, blockedCollectors, checkProtocol, completionLink, nextSlot, rowsCsv, secondSession, trialPlan } from "../core/study";
 import { message } from "../core/text";
-import type { Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./messages";
+import type { AnyView, Created, Hello, InputResult, Op, Ops, Request, Response, Snapshot, TickArgs, TickResult } from "./messages";
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 
-/** The one game this worker holds, and its number (0: none yet). */
-let game: Game | null = null;
+/** The one game this worker holds (the main seat's, or a helper seat), and its number (0: none yet). */
+let game: Game | HelperSeat | null = null;
 let gameNo = 0;
 /** How many entries of the game's event log the page has had. */
 let logSent = 0;
 
-function current(req: Request): Game {
+function current(req: Request): Game | HelperSeat {
   if (!game || req.game !== gameNo) throw new Error("this game was freed or replaced by a newer one");
   return game;
 }
 
+/** The current game if it is the main agent's seat: what would tell the goal is refused to a helper seat. */
+function mainSeat(req: Request): Game {
+  const g = current(req);
+  if (g instanceof HelperSeat) throw new Error(`${req.op}: not in the helper seat (it is not told the goal, nor NOPA's belief)`);
+  return g;
+}
+
 /** The view, with a walk left over at the end of an episode dropped (nothing more will play). */
-function freshView(g: Game): View {
+function freshView(g: Game): View;
+function freshView(g: Game | HelperSeat): AnyView;
+function freshView(g: Game | HelperSeat): AnyView {
   const v = g.view();
   if (v.finished && v.busy) {
     g.cancel();
@@ -51,16 +63,19 @@ function freshView(g: Game): View {
  * View, belief and the log entries not sent yet (all of them if `whole`: a new game, or a
  * step back, which truncates the log).
  */
-function snapshot(g: Game, whole = false): Snapshot {
+function snapshot(g: Game | HelperSeat, whole = false): Snapshot<AnyView> {
   const view = freshView(g);
   const from = whole ? 0 : logSent;
   const log = g.log(from);
   logSent = from + log.length;
+  if (g instanceof HelperSeat) return { view, belief: null, log, logFrom: from, f1: [] };
   return { view, belief: g.belief(), log, logFrom: from, f1: Array.from(g.f1()) };
 }
 
 /** Makes `g` the worker's game (freeing the previous one). */
-function adopt(g: Game): Created {
+function adopt(g: Game): Created;
+function adopt(g: HelperSeat): Created<HelperView>;
+function adopt(g: Game | HelperSeat): Created<AnyView> {
   game?.free();
   game = g;
   gameNo += 1;
@@ -68,11 +83,12 @@ function adopt(g: Game): Created {
   return { game: gameNo, ...snapshot(g, true) };
 }
 
-function tick(g: Game, { inputs, step }: TickArgs): TickResult {
+function tick(g: Game | HelperSeat, { inputs, step }: TickArgs): TickResult<AnyView> {
   const applied: InputResult[] = inputs.map((inp) => {
     try {
       if (inp.kind === "choose") g.choose(inp.action);
       else if (inp.kind === "cancel") g.cancel();
+      else if (g instanceof HelperSeat) throw new Error("the helper seat has no watch mode");
       else g.setAutopilot(inp.on);
       return { ok: true };
     } catch (e) {
@@ -80,6 +96,7 @@ function tick(g: Game, { inputs, step }: TickArgs): TickResult {
     }
   });
   const record = step && g.busy ? g.tick() : null;
+  if (g instanceof HelperSeat) return { applied, record, helperMs: null, top3: [], ...snapshot(g) };
   return { applied, record, helperMs: record ? g.helperMs() : null, top3: record ? g.beliefTop3() : [], ...snapshot(g) };
 }
 
@@ -93,6 +110,17 @@ const handlers: Handlers = {
     return adopt(Game.withOptions(apartment, task, seed, helper as HelperKind, options ?? {}));
   },
   fromRecording: (req) => adopt(Game.fromRecording(req.args[0], req.args[1])),
+  createSeat: (req) => {
+    const [apartment, task, seed, main] = req.args;
+    return adopt(HelperSeat.create(apartment, task, seed, main));
+  },
+  seatFromRecording: (req) => adopt(HelperSeat.fromRecording(req.args[0], req.args[1])),
+  revealedGoal: (req) => {
+    const g = current(req);
+    if (!(g instanceof HelperSeat)) throw new Error("revealedGoal: only a helper seat's game reveals its goal at the end");
+    return g.revealedGoal();
+  },
+  playEpisode: (req) => playEpisode(...req.args),
   view: (req) => freshView(current(req)),
   options: (req) => current(req).options(req.args[0]),
   choose: (req) => {
@@ -106,21 +134,21 @@ const handlers: Handlers = {
     return freshView(g);
   },
   setAutopilot: (req) => {
-    const g = current(req);
+    const g = mainSeat(req);
     g.setAutopilot(req.args[0]);
     return freshView(g);
   },
   exchange: (req) => tick(current(req), req.args[0]),
-  episodeJson: (req) => current(req).episodeJson(),
+  episodeJson: (req) => mainSeat(req).episodeJson(),
   recordingJson: (req) => current(req).recordingJson(),
   stepBack: (req) => {
     const g = current(req);
     const step = g.stepBack();
     return { step, ...snapshot(g, true) };
   },
-  belief: (req) => current(req).belief(),
+  belief: (req) => mainSeat(req).belief(),
   log: (req) => current(req).log(req.args[0]),
-  f1: (req) => Array.from(current(req).f1()),
+  f1: (req) => Array.from(mainSeat(req).f1()),
   benchNopa: (req) => benchNopa(req.args[0]),
   free: (req) => {
     if (game && req.game === gameNo) {
@@ -139,7 +167,7 @@ const handlers: Handlers = {
   secondSession: (req) => secondSession(req.args[0], req.args[1]),
   assign: (req) => assignParticipant(req.args[0], req.args[1], req.args[2]),
   trialPlan: (req) => trialPlan(req.args[0], req.args[1]),
-  suggest: (req) => (game ? game.suggest(req.args[0]) : null),
+  suggest: (req) => (game && !(game instanceof HelperSeat) ? game.suggest(req.args[0]) : null),
   rowsCsv: (req) => rowsCsv(JSON.parse(req.args[0]) as Row[]),
   diag: () => ({
     inWorker: inWorker(),

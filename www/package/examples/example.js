@@ -1,7 +1,7 @@
 // Plays one O-WAH episode with the package's scripting API: the built-in planner as the
 // main agent, a helper by its method key, and prints what happened. Plain ES modules,
 // no bundler: the package's files are served next to this page.
-import { init, Episode, World, Helper, Planner } from "../npm/api.js";
+import { init, Episode, World, Helper, Planner, Rollout } from "../npm/api.js";
 
 const $ = (id) => document.getElementById(id);
 const out = $("out");
@@ -29,6 +29,28 @@ function play(apartment, task, seed, helperKey) {
   }
 }
 
+// Your script in the helper seat (as a person plays it on the demo page with "You are:
+// the helper"): the built-in planner is the main agent, and the rollout waits for the
+// helper's action each step after the 2-step warm-up. This script only follows the main
+// agent around and waits there; a real one would read `r.history()` to guess the goal.
+function playAsHelper(apartment, task, seed) {
+  const ep = Episode.sample(apartment, task, seed);
+  const r = new Rollout(ep, { seed, external_helper: true });
+  try {
+    while (!r.end()) {
+      if (r.awaiting() === "helper") {
+        const last = r.history().at(-1);
+        const mainWalking = last && last.actions[0].type === "walktowards";
+        r.chooseHelper(mainWalking ? { type: "walktowards", target: { agent: "main" } } : { type: "noop" });
+      }
+      r.step();
+    }
+    return `Helper seat (a script that follows the main agent): ${r.end()} after ${r.length()} steps; trajectory ${r.trajectoryHash()}`;
+  } finally {
+    [r, ep].forEach((x) => x.free());
+  }
+}
+
 await init();
 $("run").disabled = false;
 out.textContent = "Ready.";
@@ -38,7 +60,7 @@ $("run").addEventListener("click", () => {
   setTimeout(() => {
     try {
       const r = play(Number($("apartment").value), $("task").value, Number($("seed").value), $("helper").value);
-      out.textContent = r.text;
+      out.textContent = `${r.text}\n\n${playAsHelper(Number($("apartment").value), $("task").value, Number($("seed").value))}`;
       out.dataset.steps = String(r.steps);
       out.dataset.success = String(r.success);
       out.dataset.hash = r.hash;
