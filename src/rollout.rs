@@ -71,6 +71,8 @@ pub enum Halt {
     Ended(End),
     #[error("the main agent has no action: choose one first")]
     AwaitingInput,
+    #[error("the helper has no action: choose one first (or wait)")]
+    AwaitingHelper,
 }
 
 /// Why a rollout could not be set up.
@@ -84,6 +86,8 @@ pub enum RolloutError {
     MaxSteps(u32),
     #[error("main agent '{0}' needs its actions chosen one at a time; to play by itself use planner, boltzmann[:T], distracted[:p] or human[:T,p]")]
     NotAutonomous(MainKind),
+    #[error("an external helper is chosen from outside: helper must be 'none', not '{0}'")]
+    ExternalHelperKind(HelperKind),
 }
 
 /// Who plays the main agent. Written and read as `KIND[:params]` (`planner`,
@@ -204,11 +208,29 @@ impl<'de> Deserialize<'de> for MainKind {
     }
 }
 
-/// A visitor's (or a script's) choices as the main agent's policy: the chosen action is
+/// A visitor's (or a script's) choices as one seat's policy: the chosen action is
 /// played at the next step; a walk goes on by itself until it arrives or fails.
 #[derive(Clone, Debug, Default)]
 pub struct Visitor {
     pending: Option<Action>,
+}
+
+impl Visitor {
+    /// Forgets the action once played, unless it is a walk that goes on.
+    fn played(&mut self, a: Action, out: Outcome) {
+        if !(a.is_walk() && out == Ok(Effect::Walking)) {
+            self.pending = None;
+        }
+    }
+}
+
+/// Who fills the helper seat: a policy of the registry, or choices from outside (a
+/// person playing the helper, a script). The external seat is never handed the goal:
+/// what it is shown is the page's `HelperView` (src/session/view.rs).
+#[derive(Clone)]
+enum HelperSeat {
+    Policy(Box<dyn Policy>),
+    External(Visitor),
 }
 
 #[derive(Clone)]
@@ -232,11 +254,16 @@ pub struct RolloutConfig {
     pub helper_speed: Option<f64>,
     /// Step limit (default [`MAX_STEPS`]; a shorter one for experiments and tests).
     pub max_steps: u32,
+    /// The helper's actions are chosen from outside, one at a time
+    /// ([`Rollout::choose_helper`]): a person plays the helper. `helper` is then `none`.
+    /// The seat waits during the warm-up, as every helper does.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub external_helper: bool,
 }
 
 impl Default for RolloutConfig {
     fn default() -> Self {
-        RolloutConfig { helper: HelperKind::None, seed: 0, options: HelperOptions::default(), helper_speed: None, max_steps: MAX_STEPS }
+        RolloutConfig { helper: HelperKind::None, seed: 0, options: HelperOptions::default(), helper_speed: None, max_steps: MAX_STEPS, external_helper: false }
     }
 }
 
@@ -259,7 +286,7 @@ pub struct Rollout {
     state: State,
     main: Main,
     main_kind: MainKind,
-    helper: Box<dyn Policy>,
+    helper: HelperSeat,
     last: [Option<(Action, Outcome)>; 2],
     repeats: u32,
     end: Option<End>,
@@ -295,7 +322,15 @@ impl Rollout {
         }
         let mut state = ep.init.clone();
         state.rng = rand_pcg::Pcg32::seed_from_u64(seeds::conflict(cfg.seed));
-        let helper = make_helper_with(cfg.helper, &cfg.options, &ep.scene, &ep.init, &oracle, seeds::helper(cfg.seed))?;
+        let helper = if cfg.external_helper {
+            if cfg.helper != HelperKind::None {
+                return Err(RolloutError::ExternalHelperKind(cfg.helper));
+            }
+            cfg.options.check_for(HelperKind::None).map_err(|e| RolloutError::Helper(BuildError::Options(e)))?;
+            HelperSeat::External(Visitor::default())
+        } else {
+            HelperSeat::Policy(make_helper_with(cfg.helper, &cfg.options, &ep.scene, &ep.init, &oracle, seeds::helper(cfg.seed))?)
+        };
         let mut r = Rollout {
             main: Main::Visitor(Visitor::default()),
             main_kind: MainKind::External,
@@ -399,11 +434,60 @@ impl Rollout {
         }
     }
 
+    /// Queues the helper's next action (external helper only; [`Action::Noop`] waits a
+    /// step); refused with the reason if it cannot be done now. Chosen during the warm-up,
+    /// it waits until the warm-up is over.
+    pub fn choose_helper(&mut self, a: Action) -> Result<(), ChooseError> {
+        let HelperSeat::External(v) = &mut self.helper else { return Err(ChooseError::HelperPolicyPlays(self.cfg.helper)) };
+        check(&self.ep.scene, &self.state, AgentId::Helper, &a).map_err(ChooseError::Illegal)?;
+        v.pending = Some(a);
+        Ok(())
+    }
+
+    /// Drops the helper's queued action (external helper).
+    pub fn cancel_helper(&mut self) {
+        if let HelperSeat::External(v) = &mut self.helper {
+            v.pending = None;
+        }
+    }
+
+    /// The helper's queued action, if any (external helper).
+    pub fn pending_helper(&self) -> Option<Action> {
+        match &self.helper {
+            HelperSeat::External(v) => v.pending,
+            HelperSeat::Policy(_) => None,
+        }
+    }
+
+    /// Whether the helper seat is played from outside ([`RolloutConfig::external_helper`]).
+    pub fn external_helper(&self) -> bool {
+        matches!(self.helper, HelperSeat::External(_))
+    }
+
+    /// The seat whose action the next step waits for (an external seat with nothing
+    /// queued; the helper seat not during the warm-up), or `None` if a step can be played.
+    pub fn awaiting(&self) -> Option<AgentId> {
+        if matches!(&self.main, Main::Visitor(v) if v.pending.is_none()) {
+            return Some(AgentId::Main);
+        }
+        match &self.helper {
+            HelperSeat::External(v) if v.pending.is_none() && self.state.step >= WARMUP => Some(AgentId::Helper),
+            _ => None,
+        }
+    }
+
     /// Plays one joint step: the main agent's action, the helper's (waiting during the
     /// warm-up), the world's transition, then the episode rules.
     pub fn step(&mut self) -> Result<StepRecord, Halt> {
         if let Some(e) = self.end {
             return Err(Halt::Ended(e));
+        }
+        // Both seats' inputs are checked before any policy acts, so a halted step leaves
+        // every planner as it was.
+        match self.awaiting() {
+            Some(AgentId::Main) => return Err(Halt::AwaitingInput),
+            Some(AgentId::Helper) => return Err(Halt::AwaitingHelper),
+            None => {}
         }
         let (scene, state) = (&self.ep.scene, &self.state);
         let obs = |me: AgentId| Observation { scene, state, me, own_last: self.last[me.index()], other_last: self.last[me.other().index()] };
@@ -413,7 +497,11 @@ impl Rollout {
             Main::Visitor(v) => v.pending.ok_or(Halt::AwaitingInput)?,
         };
         let t0 = self.clock.map(|c| c());
-        let a_help = if state.step < WARMUP { Action::Noop } else { self.helper.act(&obs(AgentId::Helper)) };
+        let a_help = match &mut self.helper {
+            _ if state.step < WARMUP => Action::Noop,
+            HelperSeat::Policy(h) => h.act(&obs(AgentId::Helper)),
+            HelperSeat::External(v) => v.pending.ok_or(Halt::AwaitingHelper)?,
+        };
         self.helper_us = self.clock.zip(t0).map(|(c, t)| c() - t);
         if a_help != Action::Noop {
             self.tally.helper_actions += 1;
@@ -424,8 +512,12 @@ impl Rollout {
         let actions = [a_main, a_help];
         let outcomes = step_mut(&self.ep.scene, &mut self.state, actions);
         if let Main::Visitor(v) = &mut self.main {
-            if !(a_main.is_walk() && outcomes[0] == Ok(Effect::Walking)) {
-                v.pending = None;
+            v.played(a_main, outcomes[0]);
+        }
+        if let HelperSeat::External(v) = &mut self.helper {
+            // Warm-up steps played no choice of the seat: a queued one waits for its turn.
+            if self.state.step > WARMUP {
+                v.played(a_help, outcomes[1]);
             }
         }
         let same = matches!(a_main, Action::Grab { .. } | Action::Putback { .. } | Action::Putin { .. })
@@ -490,7 +582,10 @@ impl Rollout {
     }
     /// The helper's belief after its last decision (NOPA-family helpers), else `None`.
     pub fn belief(&self) -> Option<Belief> {
-        self.helper.belief(&self.ep.scene)
+        match &self.helper {
+            HelperSeat::Policy(h) => h.belief(&self.ep.scene),
+            HelperSeat::External(_) => None,
+        }
     }
 }
 
@@ -499,6 +594,8 @@ impl Rollout {
 pub enum ChooseError {
     #[error("the built-in planner (or a noisy main) plays the main agent (watch mode)")]
     PlannerPlays,
+    #[error("the helper seat is played by the helper '{0}', not from outside")]
+    HelperPolicyPlays(HelperKind),
     #[error(transparent)]
     Illegal(Failure),
 }

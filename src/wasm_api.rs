@@ -172,6 +172,12 @@ pub fn raw_rows_csv(rows_json: &str) -> Result<String, JsError> {
     Ok(crate::study::to_csv(&rows))
 }
 
+/// A clicked entity: `kind` is "room", "furniture" or "object".
+fn entity(kind: &str, id: u16) -> Result<Entity, JsError> {
+    serde_json::from_value(serde_json::json!({"kind": kind, "id": id}))
+        .map_err(|_| JsError::new(&format!("unknown entity kind '{kind}': use room, furniture or object")))
+}
+
 /// One interactive episode.
 #[wasm_bindgen]
 pub struct RawGame {
@@ -200,6 +206,21 @@ impl RawGame {
         let opts = crate::agents::HelperOptions::from_json(options).map_err(|e| JsError::new(&e))?;
         let ep = crate::wasm_raw::sample_episode(apartment, task, seed).map_err(|e| JsError::new(&e))?;
         let s = Session::with_options(ep, kind, seed as u64, opts).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(RawGame { s })
+    }
+
+    /// A person plays the helper seat (`chooseHelper`) beside `main` as the main agent:
+    /// "planner" or a noisy main ("boltzmann[:T]", "distracted[:p]", "human[:T,p]",
+    /// docs/mains.md). Draw it from `helperView`, which carries no goal.
+    #[wasm_bindgen(js_name = asHelper)]
+    pub fn as_helper(apartment: u32, task: &str, seed: u32, main: &str) -> Result<RawGame, JsError> {
+        let main = crate::rollout::MainKind::parse(main).map_err(|e| JsError::new(&e))?;
+        if !main.autonomous() {
+            return Err(JsError::new("main: the helper seat needs a main agent that plays by itself: planner, boltzmann[:T], distracted[:p] or human[:T,p]"));
+        }
+        let ep = crate::wasm_raw::sample_episode(apartment, task, seed).map_err(|e| JsError::new(&e))?;
+        let cfg = crate::rollout::RolloutConfig { seed: seed as u64, external_helper: true, ..Default::default() };
+        let s = Session::start(&ep, cfg, main).map_err(|e| JsError::new(&e.to_string()))?;
         Ok(RawGame { s })
     }
 
@@ -256,11 +277,11 @@ impl RawGame {
         serde_json::to_string(&rec).map_err(|e| JsError::new(&format!("recording: {e}")))
     }
 
-    /// Undoes the last step exactly (world, both policies, the helper's belief); a walk
-    /// under way stops. Returns the step now.
+    /// Undoes the visitor's last choice exactly (world, both policies, the helper's
+    /// belief): a whole walk, or one action; one step in watch mode. Returns the step now.
     #[wasm_bindgen(js_name = stepBack)]
     pub fn step_back(&mut self) -> u32 {
-        self.s.step_back();
+        self.s.step_back_choice();
         self.s.state().step
     }
 
@@ -295,16 +316,42 @@ impl RawGame {
         Ok(RawGame { s: Session::new(ep).map_err(|e| JsError::new(&e.to_string()))? })
     }
 
-    /// Everything to draw (see `View` in `src/session.rs`).
+    /// Everything to draw for the main agent's seat, goal included (see `View` in
+    /// `src/session/view.rs`).
     pub fn view(&self) -> Result<JsValue, JsError> {
         to_js(&self.s.view())
     }
 
+    /// What the helper seat is shown: the scene and the main agent's actions in words,
+    /// no goal (`HelperView` in `src/session/view.rs`).
+    #[wasm_bindgen(js_name = helperView)]
+    pub fn helper_view(&self) -> Result<JsValue, JsError> {
+        to_js(&self.s.helper_view())
+    }
+
+    /// The goal in words once the episode is over (the helper seat's end card), else `null`.
+    #[wasm_bindgen(js_name = revealedGoal)]
+    pub fn revealed_goal(&self) -> Option<String> {
+        self.s.revealed_goal()
+    }
+
+    /// Choices of the helper seat for a clicked entity (as `options`).
+    #[wasm_bindgen(js_name = helperOptions)]
+    pub fn helper_options(&self, kind: &str, id: u16) -> Result<JsValue, JsError> {
+        to_js(&self.s.helper_options(entity(kind, id)?))
+    }
+
+    /// Queues one of the offered actions for the helper seat (`{type: "noop"}` waits a
+    /// step); throws if it cannot be done now or a helper policy plays the seat.
+    #[wasm_bindgen(js_name = chooseHelper)]
+    pub fn choose_helper(&mut self, action: JsValue) -> Result<(), JsError> {
+        let a: Action = serde_wasm_bindgen::from_value(action).map_err(|e| JsError::new(&format!("not an action: {e}")))?;
+        self.s.choose_helper(a).map_err(|e| JsError::new(&e.to_string()))
+    }
+
     /// Choices for a clicked entity: `kind` is "room", "furniture" or "object".
     pub fn options(&self, kind: &str, id: u16) -> Result<JsValue, JsError> {
-        let e: Entity = serde_json::from_value(serde_json::json!({"kind": kind, "id": id}))
-            .map_err(|_| JsError::new(&format!("unknown entity kind '{kind}': use room, furniture or object")))?;
-        to_js(&self.s.options(e))
+        to_js(&self.s.options(entity(kind, id)?))
     }
 
     /// Queues one of the offered actions for the main agent; throws if it cannot be done now.

@@ -205,7 +205,9 @@ pub struct RawRollout {
 impl RawRollout {
     /// `main` is "planner", "external" (the script chooses with `choose`) or a noisy
     /// main, "boltzmann[:T]", "distracted[:p]" or "human[:T,p]" (docs/mains.md); `config`
-    /// is JSON `{helper, seed, options, helper_speed, max_steps}`, every field optional.
+    /// is JSON `{helper, seed, options, helper_speed, max_steps, external_helper}`, every
+    /// field optional (`external_helper: true`: the script plays the helper with
+    /// `chooseHelper`).
     #[wasm_bindgen(constructor)]
     pub fn new(episode: &RawEpisode, main: &str, config: &str) -> Result<RawRollout, JsError> {
         let main = MainKind::parse(main).map_err(|e| JsError::new(&e))?;
@@ -219,8 +221,19 @@ impl RawRollout {
         let a = self::action(action, "main")?;
         self.r.choose(a).map_err(|e| JsError::new(&e.to_string()))
     }
+    /// Queues the helper's next action (`external_helper: true` in the config;
+    /// `{type: "noop"}` waits a step); throws if it cannot be done.
+    #[wasm_bindgen(js_name = chooseHelper)]
+    pub fn choose_helper(&mut self, action: JsValue) -> Result<(), JsError> {
+        let a = self::action(action, "helper")?;
+        self.r.choose_helper(a).map_err(|e| JsError::new(&e.to_string()))
+    }
+    /// "main" or "helper": the seat whose action the next step waits for, or `null`.
+    pub fn awaiting(&self) -> Option<String> {
+        self.r.awaiting().map(|a| if a == AgentId::Main { "main" } else { "helper" }.to_string())
+    }
     /// Plays one step: the record `{step, actions, outcomes, hash}`, or `null` if the
-    /// episode has ended or the external main agent has no action queued.
+    /// episode has ended or an external seat has no action queued (see `awaiting`).
     pub fn step(&mut self) -> Result<JsValue, JsError> {
         match self.r.step() {
             Ok(rec) => {

@@ -20,6 +20,8 @@ fn export_the_boundary_types_to_www_gen() {
     }
     export!(
         nopa::session::View,
+        nopa::session::HelperView,
+        nopa::session::SceneView,
         nopa::session::BeliefView,
         nopa::session::LogEntry,
         nopa::session::Choice,

@@ -69,6 +69,15 @@ fn every_helper_gives_its_native_golden_trajectory_in_wasm() {
     }
 }
 
+/// The external-helper golden: the fixed action list in the helper seat gives, in wasm,
+/// the trajectory of the helper that chose it (tests/golden/external_helper.json).
+#[wasm_bindgen_test]
+fn the_external_helpers_golden_action_list_gives_its_trajectory_in_wasm() {
+    let g = helpers::external_helper();
+    let c = &helpers::cases()[g.case];
+    assert_eq!(helpers::play_external(c, &g.actions), c.helpers[&g.same_as]);
+}
+
 /// `Gpn::probs` in wasm computes the softmax itself (`softmax_rows`); on any logits it must
 /// give candle's softmax bit for bit (both run here on the same wasm float ops).
 #[wasm_bindgen_test]

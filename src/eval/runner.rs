@@ -68,7 +68,7 @@ impl Default for RunConfig {
 }
 
 fn rollout_config(helper: HelperKind, seed: u64, cfg: &RunConfig) -> RolloutConfig {
-    RolloutConfig { helper, seed, options: cfg.options.clone(), helper_speed: Some(cfg.helper_speed), max_steps: cfg.max_steps }
+    RolloutConfig { helper, seed, options: cfg.options.clone(), helper_speed: Some(cfg.helper_speed), max_steps: cfg.max_steps, ..Default::default() }
 }
 
 /// Whether `helper` can be set up with `cfg` (its options, its weights, the speed).

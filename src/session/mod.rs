@@ -26,11 +26,12 @@ pub struct Choice {
 }
 
 mod belief;
+mod partner;
 mod recording;
 mod view;
 pub use belief::{BeliefSummary, BeliefView, CandidateView, LogEntry, ParticleView, PosteriorRow};
 pub use recording::{RecordedStep, Recording, RECORDING_FORMAT};
-pub use view::{AgentView, ApartmentView, FurnitureView, GoalView, LastView, ObjectView, RoomView, View};
+pub use view::{AgentView, ApartmentView, FurnitureView, GoalView, HelperView, LastView, ObjectView, RoomView, SceneView, View};
 
 /// What step back restores: the whole rollout before a step (world, both policies'
 /// generators and plans, the helper's particles) and how long the logs were then.
@@ -38,7 +39,20 @@ pub use view::{AgentView, ApartmentView, FurnitureView, GoalView, LastView, Obje
 struct Undo {
     before: Rollout,
     log_len: usize,
+    partner_len: usize,
     f1_len: usize,
+    kind: StepKind,
+}
+
+/// Where a step's outside input came from (what [`Session::step_back_choice`] undoes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum StepKind {
+    /// It played an action chosen just before it.
+    Chosen,
+    /// It went on with an earlier choice (a walk under way).
+    Continued,
+    /// No outside input: the planner's step, or the helper seat's warm-up.
+    Own,
 }
 
 pub struct Session {
@@ -47,6 +61,11 @@ pub struct Session {
     undo: Vec<Undo>,
     /// The helper's events in words, newest last.
     log: Vec<LogEntry>,
+    /// The main agent's events in words ("walked to the fridge"), newest last: what a
+    /// person in the helper seat is told of its partner.
+    partner: Vec<LogEntry>,
+    /// An action was chosen from outside since the last step.
+    chosen: bool,
     /// F1 of the helper's belief against the true goal after each step (teacher view).
     f1: Vec<f64>,
     /// The helper's belief summary at each step (for exported recordings).
@@ -69,6 +88,8 @@ impl Session {
             now: Rollout::new(episode, main, cfg)?,
             undo: Vec::new(),
             log: Vec::new(),
+            partner: Vec::new(),
+            chosen: false,
             f1: Vec::new(),
             beliefs: Vec::new(),
             history: Vec::new(),
@@ -122,15 +143,30 @@ impl Session {
     pub fn finished(&self) -> bool {
         self.now.finished()
     }
-    /// Whether a chosen action is still being carried out (always, in watch mode).
+    /// Whether the next tick plays a step: a chosen action is still being carried out,
+    /// or no seat waits for a choice (always in watch mode with a helper policy).
     pub fn busy(&self) -> bool {
-        !self.finished() && (self.now.pending().is_some() || self.autopilot())
+        !self.finished() && self.now.awaiting().is_none()
+    }
+
+    /// Whether a person or a script plays the helper seat.
+    pub fn external_helper(&self) -> bool {
+        self.now.external_helper()
     }
 
     /// The actions that make sense for the main agent at `e` right now.
     pub fn options(&self, e: Entity) -> Vec<Choice> {
+        self.options_for(AgentId::Main, e)
+    }
+
+    /// The actions that make sense for the helper at `e` right now (external helper).
+    pub fn helper_options(&self, e: Entity) -> Vec<Choice> {
+        self.options_for(AgentId::Helper, e)
+    }
+
+    /// The actions that make sense for agent `me` at `e` right now.
+    fn options_for(&self, me: AgentId, e: Entity) -> Vec<Choice> {
         let sc = self.scene();
-        let me = AgentId::Main;
         let mut v = Vec::new();
         let mut push = |label: String, action: Action| {
             if check(sc, self.state(), me, &action).is_ok() {
@@ -195,47 +231,91 @@ impl Session {
     /// Queues the main agent's next action; refused (with the reason) if it cannot be
     /// done now or the planner plays the main agent.
     pub fn choose(&mut self, a: Action) -> Result<(), ChooseError> {
-        self.now.choose(a)
+        self.now.choose(a)?;
+        self.chosen = true;
+        Ok(())
     }
 
-    /// Cancels a walk in progress.
+    /// Queues the helper's next action (external helper; [`Action::Noop`] waits a step);
+    /// refused (with the reason) if it cannot be done now.
+    pub fn choose_helper(&mut self, a: Action) -> Result<(), ChooseError> {
+        self.now.choose_helper(a)?;
+        self.chosen = true;
+        Ok(())
+    }
+
+    /// Cancels a walk in progress (of either seat played from outside).
     pub fn cancel(&mut self) {
         self.now.cancel();
+        self.now.cancel_helper();
     }
 
-    /// Plays one step if the main agent has something to do; the world waits otherwise.
+    /// Plays one step if no seat waits for a choice; the world waits otherwise.
     pub fn tick(&mut self) -> Option<&StepRecord> {
         if self.finished() {
-            self.now.cancel();
+            self.cancel();
             return None;
         }
-        if !self.autopilot() && self.now.pending().is_none() {
+        if self.now.awaiting().is_some() {
             return None;
         }
-        let before = Undo { before: self.now.clone(), log_len: self.log.len(), f1_len: self.f1.len() };
+        // The outside seat's input is played unless the helper seat is in its warm-up.
+        let played = self.now.pending().is_some() || self.now.pending_helper().is_some() && self.state().step >= crate::task::WARMUP;
+        let kind = match (played, self.chosen) {
+            (false, _) => StepKind::Own,
+            (true, true) => StepKind::Chosen,
+            (true, false) => StepKind::Continued,
+        };
+        let before = Undo { before: self.now.clone(), log_len: self.log.len(), partner_len: self.partner.len(), f1_len: self.f1.len(), kind };
         let rec = self.now.step().ok()?;
+        if played {
+            self.chosen = false;
+        }
         self.undo.push(before);
-        let (helper, out) = (rec.actions[1], rec.outcomes[1]);
+        let [main, helper] = rec.actions;
+        let [main_out, helper_out] = rec.outcomes;
         self.history.push(rec);
-        self.note_helper(helper, out);
+        self.note_main(main, main_out);
+        self.note_helper(helper, helper_out);
         self.history.last()
     }
 
     /// Undoes the last step exactly: the world, both policies and the helper's belief are
     /// as they were before it, so the next step is the same step again. The mode (watch
-    /// or play) stays as it is now; in play mode a walk that was under way stops.
-    /// Returns false at the start.
+    /// or play) stays as it is now; a walk that was under way stops. Returns false at
+    /// the start.
     pub fn step_back(&mut self) -> bool {
         let Some(u) = self.undo.pop() else { return false };
-        let watch = self.autopilot();
+        let main = self.now.main_kind();
         self.now = u.before;
-        self.set_autopilot(watch);
-        self.now.cancel();
+        self.now.set_main(main);
+        self.cancel();
+        self.chosen = false;
         self.log.truncate(u.log_len);
+        self.partner.truncate(u.partner_len);
         self.history.pop();
         self.f1.truncate(u.f1_len);
         self.beliefs.truncate(self.history.len());
         true
+    }
+
+    /// Undoes the last choice made from outside: every step back to the one that played
+    /// it (a whole walk, or one action), so the world is as it was when it was chosen. A
+    /// step nobody chose (watch mode, the warm-up) is undone alone. Returns the steps
+    /// undone.
+    pub fn step_back_choice(&mut self) -> u32 {
+        let mut n = 0;
+        while let Some(kind) = self.undo.last().map(|u| u.kind) {
+            if n > 0 && kind != StepKind::Continued && kind != StepKind::Chosen {
+                break;
+            }
+            self.step_back();
+            n += 1;
+            if kind != StepKind::Continued {
+                break;
+            }
+        }
+        n
     }
 
     /// The helper's belief after its last decision (NOPA-family helpers).

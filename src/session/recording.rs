@@ -23,6 +23,7 @@ impl Session {
             task: self.episode().task,
             seed: self.episode().seed,
             max_steps: (self.max_steps() != crate::task::MAX_STEPS).then_some(self.max_steps()),
+            external_helper: self.external_helper(),
             episode_json: serde_json::to_string(self.episode()).map_err(|e| format!("recording: the episode does not serialise: {e}"))?,
             steps: self
                 .history
@@ -53,6 +54,7 @@ impl Session {
             seed: rec.helper_seed,
             options,
             max_steps: rec.max_steps.unwrap_or(crate::task::MAX_STEPS),
+            external_helper: rec.external_helper,
             ..Default::default()
         };
         let mut s = Session::start(&ep, cfg, crate::rollout::MainKind::External).map_err(|e| format!("recording: {e}"))?;
@@ -62,6 +64,9 @@ impl Session {
                 return Err(format!("recording: step {}: the episode had already ended", i + 1));
             }
             s.choose(st.main).map_err(|e| format!("recording: step {}: the main agent's action cannot be done: {e}", i + 1))?;
+            if rec.external_helper && s.state().step >= crate::task::WARMUP {
+                s.choose_helper(st.helper).map_err(|e| format!("recording: step {}: the helper's action cannot be done: {e}", i + 1))?;
+            }
             let Some(r) = s.tick() else {
                 return Err(format!("recording: step {}: the episode had already ended", i + 1));
             };
@@ -100,6 +105,10 @@ pub struct Recording {
     /// The episode file as text: its state holds 64-bit RNG words that JavaScript
     /// numbers cannot carry, and a string survives any JSON tool that re-saves the file.
     pub episode_json: String,
+    /// A person (or a script) played the helper seat: replaying takes its actions from
+    /// the recording, as it takes the main agent's.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub external_helper: bool,
     pub steps: Vec<RecordedStep>,
 }
 

@@ -7,20 +7,15 @@ use crate::world::{AgentId, FurnId, Placement, RoomId};
 use serde::Serialize;
 
 impl Session {
-    /// Everything the page draws, as plain data.
+    /// Everything the page draws for the main agent's seat (and the teacher), goal
+    /// included, as plain data.
     pub fn view(&self) -> View {
         let sc = self.scene();
-        let apt = &sc.apartment;
         let s = self.state();
         View {
-            step: s.step,
-            max_steps: self.max_steps(),
-            success: self.success(),
-            finished: self.finished(),
-            busy: self.busy(),
+            scene: self.scene_view(),
             helper: self.helper_kind(),
             autopilot: self.autopilot(),
-            hash: s.hash_hex(),
             task: self.episode().task,
             task_title: self.episode().task.title().into(),
             goal_text: describe(sc, self.goal()),
@@ -42,6 +37,35 @@ impl Session {
                     }
                 })
                 .collect(),
+        }
+    }
+
+    /// What a person in the helper seat is shown: the scene and the main agent's actions.
+    /// It is built without the goal (no [`View`] goes into it), so no goal text,
+    /// predicate or count can reach that seat's page.
+    pub fn helper_view(&self) -> HelperView {
+        HelperView { scene: self.scene_view(), partner: self.partner_log().to_vec() }
+    }
+
+    /// The goal in words, once the episode is over: what the helper seat is told at the end
+    /// (never before, so it cannot be read during play).
+    pub fn revealed_goal(&self) -> Option<String> {
+        self.finished().then(|| describe(self.scene(), self.goal()))
+    }
+
+    /// The house, the objects and both agents now: what either seat may see.
+    fn scene_view(&self) -> SceneView {
+        let sc = self.scene();
+        let apt = &sc.apartment;
+        let s = self.state();
+        SceneView {
+            step: s.step,
+            max_steps: self.max_steps(),
+            success: self.success(),
+            finished: self.finished(),
+            busy: self.busy(),
+            external_helper: self.external_helper(),
+            hash: s.hash_hex(),
             apartment: ApartmentView {
                 name: apt.name().into(),
                 bounds: apt.bounds().into(),
@@ -96,23 +120,47 @@ impl Session {
 
 }
 
+/// What either seat may see: the clock, the house, the objects, both agents and their
+/// last actions. Nothing of the goal.
 #[derive(Clone, Debug, Serialize, ts_rs::TS)]
-pub struct View {
+pub struct SceneView {
     pub step: u32,
     pub max_steps: u32,
+    /// The episode ended with the goal done (the only thing the helper seat learns of it).
     pub success: bool,
     pub finished: bool,
+    /// The next tick plays a step (see `Session::busy`).
     pub busy: bool,
+    /// A person or a script plays the helper seat.
+    pub external_helper: bool,
+    pub hash: String,
+    pub apartment: ApartmentView,
+    pub objects: Vec<ObjectView>,
+    pub agents: Vec<AgentView>,
+}
+
+/// The main agent's seat (and the teacher's): the scene, the helper used, and the goal.
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
+pub struct View {
+    #[serde(flatten)]
+    pub scene: SceneView,
     pub helper: HelperKind,
     pub autopilot: bool,
-    pub hash: String,
     pub task: crate::task::TaskType,
     pub task_title: String,
     pub goal_text: String,
     pub goal: Vec<GoalView>,
-    pub apartment: ApartmentView,
-    pub objects: Vec<ObjectView>,
-    pub agents: Vec<AgentView>,
+}
+
+/// The helper seat's view, as `Observation` is a helper policy's: the scene and what the
+/// main agent did, in words. It has no goal, task or belief field, so a page drawing
+/// it cannot show one by mistake.
+#[derive(Clone, Debug, Serialize, ts_rs::TS)]
+pub struct HelperView {
+    #[serde(flatten)]
+    pub scene: SceneView,
+    /// The main agent's events, oldest first ("Your partner grabbed the plate.").
+    pub partner: Vec<super::LogEntry>,
 }
 #[derive(Clone, Debug, Serialize, ts_rs::TS)]
 pub struct GoalView {

@@ -54,3 +54,42 @@ pub fn play(c: &Case, helper: HelperKind) -> Outcome {
         trajectory_hash: nopa::eval::hash_of_records(&recs),
     }
 }
+
+/// The external-helper golden (`tests/golden/external_helper.json`): a fixed list of
+/// helper actions, one per step, played from outside in the helper seat beside the planner.
+/// The list is what a helper policy of the registry chose on a case of `helpers.json`, so
+/// the expected trajectory is that policy's golden there: the seat must not care whether a
+/// policy or a person chose the same actions.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ExternalHelper {
+    /// Index into `helpers.json`.
+    pub case: usize,
+    /// The helper whose choices the list is, and whose golden outcome it must give.
+    pub same_as: String,
+    /// The helper's action at every step (the warm-up's waits included).
+    pub actions: Vec<nopa::world::Action>,
+}
+
+pub const EXTERNAL_JSON: &str = include_str!("external_helper.json");
+
+pub fn external_helper() -> ExternalHelper {
+    serde_json::from_str(EXTERNAL_JSON).expect("tests/golden/external_helper.json parses")
+}
+
+/// Plays `actions` in the external helper seat of case `c`, the planner as the main agent:
+/// each step, the step's action is chosen (after the warm-up), then the step is played.
+pub fn play_external(c: &Case, actions: &[nopa::world::Action]) -> Outcome {
+    let cfg = RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() };
+    let mut r = Rollout::new(&episode(c), MainKind::Planner, cfg).expect("rollout");
+    let mut recs = Vec::new();
+    for (i, &a) in actions.iter().enumerate() {
+        if r.finished() {
+            break;
+        }
+        if r.state().step >= nopa::task::WARMUP {
+            r.choose_helper(a).unwrap_or_else(|e| panic!("step {}: {a:?}: {e}", i + 1));
+        }
+        recs.push(r.step().unwrap_or_else(|e| panic!("step {}: {e}", i + 1)));
+    }
+    Outcome { steps: r.state().step, success: r.success(), final_hash: r.state().hash_hex(), trajectory_hash: nopa::eval::hash_of_records(&recs) }
+}

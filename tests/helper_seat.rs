@@ -1,0 +1,208 @@
+//! The helper seat played from outside (a person, a script): the rules of the main seat
+//! (one queued action, walks go on until they arrive), the helper's warm-up, and what the
+//! seat is shown: the scene and the main agent's actions, never the goal. Expectations are
+//! the rules' (docs/original.md §2.4 for the warm-up) or another path to the same
+//! trajectory (a policy choosing the same actions).
+#![cfg(not(target_arch = "wasm32"))]
+
+#[path = "golden/helpers.rs"]
+mod helpers;
+
+use helpers::{cases, episode, external_helper, play, play_external};
+use nopa::agents::HelperKind;
+use nopa::rollout::{ChooseError, Halt, MainKind, Rollout, RolloutConfig, RolloutError};
+use nopa::session::Session;
+use nopa::task::{describe, WARMUP};
+use nopa::world::{Action, AgentId, Target};
+
+/// The room whose centre is farthest from agent `a`: a walk of several steps.
+fn far_room(sc: &nopa::world::Scene, st: &nopa::world::State, a: AgentId) -> Action {
+    let p = st.agent(a).pos;
+    let d = |r: &nopa::world::Room| {
+        let c = r.rect.center();
+        (c.x - p.x).hypot(c.y - p.y)
+    };
+    let rooms = sc.apartment.rooms();
+    let far = (0..rooms.len()).max_by(|&i, &j| d(&rooms[i]).total_cmp(&d(&rooms[j]))).expect("rooms");
+    Action::Walktowards { target: Target::Room(nopa::world::RoomId(far as u16)) }
+}
+
+fn seat(c: &helpers::Case) -> Rollout {
+    Rollout::new(&episode(c), MainKind::Planner, RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }).expect("rollout")
+}
+
+/// The helper's action at every step of `helper`'s rollout on `c`.
+fn actions_of(c: &helpers::Case, helper: HelperKind) -> Vec<Action> {
+    let mut r = Rollout::new(&episode(c), MainKind::Planner, RolloutConfig { helper, seed: c.seed, ..Default::default() }).expect("rollout");
+    r.run().iter().map(|s| s.actions[1]).collect()
+}
+
+#[test]
+fn the_golden_action_list_in_the_external_seat_is_the_trajectory_of_the_helper_that_chose_it() {
+    let cs = cases();
+    let mut g = external_helper();
+    let c = &cs[g.case];
+    let h = HelperKind::parse(&g.same_as).expect("helper key");
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        g.actions = actions_of(c, h);
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/external_helper.json");
+        std::fs::write(path, serde_json::to_string(&g).expect("serialises") + "\n").expect("writes");
+        return;
+    }
+    assert!(g.actions.iter().any(|a| matches!(a, Action::Grab { .. })), "the list does something: it grabs");
+    assert_eq!(play_external(c, &g.actions), c.helpers[&g.same_as], "the external seat with {}'s actions", g.same_as);
+}
+
+#[test]
+fn every_helpers_actions_played_from_outside_give_that_helpers_trajectory() {
+    for c in cases() {
+        for h in [HelperKind::Nopa, HelperKind::HpRg, HelperKind::AfGpn, HelperKind::None] {
+            assert_eq!(play_external(&c, &actions_of(&c, h)), play(&c, h), "{h} on {} {}", c.task, c.seed);
+        }
+    }
+}
+
+#[test]
+fn the_seat_waits_only_after_the_warm_up_and_a_halt_changes_nothing() {
+    let c = &cases()[0];
+    let mut r = seat(c);
+    for _ in 0..WARMUP {
+        assert_eq!(r.awaiting(), None, "the warm-up plays without the helper");
+        let rec = r.step().expect("warm-up step");
+        assert_eq!(rec.actions[1], Action::Noop);
+    }
+    assert_eq!(r.awaiting(), Some(AgentId::Helper));
+    let hash = r.state().hash_hex();
+    for _ in 0..3 {
+        assert_eq!(r.step(), Err(Halt::AwaitingHelper));
+    }
+    assert_eq!(r.state().hash_hex(), hash, "a halted step plays nothing");
+    // The main planner did not act while the seat waited: waiting now is the policy
+    // `none`'s step 3 exactly.
+    r.choose_helper(Action::Noop).expect("waiting is always allowed");
+    let rec = r.step().expect("step 3");
+    let mut alone = Rollout::new(&episode(c), MainKind::Planner, RolloutConfig { seed: c.seed, ..Default::default() }).expect("alone");
+    let want = alone.run()[WARMUP as usize].clone();
+    assert_eq!(rec, want);
+    assert_eq!(r.awaiting(), Some(AgentId::Helper), "a wait is one step");
+}
+
+#[test]
+fn a_choice_made_in_the_warm_up_waits_for_it_and_a_walk_goes_on_until_it_arrives() {
+    let c = &cases()[0];
+    let mut r = seat(c);
+    let walk = far_room(r.scene(), r.state(), AgentId::Helper);
+    let Action::Walktowards { target: Target::Room(room) } = walk else { unreachable!() };
+    r.choose_helper(walk).expect("a walk is legal");
+    for _ in 0..WARMUP {
+        assert_eq!(r.step().expect("warm-up").actions[1], Action::Noop, "the warm-up: the helper waits");
+    }
+    assert_eq!(r.pending_helper(), Some(walk), "still queued after the warm-up");
+    let mut walked = 0;
+    while r.awaiting().is_none() && !r.finished() {
+        let rec = r.step().expect("walking");
+        assert_eq!(rec.actions[1], walk);
+        walked += 1;
+        assert!(walked < 100, "the walk arrives");
+    }
+    assert!(walked >= 2, "a walk of several steps ({walked})");
+    assert_eq!(r.state().agent(AgentId::Helper).room, room, "the helper arrived");
+}
+
+#[test]
+fn the_seat_refuses_what_it_cannot_do() {
+    let c = &cases()[0];
+    let mut policy = Rollout::new(&episode(c), MainKind::Planner, RolloutConfig { helper: HelperKind::Nopa, seed: c.seed, ..Default::default() }).expect("rollout");
+    assert_eq!(policy.choose_helper(Action::Noop), Err(ChooseError::HelperPolicyPlays(HelperKind::Nopa)));
+    let cfg = RolloutConfig { helper: HelperKind::Nopa, external_helper: true, ..Default::default() };
+    assert_eq!(Rollout::new(&episode(c), MainKind::Planner, cfg).err(), Some(RolloutError::ExternalHelperKind(HelperKind::Nopa)));
+    let mut r = seat(c);
+    // An object far from the helper cannot be grabbed from where it stands.
+    let o = r.scene().object_ids().find(|&o| nopa::world::check(r.scene(), r.state(), AgentId::Helper, &Action::Grab { obj: o }).is_err()).expect("an object out of reach");
+    assert!(matches!(r.choose_helper(Action::Grab { obj: o }), Err(ChooseError::Illegal(_))));
+    assert_eq!(r.pending_helper(), None, "a refused choice queues nothing");
+}
+
+#[test]
+fn the_helper_seats_view_carries_nothing_of_the_goal_and_tells_what_the_partner_did() {
+    for c in cases() {
+        let ep = episode(&c);
+        let mut s = Session::start(&ep, RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, MainKind::Planner).expect("session");
+        let goal_text = describe(&ep.scene, &ep.goal);
+        let goal_parts: Vec<String> = s.view().goal.iter().map(|g| g.text.clone()).collect();
+        let mut grabbed = false;
+        for _ in 0..60 {
+            if s.finished() {
+                break;
+            }
+            if !s.busy() {
+                s.choose_helper(Action::Noop).expect("wait");
+            }
+            let rec = s.tick().expect("a step").clone();
+            grabbed |= matches!(rec.actions[0], Action::Grab { .. }) && rec.outcomes[0].is_ok();
+            let json = serde_json::to_value(s.helper_view()).expect("serialises");
+            let obj = json.as_object().expect("an object");
+            for key in ["goal", "goal_text", "task", "task_title", "helper", "autopilot"] {
+                assert!(!obj.contains_key(key), "the helper seat's view has no '{key}'");
+            }
+            let text = json.to_string();
+            assert!(!text.contains(&goal_text), "no goal text");
+            for p in &goal_parts {
+                assert!(!text.contains(p.as_str()), "no goal part '{p}'");
+            }
+        }
+        assert!(grabbed, "the planner grabbed something in 60 steps");
+        let log = s.partner_log();
+        assert!(log.iter().any(|e| e.text.starts_with("Your partner grabbed the ")), "{log:?}");
+        assert!(log.iter().any(|e| e.text.starts_with("Your partner walked to the ")), "{log:?}");
+    }
+}
+
+#[test]
+fn a_recording_of_the_helper_seat_replays_with_every_hash() {
+    let c = &cases()[0];
+    let g = external_helper();
+    let mut s = Session::start(&episode(c), RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, MainKind::Planner).expect("session");
+    for &a in g.actions.iter().take(40) {
+        if s.state().step >= WARMUP {
+            s.choose_helper(a).expect("legal");
+        }
+        s.tick().expect("a step");
+    }
+    let rec = s.recording().expect("recording");
+    assert!(rec.external_helper);
+    let json = serde_json::to_string(&rec).expect("json");
+    let back = Session::replay(&nopa::session::Recording::parse(&json).expect("parses"), None).expect("replays");
+    assert_eq!(back.state().hash_hex(), s.state().hash_hex());
+    assert!(back.external_helper());
+}
+
+#[test]
+fn step_back_undoes_a_whole_walk_or_one_action() {
+    let c = &cases()[0];
+    let ep = episode(c);
+    let mut s = Session::with_options(ep.clone(), HelperKind::None, c.seed, Default::default()).expect("session");
+    let start = s.state().hash_hex();
+    s.choose(far_room(s.scene(), s.state(), AgentId::Main)).expect("walk");
+    let mut walked = 0;
+    while s.busy() {
+        s.tick().expect("walking");
+        walked += 1;
+    }
+    assert!(walked >= 2, "a walk of several steps ({walked})");
+    let arrived = s.state().hash_hex();
+    s.choose(Action::Noop).expect("wait");
+    s.tick().expect("a wait");
+    assert_eq!(s.step_back_choice(), 1, "the wait alone");
+    assert_eq!(s.state().hash_hex(), arrived);
+    assert_eq!(s.step_back_choice(), walked, "the whole walk");
+    assert_eq!(s.state().hash_hex(), start);
+    assert_eq!(s.step_back_choice(), 0, "nothing before the start");
+    // Watch mode: nobody chose, so one step.
+    s.set_autopilot(true);
+    for _ in 0..5 {
+        s.tick().expect("a planner step");
+    }
+    assert_eq!(s.step_back_choice(), 1);
+    assert_eq!(s.state().step, 4);
+}
