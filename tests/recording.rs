@@ -89,7 +89,7 @@ fn goal_parts_list_the_objects_not_in_place() {
     let mut s = Session::with_options(ep.clone(), HelperKind::None, 1, Default::default()).unwrap();
     let v = s.view();
     for g in &v.goal {
-        let of_class: Vec<u16> = v.objects.iter().filter(|o| o.class == g.class).map(|o| o.id).collect();
+        let of_class: Vec<u16> = v.scene.objects.iter().filter(|o| o.class == g.class).map(|o| o.id).collect();
         assert!(!of_class.is_empty());
         assert_eq!(g.missing, of_class, "{}: nothing is in the fridge yet", g.text);
     }
@@ -99,12 +99,12 @@ fn goal_parts_list_the_objects_not_in_place() {
     let f = nopa::world::FurnId(fridge);
     for a in [Action::Walktowards { target: nopa::world::Target::Object(o) }, Action::Grab { obj: o }, Action::Walktowards { target: nopa::world::Target::Furniture(f) }, Action::Open { furniture: f }, Action::Putin { obj: o, furniture: f }] {
         s.choose(a).unwrap();
-        while s.tick().is_some() && s.view().busy {}
+        while s.tick().is_some() && s.view().scene.busy {}
     }
     assert_eq!(s.state().objects[obj as usize], Placement::In(f), "the object is in the fridge");
     let v = s.view();
     assert!(!v.goal[0].missing.contains(&obj), "{:?}", v.goal[0].missing);
-    assert_eq!(v.goal[0].missing.len() + 1, v.objects.iter().filter(|o| o.class == v.goal[0].class).count());
+    assert_eq!(v.goal[0].missing.len() + 1, v.scene.objects.iter().filter(|o| o.class == v.goal[0].class).count());
 }
 
 #[test]
