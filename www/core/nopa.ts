@@ -178,22 +178,82 @@ export function helperOptions(): OptionSpec[] {
 }
 
 /**
+ * What both seats' games share: the wasm game they own, stepping, stepping back, the
+ * recording, the state hash and the helper's log in words (never the goal).
+ */
+abstract class Played {
+  private g: raw.RawGame | null;
+
+  protected constructor(g: raw.RawGame) {
+    this.g = g;
+  }
+
+  protected get raw(): raw.RawGame {
+    if (!this.g) throw new Error("this game was freed");
+    return this.g;
+  }
+
+  /** Cancels the queued action (e.g. stops a walk). */
+  cancel(): void {
+    this.raw.cancel();
+  }
+
+  /** Plays one step if nothing waits for a choice; returns its record, or `null` if the world waited. */
+  tick(): StepRecord | null {
+    return call(() => (this.raw.tick() as StepRecord | null) ?? null);
+  }
+
+  /** Whether ticking would play a step (a chosen action still being carried out, the planner's turn, the warm-up). */
+  get busy(): boolean {
+    return this.raw.busy();
+  }
+
+  /** Hex hash of the current world state (identical natively and in wasm). */
+  hash(): string {
+    return this.raw.hash();
+  }
+
+  /**
+   * Undoes the visitor's last choice exactly: a whole walk, or one action (in watch mode,
+   * one step). The world, both agents' planners and the helper's belief are as they were
+   * before it, so choosing again repeats it; watch mode stays as it is.
+   *
+   * @returns the step count now
+   */
+  stepBack(): number {
+    return call(() => this.raw.stepBack());
+  }
+
+  /** The helper's event log from entry `from` on (oldest first); `log(0)` is all of it. */
+  log(from = 0): LogEntry[] {
+    return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
+  }
+
+  /**
+   * The episode so far as a replayable recording (episode, helper, seed, options, the joint
+   * actions, state hashes and belief summaries per step), for `fromRecording`.
+   */
+  recordingJson(): string {
+    return call(() => this.raw.recordingJson());
+  }
+
+  /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */
+  free(): void {
+    this.g?.free();
+    this.g = null;
+  }
+}
+
+/**
  * One interactive episode. The visitor chooses the main agent's actions; a walk goes on
  * by itself, one step per {@link Game.tick}, until it arrives; the world waits (no steps)
  * while nothing is queued. The helper (if any) acts in every step that is played. In watch
  * mode ({@link Game.setAutopilot}) the built-in planner plays the main agent instead, and
  * every tick plays a step until the episode ends. Call {@link Game.free} when done with it.
  */
-export class Game {
-  private g: raw.RawGame | null;
-
+export class Game extends Played {
   private constructor(g: raw.RawGame) {
-    this.g = g;
-  }
-
-  private get raw(): raw.RawGame {
-    if (!this.g) throw new Error("this game was freed");
-    return this.g;
+    super(g);
   }
 
   /**
@@ -300,26 +360,6 @@ export class Game {
     this.raw.setAutopilot(on);
   }
 
-  /** Cancels the queued action (e.g. stops a walk). */
-  cancel(): void {
-    this.raw.cancel();
-  }
-
-  /** Plays one step if an action is queued; returns its record, or `null` if the world waited. */
-  tick(): StepRecord | null {
-    return call(() => (this.raw.tick() as StepRecord | null) ?? null);
-  }
-
-  /** Whether a chosen action is still being carried out (ticking would play a step). */
-  get busy(): boolean {
-    return this.raw.busy();
-  }
-
-  /** Hex hash of the current world state (identical natively and in wasm). */
-  hash(): string {
-    return this.raw.hash();
-  }
-
   /** The episode (scene, initial state, goal) as JSON, to replay it with {@link Game.fromEpisodeJson}. */
   episodeJson(): string {
     return this.raw.episodeJson();
@@ -330,40 +370,11 @@ export class Game {
     return call(() => (this.raw.belief() as BeliefView | null) ?? null);
   }
 
-  /** The helper's event log from entry `from` on (oldest first); `log(0)` is all of it. */
-  log(from = 0): LogEntry[] {
-    return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
-  }
-
   /** The belief's F1 against the true goal after each step (a teacher's view; empty without a belief). */
   f1(): Float64Array {
     return call(() => this.raw.f1());
   }
 
-  /**
-   * The episode so far as a replayable recording (episode, helper, seed, options, the joint
-   * actions, state hashes and belief summaries per step), for {@link Game.fromRecording}.
-   */
-  recordingJson(): string {
-    return call(() => this.raw.recordingJson());
-  }
-
-  /**
-   * Undoes the visitor's last choice exactly: a whole walk, or one action (in watch mode,
-   * one step). The world, both agents' planners and the helper's belief are as they were
-   * before it, so choosing again repeats it; watch mode stays as it is.
-   *
-   * @returns the step count now
-   */
-  stepBack(): number {
-    return call(() => this.raw.stepBack());
-  }
-
-  /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */
-  free(): void {
-    this.g?.free();
-    this.g = null;
-  }
 }
 
 /** How a whole episode played by the one episode loop ended ({@link playEpisode}). */
@@ -412,16 +423,9 @@ export function playEpisode(apartment: number, task: TaskType | string, seed: nu
  * seat.choose(seat.options({ kind: "furniture", id: 3 })[0].action);
  * ```
  */
-export class HelperSeat {
-  private g: raw.RawGame | null;
-
+export class HelperSeat extends Played {
   private constructor(g: raw.RawGame) {
-    this.g = g;
-  }
-
-  private get raw(): raw.RawGame {
-    if (!this.g) throw new Error("this game was freed");
-    return this.g;
+    super(g);
   }
 
   /**
@@ -471,47 +475,9 @@ export class HelperSeat {
     this.choose({ type: "noop" } as Action);
   }
 
-  /** Cancels the queued action (stops a walk). */
-  cancel(): void {
-    this.raw.cancel();
-  }
-
-  /** Plays one step unless the seat waits for a choice; returns its record, or `null`. */
-  tick(): StepRecord | null {
-    return call(() => (this.raw.tick() as StepRecord | null) ?? null);
-  }
-
-  /** Whether ticking would play a step (the warm-up, a walk under way, a queued action). */
-  get busy(): boolean {
-    return this.raw.busy();
-  }
-
-  hash(): string {
-    return this.raw.hash();
-  }
-
-  /** Undoes the visitor's last choice (a whole walk, or one action). @returns the step count now */
-  stepBack(): number {
-    return call(() => this.raw.stepBack());
-  }
-
-  /** The episode so far as a replayable recording (both agents' actions, every hash). */
-  recordingJson(): string {
-    return call(() => this.raw.recordingJson());
-  }
-
-  /** The helper's own actions in words from entry `from` on ("Helper grabbed the plate."). */
-  log(from = 0): LogEntry[] {
-    return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
-  }
-
   /** The goal in words once the episode is over (the end card's reveal); `null` while it goes on. */
   revealedGoal(): string | null {
     return this.raw.revealedGoal() ?? null;
   }
 
-  free(): void {
-    this.g?.free();
-    this.g = null;
-  }
 }
