@@ -69,6 +69,8 @@ export class Seat {
     const t = ++this.token;
     this.dispose();
     this.el.end.hidden = true;
+    // The last episode's counts go with it (tests and tools read them from the card).
+    for (const k of ["you", "alone", "nopa"]) delete this.el.end.dataset[k];
     this.ended = false;
     const g = await WorkerGame.createSeat(nw, p.apartment, p.task, p.seed, "planner");
     if (t !== this.token) return;
