@@ -757,7 +757,7 @@ mod tests {
         let mut r = rollout(&ep);
         let decided_at = Arc::new(Mutex::new(Vec::new()));
         let walk = Action::Walktowards { target: Target::Room(ep.init.agent(AgentId::Main).room) };
-        r.helper = Box::new(Script { plan: vec![walk; 10], decided_at: decided_at.clone() });
+        r.helper = HelperSeat::Policy(Box::new(Script { plan: vec![walk; 10], decided_at: decided_at.clone() }));
         let recs: Vec<StepRecord> = (0..5).map(|_| play(&mut r, Action::Noop)).collect();
         assert_eq!(recs[0].actions[1], Action::Noop, "step 1: the helper waits");
         assert_eq!(recs[1].actions[1], Action::Noop, "step 2: the helper waits");
@@ -783,7 +783,7 @@ mod tests {
         stand_at(&mut r, AgentId::Main, fridge);
         stand_at(&mut r, AgentId::Helper, fridge);
         let decided_at = Arc::new(Mutex::new(Vec::new()));
-        r.helper = Box::new(Script { plan: vec![Action::Grab { obj: d }, Action::Grab { obj: g }], decided_at });
+        r.helper = HelperSeat::Policy(Box::new(Script { plan: vec![Action::Grab { obj: d }, Action::Grab { obj: g }], decided_at }));
         play(&mut r, Action::Noop);
         play(&mut r, Action::Noop);
         // Step 3: the helper takes the distractor out (not a goal place for it: 0 undone)

@@ -150,7 +150,7 @@ fn step(participant: &str, trial_index: u32, step: u32) -> Row {
         main_action: Action::Walktowards { target: Target::Room(RoomId(2)) }, helper_action: Action::Noop,
         main_outcome: Ok(Effect::Walking), helper_outcome: Ok(Effect::Nothing), hash: format!("{step:016x}"),
         time_elapsed: 1200.5 * step as f64, rt: 800.0, resumed: false, away_ms: 0.0, helper_ms: Some(3.5),
-        belief_top3: vec![("1 plate on the kitchen table".into(), 0.5)],
+        belief_top3: vec![("1 plate on the kitchen table".into(), 0.5)], role: Default::default(),
     })
 }
 
@@ -162,6 +162,7 @@ fn trial(participant: &str, trial_index: u32, condition: &str, helper: HelperKin
         started_at: 1.7e12, time_elapsed: 9000.0, away_ms: 0.0,
         answers: [("helpful".to_string(), Answer::Rating(6)), ("notes".to_string(), Answer::Text("it said \"hi\", then,\nleft".into()))].into(),
         hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(),
+        role: Default::default(), main: None, rollout_seed: 0, guesses: Vec::new(),
     }
 }
 

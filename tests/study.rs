@@ -57,6 +57,10 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
                 answers: [("helpful".to_string(), Answer::Rating(1 + (n as i64 + t.trial_index as i64) % 7))].into(),
                 hash: String::new(),
                 recording: String::new(),
+                role: Default::default(),
+                main: None,
+                rollout_seed: 0,
+                guesses: Vec::new(),
             }));
         }
     }

@@ -26,6 +26,7 @@ fn export_the_boundary_types_to_www_gen() {
         nopa::session::LogEntry,
         nopa::session::Choice,
         nopa::session::Entity,
+        nopa::session::HelperSuggestion,
         nopa::session::Recording,
         nopa::rollout::StepRecord,
         nopa::rollout::RolloutConfig,

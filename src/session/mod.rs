@@ -28,9 +28,11 @@ pub struct Choice {
 mod belief;
 mod partner;
 mod recording;
+mod shadow;
 mod view;
 pub use belief::{BeliefSummary, BeliefView, CandidateView, LogEntry, ParticleView, PosteriorRow};
 pub use recording::{RecordedStep, Recording, RECORDING_FORMAT};
+pub use shadow::HelperSuggestion;
 pub use view::{AgentView, ApartmentView, FurnitureView, GoalView, HelperView, LastView, ObjectView, RoomView, SceneView, View};
 
 /// What step back restores: the whole rollout before a step (world, both policies'
@@ -71,6 +73,8 @@ pub struct Session {
     /// The helper's belief summary at each step (for exported recordings).
     beliefs: Vec<Option<BeliefSummary>>,
     history: Vec<StepRecord>,
+    /// The helper policy [`Session::suggest_helper`] asks, following the episode.
+    shadow: Option<shadow::Shadow>,
 }
 
 impl Session {
@@ -93,6 +97,7 @@ impl Session {
             f1: Vec::new(),
             beliefs: Vec::new(),
             history: Vec::new(),
+            shadow: None,
         })
     }
     /// Times every helper decision with `clock` (see [`Session::helper_us`]).

@@ -96,7 +96,7 @@ fn counted(length: u32, success: bool, max_steps: u32) -> (u32, bool) {
 /// Whether answers to question `q` count for `condition`.
 fn asked_after(protocol: Option<&Protocol>, q: &str, condition: &str, helper: HelperKind) -> bool {
     match protocol.and_then(|p| p.questions.iter().find(|x| x.id() == q)) {
-        Some(q) => q.follows(condition, helper, false),
+        Some(q) => q.follows(condition, helper == HelperKind::None, false),
         None => helper != HelperKind::None,
     }
 }
@@ -305,6 +305,7 @@ mod tests {
             row_id: row_id("s", p, session, index, None), study: "s".into(), participant: p.into(), session: session.into(), trial_index: index, practice: false,
             episode: ep.into(), condition: cond.into(), helper: helper_of(cond), length: len, success: ok, max_steps: 100, started_at, time_elapsed: 0.0, away_ms: 0.0,
             answers: answers.iter().map(|(q, a)| (q.to_string(), Answer::Rating(*a))).collect(), hash: String::new(), recording: String::new(),
+            role: Default::default(), main: None, rollout_seed: 0, guesses: Vec::new(),
         }
     }
 

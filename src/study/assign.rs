@@ -8,8 +8,9 @@
 //! participants play every (episode, condition) cell of each block exactly once: the
 //! paper's 10 participants × 4 trials cover its 10 episodes × 4 conditions.
 
-use super::protocol::{Assignment, Protocol, ResolvedEpisode};
+use super::protocol::{Assignment, Protocol, ResolvedEpisode, Role};
 use crate::agents::{HelperKind, HelperOptions};
+use crate::rollout::{MainKind, RolloutConfig};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -31,6 +32,45 @@ pub struct TrialPlan {
     pub max_steps: u32,
     /// The ids of the protocol's questions asked after this trial (each question's `after`).
     pub questions: Vec<String>,
+    /// The participant's seat (absent: the main agent).
+    #[serde(default, skip_serializing_if = "Role::is_main")]
+    pub role: Role,
+    /// Helper role: who plays the main agent (`planner`, a noisy main); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub main: Option<MainKind>,
+    /// Helper role: ask for goal guesses during the trial (rows' `guesses`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub guess: bool,
+}
+
+impl TrialPlan {
+    /// Who plays the main agent: the participant (`External`) in the main role, else the
+    /// plan's main.
+    pub fn main_kind(&self) -> MainKind {
+        match self.role {
+            Role::Main => MainKind::External,
+            Role::Helper => self.main.unwrap_or_default(),
+        }
+    }
+
+    /// The rollout the trial plays: the plan's helper (main role) or the helper seat played
+    /// from outside (helper role), with the trial's rollout seed and step limit.
+    pub fn rollout_config(&self) -> RolloutConfig {
+        RolloutConfig {
+            helper: self.helper,
+            seed: self.rollout_seed,
+            options: self.options.clone(),
+            max_steps: self.max_steps,
+            external_helper: self.role == Role::Helper,
+            ..Default::default()
+        }
+    }
+
+    /// The trial's session, as the page starts it.
+    pub fn session(&self) -> Result<crate::session::Session, String> {
+        let ep = self.episode.episode()?;
+        crate::session::Session::start(&ep, self.rollout_config(), self.main_kind()).map_err(|e| e.to_string())
+    }
 }
 
 /// A participant id as given (URL `PROLIFIC_PID`, `pid`, …): letters, digits, `_`, `-`,
@@ -106,7 +146,10 @@ pub fn assign(p: &Protocol, number: u64) -> Vec<TrialPlan> {
             partner: p.partner_name(ci),
             rollout_seed: 0,
             max_steps: p.max_steps,
-            questions: p.questions.iter().filter(|q| q.follows(&c.key, c.helper, practice)).map(|q| q.id().to_string()).collect(),
+            questions: p.questions.iter().filter(|q| q.follows(&c.key, c.alone(), practice)).map(|q| q.id().to_string()).collect(),
+            role: c.role,
+            main: c.main,
+            guess: c.guess,
         }
     };
     let mut out = Vec::new();
@@ -205,6 +248,44 @@ mod tests {
         assert_eq!((s[1].trial_index, s[1].condition.as_str(), s[1].episode.id.as_str()), (1, "nopa", "test:22"));
         assert_eq!(s[1].partner, "partner B");
         assert_eq!(s[1].helper, HelperKind::Nopa);
+    }
+
+    #[test]
+    fn a_helper_role_condition_plans_the_helper_seat_beside_its_main() {
+        let json = serde_json::json!({
+            "format": super::super::PROTOCOL_FORMAT, "study_id": "s", "consent": "c", "debrief": "d", "trials_per_participant": 2,
+            "episodes": [{"test": 0}, {"test": 1}, {"test": 22}, {"test": 23}],
+            "conditions": [{"key": "nopa", "helper": "nopa"}, {"key": "seat", "role": "helper", "main": "human", "guess": true}],
+            "questions": [{"kind": "likert", "id": "helpful", "text": "Helpful?", "after": ["partner"]}, {"kind": "text", "id": "solo", "text": "Alone?", "after": ["alone"]}]
+        });
+        let p = Protocol::parse(&json.to_string()).unwrap();
+        // Participant 1: row 1 → conditions 1, 0; episodes (1 + c) mod 4 → 2, 1.
+        let s = assign(&p, 1);
+        let seat = &s[0];
+        assert_eq!((seat.condition.as_str(), seat.episode.id.as_str(), seat.role, seat.helper, seat.guess), ("seat", "test:22", Role::Helper, HelperKind::None, true));
+        let human = MainKind::Human { temperature: MainKind::HUMAN_T, rate: MainKind::HUMAN_P };
+        assert_eq!((seat.main, seat.main_kind()), (Some(human), human));
+        // The main agent is the participant's partner: "partner" questions follow, "alone" ones do not.
+        assert_eq!(seat.questions, ["helpful"]);
+        let cfg = seat.rollout_config();
+        assert!(cfg.external_helper);
+        assert_eq!((cfg.seed, cfg.max_steps, cfg.helper), (0, 250, HelperKind::None));
+        // The session it starts: the helper seat waits after the warm-up, the main plays by itself.
+        let mut session = seat.session().unwrap();
+        assert!(session.external_helper());
+        assert_eq!(session.rollout().main_kind(), human);
+        for _ in 0..crate::task::WARMUP {
+            assert!(session.tick().is_some(), "the warm-up plays without the seat");
+        }
+        assert!(session.tick().is_none(), "then the seat is waited for");
+        let main_trial = &s[1];
+        assert_eq!((main_trial.role, main_trial.main, main_trial.main_kind(), main_trial.guess), (Role::Main, None, MainKind::External, false));
+        assert!(!main_trial.rollout_config().external_helper);
+        // In JSON a main-role plan has the fields it had before.
+        let j = serde_json::to_value(main_trial).unwrap();
+        assert!(j.get("role").is_none() && j.get("main").is_none() && j.get("guess").is_none(), "{j}");
+        let j = serde_json::to_value(seat).unwrap();
+        assert_eq!((j["role"].as_str(), j["main"].as_str(), j["guess"].as_bool()), (Some("helper"), Some("human:4,0.1"), Some(true)));
     }
 
     #[test]

@@ -10,6 +10,7 @@ mod assign;
 pub mod balance;
 pub mod csp;
 pub mod figure;
+mod guess;
 pub mod markdown;
 mod protocol;
 mod rows;
@@ -19,7 +20,8 @@ pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
 pub use protocol::{
-    AssignServer, Assignment, Completion, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, Repeats, ResolvedEpisode, Sink, TextFormat,
+    AssignServer, Assignment, Completion, Condition, EpisodeRef, Page, PartnerNames, Practice, Protocol, ProtocolError, Question, Repeats, ResolvedEpisode, Role, Sink, TextFormat,
     PROTOCOL_FORMAT,
 };
-pub use rows::{is_session_id, row_id, rows_from_json, to_csv, trials_from_csv, Answer, Row, StepRow, TrialRow};
+pub use rows::{is_session_id, row_id, rows_from_json, to_csv, trials_from_csv, Answer, Guess, Row, StepRow, TrialRow};
+pub use guess::{guess, guess_f1};

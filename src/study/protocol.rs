@@ -4,6 +4,7 @@
 //! page (through the wasm facade) run this same code.
 
 use crate::agents::{HelperKind, HelperOptions};
+use crate::rollout::MainKind;
 use crate::task::{TaskType, MAX_STEPS};
 use serde::{Deserialize, Serialize};
 
@@ -138,10 +139,113 @@ impl ResolvedEpisode {
 pub struct Condition {
     /// The condition's key in the data (e.g. "nopa"); never shown to participants.
     pub key: String,
+    /// The helper policy beside the participant (main role; required there), or `none` in
+    /// the helper role, where the participant is the helper (may be left out there).
+    #[serde(default = "no_helper")]
     pub helper: HelperKind,
     /// Overrides of the helper's settings, checked against the registry.
     #[serde(default)]
     pub options: HelperOptions,
+    /// Which seat the participant plays: the main agent (default) or the helper.
+    #[serde(default, skip_serializing_if = "Role::is_main")]
+    pub role: Role,
+    /// Helper role only, and required there: who plays the main agent, `planner` or a noisy
+    /// main (`boltzmann:10`, `human`, docs/mains.md); never `external`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub main: Option<MainKind>,
+    /// Helper role only: ask the participant for guesses of the main agent's goal (data only).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub guess: bool,
+}
+
+fn no_helper() -> HelperKind {
+    HelperKind::None
+}
+
+/// The seat a participant plays in a trial.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, ts_rs::TS)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// The main agent, who knows the goal; a helper policy (or none) helps.
+    #[default]
+    Main,
+    /// The helper seat, beside a main agent that plays by itself; the goal is not shown.
+    Helper,
+}
+
+impl Role {
+    pub fn is_main(&self) -> bool {
+        *self == Role::Main
+    }
+    pub fn key(self) -> &'static str {
+        match self {
+            Role::Main => "main",
+            Role::Helper => "helper",
+        }
+    }
+    /// Reads "main" or "helper"; the error names the accepted values.
+    pub fn parse(s: &str) -> Result<Role, String> {
+        match s {
+            "main" => Ok(Role::Main),
+            "helper" => Ok(Role::Helper),
+            _ => Err(format!("'{s}' is not a role: use \"main\" (the participant plays the main agent) or \"helper\" (the participant helps it)")),
+        }
+    }
+}
+
+impl std::fmt::Display for Role {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+/// Checks a condition's seat against its other fields (the protocol's conditions and the
+/// jsPsych plugin's parameters alike): the helper role needs a main that plays by itself and
+/// no helper policy; the main role takes neither `main` nor `guess`. Returns the main agent
+/// (`External` in the main role: the participant) or the field that is wrong and why.
+pub fn check_seat(role: Role, helper: HelperKind, main: Option<MainKind>, guess: bool) -> Result<MainKind, (&'static str, String)> {
+    match role {
+        Role::Main => {
+            if let Some(m) = main {
+                return Err(("main", format!("'{m}' names who plays the main agent, but the participant plays it here: main is for \"role\": \"helper\" only")));
+            }
+            if guess {
+                return Err(("guess", "goal guesses are asked of a participant in the helper seat: guess is for \"role\": \"helper\" only".into()));
+            }
+            Ok(MainKind::External)
+        }
+        Role::Helper => {
+            if helper != HelperKind::None {
+                return Err(("helper", format!("'{helper}': the participant plays the helper seat here, so the helper must be absent or \"none\"")));
+            }
+            match main {
+                None => Err(("main", format!("missing: a helper-role condition names who plays the main agent (planner, boltzmann[:T], distracted[:p] or human[:T,p])"))),
+                Some(m) if !m.autonomous() => Err(("main", format!("'{m}': nobody chooses for the main agent while the participant plays the helper; use planner, boltzmann[:T], distracted[:p] or human[:T,p]"))),
+                Some(m) => Ok(m),
+            }
+        }
+    }
+}
+
+impl Condition {
+    /// Whether the participant plays with nobody beside them (main role, helper `none`).
+    pub fn alone(&self) -> bool {
+        self.role == Role::Main && self.helper == HelperKind::None
+    }
+
+    /// What the condition is, in words (`owah protocol check`).
+    pub fn describe(&self) -> String {
+        let options = if self.options == HelperOptions::default() { String::new() } else { format!(" (options {})", serde_json::to_string(&self.options).unwrap_or_default()) };
+        match (self.role, self.main) {
+            (Role::Helper, Some(m)) => {
+                let who = if m == MainKind::Planner { "the built-in planner".to_string() } else { format!("the noisy main '{m}' (docs/mains.md)") };
+                let guess = if self.guess { "; asked to guess its goal" } else { "" };
+                format!("the participant helps {who} as the main agent, without seeing its goal{guess}")
+            }
+            _ if self.helper == HelperKind::None => "the participant plays the main agent alone".into(),
+            _ => format!("the participant plays the main agent, helped by {}{options}", self.helper.label()),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, ts_rs::TS)]
@@ -185,7 +289,8 @@ pub enum Question {
     },
 }
 
-/// In a question's `after`: every test trial with a partner.
+/// In a question's `after`: every test trial with a partner (a helper policy, or the main
+/// agent beside a participant in the helper seat).
 pub const AFTER_PARTNER: &str = "partner";
 /// In a question's `after`: every test trial without one.
 pub const AFTER_ALONE: &str = "alone";
@@ -207,15 +312,17 @@ impl Question {
         }
     }
 
-    /// Whether it is asked after a trial of `condition` (with `helper`), the practice or not.
-    /// A condition key names the trials of that condition, the practice among them.
-    pub fn follows(&self, condition: &str, helper: HelperKind, practice: bool) -> bool {
+    /// Whether it is asked after a trial of `condition` (`alone`: without a partner, see
+    /// [`Condition::alone`]; a participant in the helper seat has the main agent as one),
+    /// the practice or not. A condition key names the trials of that condition, the
+    /// practice among them.
+    pub fn follows(&self, condition: &str, alone: bool, practice: bool) -> bool {
         let after = self.after();
         after.is_empty()
             || after.iter().any(|a| match a.as_str() {
                 AFTER_PRACTICE => practice,
-                AFTER_PARTNER => !practice && helper != HelperKind::None,
-                AFTER_ALONE => !practice && helper == HelperKind::None,
+                AFTER_PARTNER => !practice && !alone,
+                AFTER_ALONE => !practice && alone,
                 key => key == condition,
             })
     }
@@ -364,7 +471,7 @@ fn default_episodes() -> Vec<EpisodeRef> {
 fn default_conditions() -> Vec<Condition> {
     [("alone", HelperKind::None), ("nopa", HelperKind::Nopa), ("hp_gpn", HelperKind::HpGpn), ("hp_rg", HelperKind::HpRg)]
         .into_iter()
-        .map(|(k, h)| Condition { key: k.into(), helper: h, options: HelperOptions::default() })
+        .map(|(k, h)| Condition { key: k.into(), helper: h, options: HelperOptions::default(), role: Role::Main, main: None, guess: false })
         .collect()
 }
 
@@ -398,6 +505,13 @@ impl Protocol {
         unknown_keys(&v, "assignment", &["scheme", "seed"])?;
         unknown_list_keys(&v, "questions", &["kind", "id", "text", "min", "max", "left", "right", "required", "after"])?;
         unknown_list_keys(&v, "sinks", &["kind", "url"])?;
+        // `helper` may be left out only where the participant is the helper.
+        for (i, c) in v.get("conditions").and_then(|x| x.as_array()).into_iter().flatten().enumerate() {
+            let main_role = c.get("role").is_none_or(|r| r.as_str() == Some("main"));
+            if main_role && c.is_object() && c.get("helper").is_none() {
+                return Err(bad(format!("conditions[{i}].helper"), "missing: name the helper beside the participant (\"none\" for alone), or set \"role\": \"helper\""));
+            }
+        }
         let p: Protocol = serde_json::from_value(v).map_err(|e| bad("(schema)", e.to_string()))?;
         p.validate()?;
         Ok(p)
@@ -443,6 +557,7 @@ impl Protocol {
             if !keys.insert(c.key.as_str()) {
                 return Err(bad(format!("conditions[{i}].key"), format!("'{}' is used twice", c.key)));
             }
+            check_seat(c.role, c.helper, c.main, c.guess).map_err(|(field, why)| bad(format!("conditions[{i}].{field}"), why))?;
             c.options.validate().map_err(|e| bad(format!("conditions[{i}].options"), e))?;
             c.options.check_for(c.helper).map_err(|e| bad(format!("conditions[{i}].options"), e))?;
         }
@@ -664,6 +779,55 @@ mod tests {
             assert_eq!(e.field, field, "{e}");
             assert!(!e.why.is_empty());
         }
+    }
+
+    #[test]
+    fn a_helper_role_condition_names_its_main_and_no_helper() {
+        let with = |conds: serde_json::Value| {
+            let mut v = minimal();
+            v["conditions"] = conds;
+            v["trials_per_participant"] = 2.into();
+            check(v)
+        };
+        let p = with(serde_json::json!([
+            {"key": "alone", "helper": "none"},
+            {"key": "help_planner", "role": "helper", "main": "planner"},
+            {"key": "help_noisy", "role": "helper", "main": "boltzmann:10", "helper": "none", "guess": true},
+            {"key": "nopa", "helper": "nopa", "role": "main"}
+        ]))
+        .unwrap();
+        let c = &p.conditions;
+        assert_eq!((c[1].role, c[1].main, c[1].helper, c[1].guess), (Role::Helper, Some(MainKind::Planner), HelperKind::None, false));
+        assert_eq!((c[2].main, c[2].guess), (Some(MainKind::Boltzmann { temperature: 10.0 }), true));
+        assert_eq!((c[3].role, c[3].main), (Role::Main, None));
+        assert!(c[0].alone() && !c[1].alone() && !c[3].alone());
+        assert_eq!(c[1].describe(), "the participant helps the built-in planner as the main agent, without seeing its goal");
+        assert_eq!(c[2].describe(), "the participant helps the noisy main 'boltzmann:10' (docs/mains.md) as the main agent, without seeing its goal; asked to guess its goal");
+        assert_eq!(c[0].describe(), "the participant plays the main agent alone");
+        assert_eq!(c[3].describe(), "the participant plays the main agent, helped by NOPA");
+        // Written back, a main-role condition keeps its old form, a helper-role one its fields.
+        let back = serde_json::to_value(&p.conditions).unwrap();
+        assert_eq!(back[3], serde_json::json!({"key": "nopa", "helper": "nopa", "options": {}}));
+        assert_eq!(back[2], serde_json::json!({"key": "help_noisy", "helper": "none", "options": {}, "role": "helper", "main": "boltzmann:10", "guess": true}));
+        assert_eq!(Protocol::parse(&serde_json::to_string(&p).unwrap()).unwrap(), p);
+
+        let fails = |conds: serde_json::Value, field: &str, says: &str| {
+            let e = with(conds).expect_err(field);
+            assert_eq!(e.field, field, "{e}");
+            assert!(e.why.contains(says), "{e}");
+        };
+        fails(serde_json::json!([{"key": "h", "role": "helper", "main": "planner", "helper": "nopa"}]), "conditions[0].helper", "absent or \"none\"");
+        fails(serde_json::json!([{"key": "a", "helper": "none"}, {"key": "h", "role": "helper"}]), "conditions[1].main", "missing");
+        fails(serde_json::json!([{"key": "h", "role": "helper", "main": "external"}]), "conditions[0].main", "nobody chooses");
+        fails(serde_json::json!([{"key": "n", "helper": "nopa", "main": "planner"}]), "conditions[0].main", "for \"role\": \"helper\" only");
+        fails(serde_json::json!([{"key": "n", "helper": "nopa", "guess": true}]), "conditions[0].guess", "helper seat");
+        fails(serde_json::json!([{"key": "n"}]), "conditions[0].helper", "missing");
+        fails(serde_json::json!([{"key": "n", "role": "main"}]), "conditions[0].helper", "missing");
+        // A bad main or role is the schema's error, naming the value.
+        let e = with(serde_json::json!([{"key": "h", "role": "helper", "main": "boltzmann:0"}])).unwrap_err();
+        assert!(e.why.contains("temperature 0"), "{e}");
+        let e = with(serde_json::json!([{"key": "h", "role": "watcher", "main": "planner"}])).unwrap_err();
+        assert!(e.why.contains("watcher"), "{e}");
     }
 
     #[test]

@@ -9,7 +9,10 @@
 //! (two sessions) never share a key. Exports made before sessions have no `session` (read
 //! as "") and keys without it; they load as they are.
 
+use super::protocol::Role;
 use crate::agents::HelperKind;
+use crate::rollout::MainKind;
+use crate::task::Goal;
 use crate::world::{Action, Outcome};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -83,6 +86,24 @@ pub struct StepRow {
     /// The helper's three most supported goal predicates with their share of live
     /// particles, best first (empty for helpers without a belief). Never shown.
     pub belief_top3: Vec<(String, f64)>,
+    /// The participant's seat (absent: the main agent). In the helper role `helper_action`
+    /// is the participant's (the step record's `actions[1]`), `main_action` the main agent's,
+    /// and `helper` is `none`.
+    #[serde(default, skip_serializing_if = "Role::is_main")]
+    pub role: Role,
+}
+
+/// A participant's guess of the main agent's goal (helper role with `guess`), as given at
+/// `step`, with its F1 against the true goal ([`super::guess::guess_f1`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct Guess {
+    /// The step the world was at when the guess was given (0 before the first step).
+    pub step: u32,
+    /// The guessed predicates, in the episode's own ids (`{rel, obj, container, count}`).
+    pub goal: Goal,
+    /// Class-level F1 against the true goal, as the helper's belief is scored (paper Fig. 4b).
+    pub f1: f64,
 }
 
 /// An answer to a post-trial question.
@@ -129,13 +150,30 @@ pub struct TrialRow {
     pub hash: String,
     /// The trial as a `nopa-recording/1` file (JSON text): the demo's Import replays it.
     pub recording: String,
+    /// The participant's seat (absent: the main agent).
+    #[serde(default, skip_serializing_if = "Role::is_main")]
+    pub role: Role,
+    /// Helper role: who played the main agent (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub main: Option<MainKind>,
+    /// The trial's rollout seed (the plan's `rollout_seed`; absent: 0, as every protocol trial):
+    /// the analysis's planner runs use it.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub rollout_seed: u64,
+    /// Goal guesses given during the trial, in order (helper role with `guess`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub guesses: Vec<Guess>,
+}
+
+fn is_zero(x: &u64) -> bool {
+    *x == 0
 }
 
 /// The CSV columns of step and trial rows, in order; `q_<id>` columns follow for answers.
-pub const CSV_COLUMNS: [&str; 27] = [
+pub const CSV_COLUMNS: [&str; 31] = [
     "trial_type", "row_id", "study", "participant", "session", "trial_index", "practice", "episode", "condition", "helper", "step",
     "main_action", "helper_action", "main_outcome", "helper_outcome", "hash", "time_elapsed", "rt", "resumed", "away_ms", "helper_ms",
-    "belief_top3", "length", "success", "max_steps", "started_at", "recording",
+    "belief_top3", "length", "success", "max_steps", "started_at", "recording", "role", "main", "rollout_seed", "guesses",
 ];
 
 /// A session id as the page makes them: 8–64 letters, digits, `_`, `-` (no `/`, so the
@@ -179,12 +217,14 @@ pub fn to_csv(rows: &[Row]) -> String {
                 s.episode.clone(), s.condition.clone(), s.helper.key().into(), s.step.to_string(), json(&s.main_action), json(&s.helper_action),
                 json(&s.main_outcome), json(&s.helper_outcome), s.hash.clone(), s.time_elapsed.to_string(), s.rt.to_string(),
                 s.resumed.to_string(), s.away_ms.to_string(), s.helper_ms.map(|x| x.to_string()).unwrap_or_default(), json(&s.belief_top3), String::new(), String::new(), String::new(), String::new(),
+                String::new(), s.role.key().into(), String::new(), String::new(), String::new(),
             ],
             Row::Trial(t) => vec![
                 "nopa-trial".into(), t.row_id.clone(), t.study.clone(), t.participant.clone(), t.session.clone(), t.trial_index.to_string(), t.practice.to_string(),
                 t.episode.clone(), t.condition.clone(), t.helper.key().into(), String::new(), String::new(), String::new(), String::new(), String::new(),
                 t.hash.clone(), t.time_elapsed.to_string(), String::new(), String::new(), t.away_ms.to_string(), String::new(), String::new(), t.length.to_string(), t.success.to_string(),
-                t.max_steps.to_string(), t.started_at.to_string(), t.recording.clone(),
+                t.max_steps.to_string(), t.started_at.to_string(), t.recording.clone(), t.role.key().into(), t.main.map(|m| m.to_string()).unwrap_or_default(),
+                t.rollout_seed.to_string(), if t.guesses.is_empty() { String::new() } else { json(&t.guesses) },
             ],
         };
         for q in &qs {
@@ -272,6 +312,8 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
     // Optional: exports made before sessions have neither column.
     let opt = |name: &str| head.iter().position(|h| h == name);
     let (rec_col, session_col, away_col, started_col) = (opt("recording"), opt("session"), opt("away_ms"), opt("started_at"));
+    // Optional too: exports made before the helper seat.
+    let (role_col, main_col, seed_col, guesses_col) = (opt("role"), opt("main"), opt("rollout_seed"), opt("guesses"));
     let qcols: Vec<(usize, String)> = head.iter().enumerate().filter_map(|(i, h)| h.strip_prefix("q_").map(|q| (i, q.to_string()))).collect();
     let mut out = Vec::new();
     for (n, r) in body.iter().enumerate() {
@@ -316,6 +358,22 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
             },
             answers,
             recording: rec_col.and_then(|i| r.get(i)).cloned().unwrap_or_default(),
+            role: match role_col.and_then(|i| r.get(i)) {
+                Some(v) if !v.is_empty() => Role::parse(v).map_err(|e| format!("row {line}: role {e}"))?,
+                _ => Role::Main,
+            },
+            main: match main_col.and_then(|i| r.get(i)) {
+                Some(v) if !v.is_empty() => Some(MainKind::parse(v).map_err(|e| format!("row {line}: main: {e}"))?),
+                _ => None,
+            },
+            rollout_seed: match seed_col.and_then(|i| r.get(i)) {
+                Some(v) if !v.is_empty() => v.parse().map_err(|_| format!("row {line}: rollout_seed '{v}' is not a whole number"))?,
+                _ => 0,
+            },
+            guesses: match guesses_col.and_then(|i| r.get(i)) {
+                Some(v) if !v.is_empty() => serde_json::from_str(v).map_err(|e| format!("row {line}: guesses: {e}"))?,
+                _ => Vec::new(),
+            },
         });
     }
     Ok(out)
@@ -332,7 +390,7 @@ mod tests {
             episode: "test:0".into(), condition: "nopa".into(), helper: HelperKind::Nopa, step: 1,
             main_action: Action::Walktowards { target: Target::Room(crate::world::RoomId(2)) }, helper_action: Action::Noop,
             main_outcome: Ok(Effect::Walking), helper_outcome: Ok(Effect::Nothing), hash: "ab".into(), time_elapsed: 1200.5,
-            rt: 800.0, resumed: true, away_ms: 65000.0, helper_ms: Some(3.5), belief_top3: vec![("plate on table".into(), 0.5)],
+            rt: 800.0, resumed: true, away_ms: 65000.0, helper_ms: Some(3.5), belief_top3: vec![("plate on table".into(), 0.5)], role: Role::Main,
         }
     }
 
@@ -341,7 +399,7 @@ mod tests {
             row_id: "s/p1/k7Hq2mZx/1/trial".into(), study: "s".into(), participant: "p1".into(), session: "k7Hq2mZx".into(), trial_index: 1, practice: false,
             episode: "test:0".into(), condition: "nopa".into(), helper: HelperKind::Nopa, length: 40, success: true, max_steps: 250,
             started_at: 1.7e12, time_elapsed: 9000.0, away_ms: 65000.0, answers: [("helpful".to_string(), Answer::Rating(6)), ("notes".to_string(), Answer::Text("it said \"hi\", then,\nleft".into()))].into(),
-            hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(),
+            hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(), role: Role::Main, main: None, rollout_seed: 0, guesses: Vec::new(),
         }
     }
 
@@ -369,6 +427,44 @@ mod tests {
         assert_eq!(trials_from_csv(&csv).unwrap(), vec![trial()]);
     }
 
+    /// A helper-seat trial beside a noisy main, with two guesses.
+    fn helper_trial() -> TrialRow {
+        let pred = |count| crate::task::GoalPred { rel: crate::task::Rel::On, obj: crate::world::GoalClass::Plate, container: crate::world::FurnId(3), count };
+        TrialRow {
+            condition: "seat".into(),
+            helper: HelperKind::None,
+            role: Role::Helper,
+            main: Some(MainKind::Boltzmann { temperature: 10.0 }),
+            rollout_seed: 7,
+            guesses: vec![Guess { step: 5, goal: Goal { preds: vec![pred(1)] }, f1: 0.5 }, Guess { step: 20, goal: Goal { preds: vec![pred(2)] }, f1: 1.0 }],
+            ..trial()
+        }
+    }
+
+    #[test]
+    fn a_helper_seat_trial_says_whose_seat_it_was_in_json_and_csv() {
+        let t = helper_trial();
+        let v = serde_json::to_value(Row::Trial(t.clone())).unwrap();
+        assert_eq!((v["role"].as_str(), v["main"].as_str(), v["rollout_seed"].as_u64()), (Some("helper"), Some("boltzmann:10"), Some(7)));
+        assert_eq!(v["guesses"][1], serde_json::json!({"step": 20, "goal": {"preds": [{"rel": "on", "obj": "plate", "container": 3, "count": 2}]}, "f1": 1.0}));
+        assert_eq!(serde_json::from_value::<Row>(v).unwrap(), Row::Trial(t.clone()));
+        // A main-role row is written as before: none of the new keys.
+        let v = serde_json::to_value(Row::Trial(trial())).unwrap();
+        for k in ["role", "main", "rollout_seed", "guesses"] {
+            assert!(v.get(k).is_none(), "{k} in {v}");
+        }
+        let mut s = step();
+        s.role = Role::Helper;
+        let csv = to_csv(&[Row::Step(s), Row::Step(step()), Row::Trial(t.clone()), Row::Trial(trial())]);
+        let recs = parse_csv(&csv).unwrap();
+        let at = |name: &str| recs[0].iter().position(|h| h == name).unwrap();
+        assert_eq!([&recs[1][at("role")], &recs[2][at("role")], &recs[3][at("role")], &recs[4][at("role")]], ["helper", "main", "helper", "main"]);
+        assert_eq!((recs[3][at("main")].as_str(), recs[3][at("rollout_seed")].as_str(), recs[4][at("main")].as_str()), ("boltzmann:10", "7", ""));
+        assert_eq!(trials_from_csv(&csv).unwrap(), vec![t, trial()]);
+        let bad = csv.replace(",boltzmann:10,", ",boltzmann:0,");
+        assert!(trials_from_csv(&bad).unwrap_err().contains("row 4: main"), "{}", trials_from_csv(&bad).unwrap_err());
+    }
+
     #[test]
     fn exports_made_before_sessions_still_load() {
         // A step row and a trial row as the page wrote them before sessions and resumes.
@@ -382,6 +478,8 @@ mod tests {
         let t = trials_from_csv(csv).unwrap();
         assert_eq!((t[0].session.as_str(), t[0].row_id.as_str(), t[0].length, t[0].away_ms), ("", "s/p1/1/trial", 40, 0.0));
         assert_eq!(t[0].answers["helpful"], Answer::Rating(6));
+        assert_eq!((t[0].role, t[0].main, t[0].rollout_seed, t[0].guesses.len()), (Role::Main, None, 0, 0));
+        assert_eq!(s.role, Role::Main);
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! plugin parameter that is wrong.
 
 use super::assign::TrialPlan;
-use super::protocol::{resolve, EpisodeRef, ResolvedEpisode};
+use super::protocol::{check_seat, resolve, EpisodeRef, ResolvedEpisode, Role};
 use crate::agents::{HelperKind, HelperOptions};
 use crate::task::{TaskType, MAX_STEPS};
 use serde_json::{Map, Value};
@@ -23,6 +23,9 @@ pub const PARAMETERS: &[&str] = &[
     "condition",
     "partner_name",
     "rollout_seed",
+    "role",
+    "main",
+    "guess",
 ];
 
 /// A wrong parameter: which one and why.
@@ -165,8 +168,23 @@ pub fn trial_plan(json: &str, trial_index: u32) -> Result<TrialPlan, ParamError>
         }
         Some(v) => episode_file(&m, v)?,
     };
-    let key = string(&m, "helper")?.unwrap_or("nopa");
+    let role = match string(&m, "role")? {
+        None => Role::Main,
+        Some(r) => Role::parse(r).map_err(|e| bad("role", e))?,
+    };
+    let main = match string(&m, "main")? {
+        None => None,
+        Some(k) => Some(crate::rollout::MainKind::parse(k).map_err(|e| bad("main", e))?),
+    };
+    let guess = match m.get("guess") {
+        None | Some(Value::Null) => false,
+        Some(Value::Bool(b)) => *b,
+        Some(v) => return Err(bad("guess", format!("{v} is not true or false"))),
+    };
+    // The participant in the helper seat has no helper policy beside them.
+    let key = string(&m, "helper")?.unwrap_or(if role == Role::Helper { "none" } else { "nopa" });
     let helper = HelperKind::parse(key).ok_or_else(|| bad("helper", HelperKind::unknown(key)))?;
+    check_seat(role, helper, main, guess).map_err(|(field, why)| bad(field, why))?;
     let options = match m.get("helper_options") {
         None | Some(Value::Null) => HelperOptions::default(),
         Some(o @ Value::Object(_)) => {
@@ -180,7 +198,7 @@ pub fn trial_plan(json: &str, trial_index: u32) -> Result<TrialPlan, ParamError>
     if !(1..=MAX_STEPS as u64).contains(&max_steps) {
         return Err(bad("max_steps", format!("must be 1–{MAX_STEPS}, not {max_steps}")));
     }
-    let condition = string(&m, "condition")?.unwrap_or(helper.key()).to_string();
+    let condition = string(&m, "condition")?.unwrap_or(if role == Role::Helper { "helper_seat" } else { helper.key() }).to_string();
     if !super::protocol::is_token(&condition, 32) {
         return Err(bad("condition", "use 1–32 letters, digits, '_', '-' or '.'"));
     }
@@ -200,6 +218,9 @@ pub fn trial_plan(json: &str, trial_index: u32) -> Result<TrialPlan, ParamError>
         max_steps: max_steps as u32,
         // The plugin asks nothing: the host timeline's own plugins ask.
         questions: Vec::new(),
+        role,
+        main,
+        guess,
     })
 }
 
@@ -314,6 +335,43 @@ mod tests {
         let both = why(serde_json::json!({"episode_json": file(7), "seed": 7}));
         assert_eq!((both.parameter.as_str(), both.why.as_str()), ("episode_json", "give either episode_json or apartment + task + seed, not both"));
         assert_eq!(why(serde_json::json!({"episode_json": file(7), "episode": {"test": 0}})).why, "give either episode_json or episode, not both");
+    }
+
+    #[test]
+    fn the_helper_seat_is_a_role_beside_a_main_that_plays_by_itself() {
+        let ok = serde_json::json!({"episode": {"test": 0}, "role": "helper", "main": "boltzmann:10", "guess": true});
+        let p = plan(ok.clone()).unwrap();
+        assert_eq!((p.role, p.main, p.guess, p.helper), (Role::Helper, Some(crate::rollout::MainKind::Boltzmann { temperature: 10.0 }), true, HelperKind::None));
+        // Without a condition key the data says whose seat it was, not a helper's name.
+        assert_eq!(p.condition, "helper_seat");
+        let cfg = p.rollout_config();
+        assert!(cfg.external_helper && cfg.helper == HelperKind::None);
+        assert_eq!(p.main_kind(), crate::rollout::MainKind::Boltzmann { temperature: 10.0 });
+        // An explicit "none" is the same seat.
+        assert_eq!(plan(serde_json::json!({"episode": {"test": 0}, "role": "helper", "main": "planner", "helper": "none"})).unwrap().helper, HelperKind::None);
+        let with = |k: &str, v: Value| {
+            let mut o = ok.clone();
+            o[k] = v;
+            plan(o).unwrap_err()
+        };
+        let e = with("helper", serde_json::json!("nopa"));
+        assert_eq!(e.parameter, "helper");
+        assert!(e.why.contains("absent or \"none\""), "{}", e.why);
+        let e = with("main", serde_json::json!("external"));
+        assert_eq!(e.parameter, "main");
+        assert!(e.why.contains("nobody chooses for the main agent"), "{}", e.why);
+        let e = with("main", serde_json::json!("boltzmann:-1"));
+        assert_eq!(e.parameter, "main");
+        assert!(e.why.contains("temperature"), "{}", e.why);
+        assert_eq!(with("role", serde_json::json!("watcher")).parameter, "role");
+        assert_eq!(with("guess", serde_json::json!("yes")).parameter, "guess");
+        assert_eq!(fails_on(serde_json::json!({"episode": {"test": 0}, "role": "helper"})), "main");
+        // The main role takes neither a main nor guesses.
+        assert_eq!(fails_on(serde_json::json!({"episode": {"test": 0}, "main": "planner"})), "main");
+        assert_eq!(fails_on(serde_json::json!({"episode": {"test": 0}, "guess": true})), "guess");
+        let p = plan(serde_json::json!({"episode": {"test": 0}, "role": "main"})).unwrap();
+        assert_eq!((p.role, p.main, p.main_kind()), (Role::Main, None, crate::rollout::MainKind::External));
+        assert!(!p.rollout_config().external_helper);
     }
 
     #[test]
