@@ -8,9 +8,16 @@
 //! (rollout seed 0) under the same step limits, and the paired t-test of NOPA's human
 //! speedups against its planner speedups over episodes. Which rows count (one per
 //! `row_id`, one session per participant) is [`super::sessions`]'s job.
+//!
+//! Helper-role trials (the participant in the helper seat, docs/study.md) are analysed
+//! apart, in [`Analysis::helper_seat`]: there is no human alone trial, so L_alone is a
+//! planner run of the trial's main agent alone (same episode, rollout seed and step limit),
+//! and the person's speedup is set beside NOPA's in the same seat (a NOPA run with the same
+//! main), paired over episodes as NOPA's human and planner speedups are.
 
-use super::protocol::{resolve, EpisodeRef, Protocol, Repeats};
+use super::protocol::{resolve, EpisodeRef, Protocol, Repeats, Role};
 use super::rows::{Answer, TrialRow};
+use crate::rollout::MainKind;
 use super::sessions::{select, Exclusion};
 use super::stats::{paired_t, sample_mean_se, SampleMean, TTest};
 use crate::agents::{HelperKind, HelperOptions};
@@ -57,6 +64,35 @@ pub struct Analysis {
     pub conditions: BTreeMap<String, ConditionResult>,
     /// NOPA with humans vs NOPA with the planner, paired over episodes.
     pub nopa_human_vs_planner: Option<TTest>,
+    /// The helper-role conditions by key (absent without any).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub helper_seat: BTreeMap<String, SeatResult>,
+}
+
+/// A helper-role condition: the participant helped `main` from the helper seat.
+#[derive(Clone, Debug, Serialize)]
+pub struct SeatResult {
+    pub main: MainKind,
+    pub trials: usize,
+    pub success_rate: f64,
+    /// L_alone / L_person − 1 over episodes, L_alone from a planner run of the main alone.
+    pub speedup: Option<SampleMean>,
+    pub per_episode: BTreeMap<String, Option<f64>>,
+    /// NOPA in the same seat beside the same main, on the same episodes, seeds and limits.
+    pub nopa_speedup: Option<SampleMean>,
+    pub nopa_per_episode: BTreeMap<String, Option<f64>>,
+    /// The person's speedup − NOPA's, per episode that has both (mean ± SE, n − 1).
+    pub minus_nopa: Option<SampleMean>,
+    pub minus_nopa_per_episode: BTreeMap<String, f64>,
+    /// The same differences' paired t-test.
+    pub vs_nopa: Option<TTest>,
+    /// The main agent alone (planner runs), per episode: the L_alone used.
+    pub alone_length: BTreeMap<String, u32>,
+    /// NOPA's run length per episode (a failure counts its limit).
+    pub nopa_length: BTreeMap<String, u32>,
+    pub answers: BTreeMap<String, SampleMean>,
+    /// Mean F1 of the participants' goal guesses at each step they were given (none without guesses).
+    pub guess_f1: BTreeMap<u32, SampleMean>,
 }
 
 /// Episode ids as the rows write them ("test:3", "a3/setup_table/7") back to episodes.
@@ -75,16 +111,27 @@ pub fn episode_ref(id: &str) -> Result<EpisodeRef, String> {
     Err(format!("episode '{id}': use test:N or aA/task/seed"))
 }
 
-/// Runs the planner as the main agent: the length and success of one run of `helper` on
-/// the episode `id` with the step limit `max_steps`.
-pub type PlannerRun<'a> = &'a dyn Fn(&str, HelperKind, &HelperOptions, u32) -> Result<(u32, bool), String>;
+/// One run with an autonomous main agent: `helper` beside `main` on the episode `episode`
+/// with the rollout seed `seed` and the step limit `max_steps`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec<'a> {
+    pub episode: &'a str,
+    pub helper: HelperKind,
+    pub options: &'a HelperOptions,
+    pub main: MainKind,
+    pub seed: u64,
+    pub max_steps: u32,
+}
 
-/// The native planner run (rollout seed 0, as the page's trials).
-pub fn planner_run(id: &str, helper: HelperKind, options: &HelperOptions, max_steps: u32) -> Result<(u32, bool), String> {
-    let r = resolve(&episode_ref(id)?, id).map_err(|e| e.to_string())?;
-    let ep = r.episode()?;
-    let cfg = crate::eval::RunConfig { options: options.clone(), max_steps, ..Default::default() };
-    let t = crate::eval::run_episode(&ep, helper, 0, &cfg).map_err(|e| e.to_string())?;
+/// Plays a run: its length and success.
+pub type PlannerRun<'a> = &'a dyn Fn(&RunSpec) -> Result<(u32, bool), String>;
+
+/// The native run (the page's trials play rollout seed 0 unless the plugin gives another).
+pub fn planner_run(r: &RunSpec) -> Result<(u32, bool), String> {
+    let e = resolve(&episode_ref(r.episode)?, r.episode).map_err(|e| e.to_string())?;
+    let ep = e.episode()?;
+    let cfg = crate::eval::RunConfig { options: r.options.clone(), max_steps: r.max_steps, main: r.main, ..Default::default() };
+    let t = crate::eval::run_episode(&ep, r.helper, r.seed, &cfg).map_err(|e| e.to_string())?;
     Ok((t.length, t.success))
 }
 
@@ -94,23 +141,32 @@ fn counted(length: u32, success: bool, max_steps: u32) -> (u32, bool) {
 }
 
 /// Whether answers to question `q` count for `condition`.
-fn asked_after(protocol: Option<&Protocol>, q: &str, condition: &str, helper: HelperKind) -> bool {
+/// (`alone`: a main-role trial without a helper.)
+fn asked_after(protocol: Option<&Protocol>, q: &str, condition: &str, alone: bool) -> bool {
     match protocol.and_then(|p| p.questions.iter().find(|x| x.id() == q)) {
-        Some(q) => q.follows(condition, helper == HelperKind::None, false),
-        None => helper != HelperKind::None,
+        Some(q) => q.follows(condition, alone, false),
+        None => !alone,
     }
 }
 
-/// The step limit of one (condition, episode) cell of human trials.
-fn step_limit(cell: &[&TrialRow], cond: &str, ep: &str) -> Result<Option<u32>, String> {
+/// The step limit and rollout seed of one (condition, episode) cell of human trials: a
+/// planner run replays the cell's setting, so the cell must have one.
+fn step_limit(cell: &[&TrialRow], cond: &str, ep: &str) -> Result<Option<(u32, u64)>, String> {
     let limits: BTreeSet<u32> = cell.iter().map(|t| t.max_steps).collect();
-    match limits.len() {
-        0 | 1 => Ok(limits.into_iter().next()),
-        _ => Err(format!(
-            "condition '{cond}', episode {ep}: trials with step limits {}; a speedup compares trials under one limit",
-            limits.iter().map(u32::to_string).collect::<Vec<_>>().join(" and ")
-        )),
+    let seeds: BTreeSet<u64> = cell.iter().map(|t| t.rollout_seed).collect();
+    let listed = |v: Vec<String>| v.join(" and ");
+    if limits.len() > 1 {
+        return Err(format!("condition '{cond}', episode {ep}: trials with step limits {}; a speedup compares trials under one limit", listed(limits.iter().map(u32::to_string).collect())));
     }
+    if seeds.len() > 1 {
+        return Err(format!("condition '{cond}', episode {ep}: trials with rollout seeds {}; the planner runs replay one seed per episode", listed(seeds.iter().map(u64::to_string).collect())));
+    }
+    Ok(limits.into_iter().next().zip(seeds.into_iter().next()))
+}
+
+/// The episodes where both `a` and `b` have a value, in episode order: (episode, a, b).
+fn paired<'m>(a: &'m BTreeMap<String, Option<f64>>, b: &BTreeMap<String, Option<f64>>) -> Vec<(&'m str, f64, f64)> {
+    a.iter().filter_map(|(e, x)| Some((e.as_str(), (*x)?, (*b.get(e)?)?))).collect()
 }
 
 /// Analyses the test trials (practice rows are left out) of one session per participant;
@@ -119,18 +175,24 @@ fn step_limit(cell: &[&TrialRow], cond: &str, ep: &str) -> Result<Option<u32>, S
 pub fn analyze(rows: &[TrialRow], protocol: Option<&Protocol>, planner: Option<PlannerRun>) -> Result<Analysis, String> {
     let repeats = protocol.map(|p| p.repeats).unwrap_or_default();
     let selection = select(rows, repeats, protocol.map(|p| p.trials_per_participant))?;
-    let trials: Vec<&TrialRow> = selection.trials.iter().collect();
-    if trials.is_empty() {
+    let all: Vec<&TrialRow> = selection.trials.iter().collect();
+    if all.is_empty() {
         return Err("no test trials in the data (practice trials are not analysed)".into());
+    }
+    let (seat_trials, trials): (Vec<&TrialRow>, Vec<&TrialRow>) = all.iter().copied().partition(|t| t.role == Role::Helper);
+    if let Some(t) = seat_trials.iter().find(|t| t.helper != HelperKind::None) {
+        return Err(format!("'{}': a helper-role trial with helper {}; the participant is the helper there", t.row_id, t.helper));
     }
     let alones: BTreeSet<&str> = trials.iter().filter(|t| t.helper == HelperKind::None).map(|t| t.condition.as_str()).collect();
     let alone = match alones.len() {
         1 => alones.into_iter().next().unwrap_or_default().to_string(),
+        // Only helper-role trials: their L_alone comes from planner runs.
+        0 if trials.is_empty() => String::new(),
         0 => return Err("no alone trials (helper none): speedups need each episode's length alone".into()),
         _ => return Err(format!("several conditions without a helper ({}): keep one", alones.into_iter().collect::<Vec<_>>().join(", "))),
     };
     let options = |cond: &str| protocol.and_then(|p| p.condition(cond)).map(|(_, c)| c.options.clone()).unwrap_or_default();
-    let episodes: Vec<String> = trials.iter().map(|t| t.episode.clone()).collect::<BTreeSet<_>>().into_iter().collect();
+    let episodes: Vec<String> = all.iter().map(|t| t.episode.clone()).collect::<BTreeSet<_>>().into_iter().collect();
     let cell = |cond: &str, ep: &str| -> Vec<&TrialRow> { trials.iter().copied().filter(|t| t.condition == cond && t.episode == ep).collect() };
     let lengths = |c: &[&TrialRow]| -> Vec<(u32, bool)> { c.iter().map(|t| counted(t.length, t.success, t.max_steps)).collect() };
     // The planner alone on each episode that has human alone trials, under their limit (an
@@ -138,8 +200,8 @@ pub fn analyze(rows: &[TrialRow], protocol: Option<&Protocol>, planner: Option<P
     let mut planner_alone: BTreeMap<&str, (u32, bool)> = BTreeMap::new();
     if let Some(run) = planner {
         for e in &episodes {
-            if let Some(limit) = step_limit(&cell(&alone, e), &alone, e)? {
-                let (len, ok) = run(e, HelperKind::None, &options(&alone), limit)?;
+            if let Some((limit, seed)) = step_limit(&cell(&alone, e), &alone, e)? {
+                let (len, ok) = run(&RunSpec { episode: e, helper: HelperKind::None, options: &options(&alone), main: MainKind::Planner, seed, max_steps: limit })?;
                 planner_alone.insert(e, counted(len, ok, limit));
             }
         }
@@ -155,7 +217,7 @@ pub fn analyze(rows: &[TrialRow], protocol: Option<&Protocol>, planner: Option<P
         let mut answers: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         for t in &mine {
             for (q, a) in &t.answers {
-                if let (Answer::Rating(n), true) = (a, asked_after(protocol, q, key, helper)) {
+                if let (Answer::Rating(n), true) = (a, asked_after(protocol, q, key, helper == HelperKind::None)) {
                     answers.entry(q.clone()).or_default().push(*n as f64);
                 }
             }
@@ -172,8 +234,8 @@ pub fn analyze(rows: &[TrialRow], protocol: Option<&Protocol>, planner: Option<P
                 per_episode.insert(e.clone(), speedup(&lengths(&cell(&alone, e)), &lengths(&h)));
                 if let Some(run) = planner {
                     let p = match (planner_alone.get(e.as_str()), step_limit(&h, key, e)?) {
-                        (Some(a), Some(limit)) => {
-                            let (len, ok) = run(e, helper, &options(key), limit)?;
+                        (Some(a), Some((limit, seed))) => {
+                            let (len, ok) = run(&RunSpec { episode: e, helper, options: &options(key), main: MainKind::Planner, seed, max_steps: limit })?;
                             speedup(&[*a], &[counted(len, ok, limit)])
                         }
                         _ => None,
@@ -199,9 +261,10 @@ pub fn analyze(rows: &[TrialRow], protocol: Option<&Protocol>, planner: Option<P
         );
     }
     let nopa_human_vs_planner = conditions.values().find(|c| c.helper == HelperKind::Nopa).and_then(|c| {
-        let (h, p): (Vec<f64>, Vec<f64>) = c.per_episode.iter().filter_map(|(e, h)| Some(((*h)?, (*c.planner_per_episode.get(e)?)?))).unzip();
+        let (h, p): (Vec<f64>, Vec<f64>) = paired(&c.per_episode, &c.planner_per_episode).into_iter().map(|(_, h, p)| (h, p)).unzip();
         paired_t(&h, &p)
     });
+    let helper_seat = seat_results(&seat_trials, &episodes, protocol, planner)?;
     let mut warnings = Vec::new();
     if !selection.conflicting.is_empty() {
         warnings.push(format!(
@@ -211,8 +274,8 @@ pub fn analyze(rows: &[TrialRow], protocol: Option<&Protocol>, planner: Option<P
         ));
     }
     Ok(Analysis {
-        participants: trials.iter().map(|t| &t.participant).collect::<BTreeSet<_>>().len(),
-        trials: trials.len(),
+        participants: all.iter().map(|t| &t.participant).collect::<BTreeSet<_>>().len(),
+        trials: all.len(),
         episodes,
         alone,
         failure_rule: FAILURE_RULE.into(),
@@ -222,7 +285,92 @@ pub fn analyze(rows: &[TrialRow], protocol: Option<&Protocol>, planner: Option<P
         warnings,
         conditions,
         nopa_human_vs_planner,
+        helper_seat,
     })
+}
+
+/// The helper-role conditions (see the module's notes): per condition and episode, the main
+/// agent alone and NOPA beside it, each one planner run with the cell's main, rollout seed
+/// and step limit; without `planner`, no speedups.
+fn seat_results(trials: &[&TrialRow], episodes: &[String], protocol: Option<&Protocol>, planner: Option<PlannerRun>) -> Result<BTreeMap<String, SeatResult>, String> {
+    let mut out = BTreeMap::new();
+    let keys: BTreeSet<&str> = trials.iter().map(|t| t.condition.as_str()).collect();
+    // One run per setting: conditions that share a main share its alone runs.
+    let mut runs: BTreeMap<(String, &str, String, u64, u32), (u32, bool)> = BTreeMap::new();
+    for key in keys {
+        let mine: Vec<&TrialRow> = trials.iter().copied().filter(|t| t.condition == key).collect();
+        let from_protocol = protocol.and_then(|p| p.condition(key)).and_then(|(_, c)| c.main);
+        let main_of = |t: &TrialRow| t.main.or(from_protocol).ok_or_else(|| format!("'{}': a helper-role trial that does not say who played the main agent (main)", t.row_id));
+        let main = main_of(mine[0])?;
+        for t in &mine {
+            let m = main_of(t)?;
+            if m != main {
+                return Err(format!("condition '{key}' has helper-role trials beside main agents {main} and {m}"));
+            }
+        }
+        let mut s = SeatResult {
+            main,
+            trials: mine.len(),
+            success_rate: mine.iter().filter(|t| t.success).count() as f64 / mine.len() as f64,
+            speedup: None,
+            per_episode: BTreeMap::new(),
+            nopa_speedup: None,
+            nopa_per_episode: BTreeMap::new(),
+            minus_nopa: None,
+            minus_nopa_per_episode: BTreeMap::new(),
+            vs_nopa: None,
+            alone_length: BTreeMap::new(),
+            nopa_length: BTreeMap::new(),
+            answers: BTreeMap::new(),
+            guess_f1: BTreeMap::new(),
+        };
+        let mut answers: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+        let mut f1: BTreeMap<u32, Vec<f64>> = BTreeMap::new();
+        for t in &mine {
+            for (q, a) in &t.answers {
+                if let (Answer::Rating(n), true) = (a, asked_after(protocol, q, key, false)) {
+                    answers.entry(q.clone()).or_default().push(*n as f64);
+                }
+            }
+            for g in &t.guesses {
+                f1.entry(g.step).or_default().push(g.f1);
+            }
+        }
+        s.answers = answers.into_iter().filter_map(|(q, v)| Some((q, sample_mean_se(&v)?))).collect();
+        s.guess_f1 = f1.into_iter().filter_map(|(k, v)| Some((k, sample_mean_se(&v)?))).collect();
+        if let Some(run) = planner {
+            let none = HelperOptions::default();
+            for e in episodes {
+                let h: Vec<&TrialRow> = mine.iter().copied().filter(|t| &t.episode == e).collect();
+                let Some((limit, seed)) = step_limit(&h, key, e)? else { continue };
+                let mut play = |helper: HelperKind| -> Result<(u32, bool), String> {
+                    let k = (e.clone(), helper.key(), main.to_string(), seed, limit);
+                    if let Some(r) = runs.get(&k) {
+                        return Ok(*r);
+                    }
+                    let (len, ok) = run(&RunSpec { episode: e, helper, options: &none, main, seed, max_steps: limit })?;
+                    Ok(*runs.entry(k).or_insert(counted(len, ok, limit)))
+                };
+                let alone = play(HelperKind::None)?;
+                let nopa = play(HelperKind::Nopa)?;
+                let person: Vec<(u32, bool)> = h.iter().map(|t| counted(t.length, t.success, t.max_steps)).collect();
+                s.alone_length.insert(e.clone(), alone.0);
+                s.nopa_length.insert(e.clone(), nopa.0);
+                s.per_episode.insert(e.clone(), speedup(&[alone], &person));
+                s.nopa_per_episode.insert(e.clone(), speedup(&[alone], &[nopa]));
+            }
+        }
+        let vals = |m: &BTreeMap<String, Option<f64>>| -> Vec<f64> { m.values().flatten().copied().collect() };
+        s.speedup = sample_mean_se(&vals(&s.per_episode));
+        s.nopa_speedup = sample_mean_se(&vals(&s.nopa_per_episode));
+        let pairs = paired(&s.per_episode, &s.nopa_per_episode);
+        s.minus_nopa_per_episode = pairs.iter().map(|(e, h, n)| (e.to_string(), h - n)).collect();
+        s.minus_nopa = sample_mean_se(&s.minus_nopa_per_episode.values().copied().collect::<Vec<_>>());
+        let (h, n): (Vec<f64>, Vec<f64>) = pairs.iter().map(|(_, h, n)| (*h, *n)).unzip();
+        s.vs_nopa = paired_t(&h, &n);
+        out.insert(key.to_string(), s);
+    }
+    Ok(out)
 }
 
 /// "m ± se (n k)", the SE "n/a" below 2 values.
@@ -237,6 +385,31 @@ fn session_text(s: &str) -> String {
     } else {
         format!("`{s}`")
     }
+}
+
+/// The rule of the helper-seat table, as the report states it.
+pub const SEAT_RULE: &str = "The participant played the helper seat beside the main agent named, without seeing its goal. L_alone is a planner run of that main agent alone on the same episode, rollout seed and step limit; NOPA is a planner run with NOPA in the same seat beside the same main. Speedup L_alone / L_helped − 1 per episode; person − NOPA is their difference per episode, mean ± SE over the episodes that have both (SE: sample SD, n − 1, over √n), with its paired t-test.";
+
+/// The helper-seat section in Markdown.
+fn seat_markdown(a: &Analysis) -> String {
+    let ms = |m: &Option<SampleMean>| m.as_ref().map_or("—".to_string(), |m| mean_se_text(m, 2));
+    let mut s = format!("\n## The participant as the helper\n\n{SEAT_RULE}\n\n");
+    s += "| condition | main agent | trials | success | speedup (person) | speedup (NOPA) | person − NOPA | paired test |\n|---|---|---|---|---|---|---|---|\n";
+    for (k, c) in &a.helper_seat {
+        let t = c.vs_nopa.map_or("—".to_string(), |t| format!("t({}) = {:.2}, p = {:.2}", t.df, t.t, t.p));
+        s += &format!("| {k} | {} | {} | {:.0}% | {} | {} | {} | {t} |\n", c.main, c.trials, 100.0 * c.success_rate, ms(&c.speedup), ms(&c.nopa_speedup), ms(&c.minus_nopa));
+    }
+    for (k, c) in a.helper_seat.iter().filter(|(_, c)| !c.answers.is_empty()) {
+        let list: Vec<String> = c.answers.iter().map(|(q, m)| format!("{q} {}", mean_se_text(m, 2))).collect();
+        s += &format!("\nAnswers after `{k}`: {}.\n", list.join("; "));
+    }
+    for (k, c) in a.helper_seat.iter().filter(|(_, c)| !c.guess_f1.is_empty()) {
+        s += &format!("\nGoal guesses in `{k}`, F1 against the true goal by step (mean ± SE over trials):\n\n| step | F1 |\n|---|---|\n");
+        for (step, m) in &c.guess_f1 {
+            s += &format!("| {step} | {} |\n", mean_se_text(m, 2));
+        }
+    }
+    s
 }
 
 /// The table in Markdown.
@@ -265,6 +438,9 @@ pub fn markdown(a: &Analysis) -> String {
     match &a.nopa_human_vs_planner {
         Some(t) => s += &format!("\nNOPA, human vs planner main agent (paired over {} episodes): t({}) = {:.2}, p = {:.2}; mean difference {:.3}.\n", t.n, t.df, t.t, t.p, t.mean),
         None => s += "\nNOPA, human vs planner: no paired test (needs NOPA trials, planner runs and at least 2 episodes with both).\n",
+    }
+    if !a.helper_seat.is_empty() {
+        s += &seat_markdown(a);
     }
     if !a.exclusions.is_empty() {
         s += &format!("\n## Participants with several sessions (repeats: {})\n\n", serde_json::to_value(a.repeats).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default());
@@ -375,8 +551,10 @@ mod tests {
 
     /// The planner: alone 50, 60, 40 steps on test:0, 1, 2; NOPA 25, 40, 40; HP_RG 50, a
     /// failure, 80. It must be given the human trials' limit, 100.
-    fn fake_planner(calls: &RefCell<Vec<(String, HelperKind, u32)>>) -> impl Fn(&str, HelperKind, &HelperOptions, u32) -> Result<(u32, bool), String> + '_ {
-        move |e: &str, h: HelperKind, _: &HelperOptions, max_steps: u32| {
+    fn fake_planner(calls: &RefCell<Vec<(String, HelperKind, u32)>>) -> impl Fn(&RunSpec) -> Result<(u32, bool), String> + '_ {
+        move |r: &RunSpec| {
+            let (e, h, max_steps) = (r.episode, r.helper, r.max_steps);
+            assert_eq!((r.main, r.seed), (MainKind::Planner, 0), "main-role planner runs: the planner, seed 0");
             calls.borrow_mut().push((e.to_string(), h, max_steps));
             Ok(match (h, e) {
                 (HelperKind::None, E0) => (50, true),
@@ -511,6 +689,128 @@ mod tests {
         assert!(md.contains("- `p3`: kept `p3second`; left out `p3first0`. 2 sessions: kept the first complete one (repeats: first_complete)."), "{md}");
         assert!(md.contains("## Warnings") && md.contains("s/p2/p2sessio/1/trial"));
         assert!(md.contains("t(2) = 0.20, p = 0.86"), "{md}");
+    }
+
+    const BOLTZMANN: MainKind = MainKind::Boltzmann { temperature: 10.0 };
+
+    /// A helper-role trial: the participant helped a Boltzmann main (rollout seed 7).
+    fn seat_row(p: &str, index: u32, ep: &str, len: u32, ok: bool, guesses: &[(u32, f64)]) -> TrialRow {
+        let mut t = row(p, &format!("{p}sessio"), index, "seat", ep, len, ok, 5000.0 + index as f64, &[("helpful", 5)]);
+        t.helper = HelperKind::None;
+        t.role = Role::Helper;
+        t.main = Some(BOLTZMANN);
+        t.rollout_seed = 7;
+        t.guesses = guesses.iter().map(|&(step, f1)| crate::study::Guess { step, goal: Default::default(), f1 }).collect();
+        t
+    }
+
+    /// Person in the seat: test:0 40 and 60 steps, test:1 30, test:2 a failure (limit 100).
+    fn seat_rows() -> Vec<TrialRow> {
+        vec![
+            seat_row("h1", 1, E0, 40, true, &[(5, 0.5), (10, 1.0)]),
+            seat_row("h1", 2, E1, 30, true, &[]),
+            seat_row("h2", 1, E0, 60, true, &[(5, 0.25)]),
+            seat_row("h2", 2, E2, 77, false, &[]),
+        ]
+    }
+
+    /// Beside the Boltzmann main: alone 100, 60, 50 steps on test:0, 1, 2; NOPA 80, 40, 50.
+    /// Main-role runs as [`fake_planner`].
+    fn fake_seat_planner(calls: &RefCell<Vec<(String, HelperKind, u32)>>) -> impl Fn(&RunSpec) -> Result<(u32, bool), String> + '_ {
+        move |r: &RunSpec| {
+            if r.main == MainKind::Planner {
+                return fake_planner(calls)(r);
+            }
+            assert_eq!((r.main, r.seed, r.max_steps), (BOLTZMANN, 7, 100), "the trial's main, seed and limit");
+            calls.borrow_mut().push((r.episode.to_string(), r.helper, r.max_steps));
+            Ok(match (r.helper, r.episode) {
+                (HelperKind::None, E0) => (100, true),
+                (HelperKind::None, E1) => (60, true),
+                (HelperKind::None, _) => (50, true),
+                (HelperKind::Nopa, E0) => (80, true),
+                (HelperKind::Nopa, E1) => (40, true),
+                (HelperKind::Nopa, _) => (50, true),
+                (h, _) => panic!("no {h} run in the helper seat's analysis"),
+            })
+        }
+    }
+
+    #[test]
+    fn the_person_in_the_helper_seat_against_the_main_alone_and_nopa_by_hand() {
+        let calls = RefCell::new(Vec::new());
+        let run = fake_seat_planner(&calls);
+        let a = analyze(&seat_rows(), None, Some(&run)).unwrap();
+        // Only helper-role trials: no alone condition is needed, and none of the main-role table.
+        assert_eq!((a.participants, a.trials, a.alone.as_str()), (2, 4, ""));
+        assert!(a.conditions.is_empty());
+        let s = &a.helper_seat["seat"];
+        assert_eq!((s.main, s.trials, s.success_rate), (BOLTZMANN, 4, 0.75));
+        // One alone and one NOPA run per episode: 6.
+        assert_eq!(calls.borrow().len(), 6, "{:?}", calls.borrow());
+        assert_eq!(s.alone_length.values().copied().collect::<Vec<_>>(), [100, 60, 50]);
+        assert_eq!(s.nopa_length.values().copied().collect::<Vec<_>>(), [80, 40, 50]);
+        // Person: test:0 100/50 − 1 = 1; test:1 60/30 − 1 = 1; test:2 the failure counts 100:
+        // 50/100 − 1 = −1/2. Mean 1/2; deviations 1/2, 1/2, −1 → squares 3/2, variance 3/4,
+        // SE √(3/4 / 3) = 1/2.
+        close(s.per_episode[E0].unwrap(), 1.0);
+        close(s.per_episode[E2].unwrap(), -0.5);
+        mean_se(s.speedup, 0.5, Some(0.5), 3);
+        // NOPA: 100/80 − 1 = 1/4, 60/40 − 1 = 1/2, 50/50 − 1 = 0: mean 1/4.
+        mean_se(s.nopa_speedup, 0.25, Some((0.0625f64 / 3.0).sqrt()), 3);
+        // Person − NOPA: 3/4, 1/2, −1/2; mean 1/4; deviations 1/2, 1/4, −3/4 → squares 7/8,
+        // variance 7/16, SE √(7/48); t = (1/4)/√(7/48), df 2.
+        close(s.minus_nopa_per_episode[E0], 0.75);
+        close(s.minus_nopa_per_episode[E1], 0.5);
+        close(s.minus_nopa_per_episode[E2], -0.5);
+        mean_se(s.minus_nopa, 0.25, Some((7.0f64 / 48.0).sqrt()), 3);
+        let t = s.vs_nopa.unwrap();
+        assert_eq!((t.df, t.n), (2, 3));
+        close(t.mean, 0.25);
+        close(t.t, 0.25 / (7.0f64 / 48.0).sqrt());
+        // Guesses: step 5 F1 1/2 and 1/4 → 3/8 ± √((1/32)/2) = 1/8; step 10 one guess, no SE.
+        mean_se(s.guess_f1.get(&5).copied(), 0.375, Some(0.125), 2);
+        mean_se(s.guess_f1.get(&10).copied(), 1.0, None, 1);
+        // Answers after a helper-role trial count as after a trial with a partner.
+        mean_se(s.answers.get("helpful").copied(), 5.0, Some(0.0), 4);
+        let j = serde_json::to_value(&a).unwrap();
+        assert_eq!(j["helper_seat"]["seat"]["main"], "boltzmann:10");
+        assert_eq!(j["helper_seat"]["seat"]["minus_nopa"]["n"], 3);
+        let md = markdown(&a);
+        // 1/4 ± √(7/48) = 0.25 ± 0.38; t = 0.66, p for df 2 = 1 − t/√(t² + 2) = 0.58.
+        assert!(md.contains("| seat | boltzmann:10 | 4 | 75% | 0.50 ± 0.50 (n 3) | 0.25 ± 0.14 (n 3) | 0.25 ± 0.38 (n 3) | t(2) = 0.66, p = 0.58 |"), "{md}");
+        assert!(md.contains(SEAT_RULE));
+        assert!(md.contains("| 5 | 0.38 ± 0.12 (n 2) |") && md.contains("| 10 | 1.00 ± n/a (n 1) |"), "{md}");
+        // Without planner runs: no speedups, the rest stays.
+        let a = analyze(&seat_rows(), None, None).unwrap();
+        assert!(a.helper_seat["seat"].speedup.is_none() && a.helper_seat["seat"].minus_nopa.is_none());
+        assert_eq!(a.helper_seat["seat"].guess_f1.len(), 2);
+    }
+
+    #[test]
+    fn a_main_role_analysis_is_the_same_beside_helper_role_trials() {
+        let p = protocol("first_complete");
+        let calls = RefCell::new(Vec::new());
+        let alone = analyze(&study_rows(), Some(&p), Some(&fake_planner(&calls))).unwrap();
+        let both: Vec<TrialRow> = study_rows().into_iter().chain(seat_rows()).collect();
+        let mixed = analyze(&both, Some(&p), Some(&fake_seat_planner(&calls))).unwrap();
+        assert_eq!(serde_json::to_value(&mixed.conditions).unwrap(), serde_json::to_value(&alone.conditions).unwrap());
+        assert_eq!(mixed.nopa_human_vs_planner, alone.nopa_human_vs_planner);
+        assert_eq!((mixed.trials, mixed.participants), (alone.trials + 4, alone.participants + 2));
+        assert!(serde_json::to_value(&alone).unwrap().get("helper_seat").is_none(), "a main-role analysis.json has no helper_seat");
+        // A helper-role trial that names no main, and whose protocol does not either, is refused.
+        let mut rows = seat_rows();
+        rows[1].main = None;
+        let e = analyze(&rows, None, None).unwrap_err();
+        assert!(e.contains("s/h1/h1sessio/2/trial") && e.contains("main"), "{e}");
+        rows[1].main = Some(MainKind::Planner);
+        assert!(analyze(&rows, None, None).unwrap_err().contains("boltzmann:10 and planner"));
+        let mut rows = seat_rows();
+        rows[0].helper = HelperKind::Nopa;
+        assert!(analyze(&rows, None, None).unwrap_err().contains("helper-role trial with helper nopa"));
+        let mut rows = seat_rows();
+        rows[2].rollout_seed = 8;
+        let e = analyze(&rows, None, Some(&fake_seat_planner(&calls))).unwrap_err();
+        assert!(e.contains("condition 'seat', episode test:0") && e.contains("rollout seeds 7 and 8"), "{e}");
     }
 
     #[test]

@@ -179,7 +179,7 @@ mod tests {
             .collect();
         Analysis {
             participants: 1, trials: 1, episodes: vec![], alone: "alone".into(), failure_rule: String::new(), repeats: Repeats::FirstComplete,
-            exclusions: vec![], conflicting_rows: vec![], warnings: vec![], conditions, nopa_human_vs_planner: None,
+            exclusions: vec![], conflicting_rows: vec![], warnings: vec![], conditions, nopa_human_vs_planner: None, helper_seat: BTreeMap::new(),
         }
     }
 

@@ -618,6 +618,9 @@ mod cli {
                             file.display(), nopa::study::PROTOCOL_FORMAT, p.study_id, p.conditions.len(), p.episodes.len(), p.trials_per_participant,
                             if p.practice.is_some() { " + practice" } else { "" }
                         );
+                        for c in &p.conditions {
+                            println!("  {}: {}", c.key, c.describe());
+                        }
                         println!("{}", p.assignment_note());
                         if let Some(site) = site {
                             let page = site.join("experiment").join("index.html");
