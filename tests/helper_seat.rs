@@ -206,3 +206,48 @@ fn step_back_undoes_a_whole_walk_or_one_action() {
     assert_eq!(s.step_back_choice(), 1);
     assert_eq!(s.state().step, 4);
 }
+
+#[test]
+fn a_suggested_helper_answers_from_the_episode_so_far_not_from_the_questions_asked() {
+    // Two sessions play the same steps (NOPA's own choices, taken every step); one asks its
+    // shadow NOPA at every step, the other only every fifth step and after stepping back. A
+    // shadow that missed the steps it was not asked about would answer differently.
+    let c = &cases()[0];
+    let start = || Session::start(&episode(c), RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, MainKind::Planner).expect("session");
+    let (mut every, mut sometimes) = (start(), start());
+    let mut asked = 0;
+    for i in 0..40u32 {
+        if every.finished() {
+            break;
+        }
+        let a = every.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action;
+        if i % 5 == 0 {
+            assert_eq!(sometimes.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action, a, "step {i}");
+            asked += 1;
+        }
+        if i >= WARMUP {
+            every.choose_helper(a).expect("legal");
+            sometimes.choose_helper(a).expect("legal");
+        }
+        every.tick().expect("a step");
+        sometimes.tick().expect("a step");
+    }
+    assert!(asked >= 4);
+    assert_eq!(every.state().hash_hex(), sometimes.state().hash_hex());
+    // NOPA's own rollout: the same steps.
+    let nopa = actions_of(c, HelperKind::Nopa);
+    assert_eq!(every.history().iter().map(|r| r.actions[1]).collect::<Vec<_>>(), nopa[..every.history().len()]);
+    // Back three steps: the suggestion is the one NOPA made at that state.
+    let n = every.history().len();
+    for _ in 0..3 {
+        sometimes.step_back();
+    }
+    assert_eq!(sometimes.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action, nopa[n - 3]);
+    // Another helper or seed is another shadow: HP_RG's first choice after the warm-up.
+    let mut fresh = start();
+    for _ in 0..WARMUP {
+        assert_eq!(fresh.suggest_helper(HelperKind::HpRg, c.seed).expect("waits").choice.action, Action::Noop);
+        fresh.tick().expect("warm-up");
+    }
+    assert_eq!(fresh.suggest_helper(HelperKind::HpRg, c.seed).expect("a suggestion").choice.action, actions_of(c, HelperKind::HpRg)[WARMUP as usize]);
+}

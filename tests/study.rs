@@ -126,11 +126,23 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
 
 #[test]
 fn owah_protocol_check_accepts_the_shipped_files_and_names_a_bad_field() {
-    for f in ["paper", "pilot"] {
+    for f in ["paper", "pilot", "helper-seat"] {
         let path = format!("{}/examples/protocols/{f}.json", env!("CARGO_MANIFEST_DIR"));
         let out = Command::new(env!("CARGO_BIN_EXE_owah")).args(["protocol", "check", &path]).output().unwrap();
         assert!(out.status.success(), "{f}: {}", String::from_utf8_lossy(&out.stderr));
-        assert!(String::from_utf8_lossy(&out.stdout).contains("valid"));
+        let said = String::from_utf8_lossy(&out.stdout);
+        assert!(said.contains("valid"));
+        // Each condition in words.
+        let lines: &[&str] = match f {
+            "helper-seat" => &[
+                "  help_planner: the participant helps the built-in planner as the main agent, without seeing its goal; asked to guess its goal",
+                "  help_noisy: the participant helps the noisy main 'boltzmann:10' (docs/mains.md) as the main agent, without seeing its goal; asked to guess its goal",
+            ],
+            _ => &["  alone: the participant plays the main agent alone", "  nopa: the participant plays the main agent, helped by NOPA"],
+        };
+        for l in lines {
+            assert!(said.lines().any(|x| x == *l), "{f}: no line {l:?} in\n{said}");
+        }
     }
     let bad = std::env::temp_dir().join(format!("nopa-bad-protocol-{}.json", std::process::id()));
     std::fs::write(&bad, r#"{"format":"nopa-protocol/1","study_id":"x","consent":"c","debrief":"d","trials_per_participant":2,"conditions":[{"key":"a","helper":"hp_rg","options":{"k":5}}]}"#).unwrap();
@@ -161,4 +173,151 @@ fn taking_the_planners_suggestions_on_the_menus_finishes_an_episode() {
     assert!(s.success(), "not done after {} steps", s.state().step);
     assert!(choices < s.state().step, "walks go on by themselves: {choices} choices for {} steps", s.state().step);
     assert!(s.suggest(0).is_none(), "no suggestion once the episode is over");
+}
+
+/// A person in the helper seat who takes HP_RG's choice at every step (`suggest_helper`,
+/// seeded as the trial's rollout seeds its helper), and guesses the goal's first predicate at
+/// steps 10 and 40. Returns the session and the actions chosen, by step.
+fn play_the_helper_seat(t: &nopa::study::TrialPlan) -> (nopa::session::Session, Vec<(u32, nopa::world::Action)>) {
+    let mut s = t.session().unwrap();
+    let mut chosen = Vec::new();
+    while !s.finished() {
+        let sug = s.suggest_helper(nopa::agents::HelperKind::HpRg, t.rollout_seed).expect("a suggestion while the episode runs");
+        if let Some(e) = sug.entity {
+            assert!(s.helper_options(e).contains(&sug.choice), "{:?} is not on the helper's menu of {e:?}", sug.choice);
+        }
+        if s.state().step >= nopa::task::WARMUP {
+            s.choose_helper(sug.choice.action).unwrap();
+            chosen.push((s.state().step, sug.choice.action));
+        } else {
+            assert_eq!(sug.choice.action, nopa::world::Action::Noop, "every helper waits in the warm-up");
+        }
+        s.tick().expect("a step");
+    }
+    (s, chosen)
+}
+
+/// Length and success of `helper` beside `main` (rollout seed 0, limit 250), played directly.
+fn rollout_of(ep: &nopa::task::Episode, main: MainKind, helper: nopa::agents::HelperKind) -> (u32, bool) {
+    let mut r = Rollout::new(ep, main, RolloutConfig { helper, ..Default::default() }).unwrap();
+    r.run();
+    (r.state().step, r.success())
+}
+
+#[test]
+fn a_simulated_helper_seat_study_goes_through_rows_and_owah_analyze() {
+    use nopa::agents::HelperKind;
+    use nopa::study::{Guess, Role, StepRow};
+    use nopa::task::{Goal, WARMUP};
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/protocols/helper-seat.json")).unwrap();
+    let p = Protocol::parse(&text).unwrap();
+    let mut rows = Vec::new();
+    // The lengths each trial had, and the hand-worked runs of its episode: (condition, episode) →
+    // (person, alone, NOPA), each counted under the failure rule.
+    let mut cells = std::collections::BTreeMap::new();
+    let mut f1_at_10 = Vec::new();
+    // Participants 0–3 of the 2-condition, 4-episode Latin square play every cell once.
+    for n in 0..4u64 {
+        let (pid, session) = (format!("seat{n}"), format!("session{n}x"));
+        for t in assign(&p, n).into_iter().filter(|t| !t.practice) {
+            assert_eq!((t.role, t.helper, t.guess), (Role::Helper, HelperKind::None, true));
+            let main = t.main.expect("a helper-role plan names its main");
+            let (s, chosen) = play_the_helper_seat(&t);
+            let ep = t.episode.episode().unwrap();
+            // Taking HP_RG's choice at every step is HP_RG's own rollout beside the same main.
+            let mut same = Rollout::new(&ep, main, RolloutConfig { helper: HelperKind::HpRg, ..Default::default() }).unwrap();
+            let recs = same.run();
+            assert_eq!((s.state().step, s.state().hash_hex()), (same.state().step, same.state().hash_hex()), "{} beside {main}", t.episode.id);
+            // The step records: the person's action in the helper column, the main's in the main's.
+            for (i, rec) in s.history().iter().enumerate() {
+                let want = chosen.iter().find(|(at, _)| *at == i as u32).map_or(nopa::world::Action::Noop, |c| c.1);
+                assert_eq!(rec.actions[1], want, "step {}", i + 1);
+                assert_eq!(rec.actions, recs[i].actions);
+                assert!(i as u32 >= WARMUP || rec.actions[1] == nopa::world::Action::Noop);
+            }
+            let mut guesses = Vec::new();
+            for at in [10u32, 40] {
+                if at <= s.state().step {
+                    let g: Guess = nopa::study::guess(&ep.scene, &ep.goal, at, Goal { preds: vec![ep.goal.preds[0]] }).unwrap();
+                    if at == 10 {
+                        f1_at_10.push(g.f1);
+                    }
+                    guesses.push(g);
+                }
+            }
+            // The step rows as www/trial/step-row.ts builds them from the records.
+            for rec in s.history() {
+                rows.push(Row::Step(StepRow {
+                    row_id: row_id(&p.study_id, &pid, &session, t.trial_index, Some(rec.step)),
+                    study: p.study_id.clone(), participant: pid.clone(), session: session.clone(), trial_index: t.trial_index, practice: false,
+                    episode: t.episode.id.clone(), condition: t.condition.clone(), helper: t.helper, step: rec.step,
+                    main_action: rec.actions[0], helper_action: rec.actions[1], main_outcome: rec.outcomes[0], helper_outcome: rec.outcomes[1],
+                    hash: rec.hash.clone(), time_elapsed: 500.0 * rec.step as f64, rt: 300.0, resumed: false, away_ms: 0.0, helper_ms: None,
+                    belief_top3: Vec::new(), role: t.role,
+                }));
+            }
+            let recording = serde_json::to_string(&s.recording().unwrap()).unwrap();
+            let back = nopa::session::Session::replay(&nopa::session::Recording::parse(&recording).unwrap(), None).unwrap();
+            assert_eq!(back.state().hash_hex(), s.state().hash_hex(), "the trial's recording replays");
+            rows.push(Row::Trial(TrialRow {
+                row_id: row_id(&p.study_id, &pid, &session, t.trial_index, None),
+                study: p.study_id.clone(), participant: pid.clone(), session: session.clone(), trial_index: t.trial_index, practice: false,
+                episode: t.episode.id.clone(), condition: t.condition.clone(), helper: t.helper,
+                length: s.state().step, success: s.success(), max_steps: t.max_steps,
+                started_at: 1.7e12 + 1e6 * (10 * n + t.trial_index as u64) as f64, time_elapsed: 500.0 * s.state().step as f64, away_ms: 0.0,
+                answers: [("understood".to_string(), Answer::Rating(4 + n as i64 % 3))].into(),
+                hash: s.state().hash_hex(), recording, role: t.role, main: t.main, rollout_seed: t.rollout_seed, guesses,
+            }));
+            let counted = |(len, ok): (u32, bool)| if ok { len as f64 } else { t.max_steps as f64 };
+            let person = counted((s.state().step, s.success()));
+            let alone = counted(rollout_of(&ep, main, HelperKind::None));
+            let nopa = counted(rollout_of(&ep, main, HelperKind::Nopa));
+            assert!(cells.insert((t.condition.clone(), t.episode.id.clone()), (person, alone, nopa)).is_none(), "one trial per cell");
+        }
+    }
+    assert_eq!(cells.len(), 8);
+    let dir = std::env::temp_dir().join(format!("nopa-analyze-seat-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, json) = (dir.join("a.csv"), dir.join("b.json"));
+    let half = rows.len() / 2;
+    std::fs::write(&csv, to_csv(&rows[..half])).unwrap();
+    std::fs::write(&json, serde_json::to_string(&rows[half..]).unwrap()).unwrap();
+    let out = dir.join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_owah"))
+        .args(["analyze", csv.to_str().unwrap(), json.to_str().unwrap(), "--out", out.to_str().unwrap(), "--protocol", concat!(env!("CARGO_MANIFEST_DIR"), "/examples/protocols/helper-seat.json")])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "owah analyze failed: {}", String::from_utf8_lossy(&run.stderr));
+    let a: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
+    let md = std::fs::read_to_string(out.join("analysis.md")).unwrap();
+    eprintln!("{md}");
+    assert_eq!((a["participants"].as_u64(), a["trials"].as_u64()), (Some(4), Some(8)));
+    for cond in ["help_planner", "help_noisy"] {
+        let s = &a["helper_seat"][cond];
+        assert_eq!(s["trials"], 4, "{cond}");
+        // Per episode: person − NOPA = (L_alone / L_person − 1) − (L_alone / L_nopa − 1), from
+        // the runs' lengths above.
+        let mut diffs = Vec::new();
+        for ((c, e), (person, alone, nopa)) in &cells {
+            if c != cond {
+                continue;
+            }
+            let want = alone / person - alone / nopa;
+            let got = s["minus_nopa_per_episode"][e].as_f64().unwrap_or_else(|| panic!("{cond} {e}: no difference in {s}"));
+            assert!((got - want).abs() < 1e-12, "{cond} {e}: {got} ≠ {want}");
+            assert_eq!(s["alone_length"][e].as_f64().unwrap(), *alone);
+            diffs.push(want);
+        }
+        assert_eq!(diffs.len(), 4);
+        let mean = diffs.iter().sum::<f64>() / 4.0;
+        let se = (diffs.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / 3.0 / 4.0).sqrt();
+        assert!((s["minus_nopa"]["mean"].as_f64().unwrap() - mean).abs() < 1e-12);
+        assert!((s["minus_nopa"]["se"].as_f64().unwrap() - se).abs() < 1e-12);
+        assert!(md.contains(&format!("| {cond} | {} | 4 |", s["main"].as_str().unwrap())), "{md}");
+    }
+    // Guesses at step 10 in all 8 trials: their mean F1 over both conditions' trials.
+    let at10: Vec<f64> = ["help_planner", "help_noisy"].iter().map(|c| a["helper_seat"][c]["guess_f1"]["10"]["mean"].as_f64().unwrap() * 4.0).collect();
+    assert!((at10.iter().sum::<f64>() - f1_at_10.iter().sum::<f64>()).abs() < 1e-9, "{at10:?} vs {f1_at_10:?}");
+    assert!(md.contains("## The participant as the helper") && md.contains("Goal guesses in `help_noisy`"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -414,6 +414,12 @@ fn seat_markdown(a: &Analysis) -> String {
 
 /// The table in Markdown.
 pub fn markdown(a: &Analysis) -> String {
+    if a.conditions.is_empty() {
+        // Only helper-role trials: no main-role table to head.
+        let mut s = format!("# Human study\n\n{} participants, {} test trials, {} episodes.\n", a.participants, a.trials, a.episodes.len());
+        s += &seat_markdown(a);
+        return s + &notes_markdown(a);
+    }
     let mut s = format!(
         "# Human study\n\n{} participants, {} test trials, {} episodes; speedup against the same episode's alone trials (condition `{}`), mean ± SE over episodes (SE: the sample standard deviation, n − 1, over √n; n/a below 2 values).\n\n",
         a.participants, a.trials, a.episodes.len(), a.alone
@@ -442,6 +448,12 @@ pub fn markdown(a: &Analysis) -> String {
     if !a.helper_seat.is_empty() {
         s += &seat_markdown(a);
     }
+    s + &notes_markdown(a)
+}
+
+/// Who was left out, and the warnings.
+fn notes_markdown(a: &Analysis) -> String {
+    let mut s = String::new();
     if !a.exclusions.is_empty() {
         s += &format!("\n## Participants with several sessions (repeats: {})\n\n", serde_json::to_value(a.repeats).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default());
         for e in &a.exclusions {
@@ -776,8 +788,9 @@ mod tests {
         assert_eq!(j["helper_seat"]["seat"]["main"], "boltzmann:10");
         assert_eq!(j["helper_seat"]["seat"]["minus_nopa"]["n"], 3);
         let md = markdown(&a);
-        // 1/4 ± √(7/48) = 0.25 ± 0.38; t = 0.66, p for df 2 = 1 − t/√(t² + 2) = 0.58.
-        assert!(md.contains("| seat | boltzmann:10 | 4 | 75% | 0.50 ± 0.50 (n 3) | 0.25 ± 0.14 (n 3) | 0.25 ± 0.38 (n 3) | t(2) = 0.66, p = 0.58 |"), "{md}");
+        assert!(md.starts_with("# Human study\n\n2 participants, 4 test trials, 3 episodes.\n\n## The participant as the helper"), "{md}");
+        // 1/4 ± √(7/48) = 0.25 ± 0.38; t = 0.6547, p for df 2 = 1 − t/√(t² + 2) = 0.58.
+        assert!(md.contains("| seat | boltzmann:10 | 4 | 75% | 0.50 ± 0.50 (n 3) | 0.25 ± 0.14 (n 3) | 0.25 ± 0.38 (n 3) | t(2) = 0.65, p = 0.58 |"), "{md}");
         assert!(md.contains(SEAT_RULE));
         assert!(md.contains("| 5 | 0.38 ± 0.12 (n 2) |") && md.contains("| 10 | 1.00 ± n/a (n 1) |"), "{md}");
         // Without planner runs: no speedups, the rest stays.

@@ -807,8 +807,10 @@ mod tests {
         assert_eq!(c[3].describe(), "the participant plays the main agent, helped by NOPA");
         // Written back, a main-role condition keeps its old form, a helper-role one its fields.
         let back = serde_json::to_value(&p.conditions).unwrap();
-        assert_eq!(back[3], serde_json::json!({"key": "nopa", "helper": "nopa", "options": {}}));
-        assert_eq!(back[2], serde_json::json!({"key": "help_noisy", "helper": "none", "options": {}, "role": "helper", "main": "boltzmann:10", "guess": true}));
+        let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        assert_eq!(keys(&back[3]), ["helper", "key", "options"]);
+        assert_eq!(keys(&back[2]), ["guess", "helper", "key", "main", "options", "role"]);
+        assert_eq!((back[2]["role"].as_str(), back[2]["main"].as_str(), back[2]["helper"].as_str()), (Some("helper"), Some("boltzmann:10"), Some("none")));
         assert_eq!(Protocol::parse(&serde_json::to_string(&p).unwrap()).unwrap(), p);
 
         let fails = |conds: serde_json::Value, field: &str, says: &str| {
