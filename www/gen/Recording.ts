@@ -24,4 +24,9 @@ max_steps?: number,
  * The episode file as text: its state holds 64-bit RNG words that JavaScript
  * numbers cannot carry, and a string survives any JSON tool that re-saves the file.
  */
-episode_json: string, steps: Array<RecordedStep>, };
+episode_json: string, 
+/**
+ * A person (or a script) played the helper seat: replaying takes its actions from
+ * the recording, as it takes the main agent's.
+ */
+external_helper?: boolean, steps: Array<RecordedStep>, };

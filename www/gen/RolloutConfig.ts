@@ -22,4 +22,10 @@ helper_speed: number | null,
 /**
  * Step limit (default [`MAX_STEPS`]; a shorter one for experiments and tests).
  */
-max_steps: number, };
+max_steps: number, 
+/**
+ * The helper's actions are chosen from outside, one at a time
+ * ([`Rollout::choose_helper`]): a person plays the helper. `helper` is then `none`.
+ * The seat waits during the warm-up, as every helper does.
+ */
+external_helper: boolean, };

@@ -6,4 +6,19 @@ import type { HelperKind } from "./HelperKind";
 import type { ObjectView } from "./ObjectView";
 import type { TaskType } from "./TaskType";
 
-export type View = { step: number, max_steps: number, success: boolean, finished: boolean, busy: boolean, helper: HelperKind, autopilot: boolean, hash: string, task: TaskType, task_title: string, goal_text: string, goal: Array<GoalView>, apartment: ApartmentView, objects: Array<ObjectView>, agents: Array<AgentView>, };
+/**
+ * The main agent's seat (and the teacher's): the scene, the helper used, and the goal.
+ */
+export type View = { helper: HelperKind, autopilot: boolean, task: TaskType, task_title: string, goal_text: string, goal: Array<GoalView>, step: number, max_steps: number, 
+/**
+ * The episode ended with the goal done (the only thing the helper seat learns of it).
+ */
+success: boolean, finished: boolean, 
+/**
+ * The next tick plays a step (see `Session::busy`).
+ */
+busy: boolean, 
+/**
+ * A person or a script plays the helper seat.
+ */
+external_helper: boolean, hash: string, apartment: ApartmentView, objects: Array<ObjectView>, agents: Array<AgentView>, };
