@@ -57,6 +57,16 @@ export const info = {
     helper: { type: T.STRING, default: "nopa" },
     /** The helper's settings (`k`, `t_prop`, `w_r`, …), checked against the ranges of the registry; unset ones are the helper's defaults. */
     helper_options: { type: T.OBJECT, default: {} as Record<string, number | boolean> },
+    /**
+     * The participant's seat: `"main"` (default), or `"helper"` (the participant helps `main`
+     * without being told its goal). This build's plugin runs main-agent trials only and
+     * refuses `"helper"` with an error that says so; `owah analyze` reads such rows.
+     */
+    role: { type: T.STRING, default: "main" },
+    /** Helper seat only: who plays the main agent, `planner` or a noisy main (`human`, `boltzmann:10`, docs/mains.md). */
+    main: { type: T.STRING, default: null as string | null },
+    /** Helper seat only: asks the participant for guesses of the goal. */
+    guess: { type: T.BOOL, default: false },
     /** Step limit of the trial (1–250; the benchmark's is 250). */
     max_steps: { type: T.INT, default: 250 },
     /** The condition's name in the data (default: the helper key). Never shown. */
