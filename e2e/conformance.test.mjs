@@ -178,8 +178,9 @@ test("Step back then Step repeats the same step, in Watch and in Play mode", { t
     await walk();
     await atStep(page, 2);
     assert.equal(await page.textContent("#hash"), seen[2], "play: the walk's step 2 differs after Step back");
-    // A wait is one choice of one step.
+    // A wait is one choice of one step (after Stop has come back: Wait is enabled again).
     await page.click("#stop");
+    await page.waitForFunction(() => document.querySelector("#stop")?.disabled === true && document.querySelector("#wait")?.disabled === false, null, { timeout: WAIT, polling: 50 });
     const at = await stepNow(page);
     await page.keyboard.press("w");
     await atStep(page, at + 1);

@@ -51,6 +51,17 @@ test("a person plays the helper seat to the end; the page never holds the goal; 
     await page.waitForFunction(() => document.body.dataset.role === "helper" && /\/seat$/.test(document.body.dataset.episode ?? ""), null, { timeout: WAIT });
     assert.match(page.url(), /role=helper/);
     assert.deepEqual(await goalLeaks(page, words), [], "nothing of the goal once seated as the helper");
+    // Both agents are drawn (you as Y, your partner as P); the task is not named on the page.
+    await page.waitForFunction(() => document.querySelector("#plan .agent-you .agent-letter")?.textContent === "Y", null, { timeout: WAIT });
+    assert.equal(await page.isVisible("#plan .agent-helper"), true);
+    assert.equal(await page.isVisible("#plan .agent-main"), true);
+    assert.equal(await page.textContent("#plan .agent-main .agent-letter"), "P");
+    assert.equal(await page.isVisible("#task"), false, "the task selector is not shown in the helper seat");
+    // G, which goes through what the goal needs in the main seat, goes nowhere here.
+    await page.focus("#plan [data-kind=object]");
+    const before = await page.evaluate(() => document.activeElement?.getAttribute("data-id"));
+    await page.keyboard.press("g");
+    assert.equal(await page.evaluate(() => document.activeElement?.getAttribute("data-id")), before, "G does not visit the goal's objects");
     const rnd = lcg(7);
     let acted = 0;
     let lastStep = -1;
@@ -92,6 +103,9 @@ test("a person plays the helper seat to the end; the page never holds the goal; 
     assert.match(end.text, new RegExp(`You helped: ${end.you} steps.*\\(alone ${alone}, with NOPA ${nopa}\\)`));
     // Now, and only now, the goal is told.
     assert.ok(end.text.includes(words[0]), `the goal is revealed (${end.text})`);
+    // Once told, the episode cannot be stepped back into.
+    assert.equal(await page.isDisabled("#step-back"), true, "no Step back after the reveal");
+    assert.equal(await page.isDisabled("#export"), true, "no recording (it holds the episode file) from the helper seat");
     // Back to the main agent's seat: the goal is there again.
     await page.click("#role-main");
     await page.waitForFunction(() => document.body.dataset.role === "main" && (document.querySelector("#goal-text")?.textContent ?? "").trim() !== "", null, { timeout: WAIT });

@@ -444,6 +444,15 @@ impl Rollout {
         Ok(())
     }
 
+    /// Queues the helper's recorded action as it was played, failed or not (replaying a
+    /// recording: a walk towards an object the other agent took meanwhile failed then, and
+    /// must fail again; the state hashes check the rest). External helper only.
+    pub(crate) fn replay_helper(&mut self, a: Action) -> Result<(), ChooseError> {
+        let HelperSeat::External(v) = &mut self.helper else { return Err(ChooseError::HelperPolicyPlays(self.cfg.helper)) };
+        v.pending = Some(a);
+        Ok(())
+    }
+
     /// Drops the helper's queued action (external helper).
     pub fn cancel_helper(&mut self) {
         if let HelperSeat::External(v) = &mut self.helper {

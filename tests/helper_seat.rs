@@ -227,6 +227,30 @@ fn a_suggested_helper_answers_from_the_episode_so_far_not_from_the_questions_ask
         sometimes.step_back();
     }
     assert_eq!(sometimes.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action, nopa[n - 3]);
+    // `every` was asked at every step: back three steps, then two waits nobody asked about.
+    // Its shadow must answer from the branch played, as one that saw only this branch does.
+    for _ in 0..3 {
+        every.step_back();
+    }
+    let mut branch = start();
+    for &h in &nopa[..n - 3] {
+        if branch.state().step >= WARMUP {
+            branch.choose_helper(h).expect("legal");
+        }
+        branch.tick().expect("a step");
+    }
+    for _ in 0..2 {
+        every.choose_helper(Action::Noop).expect("wait");
+        every.tick().expect("a wait");
+        branch.choose_helper(Action::Noop).expect("wait");
+        branch.tick().expect("a wait");
+    }
+    assert_eq!(every.state().hash_hex(), branch.state().hash_hex());
+    assert_eq!(
+        every.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action,
+        branch.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action,
+        "after a step back and steps not asked about"
+    );
     // Another helper or seed is another shadow: HP_RG's first choice after the warm-up.
     let mut fresh = start();
     for _ in 0..WARMUP {

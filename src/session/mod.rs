@@ -249,6 +249,13 @@ impl Session {
         Ok(())
     }
 
+    /// Queues a recorded helper action as it was played (see `Rollout::replay_helper`).
+    pub(super) fn replay_helper(&mut self, a: Action) -> Result<(), ChooseError> {
+        self.now.replay_helper(a)?;
+        self.chosen = true;
+        Ok(())
+    }
+
     /// Cancels a walk in progress (of either seat played from outside).
     pub fn cancel(&mut self) {
         self.now.cancel();
@@ -301,6 +308,7 @@ impl Session {
         self.history.pop();
         self.f1.truncate(u.f1_len);
         self.beliefs.truncate(self.history.len());
+        self.rewind_shadow();
         true
     }
 

@@ -65,7 +65,7 @@ impl Session {
             }
             s.choose(st.main).map_err(|e| format!("recording: step {}: the main agent's action cannot be done: {e}", i + 1))?;
             if rec.external_helper && s.state().step >= crate::task::WARMUP {
-                s.choose_helper(st.helper).map_err(|e| format!("recording: step {}: the helper's action cannot be done: {e}", i + 1))?;
+                s.replay_helper(st.helper).map_err(|e| format!("recording: step {}: {e}", i + 1))?;
             }
             let Some(r) = s.tick() else {
                 return Err(format!("recording: step {}: the episode had already ended", i + 1));

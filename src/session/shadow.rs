@@ -75,6 +75,15 @@ impl Session {
         Some(self.helper_suggestion(a))
     }
 
+    /// Drops the shadow policy if it has seen states past the step now (after a step back):
+    /// the steps played from here on may differ from those it saw.
+    pub(super) fn rewind_shadow(&mut self) {
+        let step = self.state().step;
+        if self.shadow.as_ref().is_some_and(|s| s.seen > step + 1) {
+            self.shadow = None;
+        }
+    }
+
     /// The action as a menu choice of the helper seat.
     fn helper_suggestion(&self, a: Action) -> HelperSuggestion {
         let e = match a {

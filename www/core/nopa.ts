@@ -178,8 +178,9 @@ export function helperOptions(): OptionSpec[] {
 }
 
 /**
- * What both seats' games share: the wasm game they own, stepping, stepping back, the
- * recording, the state hash and the helper's log in words (never the goal).
+ * What both seats' games share: the wasm game they own, stepping, stepping back, the state
+ * hash and the helper's log in words (never the goal; a recording holds the episode file, so
+ * only the main seat's {@link Game} gives one).
  */
 abstract class Played {
   private g: raw.RawGame | null;
@@ -227,14 +228,6 @@ abstract class Played {
   /** The helper's event log from entry `from` on (oldest first); `log(0)` is all of it. */
   log(from = 0): LogEntry[] {
     return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
-  }
-
-  /**
-   * The episode so far as a replayable recording (episode, helper, seed, options, the joint
-   * actions, state hashes and belief summaries per step), for `fromRecording`.
-   */
-  recordingJson(): string {
-    return call(() => this.raw.recordingJson());
   }
 
   /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */
@@ -365,6 +358,14 @@ export class Game extends Played {
     return this.raw.episodeJson();
   }
 
+  /**
+   * The episode so far as a replayable recording (episode, helper, seed, options, the joint
+   * actions, state hashes and belief summaries per step), for {@link Game.fromRecording}.
+   */
+  recordingJson(): string {
+    return call(() => this.raw.recordingJson());
+  }
+
   /** The helper's belief (posterior, particles, chosen move), or `null` for helpers that infer no goal. */
   belief(): BeliefView | null {
     return call(() => (this.raw.belief() as BeliefView | null) ?? null);
@@ -439,7 +440,7 @@ export class HelperSeat extends Played {
     return call(() => new HelperSeat(raw.RawGame.asHelper(apartment, task, seed >>> 0, main)));
   }
 
-  /** Replays a recording of the helper seat ({@link HelperSeat.recordingJson}), every hash checked. */
+  /** Replays a recording of the helper seat (one with `external_helper`), every hash checked. */
   static fromRecording(json: string, upto?: number): HelperSeat {
     const n = upto === undefined ? undefined : Math.max(0, Math.trunc(upto)) >>> 0;
     const g = call(() => raw.RawGame.fromRecording(json, n));

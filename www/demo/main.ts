@@ -22,7 +22,7 @@ import { entityKey } from "../plan/entity";
 import { goalKeys } from "../plan/goal-keys";
 import { wireHowto } from "./howto";
 import { Plan } from "../plan/plan";
-import { copyLink, recordingOptions, recordingParams, wireFiles } from "./share";
+import { copyLink, externalHelper, recordingOptions, recordingParams, wireFiles } from "./share";
 import { TeachPanel } from "./teach";
 import { InversePlanningCard } from "./ip-card";
 import { message, steps } from "../core/text";
@@ -214,13 +214,19 @@ function showNotice(groups: [string, string[]][]): void {
 
 
 /** Draws the plan again at the size its box has now (the layout around it changed). */
+/** The view the plan draws now: the seat's in the helper seat (never the main seat's, which has the goal). */
+function planView(): View | HelperView | null {
+  return role === "helper" ? seatView : view;
+}
+
 function redrawPlan(): void {
-  if (!view) return;
-  chooseLayout(view, ui.planBox);
+  const v = planView();
+  if (!v) return;
+  chooseLayout(v, ui.planBox);
   const size = planSize(ui.planBox);
   const key = focusedKey();
   drawnWidth = size.width;
-  plan.draw(view, size);
+  plan.draw(v, size);
   keepFocus(key);
 }
 
@@ -322,6 +328,9 @@ async function startSeat(n: NopaWorker, p: Params, token: number, notices: strin
   beliefPanel.reset();
   f1Chart.reset();
   seatView = null;
+  view = null;
+  // No second game beside the seat: Compare's would play the main seat's episode (its plan reserves the goal's slots).
+  void compare.reset(p, null);
   document.body.dataset.episode = "";
   if (linkPosition) notices = [...notices, "The position in the link is the main agent's; the helper seat starts from step 0"];
   linkPosition = null;
@@ -363,7 +372,7 @@ function drawSeat(v: HelperView, fresh: boolean): void {
   svg.dataset.busy = String(v.busy);
   if (fresh) {
     const b = document.body.dataset;
-    b.episode = `${params.apartment}/${params.task}/${params.seed}/seat`;
+    b.episode = `${params.apartment}/${params.seed}/seat`;
     b.episodes = String(Number(b.episodes ?? 0) + 1);
     b.link = location.search;
   }
@@ -412,11 +421,10 @@ function show(g: WorkerGame, v: View): GameDriver {
  */
 async function importRecording(json: string, name: string): Promise<void> {
   if (!nw) return;
-  // A recording is shown from the main agent's seat, goal and belief included.
-  if (role === "helper") {
-    seat.dispose();
-    role = "main";
-    renderRole();
+  if (externalHelper(json)) {
+    ui.importError.textContent = `Could not import ${name}: it is a recording of the helper seat (a person played the helper), which the demo does not replay yet.`;
+    ui.importError.hidden = false;
+    return;
   }
   const token = ++startToken;
   driver?.stopTimer();
@@ -439,6 +447,11 @@ async function importRecording(json: string, name: string): Promise<void> {
     return;
   }
   if (token !== startToken) return;
+  // A recording is shown from the main agent's seat, goal and belief included.
+  if (role === "helper") {
+    role = "main";
+    renderRole();
+  }
   forget();
   // The episode's apartment, task and seed go into the selectors and the URL.
   const p = recordingParams(json, v, catalog);
@@ -515,8 +528,10 @@ function renderTransport(): void {
   if (role === "helper") {
     const d = seat.driver;
     const v = seatView;
-    controls.showTransport({ game: !!d, over: !!v?.finished, running: false, step: v?.step ?? 0, busy: !v || v.busy || (d?.choicePending() ?? false) });
-    ui.exportRec.disabled = !d;
+    // Once over, the end card has told the goal: the seat's episode cannot be stepped back into.
+    controls.showTransport({ game: !!d, over: !!v?.finished, running: false, step: v?.finished ? 0 : (v?.step ?? 0), busy: !v || v.busy || (d?.choicePending() ?? false) });
+    // A recording holds the episode file, goal included: not the seat's to hand out.
+    ui.exportRec.disabled = true;
     return;
   }
   controls.showTransport({ game: !!driver, over: !!view?.finished, running: driver?.running ?? false, step: view?.step ?? 0, busy: !!view?.busy || (driver?.choicePending() ?? false) });
@@ -628,7 +643,8 @@ function renderRole(): void {
 
 function wire(): void {
   const open = (entity: Entity, anchor: DOMRect) => void openMenu(entity, anchor);
-  wirePlan(svg, plan, open, () => (view ? goalKeys(view) : []));
+  // G goes through what the goal needs: the main agent's seat only.
+  wirePlan(svg, plan, open, () => (view && role === "main" ? goalKeys(view) : []));
   wireEntityButtons(ui.youHolds, open);
   form.listen(() => {
     const { params: p, notices } = form.readChecked();
@@ -642,7 +658,7 @@ function wire(): void {
     stop: () => (role === "helper" ? seat.driver?.stop() : stop()),
     // The world waits while you decide; Wait lets one step pass (the other agent acts, you do not).
     wait: () => (role === "helper" ? seat.choose({ label: "Wait", action: { type: "noop" } }) : choose({ label: "Wait", action: { type: "noop" } })),
-    stepBack: () => (role === "helper" ? seat.driver?.stepBack() : driver?.stepBack()),
+    stepBack: () => (role === "helper" ? !seatView?.finished && seat.driver?.stepBack() : driver?.stepBack()),
     setSpeed: (s) => {
       speed = s;
       plan.stepMs = Math.min(400, 1000 / s);
@@ -701,13 +717,14 @@ function wire(): void {
   window.addEventListener("resize", () => {
     if (resizeTimer) clearTimeout(resizeTimer);
     resizeTimer = setTimeout(() => {
-      if (!view) return;
-      chooseLayout(view, ui.planBox);
+      const v = planView();
+      if (!v) return;
+      chooseLayout(v, ui.planBox);
       const size = planSize(ui.planBox);
       if (Math.abs(size.width - drawnWidth) < 24) return;
       const key = focusedKey();
       drawnWidth = size.width;
-      plan.draw(view, size);
+      plan.draw(v, size);
       keepFocus(key);
     }, 200);
   });
@@ -715,9 +732,7 @@ function wire(): void {
 
 async function main(): Promise<void> {
   setStatus("Loading…");
-  wireHowto(ui.howto, () => {
-    if (view) redrawPlan();
-  });
+  wireHowto(ui.howto, () => redrawPlan());
   nw = NopaWorker.start(WORKER_URL);
   window.nopaClient = nw;
   const info = await nw.ready;

@@ -66,8 +66,8 @@ export class Seat {
 
   /** Starts the seat's game for `p` in `nw` (replacing the worker's game) and draws it. */
   async start(nw: NopaWorker, p: Params): Promise<void> {
-    const t = ++this.token;
     this.dispose();
+    const t = this.token;
     this.el.end.hidden = true;
     // The last episode's counts go with it (tests and tools read them from the card).
     for (const k of ["you", "alone", "nopa"]) delete this.el.end.dataset[k];
@@ -97,6 +97,8 @@ export class Seat {
 
   /** Stops the seat's game: later replies are dropped. */
   dispose(): void {
+    // A start still waiting for the worker is dropped too.
+    this.token += 1;
     this.driver?.dispose();
     this.driver = null;
   }

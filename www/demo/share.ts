@@ -113,6 +113,15 @@ export async function copyLink(href: string, field: HTMLInputElement, note: HTML
   }
 }
 
+/** Whether a recording is of the helper seat (a person played the helper: its `external_helper`). */
+export function externalHelper(json: string): boolean {
+  try {
+    return (JSON.parse(json) as { external_helper?: unknown }).external_helper === true;
+  } catch {
+    return false;
+  }
+}
+
 /** The helper options a recording ran with (`{}` if it names none). */
 export function recordingOptions(json: string): Record<string, unknown> {
   try {

@@ -43,7 +43,7 @@ function current(req: Request): Game | HelperSeat {
 /** The current game if it is the main agent's seat: what would tell the goal is refused to a helper seat. */
 function mainSeat(req: Request): Game {
   const g = current(req);
-  if (g instanceof HelperSeat) throw new Error(`${req.op}: not in the helper seat (it is not told the goal, nor NOPA's belief)`);
+  if (g instanceof HelperSeat) throw new Error(`${req.op}: not in the helper seat (it is not told the goal, nor NOPA's belief; a recording holds the episode file)`);
   return g;
 }
 
@@ -140,7 +140,7 @@ const handlers: Handlers = {
   },
   exchange: (req) => tick(current(req), req.args[0]),
   episodeJson: (req) => mainSeat(req).episodeJson(),
-  recordingJson: (req) => current(req).recordingJson(),
+  recordingJson: (req) => mainSeat(req).recordingJson(),
   stepBack: (req) => {
     const g = current(req);
     const step = g.stepBack();
