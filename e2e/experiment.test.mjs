@@ -462,10 +462,9 @@ test("declining consent stores nothing; a refused participant id or a bad protoc
   await page.goto(new URL("/experiment/?protocol=nope", server.url).href);
   await visible(page, "s-error");
   assert.match(await page.textContent("#error-text"), /protocols\/nope\.json: HTTP 404/);
-  // A helper-seat condition is refused in words before consent, not run in the main agent's seat.
+  // A helper-seat protocol is read and asks for consent (it is played in e2e/experiment-seat.test.mjs).
   await page.goto(new URL("/experiment/?protocol=helper-seat&pid=seat1", server.url).href);
-  await visible(page, "s-error");
-  assert.match(await page.textContent("#error-text"), /conditions\[\d+\]\.role: 'helper' .*run main-agent trials only/);
+  await visible(page, "s-consent");
 });
 
 test("inside JATOS, each trial is appended to the result and all rows are submitted at the end", { timeout: 300_000 }, async (t) => {

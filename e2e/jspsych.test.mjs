@@ -139,8 +139,10 @@ test("a bad parameter fails the trial with a message naming it", { timeout: 3 * 
       [{ apartment: 3, task: "setup_table", seed: 1, helper_options: { k: 0 } }, /parameter 'helper_options': /],
       [{ apartment: 3, task: "setup_table" }, /parameter 'seed': missing/],
       [{ episode: { test: 100 } }, /parameter 'episode.test': no test episode 100/],
-      // The helper seat is read by the parameters' rule but not run by this plugin yet: said, not run in the other seat.
-      [{ apartment: 3, task: "setup_table", seed: 1, role: "helper", main: "planner" }, /parameter 'role': 'helper' .*main-agent trials only/],
+      // In the helper seat the participant is the helper: no helper policy beside them, no belief to show.
+      [{ apartment: 3, task: "setup_table", seed: 1, role: "helper", main: "planner", helper: "nopa" }, /parameter 'helper': /],
+      [{ apartment: 3, task: "setup_table", seed: 1, role: "helper", main: "planner", show_belief: true }, /parameter 'show_belief': not in the helper seat/],
+      [{ apartment: 3, task: "setup_table", seed: 1, role: "helper" }, /parameter 'main': missing/],
       [{ apartment: 3, task: "setup_table", seed: 1, max_steps: 0 }, /parameter 'max_steps': must be 1–250/],
       [{ apartment: 3, task: "setup_table", seed: 1, helper_option: { k: 5 } }, /parameter 'helper_option': unknown parameter/],
       [{ apartment: 3, task: "setup_table", seed: 1, on_step: "save" }, /parameter 'on_step': is not a function/],

@@ -9,12 +9,6 @@ use crate::world::{canonical, Action};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-/// Why the study pages refuse a helper-seat trial for now: `owah protocol check` and `owah
-/// analyze` read such protocols, and the demo plays the seat, but the study's trial runner
-/// (www/trial/runner.ts) draws the main agent's view only. Said instead of running the trial
-/// in the wrong seat.
-const SEAT_NOT_YET: &str = "'helper' (the participant plays the helper seat) is read by owah protocol check and owah analyze, but this build's study pages and jsPsych plugin run main-agent trials only; play the helper seat in the demo (role=helper)";
-
 fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
 }
@@ -93,9 +87,6 @@ pub fn raw_parse_task(name: &str) -> Option<String> {
 #[wasm_bindgen(js_name = rawProtocol)]
 pub fn raw_protocol(json: &str) -> Result<JsValue, JsError> {
     let p = crate::study::Protocol::parse(json).map_err(|e| JsError::new(&e.to_string()))?;
-    if let Some(i) = p.conditions.iter().position(|c| c.role == crate::study::Role::Helper) {
-        return Err(JsError::new(&format!("protocol: conditions[{i}].role: {SEAT_NOT_YET}")));
-    }
     let instructions: Vec<(String, String)> = p.instructions.iter().map(|i| (i.title.clone(), p.html(&i.body))).collect();
     to_js(&serde_json::json!({
         "consent_html": p.html(&p.consent),
@@ -170,11 +161,6 @@ pub fn raw_assign(protocol: &str, id: &str, number: Option<f64>) -> Result<JsVal
 /// `RawGame.forTrial` starts; throws "jsPsychOwah: parameter 'NAME': why".
 #[wasm_bindgen(js_name = rawTrialPlan)]
 pub fn raw_trial_plan(params: &str, trial_index: u32) -> Result<JsValue, JsError> {
-    // Said first: the other parameters of a helper-seat trial (its `helper`) follow its rule.
-    let role = serde_json::from_str::<serde_json::Value>(params).ok().and_then(|v| v.get("role").and_then(|r| r.as_str().map(String::from)));
-    if role.as_deref() == Some("helper") {
-        return Err(JsError::new(&format!("jsPsychOwah: parameter 'role': {SEAT_NOT_YET}")));
-    }
     let plan = crate::study::trial_params::trial_plan(params, trial_index).map_err(|e| JsError::new(&e.to_string()))?;
     to_js(&plan)
 }
@@ -239,15 +225,20 @@ impl RawGame {
     }
 
     /// A study trial (a `TrialPlan` as JSON): its episode, helper, options, rollout seed
-    /// and step limit; every helper decision is timed (`helperMs`).
+    /// and step limit, in the participant's seat (`role`: a helper-role trial is drawn from
+    /// `helperView`); every helper decision is timed (`helperMs`). `steps` (JSON
+    /// `[{main, helper, hash}]`, the trial's stored step rows) are played on first, every
+    /// action and hash checked: a trial resumed after a reload goes on with its own main
+    /// agent and helper as they were.
     #[wasm_bindgen(js_name = forTrial)]
-    pub fn for_trial(plan: &str) -> Result<RawGame, JsError> {
+    pub fn for_trial(plan: &str, steps: Option<String>) -> Result<RawGame, JsError> {
         let t: crate::study::TrialPlan = serde_json::from_str(plan).map_err(|e| JsError::new(&format!("trial: {e}")))?;
-        if t.role == crate::study::Role::Helper {
-            return Err(JsError::new(&format!("trial: role: {SEAT_NOT_YET}")));
-        }
         let mut s = t.session().map_err(|e| JsError::new(&format!("trial: {e}")))?;
         s.set_clock(now_us);
+        if let Some(json) = steps {
+            let steps: Vec<crate::session::RecordedStep> = serde_json::from_str(&json).map_err(|e| JsError::new(&format!("trial: the stored steps: {e}")))?;
+            s.replay_steps(&steps).map_err(|e| JsError::new(&format!("trial: the stored steps do not replay: {e}")))?;
+        }
         Ok(RawGame { s })
     }
 

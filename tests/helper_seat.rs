@@ -259,3 +259,49 @@ fn a_suggested_helper_answers_from_the_episode_so_far_not_from_the_questions_ask
     }
     assert_eq!(fresh.suggest_helper(HelperKind::HpRg, c.seed).expect("a suggestion").choice.action, actions_of(c, HelperKind::HpRg)[WARMUP as usize]);
 }
+
+/// The seat with `main` played to the end, taking `helper`'s action at every step after the warm-up.
+fn seat_played(c: &helpers::Case, main: MainKind, helper: &[Action], from: Option<Session>) -> Session {
+    let mut s = from.unwrap_or_else(|| Session::start(&episode(c), RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, main).expect("session"));
+    while !s.finished() {
+        let i = s.state().step as usize;
+        if s.state().step >= WARMUP {
+            s.choose_helper(helper.get(i).copied().unwrap_or(Action::Noop)).expect("legal");
+        }
+        s.tick().expect("a step");
+    }
+    s
+}
+
+#[test]
+fn a_seat_trial_replayed_from_its_stored_steps_goes_on_as_it_would_have() {
+    use nopa::session::RecordedStep;
+    let c = &cases()[0];
+    let helper = actions_of(c, HelperKind::HpRg);
+    for main in [MainKind::Planner, MainKind::parse("boltzmann:10").expect("a noisy main")] {
+        let whole = seat_played(c, main, &helper, None);
+        let rows: Vec<RecordedStep> = whole.history().iter().map(|r| RecordedStep { main: r.actions[0], helper: r.actions[1], hash: r.hash.clone(), belief: None }).collect();
+        assert!(rows.len() > 12, "{main}: a short episode ({} steps)", rows.len());
+        // A reload in the warm-up, and one later: the main agent (its plans, its random draws) goes on as it was.
+        for k in [1, 12] {
+            let mut s = Session::start(&episode(c), RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, main).expect("session");
+            s.replay_steps(&rows[..k]).expect("the stored steps replay");
+            assert_eq!(s.state().step as usize, k);
+            let rest = seat_played(c, main, &helper, Some(s));
+            let got: Vec<_> = rest.history().iter().map(|r| (r.actions, r.hash.clone())).collect();
+            let want: Vec<_> = whole.history().iter().map(|r| (r.actions, r.hash.clone())).collect();
+            assert_eq!(got, want, "{main}: resumed after {k} steps");
+        }
+        // A stored hash that the world does not reach is refused, naming its step.
+        let mut bad = rows[..8].to_vec();
+        bad[5].hash = "0".repeat(16);
+        let mut s = Session::start(&episode(c), RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, main).expect("session");
+        let err = s.replay_steps(&bad).expect_err("a wrong hash");
+        assert!(err.starts_with("step 6: state hash "), "{err}");
+        // A stored helper action the person did not take is refused too.
+        let mut other = rows[..8].to_vec();
+        other[4].helper = far_room(&episode(c).scene, &episode(c).init, AgentId::Helper);
+        let mut s = Session::start(&episode(c), RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, main).expect("session");
+        assert!(s.replay_steps(&other).is_err());
+    }
+}

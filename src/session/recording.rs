@@ -81,6 +81,42 @@ impl Session {
     }
 }
 
+impl Session {
+    /// Plays `steps` (each step's two actions and its state hash, as a study's step rows
+    /// keep them) on from where this session is: a seat played from outside takes its
+    /// recorded action, a seat played by a policy (the helper, or the helper seat's planner
+    /// or noisy main) decides again, so a trial resumed after a reload goes on with every
+    /// policy as it was. Each step's actions and hash must be the recorded ones (the error
+    /// names the first step that differs).
+    pub fn replay_steps(&mut self, steps: &[RecordedStep]) -> Result<(), String> {
+        for st in steps {
+            let n = self.state().step + 1;
+            if self.finished() {
+                return Err(format!("step {n}: the episode had already ended"));
+            }
+            if self.rollout().main_kind() == crate::rollout::MainKind::External {
+                self.choose(st.main).map_err(|e| format!("step {n}: the main agent's action cannot be done: {e}"))?;
+            }
+            if self.external_helper() && self.state().step >= crate::task::WARMUP {
+                self.replay_helper(st.helper).map_err(|e| format!("step {n}: {e}"))?;
+            }
+            let Some(r) = self.tick() else {
+                return Err(format!("step {n}: no step could be played"));
+            };
+            if r.actions[0] != st.main {
+                return Err(format!("step {n}: the main agent chose {:?}, the stored step says {:?}", r.actions[0], st.main));
+            }
+            if r.actions[1] != st.helper {
+                return Err(format!("step {n}: the helper chose {:?}, the stored step says {:?}", r.actions[1], st.helper));
+            }
+            if r.hash != st.hash {
+                return Err(format!("step {n}: state hash {} differs from the stored {}", r.hash, st.hash));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The format tag of exported recordings.
 pub const RECORDING_FORMAT: &str = "nopa-recording/1";
 

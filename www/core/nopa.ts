@@ -71,6 +71,7 @@ import type { TrialPlan } from "../gen/TrialPlan";
 import type { Answer } from "../gen/Answer";
 import type { SlotEntry } from "../gen/SlotEntry";
 import type { Verdict } from "../gen/Verdict";
+import type { Guess } from "../gen/Guess";
 
 // The boundary types are generated from the Rust types by ts-rs (`cargo test --test
 // ts_types` writes www/gen/); none is written again by hand here.
@@ -120,7 +121,15 @@ export type {
   Verdict,
   TrialPlan,
   Answer,
+  Guess,
 };
+
+/** One played step as a study keeps it (a step row's two actions and state hash), to play a trial on after a reload. */
+export interface PlayedStep {
+  main: Action;
+  helper: Action;
+  hash: string;
+}
 
 /** The result of one action in one step: `{Ok: effect}` or `{Err: failure}` (serde's `Result`). */
 export type Outcome = StepRecord["outcomes"][number];
@@ -293,9 +302,16 @@ export class Game extends Played {
     return call(() => new Game(raw.RawGame.fromRecording(json, n)));
   }
 
-  /** A study trial: its episode, helper, options, rollout seed and step limit; helper decisions are timed. */
-  static forTrial(plan: TrialPlan): Game {
-    return call(() => new Game(raw.RawGame.forTrial(JSON.stringify(plan))));
+  /**
+   * A study trial in the main agent's seat: its episode, helper, options, rollout seed and
+   * step limit; helper decisions are timed. `steps` (the trial's stored steps) are played
+   * on first, every action and hash checked.
+   *
+   * @throws Error for a helper-role plan (its seat is {@link HelperSeat.forTrial}: this view has the goal)
+   */
+  static forTrial(plan: TrialPlan, steps?: PlayedStep[]): Game {
+    if (plan.role === "helper") throw new Error("trial: a helper-role trial is played in the helper seat (HelperSeat.forTrial), which is not shown the goal");
+    return call(() => new Game(raw.RawGame.forTrial(JSON.stringify(plan), steps && JSON.stringify(steps))));
   }
 
   /**
@@ -449,6 +465,28 @@ export class HelperSeat extends Played {
       throw new Error("this recording's helper was a helper policy, not a person: open it with Game.fromRecording");
     }
     return new HelperSeat(g);
+  }
+
+  /**
+   * A helper-role study trial: its episode, its main agent (`plan.main`), rollout seed and
+   * step limit, the participant in the helper seat. `steps` (the trial's stored steps) are
+   * played on first, every action and hash checked, the main agent deciding again: it goes
+   * on as it was.
+   *
+   * @throws Error for a main-role plan, or steps that do not replay (naming the first that differs)
+   */
+  static forTrial(plan: TrialPlan, steps?: PlayedStep[]): HelperSeat {
+    if (plan.role !== "helper") throw new Error("trial: a main-role trial is played in the main agent's seat (Game.forTrial)");
+    return call(() => new HelperSeat(raw.RawGame.forTrial(JSON.stringify(plan), steps && JSON.stringify(steps))));
+  }
+
+  /**
+   * The episode as a replayable recording, once it is over (a study's trial row keeps it).
+   * It holds the episode file, goal included, so it is refused while the episode goes on.
+   */
+  recordingJson(): string {
+    if (!this.view().finished) throw new Error("recordingJson: the helper seat's recording holds the goal; it is given once the episode is over");
+    return call(() => this.raw.recordingJson());
   }
 
   /** What the helper seat sees now: the scene and the main agent's actions; no goal. */

@@ -9,12 +9,12 @@ import { ActionMenu } from "../plan/menu";
 import { byId } from "../core/dom";
 import { chooseLayout, planSize } from "../plan/layout";
 import type { Assigned, CheckedProtocol } from "../core/study";
-import type { Answer, Choice, Entity, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
+import type { Answer, Choice, Entity, HelperView, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { StudyDb, type Progress } from "./db";
 import { generatedId, idFromUrl, participantNumber, protocolUrl } from "./link";
 import { PostSink, post } from "./outbox";
-import { resume, stepRowsOf } from "./resume";
+import { checkResumed, resume, stepRowsOf } from "./resume";
 import { download, jatos, loadJatos, postJson, rowsJson, withJatosQuery } from "./sinks";
 import { markComplete, place, type BalanceDeps } from "./balance";
 import { draftKey, fillAnswers, questionField, readAnswers } from "./questions";
@@ -24,7 +24,9 @@ import { message } from "../core/text";
 import { STEP_MS, TrialRunner } from "../trial/runner";
 import { newSessionId, rowId } from "../trial/step-row";
 import { mountTrial } from "../trial/view";
+import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, wireWait, type TrialSeat } from "../trial/seat";
 import { NopaWorker, WorkerGame } from "../worker/client";
+import type { AnyView } from "../worker/messages";
 import { registerOffline } from "../offline/register";
 
 const state = pageState();
@@ -52,10 +54,10 @@ interface Study {
   inJatos: boolean;
 }
 
-/** The trial being played, with the study and the plan it belongs to. */
+/** The trial being played (in either seat), with the study and the plan it belongs to. */
 interface Current {
-  runner: TrialRunner;
-  game: WorkerGame;
+  runner: TrialRunner<AnyView>;
+  game: WorkerGame<AnyView>;
   s: Study;
   t: TrialPlan;
 }
@@ -288,9 +290,11 @@ async function run(s: Study): Promise<void> {
     byId("intro-title").textContent = trialLabel(s, t);
     byId("intro-text").textContent = t.practice
       ? "A practice episode to get used to the controls."
-      : t.helper === "none"
-        ? "In this episode you work alone."
-        : `In this episode ${t.partner} works with you.`;
+      : t.role === "helper"
+        ? `In this episode you help ${t.partner}, who knows the task; you are not told it.`
+        : t.helper === "none"
+          ? "In this episode you work alone."
+          : `In this episode ${t.partner} works with you.`;
     show(state, "s-trial-intro");
     byId("intro-start").onclick = async () => {
       await saveProgress(s, { ...s.progress, trialStartedAt: Date.now(), awayMs: 0 });
@@ -307,11 +311,20 @@ async function run(s: Study): Promise<void> {
 }
 
 /** The game of the trial just played on this page (its row needs the recording), if any. */
-let finished: { trial: number; game: WorkerGame } | null = null;
+let finished: { trial: number; game: WorkerGame<AnyView> } | null = null;
 
-/** The trial's game: started fresh, then (after a reload) replayed from its stored steps. */
-async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; replayed: number }> {
+/**
+ * The trial's game: started fresh, then (after a reload) replayed from its stored steps. A
+ * helper seat is played on in the worker from its steps (its recording holds the goal, so
+ * the page gets none before the end), the main agent deciding again as it did.
+ */
+async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame<AnyView>; replayed: number }> {
   const steps = stepRowsOf(await s.db.rowsOf(s.progress.study, s.progress.participant), t.trial_index);
+  if (t.role === "helper") {
+    const game = await WorkerGame.seatForTrial(nw, t, steps.map((r) => ({ main: r.main_action, helper: r.helper_action, hash: r.hash })));
+    checkResumed(game.lastView, steps);
+    return { game, replayed: steps.length };
+  }
   return resume(
     {
       fresh: await WorkerGame.forTrial(nw, t),
@@ -329,9 +342,10 @@ async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame; re
  * `time_elapsed` and written on the first row played now.
  */
 async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<void> {
-  view.namePartner(t.partner);
-  view.setAlone(t.helper === "none");
-  let loaded: { game: WorkerGame; replayed: number };
+  const helper = t.role === "helper";
+  view.namePartner(t.partner, helper);
+  view.setAlone(!helper && t.helper === "none");
+  let loaded: { game: WorkerGame<AnyView>; replayed: number };
   byId("s-loading").textContent = "Getting the episode ready…";
   show(state, "s-loading");
   try {
@@ -353,8 +367,10 @@ async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<vo
   chooseLayout(v, ui.planBox);
   plan.draw(v, planSize(ui.planBox));
   const pr = s.progress;
-  const runner = new TrialRunner({
+  const seat = (helper ? HELPER_SEAT : MAIN_SEAT) as TrialSeat<AnyView>;
+  const runner = new TrialRunner<AnyView>({
     game: loaded.game,
+    seat,
     owner: { study: pr.study, participant: pr.participant, session: pr.session ?? "" },
     trial: t,
     startedAt: pr.trialStartedAt,
@@ -374,31 +390,40 @@ async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<vo
   current = { runner, game: loaded.game, s, t };
   runner.draw(v);
   if (v.finished) return endTrial(s, t, runner, loaded.game);
-  ui.status.textContent = loaded.replayed ? `Welcome back: you are at step ${v.step}. Go on where you stopped.` : "Your turn: click a room, a piece of furniture or an object.";
-  runner.accept();
+  ui.status.textContent = loaded.replayed
+    ? `Welcome back: you are at step ${v.step}. Go on where you stopped.`
+    : helper
+      ? `${view.plan.names.partner} starts; watch what it does, then click to help.`
+      : seat.turn;
+  await go(current, () => runner.start());
 }
 
-/** Plays the participant's choice in the current trial; its end moves on to the questions. */
-async function choose(c: Choice): Promise<void> {
-  const cur = current;
-  if (!cur) return;
+/** Plays a step of the trial (a choice, or the steps that need none); its end moves on to the questions. */
+async function go(cur: Current, play: () => Promise<{ end: string } | null>): Promise<void> {
   try {
-    const walk = await cur.runner.choose(c);
+    const walk = await play();
     if (walk?.end === "finished") await endTrial(cur.s, cur.t, cur.runner, cur.game);
   } catch (e) {
     ui.status.textContent = `Something went wrong: ${message(e)}. Reload the page to go on where you stopped.`;
   }
 }
 
+/** Plays the participant's choice in the current trial; its end moves on to the questions. */
+async function choose(c: Choice): Promise<void> {
+  const cur = current;
+  if (!cur) return;
+  await go(cur, () => cur.runner.choose(c));
+}
+
 /** Stores a step's row; the last step moves the participant on to the questions in the same transaction. */
-async function storeStep(s: Study, step: StepRow, v: View): Promise<void> {
+async function storeStep(s: Study, step: StepRow, v: View | HelperView): Promise<void> {
   const pr = s.progress;
   const row: Row = { trial_type: "nopa-step", ...step };
   await store(s, row, v.finished ? { ...pr, stage: "questions", trialEndedAt: Date.now() } : undefined);
   state.played.push({ trial: row.trial_index, step: row.step, hash: row.hash });
 }
 
-async function endTrial(s: Study, t: TrialPlan, runner: TrialRunner, game: WorkerGame): Promise<void> {
+async function endTrial(s: Study, t: TrialPlan, runner: TrialRunner<AnyView>, game: WorkerGame<AnyView>): Promise<void> {
   runner.stop();
   const v = runner.view;
   ui.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
@@ -412,6 +437,11 @@ async function endTrial(s: Study, t: TrialPlan, runner: TrialRunner, game: Worke
 const open = (entity: Entity, anchor: DOMRect) => void current?.runner.open(entity, anchor);
 wirePlan(svg, plan, open);
 wireEntityButtons(view.youHolds, open);
+wireWait(view, () => {
+  if (!current?.runner.accepting) return;
+  menu.close(false);
+  void choose(WAIT_CHOICE);
+});
 
 // ---- questions, trial rows, debrief -----------------------------------------------------------
 
@@ -478,6 +508,7 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
     answers,
     hash: v.hash,
     recording: await game.recordingJson(),
+    ...(t.role === "helper" ? { role: "helper" as const, main: t.main ?? null, rollout_seed: t.rollout_seed, guesses: [] } : {}),
   };
   // The next trial follows this one (not the progress, which a retry may have moved on already).
   await store(s, row, { ...pr, stage: "trial", trial: t.trial_index + 1, trialStartedAt: 0, trialEndedAt: 0, awayMs: 0 });

@@ -86,6 +86,8 @@ function checkPageParams(trial: Record<string, unknown>, description: Record<str
     if (!(k in info.parameters) && !JSPSYCH_KEYS.includes(k)) throw bad(k, `unknown parameter (known: ${Object.keys(info.parameters).join(", ")})`);
   }
   for (const k of ["show_belief", "show_helper_name"]) if (typeof trial[k] !== "boolean") throw bad(k, `${JSON.stringify(trial[k])} is not true or false`);
+  // In the helper seat the participant is the helper: there is no helper's belief or name to show.
+  if (trial.role === "helper") for (const k of ["show_belief", "show_helper_name"]) if (trial[k]) throw bad(k, "not in the helper seat (role 'helper'): the participant is the helper");
   if (typeof trial.on_step !== "function") throw bad("on_step", "is not a function");
   if (typeof trial.study !== "string" || !/^[\w.-]{1,64}$/.test(trial.study)) throw bad("study", "use 1–64 letters, digits, '_', '-' or '.'");
   if (typeof trial.participant !== "string" || !/^[\w.-]{0,64}$/.test(trial.participant)) throw bad("participant", "use up to 64 letters, digits, '_', '-' or '.' (empty: an id for this page load)");

@@ -53,14 +53,15 @@ export const info = {
      * state. Checked like any episode file; the data's `episode` is "file:" and a hash of it.
      */
     episode_json: { type: T.STRING, default: null as string | null },
-    /** The helper by method key (`nopa`, `hp_gt`, `hp_gpn`, `none`, …: the registry's keys). */
-    helper: { type: T.STRING, default: "nopa" },
+    /** The helper by method key (`nopa`, `hp_gt`, `hp_gpn`, `none`, …: the registry's keys). Unset: `nopa`, or `none` in the helper seat (the participant is the helper). */
+    helper: { type: T.STRING, default: null as string | null },
     /** The helper's settings (`k`, `t_prop`, `w_r`, …), checked against the ranges of the registry; unset ones are the helper's defaults. */
     helper_options: { type: T.OBJECT, default: {} as Record<string, number | boolean> },
     /**
-     * The participant's seat: `"main"` (default), or `"helper"` (the participant helps `main`
-     * without being told its goal). This build's plugin runs main-agent trials only and
-     * refuses `"helper"` with an error that says so; `owah analyze` reads such rows.
+     * The participant's seat: `"main"` (default), or `"helper"`: the participant helps `main`
+     * without being told its goal (the screen shows the partner's actions and a Wait button,
+     * W; no goal, and no helper belief). The data then has `role`, `main`, `rollout_seed` and
+     * `guesses`, as the experiment mode's trial rows (docs/study.md).
      */
     role: { type: T.STRING, default: "main" },
     /** Helper seat only: who plays the main agent, `planner` or a noisy main (`human`, `boltzmann:10`, docs/mains.md). */

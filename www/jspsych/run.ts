@@ -10,10 +10,13 @@
 import { mountBelief, type BeliefPanel } from "../plan/belief";
 import { ActionMenu } from "../plan/menu";
 import { planSize } from "../plan/layout";
-import type { Choice, Entity, StepRow, TrialPlan, View } from "../core/nopa";
+import type { Choice, Entity, Guess, MainKind, StepRow, TrialPlan } from "../core/nopa";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { message } from "../core/text";
 import { TrialRunner, type TrialScreen } from "../trial/runner";
+import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, wireWait, type TrialSeat } from "../trial/seat";
+import type { AnyView } from "../worker/messages";
+import type { WalkEnd } from "../trial/walk";
 import { mountTrial } from "../trial/view";
 import { WorkerGame, type NopaWorker } from "../worker/client";
 import { startWorker, stylesheetUrl } from "./files";
@@ -36,6 +39,14 @@ export interface OwahData {
   unsaved_steps: number[];
   /** Why the trial stopped before its end (`on_step` kept failing, or the worker did), else `null`. */
   error: string | null;
+  /** Helper seat only: the participant's seat, `"helper"`. */
+  role?: "helper";
+  /** Helper seat only: who played the main agent. */
+  main?: MainKind | null;
+  /** Helper seat only: the rollout seed (the analysis's planner runs use it). */
+  rollout_seed?: number;
+  /** Helper seat only: the participant's goal guesses with their F1, scored once the trial is over. */
+  guesses?: Guess[];
 }
 
 /** The trial was ended from outside (jsPsych's `finishTrial`, `abortExperiment`): nothing more is played or stored. */
@@ -76,9 +87,9 @@ export class OwahRun {
   private readonly nw: NopaWorker;
   private stage: Stage | null = null;
   private screen: { root: HTMLElement; trial: TrialScreen } | null = null;
-  private game: WorkerGame | null = null;
+  private game: WorkerGame<AnyView> | null = null;
   private plan: TrialPlan | null = null;
-  private runner: TrialRunner | null = null;
+  private runner: TrialRunner<AnyView> | null = null;
   private readonly steps: StepRow[] = [];
   /** How many of {@link steps} `on_step` has taken. */
   private handed = 0;
@@ -124,13 +135,15 @@ export class OwahRun {
       const plan = await run.nw.trialPlan(s.params, s.trialIndex);
       run.check();
       run.plan = plan;
-      run.game = await WorkerGame.forTrial(run.nw, plan);
+      const helper = plan.role === "helper";
+      run.game = helper ? await WorkerGame.seatForTrial(run.nw, plan) : await WorkerGame.forTrial(run.nw, plan);
       run.check();
       if (run.stage) await run.mount(run.stage);
       run.check();
       const host = run.stage?.host;
-      run.runner = new TrialRunner({
+      run.runner = new TrialRunner<AnyView>({
         game: run.game,
+        seat: (helper ? HELPER_SEAT : MAIN_SEAT) as TrialSeat<AnyView>,
         owner: { study: s.study, participant: s.participant, session: s.session },
         trial: plan,
         startedAt: Date.now(),
@@ -146,7 +159,9 @@ export class OwahRun {
         stopped: () => run.destroyed,
       });
       run.runner.draw(run.game.lastView);
-      run.runner.accept();
+      // The helper seat's warm-up plays by itself; then (in either seat) input is taken.
+      const runner = run.runner;
+      void run.play(() => runner.start());
       return run;
     } catch (e) {
       const ended = run.destroyed;
@@ -204,8 +219,9 @@ export class OwahRun {
       this.check();
       name = meta.helpers.find((h) => h.kind === plan.helper)?.label ?? plan.helper;
     }
-    tv.namePartner(name);
-    tv.setAlone(plan.helper === "none");
+    const helper = plan.role === "helper";
+    tv.namePartner(name, helper);
+    tv.setAlone(!helper && plan.helper === "none");
     // The menu is placed over the plan, in the coordinates of the trial's root (the stylesheet
     // positions that root), so it stays on the stage and under its stylesheet.
     const menuEl = document.createElement("div");
@@ -221,7 +237,30 @@ export class OwahRun {
     const open = (entity: Entity, anchor: DOMRect) => void this.openMenu(entity, anchor);
     wirePlan(tv.svg, tv.plan, open, () => [], signal);
     wireEntityButtons(tv.youHolds, open);
-    tv.status.textContent = "Your turn: click a room, a piece of furniture or an object.";
+    wireWait(tv, () => this.wait(), signal);
+    tv.status.textContent = helper ? `${tv.plan.names.partner} starts; watch what it does, then click to help.` : MAIN_SEAT.turn;
+  }
+
+  /** Wait in the helper seat (its button, W): a step passes. */
+  wait(): void {
+    if (!this.runner?.accepting) return;
+    this.screen?.trial.menu.close(false);
+    void this.choose(WAIT_CHOICE);
+  }
+
+  /** The helper seat's Wait button (for simulated clicks), or `null`. */
+  waitButton(): HTMLButtonElement | null {
+    return this.screen?.trial.view.wait ?? null;
+  }
+
+  /** Whether the participant plays the helper seat. */
+  get helperSeat(): boolean {
+    return this.plan?.role === "helper";
+  }
+
+  /** The plan's rollout seed (a simulated helper is seeded with it). */
+  get rolloutSeed(): number {
+    return this.plan?.rollout_seed ?? 0;
   }
 
   /** Whether the next input is taken now. */
@@ -230,7 +269,7 @@ export class OwahRun {
   }
 
   /** The view as of the last reply. */
-  get lastView(): View {
+  get lastView(): AnyView {
     return this.runner?.view ?? this.game!.lastView;
   }
 
@@ -274,8 +313,13 @@ export class OwahRun {
   async choose(c: Choice): Promise<void> {
     const runner = this.runner;
     if (!runner) return;
+    await this.play(() => runner.choose(c));
+  }
+
+  /** Plays steps (a choice, or those that need no input); the episode's end ends the trial, a failure fails it. */
+  private async play(steps: () => Promise<WalkEnd<AnyView> | null>): Promise<void> {
     try {
-      const walk = await runner.choose(c);
+      const walk = await steps();
       if (walk?.end === "finished") return this.end(walk.view);
     } catch (e) {
       if (this.destroyed) return;
@@ -308,7 +352,15 @@ export class OwahRun {
       steps: this.steps.slice(),
       unsaved_steps: this.steps.slice(this.handed).map((r) => r.step),
       error: message(e),
+      ...this.seatData([]),
     };
+  }
+
+  /** The helper seat's fields of the data (none for the main agent's seat). */
+  private seatData(guesses: Guess[]): Partial<OwahData> {
+    const p = this.plan;
+    if (p?.role !== "helper") return {};
+    return { role: "helper", main: p.main ?? null, rollout_seed: p.rollout_seed, guesses };
   }
 
   /** Hands the row to `on_step` and waits until it takes it (retried; see hand-over.ts). */
@@ -343,7 +395,7 @@ export class OwahRun {
     });
   }
 
-  private async end(v: View): Promise<void> {
+  private async end(v: AnyView): Promise<void> {
     const p = this.plan!;
     const data: OwahData = {
       episode: p.episode.id,
@@ -357,6 +409,7 @@ export class OwahRun {
       steps: this.steps.slice(),
       unsaved_steps: [],
       error: null,
+      ...this.seatData([]),
     };
     if (this.destroyed) return;
     if (this.screen) {

@@ -6,7 +6,7 @@
  *
  * @module
  */
-import type { StepRecord, View } from "../core/nopa";
+import type { HelperView, SceneView, StepRecord, View } from "../core/nopa";
 import { capital } from "../core/text";
 import { HELPER_NAMES, type AgentNames } from "./words";
 
@@ -77,6 +77,27 @@ export class SidePanel {
     el.failure.hidden = !(v.finished && !v.success);
   }
 
+  /**
+   * Shows the helper seat's `v`: the step, what each agent holds and did last (you are the
+   * helper, agent 1); the task card is not touched (it has nothing to show in this seat).
+   */
+  renderSeat(v: HelperView): void {
+    const el = this.el;
+    el.step.textContent = `Step ${v.step}`;
+    el.stepMax.textContent = `of ${v.max_steps}`;
+    const [partner, me] = v.agents;
+    renderHands(el.youHolds, v, me?.hands ?? [null, null], true);
+    renderHands(el.helperHolds, v, partner?.hands ?? [null, null], false);
+    renderLast(el.youLast, me?.last ?? null);
+    renderLast(el.helperLast, partner?.last ?? null);
+    if (el.nowLast) {
+      const words = (l: Last) => (l ? `${capital(l.text)}${l.ok ? "" : " (failed)"}` : "—");
+      el.nowLast.textContent = `Step ${v.step} · You: ${words(me?.last ?? null)} · ${this.names.partner}: ${words(partner?.last ?? null)}`;
+    }
+    el.hash.textContent = v.hash;
+    el.failure.hidden = !(v.finished && !v.success);
+  }
+
   private renderGoal(v: View): void {
     const sig = JSON.stringify(v.goal);
     if (sig === this.goalSig) return;
@@ -111,7 +132,7 @@ export class SidePanel {
 }
 
 /** What an agent holds; the main agent's objects (`mine`) are buttons with the entity's data attributes. */
-function renderHands(box: HTMLElement, v: View, hands: (number | null)[], mine: boolean): void {
+function renderHands(box: HTMLElement, v: SceneView, hands: (number | null)[], mine: boolean): void {
   const held = hands.filter((h): h is number => h !== null);
   const sig = held.join(",");
   if (box.dataset.sig === sig && box.childNodes.length) return;
@@ -169,4 +190,16 @@ export function stepMessage(rec: StepRecord, v: View): string | null {
   if (out.Ok === "arrived") return `${capital(last?.text ?? "walk")}: arrived. What next?`;
   if (out.Ok !== "walking") return `${capital(last?.text ?? "done")}: done. What next?`;
   return null;
+}
+
+/**
+ * What the helper seat's status line says after step `rec` (with the view `v` after it):
+ * what the partner did at that step, and whose turn it is.
+ */
+export function seatStepMessage(rec: StepRecord, v: HelperView, partner: string): string {
+  const last = v.partner.at(-1);
+  const said = last && last.step === rec.step ? `${last.text} ` : "";
+  if (v.finished) return v.success ? `${said}The task is done.`.trim() : `Out of steps: ${v.max_steps} steps are up.`;
+  if (v.step < 2) return `${said}${partner} starts; you wait for its first 2 steps.`;
+  return v.busy ? `${said}…` : `${said}Your turn: click to help, or Wait (W).`;
 }

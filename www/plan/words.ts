@@ -30,11 +30,12 @@ export const SEAT_NAMES: AgentNames = Object.freeze({ me: "helper", partner: "Yo
 
 /**
  * The names of a study's partner, from the protocol's wording ("your partner",
- * "partner B"): its dot letter is the last word's first letter ("P", "B"), never H.
+ * "partner B"): its dot letter is the last word's first letter ("P", "B"), never H. `me`
+ * is the participant's seat (in the helper seat, the partner is the main agent).
  */
-export function partnerNames(name: string): AgentNames {
+export function partnerNames(name: string, me: AgentId = "main"): AgentNames {
   const letter = (name.trim().split(/\s+/).pop() ?? "").charAt(0).toUpperCase() || "P";
-  return Object.freeze({ me: "main", partner: capital(name), thePartner: name, letter });
+  return Object.freeze({ me, partner: capital(name), thePartner: name, letter });
 }
 
 export type Rect = [number, number, number, number];

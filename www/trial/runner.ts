@@ -1,14 +1,17 @@
 /**
- * One trial being played, the same loop for the experiment page and the jsPsych plugin:
- * draw the worker's reply, take the participant's next input, open the menu of what they
- * clicked, play the choice and the rest of its walk (each step's {@link StepRow} stored,
- * and awaited, before the next input). Where rows go and what happens at the end are the
+ * One trial being played, the same loop for the experiment page and the jsPsych plugin and
+ * for either seat (`seat.ts`: the main agent's, or the helper's beside a main agent that
+ * knows the goal): draw the worker's reply, take the participant's next input, open the menu
+ * of what they clicked, play the choice and the rest of its walk (each step's
+ * {@link StepRow} stored, and awaited, before the next input). Where rows go and what happens at the end are the
  * caller's: IndexedDB and the questions on the page, `on_step` and jsPsych's data in the
  * plugin.
  *
  * @module
  */
 import type { Choice, Entity, StepRow, TrialPlan, View } from "../core/nopa";
+import type { AnyView } from "../worker/messages";
+import type { TrialSeat } from "./seat";
 import { entityKey } from "../plan/entity";
 import type { BeliefPanel } from "../plan/belief";
 import { findEntity, focusedKey, restoreFocus } from "../plan/input";
@@ -16,7 +19,7 @@ import { menuHeading, type ActionMenu } from "../plan/menu";
 import type { WorkerGame } from "../worker/client";
 import { stepRow, type Resumed, type StepOwner } from "./step-row";
 import type { TrialView } from "./view";
-import { playChoice, type WalkEnd } from "./walk";
+import { playChoice, playOn, type WalkEnd, type WalkHooks } from "./walk";
 
 /** Milliseconds between the steps of a walk in a study's trial (the plan animates each). */
 export const STEP_MS = 180;
@@ -28,8 +31,10 @@ export interface TrialScreen {
   belief: BeliefPanel | null;
 }
 
-export interface RunnerSettings {
-  game: WorkerGame;
+export interface RunnerSettings<V extends AnyView = View> {
+  game: WorkerGame<V>;
+  /** The participant's seat (`MAIN_SEAT`, `HELPER_SEAT`): how its replies are drawn. */
+  seat: TrialSeat<V>;
   owner: Omit<StepOwner, "trial">;
   trial: TrialPlan;
   /** When the trial started (ms since the epoch): each row's `time_elapsed` counts from it. */
@@ -43,29 +48,29 @@ export interface RunnerSettings {
   /** The pause between the steps of a walk (ms), so that it is seen. */
   stepMs: number;
   /** Stores one step's row; the next input waits for it. */
-  store(row: StepRow, v: View): Promise<void>;
+  store(row: StepRow, v: V): Promise<void>;
   /** Hears whether the next input is taken (for tools and tests). */
   onAccepting?(on: boolean): void;
   /** Hears each view drawn. */
-  onDraw?(v: View): void;
+  onDraw?(v: V): void;
   /** True once the trial is gone: nothing more is drawn, stored or asked of the worker. */
   stopped?(): boolean;
 }
 
-export class TrialRunner {
-  private v: View;
+export class TrialRunner<V extends AnyView = View> {
+  private v: V;
   private taking = false;
   private readyAt = 0;
   private waiters: (() => void)[] = [];
   private resumed: Resumed | null;
 
-  constructor(private readonly s: RunnerSettings) {
+  constructor(private readonly s: RunnerSettings<V>) {
     this.v = s.game.lastView;
     this.resumed = s.resumed ?? null;
   }
 
   /** The view as of the last reply. */
-  get view(): View {
+  get view(): V {
     return this.v;
   }
 
@@ -79,14 +84,15 @@ export class TrialRunner {
     return this.taking ? Promise.resolve() : new Promise((res) => this.waiters.push(res));
   }
 
-  /** Draws `v` (plan, side panel, belief), keeping the keyboard focus where it was. */
-  draw(v: View): void {
+  /** Draws `v` (plan, the seat's side of the screen, belief), keeping the keyboard focus where it was. */
+  draw(v: V): void {
     this.v = v;
     const sc = this.s.screen;
     if (sc) {
       const key = focusedKey();
       sc.view.plan.update(v);
-      sc.view.panel.render(v);
+      this.s.seat.side(sc.view, v);
+      sc.view.wait.disabled = !this.taking || v.finished;
       sc.belief?.render(this.s.game.lastBelief, this.s.game.lastLog);
       restoreFocus(key, (k) => findEntity(sc.view.plan, k, sc.view.side));
     }
@@ -108,6 +114,8 @@ export class TrialRunner {
 
   private setTaking(on: boolean): void {
     this.taking = on;
+    const sc = this.s.screen;
+    if (sc) sc.view.wait.disabled = !on || this.v.finished;
     this.s.onAccepting?.(on);
   }
 
@@ -135,12 +143,40 @@ export class TrialRunner {
    * Takes input again unless the episode is over (`finished`) or the trial gone
    * (`stopped`); a worker or storage failure rejects, with input still refused.
    */
-  async choose(c: Choice): Promise<WalkEnd | null> {
+  async choose(c: Choice): Promise<WalkEnd<V> | null> {
     if (!this.taking) return null;
     this.setTaking(false);
+    return this.after(await playChoice(this.s.game, c, performance.now() - this.readyAt, this.hooks()));
+  }
+
+  /**
+   * Starts taking input: first plays the steps that need none (the helper seat's warm-up, a
+   * walk it chose before a reload), each row stored. Resolves with how that ended (`idle`:
+   * input is taken now).
+   */
+  async start(): Promise<WalkEnd<V>> {
+    if (this.s.seat.role === "helper" && this.v.busy && !this.v.finished) {
+      this.setTaking(false);
+      return this.after(await playOn(this.s.game, this.hooks()));
+    }
+    if (this.v.finished) {
+      this.stop();
+      return { end: "finished", view: this.v };
+    }
+    this.accept();
+    return { end: "idle", view: this.v };
+  }
+
+  private after(walk: WalkEnd<V>): WalkEnd<V> {
+    if (walk.end === "finished") this.stop();
+    else if (walk.end !== "stopped") this.accept();
+    return walk;
+  }
+
+  private hooks(): WalkHooks<V> {
     const s = this.s;
     const status = s.screen?.view.status;
-    const walk = await playChoice(s.game, c, performance.now() - this.readyAt, {
+    return {
       draw: (v) => this.draw(v),
       store: async (rec, think, helperMs, top3, v) => {
         const row = stepRow({ ...s.owner, trial: s.trial }, rec, Date.now() - s.startedAt - (s.awayMs ?? 0), think, helperMs, top3, this.resumed);
@@ -150,11 +186,9 @@ export class TrialRunner {
       status: (text) => {
         if (status) status.textContent = text;
       },
+      said: (rec, v) => s.seat.said(rec, v, s.screen?.view.plan.names.partner ?? "Your partner"),
       stepMs: s.stepMs,
       stopped: s.stopped,
-    });
-    if (walk.end === "finished") this.stop();
-    else if (walk.end !== "stopped") this.accept();
-    return walk;
+    };
   }
 }

@@ -41,7 +41,8 @@ export interface Resumed {
 /**
  * The row of step `rec`. `timeElapsed`: ms since the trial started, time away left out;
  * `rt`: the participant's think time (0 for the later steps of a walk); `helperMs`,
- * `top3`: from the worker's reply; `resumed`: on the first row after a resume.
+ * `top3`: from the worker's reply; `resumed`: on the first row after a resume. In the helper
+ * seat `helper_action` is the participant's and the row's `role` is `helper`.
  */
 export function stepRow(o: StepOwner, rec: StepRecord, timeElapsed: number, rt: number, helperMs: number | null, top3: [string, number][], resumed: Resumed | null = null): StepRow {
   const t = o.trial;
@@ -67,5 +68,7 @@ export function stepRow(o: StepOwner, rec: StepRecord, timeElapsed: number, rt: 
     away_ms: resumed ? Math.round(resumed.awayMs) : 0,
     helper_ms: helperMs,
     belief_top3: top3,
+    // The helper seat's rows say so (main-role rows stay as they were before seats).
+    ...(t.role === "helper" ? { role: "helper" as const } : {}),
   };
 }

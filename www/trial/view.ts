@@ -1,14 +1,16 @@
 /**
  * The trial screen of a study, one markup for both surfaces that run one: the experiment
  * page (`/experiment/`) and the jsPsych plugin (`nopa-owah/jspsych`). Floor plan with its
- * legend, the task card with the goal checklist, the step line and status, and what each
- * agent holds and did last. The partner is named as the study names it (never by method,
- * unless the researcher asks for it).
+ * legend, the task card with the goal checklist (the main agent's seat) or the partner card
+ * with what the partner did and Wait (the helper seat, which is never shown the goal), the
+ * step line and status, and what each agent holds and did last. The partner is named as the
+ * study names it (never by method, unless the researcher asks for it).
  *
  * @module
  */
 import { SidePanel } from "../plan/panel";
 import { Plan } from "../plan/plan";
+import type { LogEntry } from "../core/nopa";
 import { partnerNames } from "../plan/words";
 
 const HTML = `
@@ -26,10 +28,16 @@ const HTML = `
   </p>
 </section>
 <aside id="side" class="side" aria-label="Task and progress">
-  <section class="card task-card">
+  <section class="card task-card" data-part="task-card">
     <h2 data-part="task-title">Task</h2>
     <p class="goal-text" data-part="goal-text">…</p>
     <ul class="goal" aria-label="Progress" data-part="goal"></ul>
+  </section>
+  <section class="card partner-card" data-part="partner-card" aria-label="What your partner did" hidden>
+    <h2><span data-part="partner-title">Your partner</span> knows the task; you help</h2>
+    <p class="partner-now" data-part="partner-now" aria-live="polite"></p>
+    <p><button type="button" data-part="wait" aria-keyshortcuts="w" disabled>Wait (W)</button></p>
+    <ol class="partner-log" reversed data-part="partner-log" aria-label="Everything it did, newest first"></ol>
   </section>
   <section class="card">
     <p class="step-line"><span id="step" data-part="step">Step 0</span> <span class="muted" data-part="step-max"></span></p>
@@ -63,8 +71,16 @@ export interface TrialView {
   side: HTMLElement;
   status: HTMLElement;
   youHolds: HTMLElement;
-  /** Names the partner everywhere it is shown (dot letter, legend, agents card, texts). */
-  namePartner(name: string): void;
+  /** The helper seat's Wait button (W). */
+  wait: HTMLButtonElement;
+  /**
+   * Names the partner everywhere it is shown (dot letter, legend, agents card, texts), and
+   * seats the participant: `helper` shows the partner card instead of the task card, which
+   * is emptied.
+   */
+  namePartner(name: string, helper?: boolean): void;
+  /** The partner card: what the partner did last, and everything it did, newest first. */
+  renderPartner(log: readonly LogEntry[]): void;
   /** Hides the partner (dot, legend, agents card) for a trial the participant plays alone. */
   setAlone(alone: boolean): void;
 }
@@ -100,13 +116,36 @@ export function mountTrial(root: HTMLElement): TrialView {
     side: root.querySelector<HTMLElement>("#side")!,
     status: part("status"),
     youHolds: part("you-holds"),
-    namePartner(name: string) {
-      const names = partnerNames(name);
+    wait: part<HTMLButtonElement>("wait"),
+    namePartner(name: string, helper = false) {
+      const names = partnerNames(name, helper ? "helper" : "main");
       plan.names = names;
       panel.names = names;
       part("legend-letter").textContent = names.letter;
       part("partner-name").textContent = names.partner;
       part("legend-partner").textContent = names.partner;
+      part("partner-title").textContent = names.partner;
+      part("task-card").hidden = helper;
+      part("partner-card").hidden = !helper;
+      if (helper) {
+        // Nothing of a main seat's trial stays on a helper seat's screen.
+        for (const k of ["task-title", "goal-text", "goal"]) part(k).replaceChildren();
+        panel.reset();
+        part("partner-log").replaceChildren();
+        part("partner-now").textContent = "";
+      }
+    },
+    renderPartner(log: readonly LogEntry[]) {
+      const last = log.at(-1);
+      part("partner-now").textContent = last ? `Step ${last.step}: ${last.text}` : `${plan.names.partner} has not done anything yet.`;
+      const list = part("partner-log");
+      if (list.childElementCount === log.length) return;
+      list.replaceChildren(
+        ...log
+          .slice()
+          .reverse()
+          .map((e) => Object.assign(document.createElement("li"), { textContent: `${e.step}: ${e.text}` })),
+      );
     },
     setAlone(alone: boolean) {
       plan.showPartner = !alone;

@@ -1,22 +1,24 @@
 /**
  * A participant's choice played out: the choice, then the rest of its walk one step at a
  * time, each step drawn and its row stored (awaited) before the worker is asked for the
- * next. The one walk loop of the experiment page and the jsPsych plugin; each keeps its
- * own storage (IndexedDB, `on_step`) and its own ending.
+ * next. The one walk loop of the experiment page and the jsPsych plugin, in either seat;
+ * each page keeps its own storage (IndexedDB, `on_step`) and its own ending.
  *
  * @module
  */
-import type { Choice, StepRecord, View } from "../core/nopa";
-import { stepMessage } from "../plan/panel";
+import type { Choice, StepRecord } from "../core/nopa";
 import type { WorkerGame } from "../worker/client";
+import type { AnyView, TickResult } from "../worker/messages";
 
-export interface WalkHooks {
+export interface WalkHooks<V extends AnyView> {
   /** Draws the worker's reply. */
-  draw(v: View): void;
+  draw(v: V): void;
   /** Stores one step's row; the walk waits for it. `think` is the reaction time (ms) on the choice's first step, 0 after. */
-  store(rec: StepRecord, think: number, helperMs: number | null, top3: [string, number][], v: View): Promise<void>;
+  store(rec: StepRecord, think: number, helperMs: number | null, top3: [string, number][], v: V): Promise<void>;
   /** Shows a line in the status bar. */
   status(text: string): void;
+  /** What the status bar says after a step (`null`: leave it as it is), by the seat's rule. */
+  said(rec: StepRecord, v: V): string | null;
   /** The pause between the steps of a walk (ms), so that it is seen; 0 for none. */
   stepMs: number;
   /** True once the trial is gone: nothing more is drawn, stored or asked of the worker. */
@@ -24,13 +26,13 @@ export interface WalkHooks {
 }
 
 /** How a choice ended: refused (the reason is on the status bar), the episode over, the walk over (take input again), or the trial gone. */
-export type WalkEnd = { end: "refused"; error: string } | { end: "finished"; view: View } | { end: "idle"; view: View } | { end: "stopped" };
+export type WalkEnd<V extends AnyView> = { end: "refused"; error: string } | { end: "finished"; view: V } | { end: "idle"; view: V } | { end: "stopped" };
 
 /** Plays `c` and the rest of its walk; a worker or storage failure rejects. */
-export async function playChoice(game: WorkerGame, c: Choice, think: number, h: WalkHooks): Promise<WalkEnd> {
+export async function playChoice<V extends AnyView>(game: WorkerGame<V>, c: Choice, think: number, h: WalkHooks<V>): Promise<WalkEnd<V>> {
   const stopped = h.stopped ?? (() => false);
   h.status(`${c.label}…`);
-  let r = await game.exchange([{ kind: "choose", action: c.action }], true);
+  const r = await game.exchange([{ kind: "choose", action: c.action }], true);
   if (stopped()) return { end: "stopped" };
   const applied = r.applied[0];
   if (applied && !applied.ok) {
@@ -38,12 +40,27 @@ export async function playChoice(game: WorkerGame, c: Choice, think: number, h: 
     h.status(`Can't ${c.label.toLowerCase()}: ${applied.error}.`);
     return { end: "refused", error: applied.error };
   }
+  return goOn(game, r, think, h);
+}
+
+/**
+ * Plays the steps that need no input (the helper seat's warm-up, a walk under way) until the
+ * world waits for the participant or the episode is over.
+ */
+export async function playOn<V extends AnyView>(game: WorkerGame<V>, h: WalkHooks<V>): Promise<WalkEnd<V>> {
+  const r = await game.exchange([], true);
+  if (h.stopped?.()) return { end: "stopped" };
+  return goOn(game, r, 0, h);
+}
+
+async function goOn<V extends AnyView>(game: WorkerGame<V>, r: TickResult<V>, think: number, h: WalkHooks<V>): Promise<WalkEnd<V>> {
+  const stopped = h.stopped ?? (() => false);
   while (r.record) {
     h.draw(r.view);
     await h.store(r.record, think, r.helperMs, r.top3, r.view);
     if (stopped()) return { end: "stopped" };
     think = 0;
-    const text = stepMessage(r.record, r.view);
+    const text = h.said(r.record, r.view);
     if (text !== null) h.status(text);
     if (r.view.finished || !r.view.busy) break;
     if (h.stepMs > 0) await new Promise((res) => setTimeout(res, h.stepMs));

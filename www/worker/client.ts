@@ -32,6 +32,7 @@ import type {
   HelperView,
   MainKind,
   WholeRun,
+  PlayedStep,
 } from "../core/nopa";
 import type { PlannerSamples } from "../core/bench";
 import type { Assigned, CheckedProtocol } from "../core/study";
@@ -290,9 +291,23 @@ export class WorkerGame<V extends AnyView = View> {
     return new WorkerGame<HelperView>(nw, await nw.call("seatFromRecording", upto === undefined ? [json] : [json, upto]));
   }
 
-  /** Starts a study trial in the worker (replacing the worker's previous game). */
-  static async forTrial(nw: NopaWorker, plan: TrialPlan): Promise<WorkerGame> {
-    return new WorkerGame(nw, await nw.call("forTrial", [plan]));
+  /**
+   * Starts a main-role study trial in the worker (replacing the worker's previous game);
+   * `steps` (its stored steps) are played on first, every action and hash checked.
+   */
+  static async forTrial(nw: NopaWorker, plan: TrialPlan, steps?: PlayedStep[]): Promise<WorkerGame> {
+    if (plan.role === "helper") throw new Error("trial: a helper-role trial is played in the helper seat (WorkerGame.seatForTrial)");
+    return new WorkerGame<View>(nw, (await nw.call("forTrial", steps ? [plan, steps] : [plan])) as Created<View>);
+  }
+
+  /**
+   * Starts a helper-role study trial in the worker (replacing the worker's previous game):
+   * every reply carries a {@link HelperView}. `steps` (its stored steps) are played on
+   * first, every action and hash checked, the main agent deciding again as it did.
+   */
+  static async seatForTrial(nw: NopaWorker, plan: TrialPlan, steps?: PlayedStep[]): Promise<WorkerGame<HelperView>> {
+    if (plan.role !== "helper") throw new Error("trial: a main-role trial is played in the main agent's seat (WorkerGame.forTrial)");
+    return new WorkerGame<HelperView>(nw, (await nw.call("forTrial", steps ? [plan, steps] : [plan])) as Created<HelperView>);
   }
 
   /**

@@ -11,10 +11,11 @@
  *   and returns a new game number; every game request carries the number of the game it
  *   is meant for (`game`), so requests for a replaced game fail instead of acting on the
  *   new one.
- * - A game is the main agent's seat (`create`, `fromRecording`, `forTrial`: its replies carry
- *   the {@link View}, goal included) or the helper seat (`createSeat`, `seatFromRecording`:
- *   its replies carry the {@link HelperView}, which has no goal; requests that would tell the
- *   goal, such as `episodeJson`, fail for it).
+ * - A game is the main agent's seat (`create`, `fromRecording`, `forTrial` of a main-role
+ *   plan: its replies carry the {@link View}, goal included) or the helper seat (`createSeat`,
+ *   `seatFromRecording`, `forTrial` of a helper-role plan: its replies carry the
+ *   {@link HelperView}, which has no goal; requests that would tell the goal, such as
+ *   `episodeJson`, fail for it, and `recordingJson` until the episode is over).
  * - Every state-changing request (`create`, `choose`, `cancel`, `setAutopilot`, `exchange`)
  *   answers with the fresh {@link View}, so the page redraws from the reply alone.
  *   `create`, `fromRecording`, `exchange` and `stepBack` also carry the helper's belief, the new
@@ -43,6 +44,7 @@ import type {
   TrialPlan,
   SlotEntry,
   Verdict,
+  PlayedStep,
 } from "../core/nopa";
 import type { WholeRun } from "../core/nopa";
 import type { PlannerSamples } from "../core/bench";
@@ -158,8 +160,12 @@ export interface Ops {
   benchPlanner: { args: [episodes: number]; result: PlannerSamples };
   benchGpn: { args: [episodes: number, k: number]; result: number[] };
   diag: { args: []; result: Diag };
-  /** Starts a study trial (replacing the current game). */
-  forTrial: { args: [plan: TrialPlan]; result: Created };
+  /**
+   * Starts a study trial in the plan's seat (replacing the current game): a helper-role plan
+   * is a helper seat (its replies carry a {@link HelperView}). `steps` (the trial's stored
+   * steps) are played on first, every action and hash checked.
+   */
+  forTrial: { args: [plan: TrialPlan, steps?: PlayedStep[]]; result: Created<AnyView> };
   /** Validates a protocol; fails with "protocol: FIELD: why". */
   checkProtocol: { args: [json: string]; result: CheckedProtocol };
   /** The debrief's completion link for the study link's query (`location.search`), or `null`; fails naming a missing field. */

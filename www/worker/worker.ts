@@ -140,7 +140,8 @@ const handlers: Handlers = {
   },
   exchange: (req) => tick(current(req), req.args[0]),
   episodeJson: (req) => mainSeat(req).episodeJson(),
-  recordingJson: (req) => mainSeat(req).recordingJson(),
+  // A seat's recording holds the goal: HelperSeat gives it only once the episode is over.
+  recordingJson: (req) => current(req).recordingJson(),
   stepBack: (req) => {
     const g = current(req);
     const step = g.stepBack();
@@ -159,7 +160,10 @@ const handlers: Handlers = {
   },
   benchPlanner: (req) => benchPlanner(req.args[0]),
   benchGpn: (req) => benchGpn(req.args[0], req.args[1]),
-  forTrial: (req) => adopt(Game.forTrial(req.args[0])),
+  forTrial: (req) => {
+    const [plan, steps] = req.args;
+    return plan.role === "helper" ? adopt(HelperSeat.forTrial(plan, steps)) : adopt(Game.forTrial(plan, steps));
+  },
   checkProtocol: (req) => checkProtocol(req.args[0]),
   completionLink: (req) => completionLink(req.args[0], req.args[1]),
   blockedCollectors: (req) => blockedCollectors(req.args[0], req.args[1], req.args[2]),
