@@ -350,6 +350,16 @@ impl RawGame {
         self.s.revealed_goal()
     }
 
+    /// What helper policy `kind` (default settings, its RNG seeded from rollout seed `seed`)
+    /// would do now in the helper seat, watching every step so far (`Session::suggest_helper`
+    /// in `src/session/shadow.rs`): a simulated participant's next choice. `null` once the
+    /// episode is over; throws for an unknown kind.
+    #[wasm_bindgen(js_name = suggestHelper)]
+    pub fn suggest_helper(&mut self, kind: &str, seed: u32) -> Result<JsValue, JsError> {
+        let k = HelperKind::parse(kind).ok_or_else(|| JsError::new(&format!("suggestHelper: {}", HelperKind::unknown(kind))))?;
+        to_js(&self.s.suggest_helper(k, seed as u64))
+    }
+
     /// Choices of the helper seat for a clicked entity (as `options`).
     #[wasm_bindgen(js_name = helperOptions)]
     pub fn helper_options(&self, kind: &str, id: u16) -> Result<JsValue, JsError> {

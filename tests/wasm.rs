@@ -100,3 +100,38 @@ fn softmax_rows_equals_candles_softmax_bit_for_bit() {
         }
     }
 }
+
+/// The facade's helper seat, taking `suggestHelper`'s choice at every step after the warm-up
+/// (how the plugin's simulated participant plays), plays that helper's golden rollout: the
+/// suggestion is the policy's own next action, seen through the seat.
+#[wasm_bindgen_test]
+fn the_seats_suggested_helper_plays_that_helpers_golden_trajectory_in_wasm() {
+    use js_sys::Reflect;
+    use nopa::wasm_api::RawGame;
+    use wasm_bindgen::JsValue;
+    let c = &helpers::cases()[0];
+    for h in ["hp_rg", "nopa"] {
+        let mut g = RawGame::as_helper(c.apartment, &c.task, c.seed as u32, "planner").unwrap_or_else(|_| panic!("seat"));
+        let mut steps = 0u32;
+        loop {
+            let s = g.suggest_helper(h, c.seed as u32).unwrap_or_else(|_| panic!("suggestHelper {h}"));
+            if s.is_null() || s.is_undefined() {
+                break;
+            }
+            if steps >= 2 {
+                let choice = Reflect::get(&s, &JsValue::from_str("choice")).unwrap();
+                if let Err(e) = g.choose_helper(Reflect::get(&choice, &JsValue::from_str("action")).unwrap()) {
+                    panic!("{h} step {steps}: {:?}", JsValue::from(e));
+                }
+            }
+            if g.tick().unwrap_or_else(|_| panic!("tick")).is_null() {
+                break;
+            }
+            steps += 1;
+        }
+        let want = &c.helpers[h];
+        assert_eq!((steps, g.hash()), (want.steps, want.final_hash.clone()), "{h} suggested in the seat");
+    }
+    let mut g = RawGame::as_helper(c.apartment, &c.task, c.seed as u32, "planner").unwrap_or_else(|_| panic!("seat"));
+    assert!(g.suggest_helper("hp_nobody", 1).is_err(), "an unknown helper kind is refused");
+}

@@ -60,6 +60,7 @@ import type { TaskInfo } from "../gen/TaskInfo";
 import type { TaskType } from "../gen/TaskType";
 import type { View } from "../gen/View";
 import type { HelperView } from "../gen/HelperView";
+import type { HelperSuggestion } from "../gen/HelperSuggestion";
 import type { SceneView } from "../gen/SceneView";
 import type { MainKind } from "../gen/MainKind";
 import type { Protocol } from "../gen/Protocol";
@@ -93,6 +94,7 @@ export type {
   HelperEntry,
   HelperKind,
   HelperOptions,
+  HelperSuggestion,
   LastView,
   LogEntry,
   ObjId,
@@ -479,6 +481,18 @@ export class HelperSeat extends Played {
   /** The goal in words once the episode is over (the end card's reveal); `null` while it goes on. */
   revealedGoal(): string | null {
     return this.raw.revealedGoal() ?? null;
+  }
+
+  /**
+   * What helper policy `kind` would do now in this seat (default settings, its RNG seeded as
+   * in a rollout with seed `seed`), having watched every step so far: a simulated
+   * participant's next choice. Click `entity` and take `choice`, or (`entity` null) send
+   * `choice.action` as it is. `null` once the episode is over.
+   *
+   * @throws Error if `kind` is not a helper key
+   */
+  suggest(kind: HelperKind, seed: number): HelperSuggestion | null {
+    return call(() => (this.raw.suggestHelper(kind, seed >>> 0) as HelperSuggestion | undefined) ?? null);
   }
 
 }

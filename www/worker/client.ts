@@ -30,6 +30,7 @@ import type {
   TaskType,
   View,
   HelperView,
+  HelperSuggestion,
   MainKind,
   WholeRun,
 } from "../core/nopa";
@@ -401,6 +402,15 @@ export class WorkerGame<V extends AnyView = View> {
   /** A helper seat's goal in words once its episode is over, else `null`. */
   revealedGoal(): Promise<string | null> {
     return this.call("revealedGoal", []);
+  }
+
+  /**
+   * A helper seat: what helper policy `kind` would do now (its RNG seeded as in a rollout with
+   * seed `seed`), having watched every step: a simulated participant's next choice, or `null`
+   * once the episode is over.
+   */
+  suggestHelper(kind: HelperKind, seed: number): Promise<HelperSuggestion | null> {
+    return this.call("suggestHelper", [kind, seed]);
   }
 
   /** The helper's belief now, or `null` for helpers that infer no goal. */

@@ -39,6 +39,7 @@ import type {
   TaskInfo,
   View,
   HelperView,
+  HelperSuggestion,
   MainKind,
   TrialPlan,
   SlotEntry,
@@ -138,6 +139,8 @@ export interface Ops {
   seatFromRecording: { args: [json: string, upto?: number]; result: Created<HelperView> };
   /** The helper seat's goal in words once its episode is over, else `null`. */
   revealedGoal: { args: []; result: string | null };
+  /** A helper seat: what helper policy `kind` (seeded by rollout seed `seed`) would do now; `null` once over. */
+  suggestHelper: { args: [kind: HelperKind, seed: number]; result: HelperSuggestion | null };
   /** A whole episode played by the one episode loop (no game is replaced). */
   playEpisode: { args: [apartment: number, task: string, seed: number, helper: HelperKind, main: MainKind]; result: WholeRun };
   view: { args: []; result: AnyView };

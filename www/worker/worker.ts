@@ -120,6 +120,11 @@ const handlers: Handlers = {
     if (!(g instanceof HelperSeat)) throw new Error("revealedGoal: only a helper seat's game reveals its goal at the end");
     return g.revealedGoal();
   },
+  suggestHelper: (req) => {
+    const g = current(req);
+    if (!(g instanceof HelperSeat)) throw new Error("suggestHelper: only a helper seat's game suggests the helper's next choice");
+    return g.suggest(...req.args);
+  },
   playEpisode: (req) => playEpisode(...req.args),
   view: (req) => freshView(current(req)),
   options: (req) => current(req).options(req.args[0]),
