@@ -65,7 +65,12 @@ async function playTrial(page, rnd, seen, { reloadAt = null } = {}) {
     if (rnd() < 0.2) {
       // A click on an object, and the menu's first action (or Cancel when it has none).
       const objs = await page.$$("#plan [data-kind=object]");
-      await objs[Math.floor(rnd() * objs.length)].click();
+      const o = objs[Math.floor(rnd() * objs.length)];
+      // A small icon may lie under a label: then, as a person would, from the keyboard.
+      if (!(await o.click({ timeout: 2_000 }).then(() => true, () => false))) {
+        await o.focus();
+        await page.keyboard.press("Enter");
+      }
       await page.waitForSelector("#menu:not([hidden]) button.menu-item", { timeout: WAIT });
       const item = page.locator("#menu button.menu-item:not(.cancel)");
       if ((await item.count()) > 0) {
@@ -117,8 +122,8 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
     await page.waitForFunction(() => !document.querySelector("[data-part=partner-card]").hidden, null, { timeout: WAIT });
     const r = await playTrial(page, rnd, seen, { reloadAt: k === 1 ? 8 : null });
     reload ??= r;
-    // The partner question follows a helper-role trial (the main agent counts as a partner).
-    assert.match(await page.textContent("#q-form"), /How well did you understand what your partner was doing/);
+    // The partner question follows a helper-role test trial (the main agent counts as a partner).
+    if (k > 0) assert.match(await page.textContent("#q-form"), /How well did you understand what your partner was doing/);
     await answer(page, 3 + k);
   }
   await visible(page, "s-debrief");
@@ -152,7 +157,7 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
     assert.equal(tr.rollout_seed, 0);
     assert.deepEqual(tr.guesses, []);
     assert.ok(["planner", "boltzmann:10"].includes(tr.main), tr.main);
-    assert.equal(typeof tr.answers.understood, "number");
+    if (!tr.practice) assert.equal(typeof tr.answers.understood, "number");
   }
   assert.deepEqual(trials.map((tr) => tr.main).sort(), ["boltzmann:10", "planner", "planner"], "the practice and one trial with the planner, one with the noisy main");
   // The rows played after the reload say so; none before it.

@@ -26,6 +26,14 @@
  * screen, in `visual` mode by clicking through the real floor plan and menus. Both modes
  * give the trial's data with the same fields, and the same episode for the same inputs.
  *
+ * With `role: "helper"` the participant plays the helper seat beside `main`, never shown the
+ * goal: the partner card tells what the main agent did, Wait (the button, or W) lets a step
+ * pass. Simulated, a helper policy plays that seat (`Session::suggest_helper`, seeded with the
+ * trial's `rollout_seed`): `simulation_options.helper` is `"nopa"` (default) or `"hp_rg"`, and
+ * `simulation_options.epsilon` (0–1, default 0) makes NOPA noisy: at each turn, with that
+ * probability, the simulated person waits instead of taking NOPA's choice (the draws come from
+ * a generator seeded with the rollout seed, never `Math.random`, so a simulation repeats).
+ *
  * @module
  */
 import type { JsPsych, JsPsychPlugin, TrialType } from "jspsych";
@@ -35,6 +43,8 @@ import { STEP_MS } from "../trial/runner";
 import { newSessionId } from "../trial/step-row";
 import { OwahRun, TrialEnded, type OwahData, type RunSettings } from "./run";
 import { showError } from "./stage";
+import { draws, simulatedHelper, waitsInstead, type SimulatedHelper } from "./simulated-helper";
+import { WAIT_CHOICE } from "../trial/seat";
 
 /** The plugin's `info`: its name, version, parameters and data. */
 export type OwahInfo = typeof info;
@@ -43,7 +53,12 @@ export type OwahTrial = TrialType<OwahInfo>;
 export type { OwahData, OwahPlugin };
 export type { StepRow } from "../gen/StepRow";
 // The types a StepRow names.
-export type { Action, Effect, Failure, HelperKind } from "../core/nopa";
+export type { Action, Effect, Failure, Guess, HelperKind, MainKind } from "../core/nopa";
+// The types a helper seat's guess names.
+export type { Goal } from "../gen/Goal";
+export type { GoalPred } from "../gen/GoalPred";
+export type { GoalClass } from "../gen/GoalClass";
+export type { Rel } from "../gen/Rel";
 
 /** How jsPsych simulates a trial: drawn and clicked, or data alone. */
 export type SimulationMode = "visual" | "data-only";
@@ -166,23 +181,32 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
     return simulation_mode === "visual" ? this.simulateVisual(trial, simulation_options, load_callback) : this.simulateData(trial, simulation_options, load_callback);
   }
 
-  /** The planner plays through the worker; nothing is drawn. */
-  private async simulateData(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
+  /** The planner (or, in the helper seat, the simulated helper) plays through the worker; nothing is drawn. */
+  private async simulateData(trial: OwahTrial, options: { data?: Record<string, unknown> } & Record<string, unknown>, load?: () => void): Promise<void> {
+    const helper = this.simulated(trial, options, null);
     const run = await OwahRun.start(this.settings(trial, null, 0)).catch(ignoreEnded);
     if (!run) return;
     load?.();
-    void this.play(run, async (s) => run.choose(s.choice));
+    void this.play(run, helper, async (s) => run.choose(s.choice));
     await this.finishWith(run, () => this.jsPsych.pluginAPI.mergeSimulationData({}, options));
   }
 
-  /** The planner's moves as clicks on the drawn plan and its menus. */
-  private async simulateVisual(trial: OwahTrial, options: { data?: Record<string, unknown> }, load?: () => void): Promise<void> {
+  /** The planner's (or the simulated helper's) moves as clicks on the drawn plan, its menus and Wait. */
+  private async simulateVisual(trial: OwahTrial, options: { data?: Record<string, unknown> } & Record<string, unknown>, load?: () => void): Promise<void> {
     const display = this.jsPsych.getDisplayElement();
+    const helper = this.simulated(trial, options, display);
     const run = await OwahRun.start(this.settings(trial, display, 0)).catch(ignoreEnded);
     if (!run) return;
     load?.();
     const api = this.jsPsych.pluginAPI;
-    void this.play(run, async (s) => {
+    void this.play(run, helper, async (s) => {
+      if (!s.entity) {
+        // Wait is a button; an action no menu offers (a hand-over) is chosen as it is.
+        const wait = run.waitButton();
+        if (s.choice.action.type === "noop" && wait) api.clickTarget(wait);
+        else await run.choose(s.choice);
+        return;
+      }
       const target = run.element(s.entity);
       if (!target) throw new Error(`jsPsychOwah simulation: ${s.entity.kind} ${s.entity.id} is not on the plan`);
       const opened = run.whenMenuOpen();
@@ -196,16 +220,36 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
     await this.finishWith(run, () => api.mergeSimulationData({}, options));
   }
 
-  /** Asks the planner for each move while the trial takes input; a failure ends the trial with it. */
-  private async play(run: OwahRun, move: (s: { entity: Entity; choice: Choice }) => Promise<void>): Promise<void> {
+  /** The simulated helper of a helper-seat trial (`simulation_options`), or `null` in the main seat; a bad one is shown and thrown. */
+  private simulated(trial: OwahTrial, options: Record<string, unknown>, display: HTMLElement | null): SimulatedHelper | null {
+    if ((trial as Record<string, unknown>).role !== "helper") return null;
+    try {
+      return simulatedHelper(options);
+    } catch (e) {
+      if (display) showError(display, e);
+      throw e;
+    }
+  }
+
+  /**
+   * Asks for each move while the trial takes input, and makes it: the planner's as the main
+   * agent, or in the helper seat the simulated helper's (a noisy NOPA waits instead with
+   * probability ε, drawn from the trial's rollout seed). A failure ends the trial with it.
+   */
+  private async play(run: OwahRun, helper: SimulatedHelper | null, move: (s: { entity: Entity | null; choice: Choice }) => Promise<void>): Promise<void> {
+    const draw = draws(run.rolloutSeed);
     try {
       for (;;) {
         await Promise.race([run.whenAccepting(), run.done]);
         if (!run.isAccepting) return;
         const v = run.lastView;
         if (v.finished) return;
-        const s = await run.suggest(v.step);
-        if (!s) throw new Error(`jsPsychOwah simulation: the planner has no move at step ${v.step}`);
+        let s: { entity: Entity | null; choice: Choice } | null;
+        if (helper) {
+          s = await run.suggestHelper(helper.kind, run.rolloutSeed);
+          if (s && waitsInstead(helper, draw)) s = { entity: null, choice: WAIT_CHOICE };
+        } else s = await run.suggest(v.step);
+        if (!s) throw new Error(`jsPsychOwah simulation: ${helper ? helper.kind : "the planner"} has no move at step ${v.step}`);
         const step = v.step;
         await move(s);
         // A refused move leaves the step where it was; it must not repeat for ever.

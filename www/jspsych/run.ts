@@ -10,7 +10,7 @@
 import { mountBelief, type BeliefPanel } from "../plan/belief";
 import { ActionMenu } from "../plan/menu";
 import { planSize } from "../plan/layout";
-import type { Choice, Entity, Guess, MainKind, StepRow, TrialPlan } from "../core/nopa";
+import type { Choice, Entity, Guess, HelperKind, HelperSuggestion, MainKind, StepRow, TrialPlan } from "../core/nopa";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { message } from "../core/text";
 import { TrialRunner, type TrialScreen } from "../trial/runner";
@@ -276,6 +276,11 @@ export class OwahRun {
   /** Resolves when the trial takes the next input (at once if it does now). */
   whenAccepting(): Promise<void> {
     return this.runner!.whenAccepting();
+  }
+
+  /** A helper policy's next move in the helper seat (the entity to click, absent for Wait, and the choice), or `null` once over. */
+  suggestHelper(kind: HelperKind, seed: number): Promise<HelperSuggestion | null> {
+    return this.game!.suggestHelper(kind, seed);
   }
 
   /** The built-in planner's next move as the main agent: the entity to click and the menu choice there. */

@@ -75,3 +75,11 @@ test("session ids are 16 letters and digits, different bytes different ids", () 
   // 0xff × 12 = 2^96 − 1; 62^16 > 2^95, so the top bits still change the id.
   expect(newSessionId(new Uint8Array(12).fill(255))).not.toBe(newSessionId(Uint8Array.from({ length: 12 }, (_, i) => (i === 0 ? 127 : 255))));
 });
+
+test("a helper-seat row says its role; the person's action is the helper's; a main-role row has no role", () => {
+  const seat: TrialPlan = { ...plan, condition: "help_planner", helper: "none", role: "helper", main: "planner", guess: true };
+  const walk: StepRecord = { ...rec, actions: [{ type: "grab", obj: 4 }, { type: "open", furniture: 2 } as never] };
+  const r = stepRow({ study: "s", participant: "p", session: "", trial: seat }, walk, 0, 0, null, []);
+  expect([r.role, r.helper, r.helper_action, r.main_action]).toEqual(["helper", "none", { type: "open", furniture: 2 }, { type: "grab", obj: 4 }]);
+  expect("role" in stepRow({ study: "s", participant: "p", session: "", trial: plan }, rec, 0, 0, null, [])).toBe(false);
+});

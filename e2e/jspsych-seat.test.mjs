@@ -1,0 +1,154 @@
+// The jsPsych plugin in the helper seat (role "helper"), with the real jsPsych 8, in
+// headless Chromium: a timeline where a person first plays the main agent's seat of an
+// episode (its task card tells the test the goal's words), then helps the main agent on the
+// same episode from the helper seat by clicking and pressing W, the trial's screen holding
+// none of those words at any step; the trial's data (role, main, rollout seed, guesses, the
+// step rows); and simulation of the seat by HP_RG and by a noisy NOPA, in data-only and
+// visual mode, which must play the same trajectory, and again the same.
+//
+//   node --test e2e/jspsych-seat.test.mjs
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { WAIT } from "./harness.mjs";
+import { accepting, HOST, move, openPage } from "./jspsych-page.mjs";
+
+const EP = { apartment: 3, task: "setup_table", seed: 1 };
+
+/** What of the goal the trial's screen holds now: any of `words` in its shadow root, a checklist, a task card shown. */
+async function goalLeaks(page, words) {
+  return page.evaluate((words) => {
+    const root = document.querySelector(".nopa-owah-host")?.shadowRoot;
+    if (!root) return [];
+    const html = root.innerHTML;
+    const found = words.filter((w) => html.includes(w));
+    if (root.querySelector("[data-need], [data-have], [data-part=goal] li")) found.push("a goal checklist item");
+    if ((root.querySelector("[data-part=goal-text]")?.textContent ?? "").trim()) found.push("the goal text");
+    if (!root.querySelector("[data-part=task-card]")?.hidden) found.push("the task card");
+    return found;
+  }, words);
+}
+
+test("a person helps the main agent from the helper seat in a jsPsych timeline; the screen never holds the goal", { timeout: 8 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    await page.evaluate((ep) => {
+      window.rows = [];
+      const jsPsych = initJsPsych();
+      window.jsPsych = jsPsych;
+      const base = { type: window.jsPsychOwah, ...ep, participant: "p1", study: "s1", on_step: (r) => void window.rows.push(r) };
+      window.finished = jsPsych.run([
+        { ...base, helper: "none", max_steps: 1 },
+        { ...base, role: "helper", main: "planner", max_steps: 40 },
+      ]).then(() => "done", (e) => `failed: ${e.message}`);
+    }, EP);
+    // The main agent's seat first: its task card says the goal.
+    await accepting(page);
+    const words = await page.evaluate(() => {
+      const root = document.querySelector(".nopa-owah-host").shadowRoot;
+      return [root.querySelector("[data-part=goal-text]").textContent, root.querySelector("[data-part=task-title]").textContent, ...[...root.querySelectorAll("[data-part=goal] li")].map((li) => li.dataset.text)].filter((t) => t && t.trim());
+    });
+    assert.ok(words.length >= 3, `the main seat shows the goal (${words})`);
+    const first = await page.$(HOST);
+    await move(page, first, 0);
+    await page.waitForFunction((h) => !h.isConnected, first, { timeout: WAIT });
+    // The helper seat: the partner card and Wait, you as Y and the partner as P.
+    await page.waitForSelector(`${HOST} [data-part=partner-card]:not([hidden])`, { timeout: WAIT });
+    const host = await page.$(HOST);
+    let waits = 0;
+    let clicks = 0;
+    for (let turn = 0; turn < 200; turn++) {
+      const state = await page.waitForFunction((h) => (!h.isConnected ? "ended" : h.dataset.accepting === "true" ? "turn" : null), host, { timeout: WAIT, polling: 50 });
+      if ((await state.jsonValue()) === "ended") break;
+      const step = Number(await host.getAttribute("data-step"));
+      assert.deepEqual(await goalLeaks(page, words), [], `nothing of the goal at step ${step}`);
+      assert.ok(step >= 2, "the warm-up played by itself");
+      assert.equal(await page.textContent(`${HOST} #plan .agent-you .agent-letter`), "Y");
+      assert.equal(await page.textContent(`${HOST} #plan .agent-main .agent-letter`), "P");
+      if (turn % 4 === 1) {
+        const objs = await host.$$("#plan [data-kind=object]");
+        const o = objs[turn % objs.length];
+        // A small icon may lie under a label: then, as a person would, from the keyboard.
+        if (!(await o.click({ timeout: 2_000 }).then(() => true, () => false))) {
+          await o.focus();
+          await page.keyboard.press("Enter");
+        }
+        const item = await host.waitForSelector("#menu:not([hidden]) .menu-item", { timeout: WAIT });
+        await item.click();
+        clicks += 1;
+      } else if (turn % 2 === 0) {
+        await page.keyboard.press("w");
+        waits += 1;
+      } else {
+        await host.$("[data-part=wait]").then((b) => b.click());
+        waits += 1;
+      }
+      await page.waitForFunction(([h, s]) => !h.isConnected || Number(h.dataset.step) > s || h.dataset.accepting === "true", [host, step], { timeout: WAIT, polling: 50 });
+    }
+    assert.ok(waits >= 2 && clicks >= 1, `${waits} waits, ${clicks} clicks`);
+    assert.equal(await page.evaluate(() => window.finished), "done");
+    const d = await page.evaluate(() => window.jsPsych.data.get().values().filter((x) => x.trial_type === "owah")[1]);
+    assert.equal(d.role, "helper");
+    assert.equal(d.main, "planner");
+    assert.equal(d.rollout_seed, 0);
+    assert.deepEqual(d.guesses, []);
+    assert.equal(d.helper, "none");
+    assert.equal(d.condition, "helper_seat");
+    assert.deepEqual(d.steps.map((r) => r.step), Array.from({ length: d.length }, (_, i) => i + 1));
+    assert.ok(d.steps.every((r) => r.role === "helper"));
+    assert.deepEqual(d.steps.slice(0, 2).map((r) => r.helper_action.type), ["noop", "noop"], "the helper waits in the warm-up");
+    assert.ok(d.steps.some((r) => r.helper_action.type !== "noop"), "the person's clicks are the helper's actions");
+    // The recording (given once the trial is over) replays as a helper seat's.
+    const rec = JSON.parse(d.recording);
+    assert.equal(rec.external_helper, true);
+    assert.equal(rec.steps.at(-1).hash, d.hash);
+    const rows = await page.evaluate(() => window.rows);
+    assert.deepEqual(rows.slice(1).map((r) => r.row_id), d.steps.map((r) => r.row_id), "on_step had every row of the seat, once");
+  } finally {
+    await close();
+  }
+});
+
+test("simulate in the helper seat: HP_RG and a noisy NOPA, data-only and visual, the same trajectory each time", { timeout: 10 * 60_000 }, async () => {
+  const { page, close } = await openPage();
+  try {
+    const sim = (mode, options) =>
+      page.evaluate(
+        async ([mode, options, ep]) => {
+          document.body.replaceChildren();
+          const jsPsych = initJsPsych();
+          await jsPsych.simulate([{ type: window.jsPsychOwah, ...ep, role: "helper", main: "planner", max_steps: 60, simulation_options: options }], mode);
+          const d = jsPsych.data.get().values()[0];
+          return { role: d.role, hash: d.hash, length: d.length, error: d.error, actions: d.steps.map((r) => r.helper_action.type) };
+        },
+        [mode, options, EP],
+      );
+    const rg = { helper: "hp_rg" };
+    const [a, b] = [await sim("data-only", rg), await sim("visual", rg)];
+    assert.equal(a.role, "helper");
+    assert.equal(a.error, null);
+    assert.deepEqual(b, a, "HP_RG through the screen plays what it plays without one");
+    assert.ok(a.actions.some((x) => x !== "noop"), "HP_RG does something");
+    const nopa = await sim("data-only", { helper: "nopa" });
+    const noisy = await sim("data-only", { helper: "nopa", epsilon: 0.5 });
+    assert.deepEqual(await sim("visual", { helper: "nopa", epsilon: 0.5 }), noisy, "the noisy NOPA's draws are the trial's, not the mode's");
+    assert.deepEqual(await sim("data-only", { helper: "nopa", epsilon: 0.5 }), noisy, "and the same again");
+    // Waiting half the time is another episode than NOPA's own choices, with more waits.
+    const count = (r) => r.actions.filter((x) => x === "noop").length / r.actions.length;
+    assert.notEqual(noisy.hash, nopa.hash);
+    assert.ok(count(noisy) > count(nopa), `waits: noisy ${count(noisy).toFixed(2)}, NOPA ${count(nopa).toFixed(2)}`);
+    // A wrong simulated helper is named, not replaced.
+    const bad = await page.evaluate(async (ep) => {
+      document.body.replaceChildren();
+      const jsPsych = initJsPsych();
+      try {
+        await jsPsych.simulate([{ type: window.jsPsychOwah, ...ep, role: "helper", main: "planner", simulation_options: { helper: "hp_gt" } }], "data-only");
+        return "ran";
+      } catch (e) {
+        return e.message;
+      }
+    }, EP);
+    assert.match(bad, /simulation_options 'helper': "hp_gt" is not a simulated helper/);
+  } finally {
+    await close();
+  }
+});
