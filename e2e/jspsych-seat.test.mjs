@@ -9,10 +9,12 @@
 //   node --test e2e/jspsych-seat.test.mjs
 import { test } from "node:test";
 import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
 import { WAIT } from "./harness.mjs";
 import { accepting, HOST, move, openPage } from "./jspsych-page.mjs";
 
 const EP = { apartment: 3, task: "setup_table", seed: 1 };
+const OWAH = new URL("../target/debug/owah", import.meta.url).pathname;
 
 /** What of the goal the trial's screen holds now: any of `words` in its shadow root, a checklist, a task card shown. */
 async function goalLeaks(page, words) {
@@ -108,7 +110,7 @@ test("a person helps the main agent from the helper seat in a jsPsych timeline; 
   }
 });
 
-test("simulate in the helper seat: HP_RG and a noisy NOPA, data-only and visual, the same trajectory each time", { timeout: 10 * 60_000 }, async () => {
+test("simulate in the helper seat: HP_RG and a noisy NOPA, data-only and visual, the same trajectory each time", { timeout: 10 * 60_000 }, async (t) => {
   const { page, close } = await openPage();
   try {
     const sim = (mode, options) =>
@@ -116,9 +118,10 @@ test("simulate in the helper seat: HP_RG and a noisy NOPA, data-only and visual,
         async ([mode, options, ep]) => {
           document.body.replaceChildren();
           const jsPsych = initJsPsych();
-          await jsPsych.simulate([{ type: window.jsPsychOwah, ...ep, role: "helper", main: "planner", max_steps: 60, simulation_options: options }], mode);
+          // Rollout seed 1, as `owah run --seed 1` seeds this episode's helper (with seed 0 HP_RG waits throughout).
+          await jsPsych.simulate([{ type: window.jsPsychOwah, ...ep, role: "helper", main: "planner", rollout_seed: 1, simulation_options: options }], mode);
           const d = jsPsych.data.get().values()[0];
-          return { role: d.role, hash: d.hash, length: d.length, error: d.error, actions: d.steps.map((r) => r.helper_action.type) };
+          return { role: d.role, hash: d.hash, length: d.length, error: d.error, actions: d.steps.map((r) => r.helper_action.type), hashes: d.steps.map((r) => r.hash) };
         },
         [mode, options, EP],
       );
@@ -127,7 +130,12 @@ test("simulate in the helper seat: HP_RG and a noisy NOPA, data-only and visual,
     assert.equal(a.role, "helper");
     assert.equal(a.error, null);
     assert.deepEqual(b, a, "HP_RG through the screen plays what it plays without one");
-    assert.ok(a.actions.some((x) => x !== "noop"), "HP_RG does something");
+    assert.ok(a.actions.some((x) => x !== "noop"), `HP_RG does something: ${JSON.stringify(a.actions)}`);
+    // Not HP_RG's own rollout to the step: the page lets a walk go on by itself where the policy,
+    // asked at every step, might have turned (docs/study.md); reported, not asserted.
+    const own = JSON.parse(execFileSync(OWAH, ["run", "--json", "--apartment", String(EP.apartment), "--task", EP.task, "--seed", String(EP.seed), "--helper", "hp_rg"], { encoding: "utf8", maxBuffer: 64 << 20 })).trajectory;
+    const same = a.hashes.findIndex((h, i) => own.steps[i]?.hash !== h);
+    t.diagnostic(`HP_RG simulated: ${a.length} steps; its own rollout (owah run): ${own.length} steps; the same to step ${same < 0 ? a.length : same}`);
     const nopa = await sim("data-only", { helper: "nopa" });
     const noisy = await sim("data-only", { helper: "nopa", epsilon: 0.5 });
     assert.deepEqual(await sim("visual", { helper: "nopa", epsilon: 0.5 }), noisy, "the noisy NOPA's draws are the trial's, not the mode's");
