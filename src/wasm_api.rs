@@ -350,6 +350,38 @@ impl RawGame {
         self.s.revealed_goal()
     }
 
+    /// What a guess of the goal may be composed of in this episode: `{classes, containers}`
+    /// (`GuessOptions` in `src/session/guess.rs`; the scene's, never the goal's).
+    #[wasm_bindgen(js_name = guessOptions)]
+    pub fn guess_options(&self) -> Result<JsValue, JsError> {
+        to_js(&self.s.guess_options())
+    }
+
+    /// Checks a guess (a `Goal` as JSON) as a study's rows check it, without scoring it:
+    /// throws naming the predicate that could not be one of this scene's goals.
+    #[wasm_bindgen(js_name = checkGuess)]
+    pub fn check_guess(&self, goal_json: &str) -> Result<(), JsError> {
+        let goal: crate::task::Goal = serde_json::from_str(goal_json).map_err(|e| JsError::new(&format!("guess: {e}")))?;
+        self.s.check_guess(&goal).map_err(|e| JsError::new(&e))
+    }
+
+    /// The guesses given during the episode (`[{step, goal}]` as JSON), each with its F1
+    /// against the true goal (`Guess[]`); throws while the episode goes on, since the F1
+    /// derives from the goal.
+    #[wasm_bindgen(js_name = scoreGuesses)]
+    pub fn score_guesses(&self, guesses_json: &str) -> Result<JsValue, JsError> {
+        let guesses: Vec<crate::study::GuessAt> = serde_json::from_str(guesses_json).map_err(|e| JsError::new(&format!("guesses: {e}")))?;
+        to_js(&crate::study::score_guesses(&self.s, guesses).map_err(|e| JsError::new(&e))?)
+    }
+
+    /// After the end of a helper-seat episode, what NOPA believed and would have done at
+    /// each step where the visitor chose (`BeliefPoint[]`, `src/session/replay.rs`);
+    /// throws before the end.
+    #[wasm_bindgen(js_name = beliefReplay)]
+    pub fn belief_replay(&self) -> Result<JsValue, JsError> {
+        to_js(&self.s.belief_replay().map_err(|e| JsError::new(&e))?)
+    }
+
     /// Choices of the helper seat for a clicked entity (as `options`).
     #[wasm_bindgen(js_name = helperOptions)]
     pub fn helper_options(&self, kind: &str, id: u16) -> Result<JsValue, JsError> {

@@ -282,6 +282,12 @@ impl RawRollout {
             None => Ok(JsValue::NULL),
         }
     }
+    /// The helper's belief's F1 against the episode's goal now (paper Fig. 4b), or `null`
+    /// for a helper without a belief: called after each `step`, NOPA's F1 curve.
+    #[wasm_bindgen(js_name = beliefF1)]
+    pub fn belief_f1(&self) -> Option<f64> {
+        self.r.belief().map(|b| b.f1(self.r.scene(), &self.r.episode().goal))
+    }
     /// Every step record so far.
     pub fn history(&self) -> Result<JsValue, JsError> {
         to_js(&self.history)

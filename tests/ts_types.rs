@@ -27,6 +27,8 @@ fn export_the_boundary_types_to_www_gen() {
         nopa::session::Choice,
         nopa::session::Entity,
         nopa::session::HelperSuggestion,
+        nopa::session::GuessOptions,
+        nopa::session::BeliefPoint,
         nopa::session::Recording,
         nopa::rollout::StepRecord,
         nopa::rollout::RolloutConfig,
@@ -43,6 +45,7 @@ fn export_the_boundary_types_to_www_gen() {
         nopa::study::Protocol,
         nopa::study::TrialPlan,
         nopa::study::Row,
+        nopa::study::GuessAt,
         nopa::study::balance::SlotEntry,
         nopa::study::balance::Verdict,
     );

@@ -26,12 +26,16 @@ pub struct Choice {
 }
 
 mod belief;
+mod guess;
 mod partner;
 mod recording;
+mod replay;
 mod shadow;
 mod view;
 pub use belief::{BeliefSummary, BeliefView, CandidateView, LogEntry, ParticleView, PosteriorRow};
+pub use guess::{check_guess, GuessClass, GuessContainer, GuessOptions};
 pub use recording::{RecordedStep, Recording, RECORDING_FORMAT};
+pub use replay::{BeliefPoint, Hypothesis};
 pub use shadow::HelperSuggestion;
 pub use view::{AgentView, ApartmentView, FurnitureView, GoalView, HelperView, LastView, ObjectView, RoomView, SceneView, View};
 

@@ -3,8 +3,10 @@
 //! the true goal (paper Fig. 4b), so a person's guesses and NOPA's particles share one scale.
 
 use super::rows::Guess;
+use crate::session::Session;
 use crate::task::Goal;
 use crate::world::Scene;
+use serde::Deserialize;
 
 /// F1 of one goal against the true goal: a belief of one particle, scored by the belief's own
 /// rule ([`crate::agents::Belief::f1`]).
@@ -14,18 +16,25 @@ pub fn guess_f1(scene: &Scene, guess: &Goal, truth: &Goal) -> f64 {
 
 /// The guess given at `step`, checked and scored; an error names the predicate that is wrong.
 pub fn guess(scene: &Scene, truth: &Goal, step: u32, goal: Goal) -> Result<Guess, String> {
-    if goal.preds.is_empty() {
-        return Err("a guess names at least one predicate".into());
-    }
-    crate::task::check_achievable(scene, &goal).map_err(|e| format!("guess: {e}"))?;
-    // The F1 counts predicates by container class: a container that is no goal's would be
-    // dropped from the count without a word.
-    if let Some((k, p)) = goal.preds.iter().enumerate().find(|(_, p)| scene.apartment.pred_class(p.container).is_none()) {
-        let class = scene.apartment.furn(p.container).map_or("?", |f| f.class.as_str());
-        return Err(format!("guess: predicate {k}: furniture {} ({class}) is no goal's container", p.container.0));
-    }
+    crate::session::check_guess(scene, &goal)?;
     let f1 = guess_f1(scene, &goal, truth);
     Ok(Guess { step, goal, f1 })
+}
+
+/// A guess as the page keeps it before the end: the step it was given at and its predicates.
+#[derive(Clone, Debug, PartialEq, Deserialize, ts_rs::TS)]
+#[serde(deny_unknown_fields)]
+pub struct GuessAt {
+    pub step: u32,
+    pub goal: Goal,
+}
+
+/// The guesses given during `session`'s episode, each checked and scored ([`guess`]).
+/// Refused while the episode goes on, since the F1 derives from the goal; an error names
+/// the guess and its predicate.
+pub fn score_guesses(session: &Session, guesses: Vec<GuessAt>) -> Result<Vec<Guess>, String> {
+    let truth = session.finished_goal().ok_or("guesses are scored once the episode is over (their F1 derives from the goal)")?;
+    guesses.into_iter().enumerate().map(|(i, g)| guess(session.scene(), truth, g.step, g.goal).map_err(|e| format!("guess {i}: {e}"))).collect()
 }
 
 #[cfg(test)]

@@ -24,4 +24,4 @@ pub use protocol::{
     PROTOCOL_FORMAT,
 };
 pub use rows::{is_session_id, row_id, rows_from_json, to_csv, trials_from_csv, Answer, Guess, Row, StepRow, TrialRow};
-pub use guess::{guess, guess_f1};
+pub use guess::{guess, guess_f1, score_guesses, GuessAt};

@@ -71,6 +71,12 @@ import type { TrialPlan } from "../gen/TrialPlan";
 import type { Answer } from "../gen/Answer";
 import type { SlotEntry } from "../gen/SlotEntry";
 import type { Verdict } from "../gen/Verdict";
+import type { Goal } from "../gen/Goal";
+import type { GoalPred } from "../gen/GoalPred";
+import type { Guess } from "../gen/Guess";
+import type { GuessAt } from "../gen/GuessAt";
+import type { GuessOptions } from "../gen/GuessOptions";
+import type { BeliefPoint } from "../gen/BeliefPoint";
 
 // The boundary types are generated from the Rust types by ts-rs (`cargo test --test
 // ts_types` writes www/gen/); none is written again by hand here.
@@ -120,6 +126,12 @@ export type {
   Verdict,
   TrialPlan,
   Answer,
+  Goal,
+  GoalPred,
+  Guess,
+  GuessAt,
+  GuessOptions,
+  BeliefPoint,
 };
 
 /** The result of one action in one step: `{Ok: effect}` or `{Err: failure}` (serde's `Result`). */
@@ -228,6 +240,29 @@ abstract class Played {
   /** The helper's event log from entry `from` on (oldest first); `log(0)` is all of it. */
   log(from = 0): LogEntry[] {
     return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);
+  }
+
+  /** What a guess of the goal may be made of here: the scene's goal classes and goal containers (never the goal). */
+  guessOptions(): GuessOptions {
+    return call(() => this.raw.guessOptions() as GuessOptions);
+  }
+
+  /**
+   * Checks a guess of the goal without scoring it.
+   *
+   * @throws Error naming the predicate that could not be one of this scene's goals
+   */
+  checkGuess(goal: Goal): void {
+    call(() => this.raw.checkGuess(JSON.stringify(goal)));
+  }
+
+  /**
+   * The guesses given during the episode, each with its F1 against the true goal.
+   *
+   * @throws Error while the episode goes on (the F1 derives from the goal), or naming a bad guess
+   */
+  scoreGuesses(guesses: GuessAt[]): Guess[] {
+    return call(() => this.raw.scoreGuesses(JSON.stringify(guesses)) as Guess[]);
   }
 
   /** Releases the wasm memory; the game cannot be used afterwards. Safe to call twice. */
@@ -385,6 +420,11 @@ export interface WholeRun {
   success: boolean;
   /** `owah run --json`'s `trajectory_hash`. */
   trajectoryHash: string;
+  /**
+   * The helper's belief's F1 against the goal after each step (index 0: after step 1), `null`
+   * where it had none yet; all `null` for a helper without a belief.
+   */
+  f1: (number | null)[];
 }
 
 /**
@@ -398,8 +438,10 @@ export function playEpisode(apartment: number, task: TaskType | string, seed: nu
     try {
       const r = new raw.RawRollout(ep, main, JSON.stringify({ helper, seed: seed >>> 0 }));
       try {
-        r.run();
-        return { length: r.length(), success: r.success(), trajectoryHash: r.trajectoryHash() };
+        const f1: (number | null)[] = [];
+        // Step by step, to read the belief after each step (`run` plays to the end at once).
+        while (r.step() !== null) f1.push(r.beliefF1() ?? null);
+        return { length: r.length(), success: r.success(), trajectoryHash: r.trajectoryHash(), f1 };
       } finally {
         r.free();
       }
@@ -479,6 +521,16 @@ export class HelperSeat extends Played {
   /** The goal in words once the episode is over (the end card's reveal); `null` while it goes on. */
   revealedGoal(): string | null {
     return this.raw.revealedGoal() ?? null;
+  }
+
+  /**
+   * After the end, what NOPA (default settings, this episode's seed), watching the main agent
+   * as it played here, believed and would have done at each step where the visitor chose.
+   *
+   * @throws Error while the episode goes on
+   */
+  beliefReplay(): BeliefPoint[] {
+    return call(() => this.raw.beliefReplay() as BeliefPoint[]);
   }
 
 }

@@ -32,6 +32,11 @@ import type {
   HelperView,
   MainKind,
   WholeRun,
+  Goal,
+  Guess,
+  GuessAt,
+  GuessOptions,
+  BeliefPoint,
 } from "../core/nopa";
 import type { PlannerSamples } from "../core/bench";
 import type { Assigned, CheckedProtocol } from "../core/study";
@@ -401,6 +406,26 @@ export class WorkerGame<V extends AnyView = View> {
   /** A helper seat's goal in words once its episode is over, else `null`. */
   revealedGoal(): Promise<string | null> {
     return this.call("revealedGoal", []);
+  }
+
+  /** What a guess of the goal may be made of in this game's scene (never the goal). */
+  guessOptions(): Promise<GuessOptions> {
+    return this.call("guessOptions", []);
+  }
+
+  /** Checks a guess without scoring it; rejects naming the predicate that could not be a goal's. */
+  async checkGuess(goal: Goal): Promise<void> {
+    await this.call("checkGuess", [goal]);
+  }
+
+  /** The guesses with their F1 against the true goal; rejects while the episode goes on. */
+  scoreGuesses(guesses: GuessAt[]): Promise<Guess[]> {
+    return this.call("scoreGuesses", [guesses]);
+  }
+
+  /** A helper seat's replay of NOPA's belief at each step the visitor chose; rejects before the end. */
+  beliefReplay(): Promise<BeliefPoint[]> {
+    return this.call("beliefReplay", []);
   }
 
   /** The helper's belief now, or `null` for helpers that infer no goal. */

@@ -43,6 +43,11 @@ import type {
   TrialPlan,
   SlotEntry,
   Verdict,
+  Goal,
+  Guess,
+  GuessAt,
+  GuessOptions,
+  BeliefPoint,
 } from "../core/nopa";
 import type { WholeRun } from "../core/nopa";
 import type { PlannerSamples } from "../core/bench";
@@ -138,6 +143,14 @@ export interface Ops {
   seatFromRecording: { args: [json: string, upto?: number]; result: Created<HelperView> };
   /** The helper seat's goal in words once its episode is over, else `null`. */
   revealedGoal: { args: []; result: string | null };
+  /** What a guess of the goal may be made of in the game's scene (either seat: it is not the goal). */
+  guessOptions: { args: []; result: GuessOptions };
+  /** Checks a guess without scoring it; fails naming the predicate. */
+  checkGuess: { args: [goal: Goal]; result: null };
+  /** The guesses with their F1; fails while the episode goes on. */
+  scoreGuesses: { args: [guesses: GuessAt[]]; result: Guess[] };
+  /** A helper seat's replay of NOPA's belief at the visitor's choices; fails before the end. */
+  beliefReplay: { args: []; result: BeliefPoint[] };
   /** A whole episode played by the one episode loop (no game is replaced). */
   playEpisode: { args: [apartment: number, task: string, seed: number, helper: HelperKind, main: MainKind]; result: WholeRun };
   view: { args: []; result: AnyView };

@@ -120,6 +120,17 @@ const handlers: Handlers = {
     if (!(g instanceof HelperSeat)) throw new Error("revealedGoal: only a helper seat's game reveals its goal at the end");
     return g.revealedGoal();
   },
+  guessOptions: (req) => current(req).guessOptions(),
+  checkGuess: (req) => {
+    current(req).checkGuess(req.args[0]);
+    return null;
+  },
+  scoreGuesses: (req) => current(req).scoreGuesses(req.args[0]),
+  beliefReplay: (req) => {
+    const g = current(req);
+    if (!(g instanceof HelperSeat)) throw new Error("beliefReplay: only a helper seat's game replays NOPA beside the visitor's choices");
+    return g.beliefReplay();
+  },
   playEpisode: (req) => playEpisode(...req.args),
   view: (req) => freshView(current(req)),
   options: (req) => current(req).options(req.args[0]),
