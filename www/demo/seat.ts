@@ -2,17 +2,23 @@
  * The demo's helper seat (`role=helper`): the visitor helps the built-in planner, which plays
  * the main agent towards a goal the visitor is never told. The worker's game is a seat game
  * ({@link WorkerGame} of a `HelperView`): every reply carries the scene and what the partner
- * did, in words, and nothing of the goal, so this module cannot show it by mistake. When the
- * episode is over, the goal is revealed and the visitor's steps are set against the main agent
- * alone and against NOPA on the same episode and seed, each played whole in a second worker
- * (the `Rollout` of `owah run`).
+ * did, in words, and nothing of the goal, so this module cannot show it by mistake. The
+ * visitor may save guesses of the goal at any step (`trial/guess.ts`), kept here with their
+ * step and scored only at the end. When the episode is over, the goal is revealed, the
+ * visitor's steps are set against the main agent alone and against NOPA on the same episode
+ * and seed, each played whole in a second worker (the `Rollout` of `owah run`), each guess's
+ * F1 is drawn next to NOPA's F1 curve of that run (paper Fig. 4c), and the visitor can step
+ * through what NOPA believed at each step where they acted (`seat-replay.ts`).
  *
  * @module
  */
-import type { Choice, HelperView, LogEntry, StepRecord } from "../core/nopa";
+import type { Choice, Guess, HelperView, LogEntry, StepRecord } from "../core/nopa";
 import { message, steps } from "../core/text";
+import { F1Chart } from "../plan/f1chart";
+import { GuessBox, type SavedGuess } from "../trial/guess";
 import { NopaWorker, WorkerGame } from "../worker/client";
 import { GameDriver } from "./driver";
+import { BeliefReplay, type ReplayElements } from "./seat-replay";
 import type { Params } from "./url-state";
 
 /** The seat's cards (the page's ids in brackets). */
@@ -28,6 +34,15 @@ export interface SeatElements {
   /** Its lines: your steps against alone and NOPA (#seat-score), the goal (#seat-goal). */
   score: HTMLElement;
   goal: HTMLElement;
+  /** The guess box during play (#seat-guess). */
+  guess: HTMLElement;
+  /** The end card's F1 chart (#seat-f1-chart) and its caption (#seat-f1-caption). */
+  chart: SVGSVGElement;
+  chartCaption: HTMLElement;
+  /** Each guess with its F1 (#seat-guesses). */
+  guesses: HTMLOListElement;
+  /** NOPA's belief where you acted (#seat-replay and its parts). */
+  replay: ReplayElements;
 }
 
 /** What the seat asks of the page. */
@@ -57,12 +72,23 @@ export class Seat {
   private scorer: NopaWorker | null = null;
   private token = 0;
   private ended = false;
+  private box: GuessBox | null = null;
+  private readonly chart: F1Chart;
+  private readonly replay: BeliefReplay;
 
   constructor(
     private readonly el: SeatElements,
     private readonly hooks: SeatHooks,
     private readonly workerUrl: URL,
-  ) {}
+  ) {
+    this.chart = new F1Chart(el.chart, el.chartCaption);
+    this.replay = new BeliefReplay(el.replay);
+  }
+
+  /** The guesses saved in this episode so far, oldest first. */
+  get guesses(): readonly SavedGuess[] {
+    return this.box?.saved ?? [];
+  }
 
   /** Starts the seat's game for `p` in `nw` (replacing the worker's game) and draws it. */
   async start(nw: NopaWorker, p: Params): Promise<void> {
@@ -71,9 +97,19 @@ export class Seat {
     this.el.end.hidden = true;
     // The last episode's counts go with it (tests and tools read them from the card).
     for (const k of ["you", "alone", "nopa"]) delete this.el.end.dataset[k];
+    this.el.guesses.replaceChildren();
+    this.chart.reset();
+    this.replay.reset();
     this.ended = false;
+    this.box = null;
+    this.el.guess.replaceChildren();
     const g = await WorkerGame.createSeat(nw, p.apartment, p.task, p.seed, "planner");
     if (t !== this.token) return;
+    // The guess box asks the seat's game: its choices are the scene's, its check Rust's.
+    const box = new GuessBox(this.el.guess, g, { step: () => g.lastView.step });
+    await box.load();
+    if (t !== this.token) return;
+    this.box = box;
     const d = new GameDriver<HelperView>(g, {
       mode: () => "play",
       speed: () => this.hooks.speed(),
@@ -107,6 +143,9 @@ export class Seat {
   private show(v: HelperView, fresh: boolean, p: Params, t: number): void {
     this.hooks.draw(v, fresh);
     this.renderPartner(v.partner);
+    // A step back leaves the guesses given after it to a branch that is gone.
+    this.box?.dropAfter(v.step);
+    this.box?.setEnabled(!v.finished);
     if (v.finished && !this.ended) {
       this.ended = true;
       void this.end(v, p, t);
@@ -133,7 +172,10 @@ export class Seat {
     return v.busy ? `${said}…` : `${said}Your turn: click to help, or Wait (W).`;
   }
 
-  /** The end card: the goal revealed, and your steps against alone and NOPA on this episode and seed. */
+  /**
+   * The end card: the goal revealed; your steps against alone and NOPA on this episode and
+   * seed; each guess's F1 beside NOPA's F1 curve of that run; NOPA's belief where you acted.
+   */
   private async end(v: HelperView, p: Params, t: number): Promise<void> {
     const d = this.driver;
     if (!d) return;
@@ -141,10 +183,16 @@ export class Seat {
     this.el.end.hidden = false;
     this.el.score.textContent = `You helped: ${steps(you)}. Playing the same episode alone and with NOPA…`;
     this.el.goal.textContent = "";
+    const saved = [...this.guesses];
+    let scored: Guess[] = [];
     try {
       const goal = await d.game.revealedGoal();
       if (t !== this.token) return;
       this.el.goal.textContent = `Your partner's goal was: ${goal ?? "?"}`;
+      scored = await d.game.scoreGuesses(saved.map((g) => ({ step: g.step, goal: g.goal })));
+      if (t !== this.token) return;
+      this.renderGuesses(saved, scored);
+      void this.replayBelief(d, t);
       this.scorer ??= NopaWorker.start(this.workerUrl);
       await this.scorer.ready;
       const [alone, nopa] = await Promise.all([
@@ -155,8 +203,37 @@ export class Seat {
       const s: SeatScore = { you, alone: alone.length, nopa: nopa.length, success: v.success };
       this.el.score.textContent = `You helped: ${steps(s.you)}${s.success ? "" : " (the task was not done)"} (alone ${s.alone}, with NOPA ${s.nopa}).`;
       Object.assign(this.el.end.dataset, { you: String(s.you), alone: String(s.alone), nopa: String(s.nopa) });
+      this.chart.render(nopa.f1, Math.max(v.step, nopa.f1.length), scored.map((g) => ({ step: g.step, f1: g.f1 })));
+      this.el.chart.dataset.drawn = "true";
     } catch (e) {
       if (t === this.token) this.el.score.textContent = `You helped: ${steps(you)}. The comparison could not be played: ${message(e)}`;
+    }
+  }
+
+  /** Each guess with its F1, in the order given. */
+  private renderGuesses(saved: readonly SavedGuess[], scored: readonly Guess[]): void {
+    if (!scored.length) {
+      this.el.guesses.replaceChildren(Object.assign(document.createElement("li"), { textContent: "You saved no guess of the goal." }));
+      return;
+    }
+    this.el.guesses.replaceChildren(
+      ...scored.map((g, i) => {
+        const li = document.createElement("li");
+        li.dataset.step = String(g.step);
+        li.dataset.f1 = String(g.f1);
+        li.textContent = `Step ${g.step}: ${saved[i]?.text ?? "?"}: F1 ${g.f1.toFixed(2)}`;
+        return li;
+      }),
+    );
+  }
+
+  /** NOPA's belief at each step where you acted, from the seat's game (Rust replays it). */
+  private async replayBelief(d: GameDriver<HelperView>, t: number): Promise<void> {
+    try {
+      const points = await d.game.beliefReplay();
+      if (t === this.token) this.replay.show(points);
+    } catch (e) {
+      if (t === this.token) this.replay.fail(`NOPA's belief could not be replayed: ${message(e)}`);
     }
   }
 }
