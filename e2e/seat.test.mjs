@@ -222,3 +222,47 @@ test("role=helper in a link opens the helper seat; a bad role is named in the no
     await close();
   }
 });
+
+test("the guess box names a guess it refuses, and a step back drops the guesses given after it", { timeout: 3 * 60_000 }, async () => {
+  const { page, close } = await openDemo({ pathname: `/?apartment=${EP.apartment}&task=${EP.task}&seed=${EP.seed}&role=helper` });
+  try {
+    const turn = async (after) =>
+      page.waitForFunction((s) => !document.querySelector("#wait").disabled && Number(/Step (\d+)/.exec(document.querySelector("#step")?.textContent ?? "")?.[1]) > s, after, { timeout: WAIT, polling: 50 });
+    await turn(1);
+    // A guess with no predicate: not kept, and the box says why (in Rust's words).
+    await page.click("#seat-guess [data-act=remove]");
+    assert.equal(await page.locator("#seat-guess .guess-row").count(), 0);
+    await page.click("#seat-guess [data-act=save]");
+    await page.waitForFunction(() => (document.querySelector("#seat-guess .guess-error")?.textContent ?? "") !== "", null, { timeout: WAIT });
+    assert.match(await page.textContent("#seat-guess .guess-error"), /^This guess was not saved: a guess names at least one predicate$/);
+    assert.equal(await page.locator("#seat-guess .guess-saved li").count(), 0);
+    // Two rows, saved at step 2; then a wait, a guess at step 3, a wait.
+    await page.click("#seat-guess [data-act=add]");
+    await page.click("#seat-guess [data-act=add]");
+    assert.equal(await page.locator("#seat-guess .guess-row").count(), 2);
+    const save = async (n) => {
+      await page.click("#seat-guess [data-act=save]");
+      await page.waitForFunction((n) => document.querySelectorAll("#seat-guess .guess-saved li").length === n, n, { timeout: WAIT });
+    };
+    await save(1);
+    assert.equal(await page.textContent("#seat-guess .guess-error"), "", "the refusal is gone once a guess is saved");
+    await page.keyboard.press("w");
+    await turn(2);
+    await save(2);
+    await page.keyboard.press("w");
+    await turn(3);
+    const steps = () => page.$$eval("#seat-guess .guess-saved li", (lis) => lis.map((li) => Number(li.dataset.step)));
+    assert.deepEqual(await steps(), [2, 3]);
+    assert.match((await page.$$eval("#seat-guess .guess-saved li", (lis) => lis.map((li) => li.textContent)))[0], /^Step 2: 1 \S.* (on|in) the .+; 1 .+$/);
+    // Back to step 3: the guess given at step 3 stays; back to step 2: it goes, the one at 2 stays.
+    await page.click("#step-back");
+    await page.waitForFunction(() => /Step 3\b/.test(document.querySelector("#step")?.textContent ?? ""), null, { timeout: WAIT });
+    assert.deepEqual(await steps(), [2, 3]);
+    await page.click("#step-back");
+    await page.waitForFunction(() => /Step 2\b/.test(document.querySelector("#step")?.textContent ?? ""), null, { timeout: WAIT });
+    await page.waitForFunction(() => document.querySelectorAll("#seat-guess .guess-saved li").length === 1, null, { timeout: WAIT });
+    assert.deepEqual(await steps(), [2]);
+  } finally {
+    await close();
+  }
+});
