@@ -7,6 +7,7 @@
  *
  * @module
  */
+import type { KeptGuess } from "../trial/guesses";
 import { openDB, type DBSchema, type IDBPDatabase } from "idb";
 import type { Row } from "../core/nopa";
 import type { AssignedBy } from "./balance";
@@ -41,6 +42,11 @@ export interface Progress {
   trialEndedAt: number;
   /** Ms the page was away (closed, crashed) during the current trial: kept out of its times. */
   awayMs?: number;
+  /**
+   * The current trial's goal guesses so far (a helper-role trial with `guess`), each stored
+   * before the next input was taken; scored into the trial row once the trial is over.
+   */
+  guesses?: KeptGuess[];
   /** Instructions page shown (stage "instructions"). */
   page: number;
 }

@@ -25,6 +25,7 @@ import { STEP_MS, TrialRunner } from "../trial/runner";
 import { newSessionId, rowId } from "../trial/step-row";
 import { mountTrial } from "../trial/view";
 import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, wireWait, type TrialSeat } from "../trial/seat";
+import { mountGuesses, toScore } from "../trial/guesses";
 import { NopaWorker, WorkerGame } from "../worker/client";
 import type { AnyView } from "../worker/messages";
 import { registerOffline } from "../offline/register";
@@ -297,7 +298,7 @@ async function run(s: Study): Promise<void> {
           : `In this episode ${t.partner} works with you.`;
     show(state, "s-trial-intro");
     byId("intro-start").onclick = async () => {
-      await saveProgress(s, { ...s.progress, trialStartedAt: Date.now(), awayMs: 0 });
+      await saveProgress(s, { ...s.progress, trialStartedAt: Date.now(), awayMs: 0, guesses: [] });
       await startTrial(s, t, false);
     };
     return;
@@ -389,6 +390,16 @@ async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<vo
   });
   current = { runner, game: loaded.game, s, t };
   runner.draw(v);
+  if (helper && t.guess && !v.finished) {
+    try {
+      const box = await mountGuesses(view, loaded.game as WorkerGame<HelperView>, runner as TrialRunner<HelperView>, (g) => saveProgress(s, { ...s.progress, guesses: [...(s.progress.guesses ?? []), g] }), s.progress.guesses ?? []);
+      runner.onTaking = (on) => box.setEnabled(on);
+      box.setEnabled(runner.accepting);
+    } catch (e) {
+      fail(state, `The guess box could not be set up: ${message(e)}. Your data so far are kept in this browser.`);
+      return;
+    }
+  }
   if (v.finished) return endTrial(s, t, runner, loaded.game);
   ui.status.textContent = loaded.replayed
     ? `Welcome back: you are at step ${v.step}. Go on where you stopped.`
@@ -508,10 +519,11 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
     answers,
     hash: v.hash,
     recording: await game.recordingJson(),
-    ...(t.role === "helper" ? { role: "helper" as const, main: t.main ?? null, rollout_seed: t.rollout_seed, guesses: [] } : {}),
+    // Scored by the worker now the trial is over (the F1 derives from the goal).
+    ...(t.role === "helper" ? { role: "helper" as const, main: t.main ?? null, rollout_seed: t.rollout_seed, guesses: await game.scoreGuesses(toScore(pr.guesses ?? [])) } : {}),
   };
   // The next trial follows this one (not the progress, which a retry may have moved on already).
-  await store(s, row, { ...pr, stage: "trial", trial: t.trial_index + 1, trialStartedAt: 0, trialEndedAt: 0, awayMs: 0 });
+  await store(s, row, { ...pr, stage: "trial", trial: t.trial_index + 1, trialStartedAt: 0, trialEndedAt: 0, awayMs: 0, guesses: [] });
   sessionStorage.removeItem(draftKey(pr.study, pr.participant, pr.session ?? "", t.trial_index));
   const j = jatos();
   if (j) {

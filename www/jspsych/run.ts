@@ -10,13 +10,14 @@
 import { mountBelief, type BeliefPanel } from "../plan/belief";
 import { ActionMenu } from "../plan/menu";
 import { planSize } from "../plan/layout";
-import type { Choice, Entity, Guess, HelperKind, HelperSuggestion, MainKind, StepRow, TrialPlan } from "../core/nopa";
+import type { Choice, Entity, Guess, GuessAt, HelperKind, HelperSuggestion, HelperView, MainKind, StepRow, TrialPlan } from "../core/nopa";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { message } from "../core/text";
 import { TrialRunner, type TrialScreen } from "../trial/runner";
 import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, wireWait, type TrialSeat } from "../trial/seat";
 import type { AnyView } from "../worker/messages";
 import type { WalkEnd } from "../trial/walk";
+import { mountGuesses, toScore, type KeptGuess } from "../trial/guesses";
 import { mountTrial } from "../trial/view";
 import { WorkerGame, type NopaWorker } from "../worker/client";
 import { startWorker, stylesheetUrl } from "./files";
@@ -47,6 +48,8 @@ export interface OwahData {
   rollout_seed?: number;
   /** Helper seat only: the participant's goal guesses with their F1, scored once the trial is over. */
   guesses?: Guess[];
+  /** Helper seat only, on a trial that stopped before its end: the guesses given, unscored (no F1 before the end). */
+  unscored_guesses?: GuessAt[];
 }
 
 /** The trial was ended from outside (jsPsych's `finishTrial`, `abortExperiment`): nothing more is played or stored. */
@@ -91,6 +94,8 @@ export class OwahRun {
   private plan: TrialPlan | null = null;
   private runner: TrialRunner<AnyView> | null = null;
   private readonly steps: StepRow[] = [];
+  /** The helper seat's goal guesses so far (`guess: true`), scored into the data at the end. */
+  private readonly guesses: KeptGuess[] = [];
   /** How many of {@link steps} `on_step` has taken. */
   private handed = 0;
   private menuWaiters: ((menu: HTMLElement | null) => void)[] = [];
@@ -159,8 +164,15 @@ export class OwahRun {
         stopped: () => run.destroyed,
       });
       run.runner.draw(run.game.lastView);
-      // The helper seat's warm-up plays by itself; then (in either seat) input is taken.
       const runner = run.runner;
+      const tv = run.screen?.trial.view;
+      if (helper && plan.guess && tv) {
+        const box = await mountGuesses(tv, run.game as WorkerGame<HelperView>, runner as TrialRunner<HelperView>, async (g) => void run.guesses.push(g), []);
+        run.check();
+        runner.onTaking = (on) => box.setEnabled(on);
+        box.setEnabled(false);
+      }
+      // The helper seat's warm-up plays by itself; then (in either seat) input is taken.
       void run.play(() => runner.start());
       return run;
     } catch (e) {
@@ -358,6 +370,7 @@ export class OwahRun {
       unsaved_steps: this.steps.slice(this.handed).map((r) => r.step),
       error: message(e),
       ...this.seatData([]),
+      ...(this.guesses.length ? { unscored_guesses: toScore(this.guesses) } : {}),
     };
   }
 
@@ -414,7 +427,8 @@ export class OwahRun {
       steps: this.steps.slice(),
       unsaved_steps: [],
       error: null,
-      ...this.seatData([]),
+      // Scored by the worker now the trial is over (the F1 derives from the goal).
+      ...this.seatData(this.plan?.role === "helper" ? await this.game!.scoreGuesses(toScore(this.guesses)) : []),
     };
     if (this.destroyed) return;
     if (this.screen) {

@@ -63,6 +63,11 @@ export class TrialRunner<V extends AnyView = View> {
   private readyAt = 0;
   private waiters: (() => void)[] = [];
   private resumed: Resumed | null;
+  /** Work that keeps input refused (a guess being stored), and whether input waits for it. */
+  private held = 0;
+  private acceptLater = false;
+  /** Hears whether input is taken, besides the settings' `onAccepting` (a guess box is enabled with it). */
+  onTaking: ((on: boolean) => void) | null = null;
 
   constructor(private readonly s: RunnerSettings<V>) {
     this.v = s.game.lastView;
@@ -99,15 +104,41 @@ export class TrialRunner<V extends AnyView = View> {
     this.s.onDraw?.(v);
   }
 
-  /** Takes the participant's next input (their think time counts from now). */
+  /** Takes the participant's next input (their think time counts from now); after any {@link hold}. */
   accept(): void {
+    if (this.held > 0) {
+      this.acceptLater = true;
+      return;
+    }
     this.readyAt = performance.now();
     this.setTaking(true);
     for (const w of this.waiters.splice(0)) w();
   }
 
+  /**
+   * Refuses input while `work` runs (a guess checked and stored: it is kept before the next
+   * input is taken), then takes it again if it was taken before or became due meanwhile.
+   */
+  async hold<T>(work: () => Promise<T>): Promise<T> {
+    if (this.taking) {
+      this.acceptLater = true;
+      this.setTaking(false);
+    }
+    this.held += 1;
+    try {
+      return await work();
+    } finally {
+      this.held -= 1;
+      if (this.held === 0 && this.acceptLater && !this.v.finished && !this.s.stopped?.()) {
+        this.acceptLater = false;
+        this.accept();
+      }
+    }
+  }
+
   /** Takes no more input (the trial ended or failed). */
   stop(): void {
+    this.acceptLater = false;
     this.setTaking(false);
     this.s.screen?.menu.close(false);
   }
@@ -117,6 +148,7 @@ export class TrialRunner<V extends AnyView = View> {
     const sc = this.s.screen;
     if (sc) sc.view.wait.disabled = !on || this.v.finished;
     this.s.onAccepting?.(on);
+    this.onTaking?.(on);
   }
 
   /** The plan element of an entity (for simulated clicks). */

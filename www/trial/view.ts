@@ -39,6 +39,7 @@ const HTML = `
     <p><button type="button" data-part="wait" aria-keyshortcuts="w" disabled>Wait (W)</button></p>
     <ol class="partner-log" reversed data-part="partner-log" aria-label="Everything it did, newest first"></ol>
   </section>
+  <section class="card guess-card" data-part="guess-card" aria-label="Your guess of your partner's goal" hidden></section>
   <section class="card">
     <p class="step-line"><span id="step" data-part="step">Step 0</span> <span class="muted" data-part="step-max"></span></p>
     <div class="failure" data-part="failure" hidden><p>The steps for this episode are used up.</p></div>
@@ -73,6 +74,8 @@ export interface TrialView {
   youHolds: HTMLElement;
   /** The helper seat's Wait button (W). */
   wait: HTMLButtonElement;
+  /** Where a helper-role trial with guesses mounts its guess box (`trial/guess.ts`); hidden otherwise. */
+  guessCard: HTMLElement;
   /**
    * Names the partner everywhere it is shown (dot letter, legend, agents card, texts), and
    * seats the participant: `helper` shows the partner card instead of the task card, which
@@ -117,6 +120,7 @@ export function mountTrial(root: HTMLElement): TrialView {
     status: part("status"),
     youHolds: part("you-holds"),
     wait: part<HTMLButtonElement>("wait"),
+    guessCard: part("guess-card"),
     namePartner(name: string, helper = false) {
       const names = partnerNames(name, helper ? "helper" : "main");
       plan.names = names;
@@ -127,6 +131,8 @@ export function mountTrial(root: HTMLElement): TrialView {
       part("partner-title").textContent = names.partner;
       part("task-card").hidden = helper;
       part("partner-card").hidden = !helper;
+      part("guess-card").hidden = true;
+      part("guess-card").replaceChildren();
       if (helper) {
         // Nothing of a main seat's trial stays on a helper seat's screen.
         for (const k of ["task-title", "goal-text", "goal"]) part(k).replaceChildren();
