@@ -33,6 +33,52 @@ async function goalParts(page) {
   });
 }
 
+/** The goal of an episode as `owah episode-sample` gives it (the test's, never the page's). */
+function goalOf(apartment, task, seed) {
+  return JSON.parse(execFileSync(OWAH, ["episode-sample", "--apartment", String(apartment), "--task", task, "--seed", String(seed)], { encoding: "utf8", maxBuffer: 64 << 20 })).goal;
+}
+
+/**
+ * Saves a guess through the guess box as a person does: the selects of its first row (class
+ * first, as the counts offered depend on it), then Save guess. Resolves once the page takes
+ * input again, with the progress record IndexedDB holds then.
+ */
+async function saveGuess(page, { obj, rel, container, count }) {
+  const card = "[data-part=guess-card]";
+  const before = await page.$$eval(`${card} .guess-saved li`, (l) => l.length);
+  const sel = (f) => `${card} .guess-row[data-row="0"] select[data-field=${f}]`;
+  if (obj !== undefined) await page.selectOption(sel("obj"), obj);
+  if (container !== undefined) await page.selectOption(sel("container"), String(container));
+  if (rel !== undefined) await page.selectOption(sel("rel"), rel);
+  if (count !== undefined) await page.selectOption(sel("count"), String(count));
+  const chosen = { obj: await page.inputValue(sel("obj")), rel: await page.inputValue(sel("rel")), container: Number(await page.inputValue(sel("container"))), count: Number(await page.inputValue(sel("count"))) };
+  await page.click(`${card} button[data-act=save]`);
+  await page.waitForFunction(([c, n]) => document.querySelectorAll(`${c} .guess-saved li`).length > n, [card, before], { timeout: WAIT });
+  await page.waitForFunction(() => window.nopaStudy.accepting === true, null, { timeout: WAIT });
+  const progress = await page.evaluate(
+    () =>
+      new Promise((resolve, reject) => {
+        const open = indexedDB.open("nopa-study");
+        open.onerror = () => reject(open.error);
+        open.onsuccess = () => {
+          const q = open.result.transaction("progress").objectStore("progress").getAll();
+          q.onsuccess = () => resolve(q.result[0]);
+        };
+      }),
+  );
+  return { progress, chosen };
+}
+
+/** The F1 of a one-predicate guess against `truth`, worked by hand: precision m/count, recall m/T, m the overlap. */
+function handF1(g, truth) {
+  const T = truth.preds.reduce((n, p) => n + p.count, 0);
+  const p = truth.preds.find((x) => x.rel === g.rel && x.obj === g.obj && x.container === g.container);
+  const m = p ? Math.min(p.count, g.count) : 0;
+  if (m === 0) return 0;
+  const [P, R] = [m / g.count, m / T];
+  return (2 * P * R) / (P + R);
+}
+
 /** Waits until the trial takes input again, or its questions come. */
 async function replied(page) {
   await page.waitForFunction(() => window.nopaStudy?.accepting === true || window.nopaStudy?.stage === "questions", null, { timeout: WAIT, polling: 50 });
@@ -43,9 +89,17 @@ async function replied(page) {
  * step (`seen`, by trial index). `reloadAt`: reload once the step reaches it (returns what
  * was seen just before and just after).
  */
-async function playTrial(page, rnd, seen, { reloadAt = null } = {}) {
+async function playTrial(page, rnd, seen, { reloadAt = null, guess = null } = {}) {
   let reload = null;
   await replied(page);
+  // A guess at the first turn (the world waits for it: it is stored before the next input).
+  if (guess) {
+    const step = await page.evaluate(() => window.nopaStudy.step);
+    const { progress, chosen } = await saveGuess(page, guess);
+    assert.deepEqual(progress.guesses.map((g) => [g.step, g.goal]), [[step, { preds: [chosen] }]], "the guess is in IndexedDB before the next input");
+    guess.saved = { step, ...chosen };
+    assert.equal(await page.evaluate(() => window.nopaStudy.step), step, "the world waited for the guess");
+  }
   for (let i = 0; i < 600 && (await page.evaluate(() => window.nopaStudy.stage)) === "trial"; i++) {
     const at = await page.evaluate(() => ({ trial: window.nopaStudy.trial, step: window.nopaStudy.step, hash: window.nopaStudy.hash, html: document.documentElement.outerHTML }));
     (seen[at.trial] ??= []).push(at.html);
@@ -58,7 +112,8 @@ async function playTrial(page, rnd, seen, { reloadAt = null } = {}) {
       await page.reload();
       await page.waitForFunction(() => window.nopaStudy?.accepting === true, null, { timeout: WAIT });
       const back = await page.evaluate(() => ({ trial: window.nopaStudy.trial, step: window.nopaStudy.step, hash: window.nopaStudy.hash, resumed: window.nopaStudy.resumed }));
-      reload = { before: at, after: back, played };
+      const guesses = await page.$$eval("[data-part=guess-card] .guess-saved li", (l) => l.map((x) => x.textContent));
+      reload = { before: at, after: back, played, guesses };
       continue;
     }
     const step = at.step;
@@ -113,6 +168,9 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
   await page.click("#instr-next");
   const seen = {};
   let reload = null;
+  const practiceGoal = goalOf(0, "setup_table", 1);
+  assert.ok(practiceGoal.preds.length >= 2, JSON.stringify(practiceGoal));
+  const guessed = {};
   for (let k = 0; k < 3; k++) {
     await visible(page, "s-trial-intro");
     if (k > 0) assert.match(await page.textContent("#intro-text"), /you help your partner, who knows the task; you are not told it/);
@@ -120,7 +178,11 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
     await visible(page, "s-trial");
     // The partner card is there, the task card is not.
     await page.waitForFunction(() => !document.querySelector("[data-part=partner-card]").hidden, null, { timeout: WAIT });
-    const r = await playTrial(page, rnd, seen, { reloadAt: k === 1 ? 8 : null });
+    // The practice (a0/setup_table/1, whose goal the test reads from owah) gets a guess of one
+    // true predicate; the first test trial the box's first choices, then the reload.
+    const guess = k === 0 ? { ...practiceGoal.preds[1] } : k === 1 ? {} : null;
+    const r = await playTrial(page, rnd, seen, { reloadAt: k === 1 ? 8 : null, guess });
+    if (guess) guessed[k] = guess.saved;
     reload ??= r;
     // The partner question follows a helper-role test trial (the main agent counts as a partner).
     if (k > 0) assert.match(await page.textContent("#q-form"), /How well did you understand what your partner was doing/);
@@ -137,6 +199,7 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
     "the resumed trial is where it was",
   );
   assert.equal(reload.after.resumed, reload.before.step, "every stored step of the trial was replayed");
+  assert.equal(reload.guesses.length, 1, `the guess saved before the reload is shown after it (${reload.guesses})`);
 
   const [dl] = await Promise.all([page.waitForEvent("download", { timeout: WAIT }), page.click("#dl-json")]);
   const rows = JSON.parse(await readFile(await dl.path(), "utf8"));
@@ -155,7 +218,6 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
     assert.ok(mine.some((s) => s.helper_action.type !== "noop"), `trial ${tr.trial_index}: the person did something besides waiting`);
     assert.equal(tr.role, "helper");
     assert.equal(tr.rollout_seed, 0);
-    assert.deepEqual(tr.guesses, []);
     assert.ok(["planner", "boltzmann:10"].includes(tr.main), tr.main);
     if (!tr.practice) assert.equal(typeof tr.answers.understood, "number");
   }
@@ -173,6 +235,23 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
       return { hash: c.view.hash, words: [c.view.goal_text, c.view.task_title, ...c.view.goal.map((g) => g.text)] };
     }, tr.recording);
     assert.equal(goal.hash, tr.hash, "the recording replays to the trial's hash");
+    // The guesses, scored once the trial was over: F1 worked by hand from the revealed goal
+    // (the practice's: one true predicate of count c out of T, 2c/(T + c)).
+    const g = guessed[tr.trial_index];
+    if (g) {
+      const truth = JSON.parse(JSON.parse(tr.recording).episode_json).goal;
+      assert.equal(tr.guesses.length, 1);
+      assert.equal(tr.guesses[0].step, g.step);
+      assert.deepEqual(tr.guesses[0].goal, { preds: [{ rel: g.rel, obj: g.obj, container: g.container, count: g.count }] });
+      const want = handF1(g, truth);
+      if (tr.trial_index === 0) {
+        const T = truth.preds.reduce((n, p) => n + p.count, 0);
+        assert.equal(want, (2 * g.count) / (T + g.count));
+        assert.ok(want > 0);
+      }
+      assert.ok(Math.abs(tr.guesses[0].f1 - want) < 1e-12, `trial ${tr.trial_index}: F1 ${tr.guesses[0].f1}, by hand ${want}`);
+      t.diagnostic(`trial ${tr.trial_index}: guess at step ${g.step} (${g.count} ${g.obj} ${g.rel} ${g.container}): F1 ${tr.guesses[0].f1.toFixed(3)}`);
+    } else assert.deepEqual(tr.guesses, []);
     assert.ok(goal.words.length >= 3 && goal.words.every((w) => w.trim().length > 3), JSON.stringify(goal.words));
     const pages = seen[tr.trial_index] ?? [];
     assert.ok(pages.length >= 10, `trial ${tr.trial_index}: ${pages.length} steps seen`);
@@ -208,6 +287,8 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
       assert.ok(Math.abs(c.minus_nopa_per_episode[tr.episode] - want) < 1e-9, `${tr.episode}: ${c.minus_nopa_per_episode[tr.episode]} vs ${want}`);
       assert.ok(Math.abs(c.minus_nopa.mean - want) < 1e-9);
       t.diagnostic(`${tr.condition} (${tr.main}) on ${tr.episode}: person ${person}, alone ${alone}, NOPA ${nopa}: person − NOPA ${want.toFixed(3)}`);
+      // The guesses' F1 by step: here one trial's one guess.
+      for (const g of tr.guesses) assert.equal(c.guess_f1[g.step].mean, g.f1, `${tr.condition}: F1 at step ${g.step}`);
     }
     assert.match(md, /\| person − NOPA \|/);
   } finally {
