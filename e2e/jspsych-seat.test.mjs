@@ -30,7 +30,7 @@ async function goalLeaks(page, words) {
   }, words);
 }
 
-test("a person helps the main agent from the helper seat in a jsPsych timeline; the screen never holds the goal", { timeout: 8 * 60_000 }, async () => {
+test("a person helps the main agent from the helper seat in a jsPsych timeline, guesses its goal; the screen never holds the goal", { timeout: 8 * 60_000 }, async () => {
   const { page, close } = await openPage();
   try {
     await page.evaluate((ep) => {
@@ -40,7 +40,7 @@ test("a person helps the main agent from the helper seat in a jsPsych timeline; 
       const base = { type: window.jsPsychOwah, ...ep, participant: "p1", study: "s1", on_step: (r) => void window.rows.push(r) };
       window.finished = jsPsych.run([
         { ...base, helper: "none", max_steps: 1 },
-        { ...base, role: "helper", main: "planner", max_steps: 40 },
+        { ...base, role: "helper", main: "planner", guess: true, max_steps: 40 },
       ]).then(() => "done", (e) => `failed: ${e.message}`);
     }, EP);
     // The main agent's seat first: its task card says the goal.
@@ -58,6 +58,20 @@ test("a person helps the main agent from the helper seat in a jsPsych timeline; 
     const host = await page.$(HOST);
     let waits = 0;
     let clicks = 0;
+    // A guess at the first turn: the goal's first predicate (the test reads it from owah, the page never has it).
+    const truth = JSON.parse(execFileSync(OWAH, ["episode-sample", "--apartment", String(EP.apartment), "--task", EP.task, "--seed", String(EP.seed)], { encoding: "utf8", maxBuffer: 64 << 20 })).goal;
+    const p0 = truth.preds[0];
+    await accepting(page);
+    const guessStep = Number(await host.getAttribute("data-step"));
+    const sel = (f) => `${HOST} [data-part=guess-card] .guess-row[data-row="0"] select[data-field=${f}]`;
+    await page.selectOption(sel("obj"), p0.obj);
+    await page.selectOption(sel("container"), String(p0.container));
+    await page.selectOption(sel("rel"), p0.rel);
+    await page.selectOption(sel("count"), String(p0.count));
+    await page.click(`${HOST} [data-part=guess-card] button[data-act=save]`);
+    await page.waitForSelector(`${HOST} [data-part=guess-card] .guess-saved li`, { timeout: WAIT });
+    await accepting(page);
+    assert.equal(Number(await host.getAttribute("data-step")), guessStep, "the world waited for the guess");
     for (let turn = 0; turn < 200; turn++) {
       const state = await page.waitForFunction((h) => (!h.isConnected ? "ended" : h.dataset.accepting === "true" ? "turn" : null), host, { timeout: WAIT, polling: 50 });
       if ((await state.jsonValue()) === "ended") break;
@@ -92,7 +106,12 @@ test("a person helps the main agent from the helper seat in a jsPsych timeline; 
     assert.equal(d.role, "helper");
     assert.equal(d.main, "planner");
     assert.equal(d.rollout_seed, 0);
-    assert.deepEqual(d.guesses, []);
+    // Scored once the trial was over: one true predicate of count c out of T, F1 = 2c/(T + c).
+    const T = truth.preds.reduce((n, p) => n + p.count, 0);
+    assert.equal(d.guesses.length, 1);
+    assert.equal(d.guesses[0].step, guessStep);
+    assert.deepEqual(d.guesses[0].goal, { preds: [p0] });
+    assert.ok(Math.abs(d.guesses[0].f1 - (2 * p0.count) / (T + p0.count)) < 1e-12, `F1 ${d.guesses[0].f1}, by hand ${(2 * p0.count) / (T + p0.count)}`);
     assert.equal(d.helper, "none");
     assert.equal(d.condition, "helper_seat");
     assert.deepEqual(d.steps.map((r) => r.step), Array.from({ length: d.length }, (_, i) => i + 1));
