@@ -66,7 +66,11 @@ export const info = {
     role: { type: T.STRING, default: "main" },
     /** Helper seat only: who plays the main agent, `planner` or a noisy main (`human`, `boltzmann:10`, docs/mains.md). */
     main: { type: T.STRING, default: null as string | null },
-    /** Helper seat only: asks the participant for guesses of the goal. */
+    /**
+     * Helper seat only: shows a "guess the goal" box (count × object × on/in × place, from the
+     * scene); each guess is kept with its step before the next input is taken, and scored in
+     * the data's `guesses` once the trial is over.
+     */
     guess: { type: T.BOOL, default: false },
     /** Step limit of the trial (1–250; the benchmark's is 250). */
     max_steps: { type: T.INT, default: 250 },
@@ -120,6 +124,19 @@ export const info = {
     unsaved_steps: { type: T.INT, array: true },
     /** `null`, or why the trial stopped early (`on_step` kept failing, or the worker did; then `recording` is empty). */
     error: { type: T.STRING },
+    /** Helper seat only (absent otherwise): `"helper"`. */
+    role: { type: T.STRING },
+    /** Helper seat only: who played the main agent (`planner`, a noisy main). */
+    main: { type: T.STRING },
+    /** Helper seat only: the rollout seed (the analysis's planner runs use it). */
+    rollout_seed: { type: T.INT },
+    /**
+     * Helper seat only: the goal guesses given (`guess: true`), `{step, goal, f1}` each, scored
+     * by the worker once the trial is over (the F1 derives from the goal, so never during play).
+     */
+    guesses: { type: T.OBJECT, array: true },
+    /** Helper seat only, on a trial that stopped before its end: its guesses, `{step, goal}`, unscored. */
+    unscored_guesses: { type: T.OBJECT, array: true },
   },
 } as const;
 
