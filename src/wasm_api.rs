@@ -379,6 +379,13 @@ impl RawGame {
         self.s.cancel();
     }
 
+    /// Every step played so far, oldest first: both agents' actions, what came of them and
+    /// the state hash after (nothing of the goal, so the helper seat has it too: its links
+    /// carry the helper's actions).
+    pub fn history(&self) -> Result<JsValue, JsError> {
+        to_js(&self.s.history())
+    }
+
     /// Plays one step if an action is queued; returns the step record or `null`.
     pub fn tick(&mut self) -> Result<JsValue, JsError> {
         match self.s.tick() {

@@ -225,6 +225,14 @@ abstract class Played {
     return call(() => this.raw.stepBack());
   }
 
+  /**
+   * Every step played so far, oldest first: both agents' actions, what came of them, the
+   * state hash after. It holds nothing of the goal, so a helper seat has it too.
+   */
+  history(): StepRecord[] {
+    return call(() => this.raw.history() as StepRecord[]);
+  }
+
   /** The helper's event log from entry `from` on (oldest first); `log(0)` is all of it. */
   log(from = 0): LogEntry[] {
     return call(() => this.raw.log(Math.max(0, Math.trunc(from)) >>> 0) as LogEntry[]);

@@ -278,7 +278,7 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
       const why = await replayPosition(g, pos);
       document.body.dataset.position = why ? "failed" : "replayed";
       if (why) {
-        notices = [...notices, `The position in the link did not replay (${why}); the episode starts from step 0`];
+        notices = [...notices, positionNotice(why)];
         g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper, teach.options());
       }
     }
@@ -298,6 +298,11 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
     setStatus("Your turn: click a room, a piece of furniture or an object.");
   }
   startNotices(notices, formNotices);
+}
+
+/** The notice for a link's position that did not replay (either seat). */
+function positionNotice(why: string): string {
+  return `The position in the link did not replay (${why}); the episode starts from step 0`;
 }
 
 /** The link's and the form's values that were not used, in the notice (the status line says where). */
@@ -332,15 +337,21 @@ async function startSeat(n: NopaWorker, p: Params, token: number, notices: strin
   // No second game beside the seat: Compare's would play the main seat's episode (its plan reserves the goal's slots).
   void compare.reset(p, null);
   document.body.dataset.episode = "";
-  if (linkPosition) notices = [...notices, "The position in the link is the main agent's; the helper seat starts from step 0"];
+  // The seat's position is the helper's actions (Copy link in the seat writes them).
+  const pos = linkPosition;
   linkPosition = null;
+  let why: string | null;
   try {
-    await seat.start(n, p);
+    why = await seat.start(n, p, pos);
   } catch (e) {
     if (token === startToken) setStatus(`Could not start this episode: ${message(e)}`);
     return;
   }
   if (token !== startToken) return;
+  if (pos) {
+    document.body.dataset.position = why ? "failed" : "replayed";
+    if (why) notices = [...notices, positionNotice(why)];
+  }
   startNotices(notices, formNotices);
 }
 
@@ -680,10 +691,13 @@ function wire(): void {
   });
   ui.copyLink.addEventListener("click", async () => {
     writeUrl();
-    const g = driver?.game;
+    // The seat's link holds the helper's actions so far, the main seat's the main agent's.
+    const sg = seat.driver?.game;
+    const mg = driver?.game;
     let at = "";
     try {
-      if (g) at = await currentFragment(g);
+      if (role === "helper" && sg) at = await currentFragment(sg, "helper");
+      else if (role === "main" && mg) at = await currentFragment(mg);
     } catch (e) {
       setStatus(`The link has no position: ${message(e)}`);
     }

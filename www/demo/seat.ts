@@ -12,7 +12,9 @@
 import type { Choice, HelperView, LogEntry, StepRecord } from "../core/nopa";
 import { message, steps } from "../core/text";
 import { NopaWorker, WorkerGame } from "../worker/client";
+import type { Position } from "../core/position";
 import { GameDriver } from "./driver";
+import { replayPosition } from "./resume";
 import type { Params } from "./url-state";
 
 /** The seat's cards (the page's ids in brackets). */
@@ -64,16 +66,28 @@ export class Seat {
     private readonly workerUrl: URL,
   ) {}
 
-  /** Starts the seat's game for `p` in `nw` (replacing the worker's game) and draws it. */
-  async start(nw: NopaWorker, p: Params): Promise<void> {
+  /**
+   * Starts the seat's game for `p` in `nw` (replacing the worker's game) and draws it; with
+   * a link's `position` (the helper's actions) it first replays it there. Resolves with why
+   * that position did not replay (the game then starts from step 0), else `null`.
+   */
+  async start(nw: NopaWorker, p: Params, position: Position | null = null): Promise<string | null> {
     this.dispose();
     const t = this.token;
     this.el.end.hidden = true;
     // The last episode's counts go with it (tests and tools read them from the card).
     for (const k of ["you", "alone", "nopa"]) delete this.el.end.dataset[k];
     this.ended = false;
-    const g = await WorkerGame.createSeat(nw, p.apartment, p.task, p.seed, "planner");
-    if (t !== this.token) return;
+    const create = () => WorkerGame.createSeat(nw, p.apartment, p.task, p.seed, "planner");
+    let g = await create();
+    if (t !== this.token) return null;
+    let why: string | null = null;
+    if (position) {
+      this.hooks.status(`Replaying the link's ${steps(position.actions.length)}…`);
+      why = await replayPosition(g, position, "helper");
+      if (why) g = await create();
+      if (t !== this.token) return null;
+    }
     const d = new GameDriver<HelperView>(g, {
       mode: () => "play",
       speed: () => this.hooks.speed(),
@@ -85,9 +99,14 @@ export class Seat {
     });
     this.driver = d;
     this.show(g.lastView, true, p, t);
-    this.hooks.status("You are the helper. Your partner starts; watch what it does, then click to help.");
+    this.hooks.status(
+      position && !why
+        ? `You are the helper, at step ${g.lastView.step} of the link. Your turn: click to help, or Wait (W).`
+        : "You are the helper. Your partner starts; watch what it does, then click to help.",
+    );
     // The 2-step warm-up plays by itself (the helper waits in it, as every helper does).
     d.pump();
+    return why;
   }
 
   /** Queues a choice of the visitor's (the helper's action). */

@@ -44,7 +44,16 @@ export interface LessonPart {
   text: string;
   highlight?: Zone;
   checks?: Check[];
+  /**
+   * Shown as the helper seat sees it: the plan and what the agents did, but no belief
+   * panel, F1 or anything else of the goal (the visitor guesses it); its demo link opens
+   * the helper seat at this step.
+   */
+  goalHidden?: boolean;
 }
+
+/** What a part that hides the goal cannot count: numbers of the belief and the F1, which it does not show. */
+export const BELIEF_COUNTS: readonly CountKind[] = ["alive", "hypotheses", "f1"];
 
 /**
  * The lesson's exercise: run the recording's episode in Watch mode with some settings
@@ -56,6 +65,12 @@ export interface Exercise {
   /** Settings over the recording's, by their URL keys (`k`, `t_prop`, `inverse_planning` …). */
   options: Record<string, number | boolean>;
   until: CountCheck;
+  /**
+   * The exercise is played in the helper seat: its link opens the episode in the demo as
+   * the helper (`role=helper`), whose end card sets the visitor's steps against the main
+   * agent alone and with NOPA. Its `options` must then be empty (the seat has no helper policy to set).
+   */
+  seat?: boolean;
   /** Said once answered right (the step is added). */
   explain: string;
 }
@@ -206,14 +221,18 @@ export function checkLesson(l: Lesson): string | null {
   for (const [i, p] of l.parts.entries()) {
     if (!Number.isInteger(p.step) || p.step < 0 || typeof p.text !== "string") return `part ${i + 1} needs a step (a whole number) and a text`;
     if (p.highlight && !(p.highlight in ZONES)) return `part ${i + 1}: highlight "${p.highlight}" is not one of ${Object.keys(ZONES).join(", ")}`;
+    if (p.goalHidden !== undefined && typeof p.goalHidden !== "boolean") return `part ${i + 1}: goalHidden must be true or false`;
+    if (p.goalHidden && p.highlight) return `part ${i + 1} hides the goal, so it has no belief panel to highlight ("${p.highlight}")`;
     if (p.checks !== undefined) {
       if (!Array.isArray(p.checks)) return `part ${i + 1}: checks must be a list`;
       for (const [k, c] of p.checks.entries()) {
         const bad = badCheck(c);
         if (bad) return `part ${i + 1}, check ${k + 1}: ${bad}`;
+        if (p.goalHidden && "count" in c && BELIEF_COUNTS.includes(c.count)) return `part ${i + 1}, check ${k + 1}: the part hides the goal, so it cannot count ${c.count} (the belief panel is not shown)`;
       }
     }
   }
+  if (l.parts.at(-1)!.goalHidden) return `the last part (${l.parts.length}) hides the goal, but its question is answered from the belief panel`;
   const q = l.question;
   if (!q || !Array.isArray(q.choices) || !Number.isInteger(q.answer) || q.answer < 0 || q.answer >= q.choices.length) return "the question needs choices and the index of the right one";
   if (q.check !== undefined) {
@@ -227,6 +246,8 @@ export function checkLesson(l: Lesson): string | null {
     const bad = badCheck(e.until);
     if (bad) return `the exercise's until: ${bad}`;
     if (!("count" in e.until)) return "the exercise's until must be a count check (the page computes it in the worker)";
+    if (e.seat !== undefined && typeof e.seat !== "boolean") return "the exercise's seat must be true or false";
+    if (e.seat && Object.keys(e.options).length) return `the exercise is played in the helper seat, which takes no settings: its options must be {} (it has ${Object.keys(e.options).join(", ")})`;
   }
   const t = l.teacher;
   if (t !== undefined) {

@@ -4,7 +4,9 @@
 // them, `<id>.json` is one lesson (see docs/lessons.md), its `recording` an episode
 // exported from the demo ("Export episode"). Each part replays the recording up to its
 // step in the worker (every state hash is checked there), so what is shown is the real
-// helper, not a picture of it.
+// helper, not a picture of it. A part may hide the goal (`goalHidden`): it is shown as the
+// helper seat sees the episode, and while it is shown the page holds nothing of the goal
+// (no belief panel, no F1, no answers, no teacher notes); its demo link opens the seat.
 import { BeliefPanel } from "../plan/belief";
 import { byId } from "../core/dom";
 import { F1Chart } from "../plan/f1chart";
@@ -15,7 +17,7 @@ import type { Meta } from "../worker/messages";
 import { NopaWorker, WorkerGame } from "../worker/client";
 import { registerOffline } from "../offline/register";
 import { ZONES, checkLesson, countOf, evaluate, meets, type Check, type CheckResult, type Exercise, type Lesson, type Shown } from "./format";
-import { demoHref, differingSettings, recordingInfo, valueWords, type RecordingInfo, type Setting } from "./links";
+import { demoHref, differingSettings, recordedPosition, recordingInfo, valueWords, type RecordingInfo, type Setting } from "./links";
 
 const ui = {
   list: byId<HTMLOListElement>("lesson-list"),
@@ -44,6 +46,7 @@ const ui = {
   exerciseResult: byId<HTMLElement>("exercise-result"),
   teacher: byId<HTMLDetailsElement>("teacher"),
   teacherBody: byId<HTMLElement>("teacher-body"),
+  beliefCard: byId<HTMLElement>("belief"),
   sheetParts: byId<HTMLOListElement>("sheet-parts"),
   sheetQ: byId<HTMLElement>("sheet-q"),
   sheetChoices: byId<HTMLUListElement>("sheet-choices"),
@@ -133,11 +136,21 @@ function showSettings(settings: Setting[], href: string): void {
   ui.settings.hidden = false;
 }
 
-function showTeacher(l: Lesson): void {
+/** The first part that shows the goal's side (NOPA's belief), 1-based, for the notes withheld before it. */
+function firstShown(l: Lesson): number {
+  return l.parts.findIndex((p) => !p.goalHidden) + 1;
+}
+
+/** The teacher notes; while a part hides the goal (`open` false) only that they come later (their answers name it). */
+function showTeacher(l: Lesson, open: boolean): void {
   const t = l.teacher;
   ui.teacher.hidden = !t;
   if (!t) return;
   const p = (text: string) => Object.assign(document.createElement("p"), { textContent: text });
+  if (!open) {
+    ui.teacherBody.replaceChildren(p(`These notes name the goal, which this part hides: they are shown from part ${firstShown(l)} on.`));
+    return;
+  }
   const h = (text: string) => Object.assign(document.createElement("h4"), { textContent: text });
   const list = (items: string[]) => {
     const ol = document.createElement("ol");
@@ -147,11 +160,14 @@ function showTeacher(l: Lesson): void {
   ui.teacherBody.replaceChildren(p(`Goal: ${t.goal}`), p(`Time: about ${t.minutes} minutes.`), h("Questions to ask"), list(t.ask), h("Answers"), list(t.answers));
 }
 
-/** The paper worksheet (print only): every part's text, the question with boxes, the exercise. */
-function showWorksheet(l: Lesson): void {
-  ui.sheetParts.replaceChildren(...l.parts.map((p) => li(`Step ${p.step}: ${p.text}`)));
+/**
+ * The paper worksheet (print only): every part's text, the question with boxes, the
+ * exercise; while a part hides the goal (`open` false), only the parts that hide it.
+ */
+function showWorksheet(l: Lesson, open: boolean): void {
+  ui.sheetParts.replaceChildren(...l.parts.filter((p) => open || p.goalHidden).map((p) => li(`Step ${p.step}: ${p.text}`)));
   ui.sheetQ.textContent = l.question.text;
-  ui.sheetChoices.replaceChildren(...l.question.choices.map((c) => li(`☐ ${c}`)));
+  ui.sheetChoices.replaceChildren(...(open ? l.question.choices : []).map((c) => li(`☐ ${c}`)));
   ui.sheetExercise.textContent = l.exercise ? `Exercise: ${l.exercise.text} Step: ______` : "";
 }
 
@@ -216,8 +232,18 @@ async function main(): Promise<void> {
   ui.title.textContent = lesson.title;
   ui.intro.textContent = lesson.intro;
   ui.parts.textContent = String(lesson.parts.length);
-  showTeacher(lesson);
-  showWorksheet(lesson);
+  // A lesson that hides the goal somewhere draws the plan as the helper seat does: no
+  // slots kept free for what the goal will bring.
+  const hides = lesson.parts.some((p) => p.goalHidden);
+  /** Whether the answers, the notes and the whole worksheet are in the page (not while a part hides the goal). */
+  let answersIn: boolean | null = null;
+  const answers = (open: boolean) => {
+    if (open === answersIn) return;
+    answersIn = open;
+    showTeacher(lesson, open);
+    showWorksheet(lesson, open);
+    showQuiz(lesson, open);
+  };
   const nw = NopaWorker.start(new URL("../worker.js", import.meta.url));
   await nw.ready;
   const meta: Meta = await nw.meta();
@@ -250,13 +276,19 @@ async function main(): Promise<void> {
     shown = g;
     if (prev) await prev.free();
     const v = g.lastView;
+    const hidden = part.goalHidden === true;
     if (!drawn) {
-      plan.draw(v, { width: ui.planBox.clientWidth, height: Math.max(360, window.innerHeight - 160) });
+      plan.draw(hides ? { ...v, goal: [] } : v, { width: ui.planBox.clientWidth, height: Math.max(360, window.innerHeight - 160) });
       drawn = true;
     } else plan.update(v);
+    // Hidden, not only out of sight: emptied, as the demo's helper seat empties it.
     belief.reset();
-    belief.render(g.lastBelief, g.lastLog);
-    f1Chart.render(g.lastF1, v.step);
+    belief.render(hidden ? null : g.lastBelief, hidden ? [] : g.lastLog);
+    if (hidden) f1Chart.reset();
+    else f1Chart.render(g.lastF1, v.step);
+    ui.beliefCard.hidden = hidden;
+    ui.settings.hidden = hidden;
+    answers(!hidden);
     ui.youLast.textContent = `You: ${capital(v.agents[0]?.last?.text ?? "—")}`;
     ui.helperLast.textContent = `Helper: ${capital(v.agents[1]?.last?.text ?? "—")}`;
     for (const [k, zid] of Object.entries(ZONES)) {
@@ -267,7 +299,9 @@ async function main(): Promise<void> {
     ui.step.textContent = `Step ${v.step}`;
     ui.part.textContent = String(i + 1);
     ui.say.textContent = part.text;
-    ui.open.href = demoHref(demo, info, settings, { position: { actions: info.steps.slice(0, part.step).map((s) => s.main), hash: v.hash } });
+    const role = hidden ? "helper" : "main";
+    ui.open.href = demoHref(demo, info, settings, { role, position: recordedPosition(info, part.step, role, v.hash) });
+    ui.open.textContent = hidden ? "Open this step in the demo as the helper" : "Open this step in the demo";
     at = i;
     const last = i === lesson.parts.length - 1;
     ui.back.disabled = i === 0;
@@ -291,26 +325,11 @@ async function main(): Promise<void> {
   ui.next.addEventListener("click", () => void show(at + 1).catch(failPart));
   ui.back.addEventListener("click", () => void show(at - 1).catch(failPart));
 
-  ui.quizQ.textContent = lesson.question.text;
-  ui.quizChoices.replaceChildren(
-    ...lesson.question.choices.map((c, i) => {
-      const b = document.createElement("button");
-      b.type = "button";
-      b.textContent = c;
-      b.dataset.index = String(i);
-      b.addEventListener("click", () => {
-        const right = i === lesson.question.answer;
-        b.classList.add(right ? "right" : "wrong");
-        ui.quizResult.className = `quiz-result ${right ? "ok" : "bad"}`;
-        ui.quizResult.textContent = right ? `Right. ${lesson.question.explain}` : "Not quite: look at the highlighted part of the panel and try again.";
-      });
-      return b;
-    }),
-  );
   const ex = lesson.exercise;
   if (ex) {
     ui.exerciseQ.textContent = ex.text;
-    ui.exerciseOpen.href = demoHref(demo, info, settings, { mode: "watch", over: ex.options });
+    ui.exerciseOpen.href = demoHref(demo, info, settings, ex.seat ? { role: "helper" } : { mode: "watch", over: ex.options });
+    ui.exerciseOpen.textContent = ex.seat ? "Open the episode in the demo as the helper" : "Open the episode with these settings in the demo (Watch mode)";
     let answer: Promise<number | null> | null = null;
     ui.exerciseForm.addEventListener("submit", (e) => {
       e.preventDefault();
@@ -339,6 +358,27 @@ async function main(): Promise<void> {
     });
   }
   await show(0);
+}
+
+/** The question and its choices; while a part hides the goal (`open` false), no choices (one of them is the answer). */
+function showQuiz(l: Lesson, open: boolean): void {
+  ui.quizQ.textContent = l.question.text;
+  ui.quizResult.textContent = "";
+  ui.quizChoices.replaceChildren(
+    ...(open ? l.question.choices : []).map((c, i) => {
+      const b = document.createElement("button");
+      b.type = "button";
+      b.textContent = c;
+      b.dataset.index = String(i);
+      b.addEventListener("click", () => {
+        const right = i === l.question.answer;
+        b.classList.add(right ? "right" : "wrong");
+        ui.quizResult.className = `quiz-result ${right ? "ok" : "bad"}`;
+        ui.quizResult.textContent = right ? `Right. ${l.question.explain}` : "Not quite: look at the highlighted part of the panel and try again.";
+      });
+      return b;
+    }),
+  );
 }
 
 /** The part's checks: a visible notice naming each failed one (for the lesson's author), a quiet line when all hold. */

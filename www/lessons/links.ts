@@ -1,7 +1,8 @@
 /**
  * Links from a lesson to the demo: the recording's episode and settings in the query (as
  * the demo's Teach card reads them, www/demo/teach.ts) and, for "Open this step in the
- * demo", the position in the fragment (www/core/position.ts).
+ * demo", the position in the fragment (www/core/position.ts): the main agent's actions,
+ * or in the helper seat (`role=helper`) the helper's.
  *
  * @module
  */
@@ -15,7 +16,7 @@ export interface RecordingInfo {
   task: string;
   seed: number;
   options: Record<string, number | boolean>;
-  steps: { main: Action; hash: string }[];
+  steps: { main: Action; helper: Action; hash: string }[];
 }
 
 /** Reads them from a recording's JSON, naming what is missing. */
@@ -46,15 +47,27 @@ export function valueWords(v: number | boolean | undefined): string {
   return v === undefined ? "—" : typeof v === "boolean" ? (v ? "on" : "off") : String(v);
 }
 
+/** The position after `step` steps of the recording: the actions of the seat `role` and the hash there. */
+export function recordedPosition(r: RecordingInfo, step: number, role: "main" | "helper", hash: string): { actions: Action[]; hash: string } {
+  return { actions: r.steps.slice(0, step).map((s) => (role === "main" ? s.main : s.helper)), hash };
+}
+
 /**
  * The demo's URL for the recording's episode with `settings` (and `over` on top, e.g. an
- * exercise's), in `mode`, at `position` (the main agent's actions and the hash they reach).
+ * exercise's), in `mode`, at `position` (the actions of the seat `role` and the hash they
+ * reach). In the helper seat (`role: "helper"`) the planner plays the main agent, so the
+ * mode is Play and the settings, a helper policy's, are left out.
  */
 export function demoHref(
   demo: URL,
   r: RecordingInfo,
   settings: readonly Setting[],
-  { mode = "play", over = {}, position }: { mode?: "play" | "watch"; over?: Record<string, number | boolean>; position?: { actions: Action[]; hash: string } } = {},
+  {
+    mode = "play",
+    over = {},
+    position,
+    role = "main",
+  }: { mode?: "play" | "watch"; over?: Record<string, number | boolean>; position?: { actions: Action[]; hash: string }; role?: "main" | "helper" } = {},
 ): string {
   const u = new URL(demo);
   const q = u.searchParams;
@@ -62,9 +75,10 @@ export function demoHref(
   q.set("task", r.task);
   q.set("seed", String(r.seed));
   q.set("helper", r.helper);
-  q.set("mode", mode);
+  q.set("mode", role === "helper" ? "play" : mode);
+  if (role === "helper") q.set("role", "helper");
   const all: Record<string, number | boolean> = {};
-  for (const s of settings) all[s.key] = s.value;
+  if (role === "main") for (const s of settings) all[s.key] = s.value;
   Object.assign(all, over);
   for (const [k, v] of Object.entries(all)) q.set(k, typeof v === "boolean" ? (v ? "1" : "0") : String(v));
   return u.href + (position ? positionFragment(position) : "");

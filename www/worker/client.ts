@@ -424,6 +424,11 @@ export class WorkerGame<V extends AnyView = View> {
     return this.call("recordingJson", []);
   }
 
+  /** Every step played so far, oldest first (both agents' actions and the hash after each); a helper seat's too. */
+  history(): Promise<StepRecord[]> {
+    return this.call("history", []);
+  }
+
   /** Hex hash of the current world state. */
   async hash(): Promise<string> {
     return (await this.view()).hash;

@@ -149,6 +149,8 @@ export interface Ops {
   exchange: { args: [tick: TickArgs]; result: TickResult<AnyView> };
   episodeJson: { args: []; result: string };
   recordingJson: { args: []; result: string };
+  /** Every step played so far (both agents' actions, the hash after); a helper seat's too, it holds no goal. */
+  history: { args: []; result: StepRecord[] };
   stepBack: { args: []; result: SteppedBack<AnyView> };
   belief: { args: []; result: BeliefView | null };
   log: { args: [from: number]; result: LogEntry[] };

@@ -141,6 +141,7 @@ const handlers: Handlers = {
   exchange: (req) => tick(current(req), req.args[0]),
   episodeJson: (req) => mainSeat(req).episodeJson(),
   recordingJson: (req) => mainSeat(req).recordingJson(),
+  history: (req) => current(req).history(),
   stepBack: (req) => {
     const g = current(req);
     const step = g.stepBack();
