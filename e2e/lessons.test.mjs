@@ -5,7 +5,9 @@
 // question and, where there is one, the exercise, whose answer the page computes in the
 // worker. Also: a lesson loaded at run time (?src=), the notices for bad ones, a lesson
 // whose text claims a wrong count, "Open this step in the demo", the demo's own link with
-// its position, the worksheet in print, and the zone on screen with the text on a phone.
+// its position, the helper seat's link with the helper's actions, a lesson that hides the
+// goal in its first parts (nothing of it in the page there; their links open the helper
+// seat), the worksheet in print, and the zone on screen with the text on a phone.
 //
 //   node --test e2e/lessons.test.mjs
 import { test } from "node:test";
@@ -13,7 +15,7 @@ import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { assertClean, launch, newPage, openDemo, serveDist, stepNow, WAIT } from "./harness.mjs";
+import { assertClean, launch, lcg, newPage, openDemo, ready, serveDist, stepNow, WAIT } from "./harness.mjs";
 
 const LESSONS = path.join(path.dirname(fileURLToPath(import.meta.url)), "..", "www", "lessons");
 const index = JSON.parse(await readFile(path.join(LESSONS, "index.json"), "utf8"));
@@ -108,11 +110,14 @@ for (const { id } of index.lessons) {
 
 /**
  * Opens the exercise's demo link next to the lesson (Watch mode, the exercise's settings)
- * and steps until the demo shows what the exercise asks for; resolves with that step.
+ * and steps until the demo shows what the exercise asks for; resolves with that step. An
+ * exercise of the helper seat is played there (waiting at every turn) to its end card,
+ * which gives the step at which NOPA finished the task.
  */
 async function exerciseInDemo(lessonPage, ex) {
   const href = await lessonPage.getAttribute("#exercise-open", "href");
   const u = new URL(href);
+  if (ex.seat) return seatExercise(lessonPage, href, ex);
   assert.equal(u.searchParams.get("mode"), "watch");
   for (const [k, v] of Object.entries(ex.options)) assert.equal(u.searchParams.get(k), typeof v === "boolean" ? (v ? "1" : "0") : String(v));
   const demo = await newPage(lessonPage.context());
@@ -136,6 +141,43 @@ async function exerciseInDemo(lessonPage, ex) {
     }
   } finally {
     await demo.close();
+  }
+}
+
+/** The seat exercise: the link opens the helper seat; a helper who only waits plays it to the end card, which names NOPA's steps. */
+async function seatExercise(lessonPage, href, ex) {
+  const u = new URL(href);
+  assert.equal(u.searchParams.get("role"), "helper");
+  assert.equal(u.searchParams.get("mode"), "play");
+  assert.deepEqual(ex.until, { count: "done", equals: 1 }, "the end card tells when NOPA got the task done");
+  const demo = await newPage(lessonPage.context());
+  try {
+    await demo.goto(href);
+    await demo.waitForFunction(() => document.body.dataset.role === "helper" && /\/seat$/.test(document.body.dataset.episode ?? ""), null, { timeout: WAIT });
+    assert.equal(await demo.isVisible("#notice"), false, "every value of the exercise's link is used");
+    for (let turn = 0; turn < 400; turn++) {
+      await demo.waitForFunction(() => !document.querySelector("#wait").disabled || !document.querySelector("#seat-end").hidden, null, { timeout: WAIT, polling: 50 });
+      if (!(await demo.isHidden("#seat-end"))) break;
+      const s = await stepNow(demo);
+      await demo.keyboard.press("w");
+      await demo.waitForFunction((s) => Number(/Step (\d+)/.exec(document.querySelector("#step")?.textContent ?? "")?.[1]) > s || !document.querySelector("#seat-end").hidden, s, { timeout: WAIT, polling: 50 });
+    }
+    await demo.waitForFunction(() => document.querySelector("#seat-end")?.dataset.nopa !== undefined, null, { timeout: WAIT });
+    return Number(await demo.$eval("#seat-end", (e) => e.dataset.nopa));
+  } finally {
+    await demo.close();
+  }
+}
+
+/** Everything of an episode's goal the main seat's page shows: its text and its parts' texts. */
+async function goalWordsOf(context, base, pathname) {
+  const page = await newPage(context);
+  try {
+    await page.goto(new URL(pathname, base).href);
+    await ready(page);
+    return page.evaluate(() => [document.querySelector("#goal-text")?.textContent ?? "", ...[...document.querySelectorAll("#goal li")].map((li) => li.dataset.text ?? "")].filter((t) => t.trim()));
+  } finally {
+    await page.close();
   }
 }
 
@@ -293,6 +335,132 @@ test("the demo's Copy link carries the position: step 30 of a watched episode an
     assert.ok(link250.startsWith(url));
     assertClean(other);
     assertClean(again);
+  } finally {
+    await close();
+  }
+});
+
+test("the helper seat's Copy link carries the helper's actions: a person's step ~30 reopens in the seat with the same hash; a changed digit gives the notice", { timeout: 6 * 60_000 }, async (t) => {
+  const pathname = "/?apartment=0&task=setup_table&seed=3&role=helper";
+  const { page, context, url, close } = await openDemo({ pathname });
+  const words = await goalWordsOf(context, url, "/?apartment=0&task=setup_table&seed=3");
+  assert.ok(words.length >= 2, `the main seat shows the goal (${words})`);
+  const leaks = (p) => p.evaluate((words) => words.filter((w) => document.documentElement.outerHTML.includes(w)), words);
+  const seated = (p) => p.waitForFunction(() => document.body.dataset.role === "helper" && /\/seat$/.test(document.body.dataset.episode ?? ""), null, { timeout: WAIT });
+  /** The world waits for the helper: its turn (Wait can be pressed). */
+  const myTurn = (p) => p.waitForFunction(() => !document.querySelector("#wait").disabled, null, { timeout: WAIT, polling: 50 });
+  try {
+    await seated(page);
+    // A person: mostly waiting, now and then doing something to an object, until step 30 or so.
+    const rnd = lcg(11);
+    let acted = 0;
+    for (let turn = 0; turn < 200; turn++) {
+      await myTurn(page);
+      const step = await stepNow(page);
+      if (step >= 30) break;
+      const moved = (s) => page.waitForFunction((s) => Number(/Step (\d+)/.exec(document.querySelector("#step")?.textContent ?? "")?.[1]) > s, s, { timeout: WAIT, polling: 50 });
+      if (step >= 2 && rnd() < 0.35) {
+        const objs = await page.$$("#plan [data-kind=object]");
+        await objs[Math.floor(rnd() * objs.length)].click();
+        await page.waitForSelector("#menu:not([hidden])", { timeout: WAIT });
+        const choice = page.locator("#menu button[role=menuitem]:not(.extra):not(.cancel)").first();
+        if (await choice.count()) {
+          await choice.click();
+          acted += 1;
+          await moved(step);
+          continue;
+        }
+        await page.keyboard.press("Escape");
+      }
+      await page.keyboard.press("w");
+      await moved(step);
+    }
+    assert.ok(acted >= 2, `the person did things besides waiting (${acted})`);
+    const at = await stepNow(page);
+    assert.ok(at >= 30 && at < 60, `stopped at step ${at}`);
+    const hash = (await page.textContent("#hash")).trim();
+    const link = await copiedLink(page);
+    const u = new URL(link);
+    assert.equal(u.searchParams.get("role"), "helper");
+    const frag = new URLSearchParams(u.hash.slice(1)).get("at");
+    assert.ok(frag.startsWith(`${at}.${hash}.`), `the link names step ${at} and its hash: ${frag}`);
+    // The helper's actions: the warm-up's two waits first, and things the person did (not only waits).
+    assert.match(frag, /^\d+\.[0-9a-f]{16}\.n\*\d+/);
+    assert.ok(frag.split(".").slice(2).some((tok) => !tok.startsWith("n")), `the person's actions are in it: ${frag}`);
+    t.diagnostic(`the seat's link at step ${at}: ${frag.length} characters of position`);
+    const other = await newPage(context);
+    await other.goto(link);
+    await seated(other);
+    await myTurn(other);
+    assert.deepEqual(await demoAt(other), { step: at, hash, position: "replayed" });
+    assert.equal(await other.isVisible("#notice"), false, "no notice: everything in the link was used");
+    assert.deepEqual(await leaks(other), [], "nothing of the goal in the reopened seat");
+    // The person plays on from there.
+    await other.keyboard.press("w");
+    await other.waitForFunction((s) => Number(/Step (\d+)/.exec(document.querySelector("#step")?.textContent ?? "")?.[1]) > s, at, { timeout: WAIT, polling: 50 });
+    // One hash digit changed: the notice, and the seat from step 0.
+    const bent = link.replace(/#at=(\d+)\.(.)/, (_, n, c) => `#at=${n}.${c === "0" ? "1" : "0"}`);
+    const bad = await newPage(context);
+    await bad.goto(bent);
+    await seated(bad);
+    // From step 0: the warm-up's two steps play by themselves, then it is the helper's first turn.
+    await myTurn(bad);
+    assert.equal((await demoAt(bad)).step, 2);
+    assert.equal(await bad.evaluate(() => document.body.dataset.position), "failed");
+    assert.match(await bad.textContent("#notice"), new RegExp(`The position in the link did not replay \\(after ${at} steps the state hash is [0-9a-f]{16}, the link's is [0-9a-f]{16}\\); the episode starts from step 0`));
+    assertClean(other);
+    assertClean(bad);
+  } finally {
+    await close();
+  }
+});
+
+test("You are the helper: while a part hides the goal the page holds nothing of it, and its link opens the helper seat at that step", { timeout: 5 * 60_000 }, async () => {
+  const lesson = await readLesson("you-are-the-helper");
+  const rec = await readRecording(lesson);
+  const hidden = lesson.parts.flatMap((p, i) => (p.goalHidden ? [i] : []));
+  assert.ok(hidden.length >= 2 && hidden[0] === 0, "the lesson opens with parts that hide the goal");
+  const { page, context, url, close } = await openDemo({ pathname: "/lessons/?lesson=you-are-the-helper" });
+  try {
+    const words = await goalWordsOf(context, url, `/?apartment=${rec.apartment}&task=${rec.task}&seed=${rec.seed}&helper=${rec.helper}`);
+    assert.ok(words.length >= 2, `the demo's main seat shows the goal (${words})`);
+    /** What of the goal, or of NOPA's belief about it, the lesson page holds now. */
+    const held = () =>
+      page.evaluate((words) => {
+        const html = document.documentElement.outerHTML;
+        const found = words.filter((w) => html.includes(w));
+        for (const sel of ["#posterior li", "#particles li", "#chosen *", "#f1-chart path, #f1-chart circle, #f1-chart polyline", "#quiz-choices button", "#sheet-choices li"]) if (document.querySelector(sel)) found.push(sel);
+        if (/Helper /.test(document.querySelector("#events")?.textContent ?? "")) found.push("the helper's log");
+        if (!document.querySelector("#belief").hidden) found.push("the belief panel is shown");
+        return found;
+      }, words);
+    for (let i = 0; i < lesson.parts.length; i++) {
+      if (i > 0) await page.click("#lesson-next");
+      await waitPart(page, i);
+      if (lesson.parts[i].goalHidden) {
+        assert.deepEqual(await held(), [], `part ${i + 1} (step ${lesson.parts[i].step}) holds nothing of the goal`);
+        assert.equal(await page.textContent("#lesson-open"), "Open this step in the demo as the helper");
+      } else {
+        // The parts after show NOPA's belief: what the hidden ones had not.
+        const shown = await held();
+        assert.ok(shown.includes("#posterior li") && shown.includes("the belief panel is shown"), `part ${i + 1} shows the belief (${shown})`);
+      }
+    }
+    // The last hidden part's link: the seat at its step with the recording's hash (NOPA's actions, played as the helper's).
+    const last = hidden.at(-1);
+    for (let i = lesson.parts.length - 1; i > last; i--) {
+      await page.click("#lesson-back");
+      await waitPart(page, i - 1);
+    }
+    const step = lesson.parts[last].step;
+    const open = new URL(await page.getAttribute("#lesson-open", "href"));
+    assert.equal(open.searchParams.get("role"), "helper");
+    await page.click("#lesson-open");
+    await page.waitForFunction(() => document.body.dataset.role === "helper" && /\/seat$/.test(document.body.dataset.episode ?? ""), null, { timeout: WAIT });
+    await page.waitForFunction(() => !document.querySelector("#wait").disabled, null, { timeout: WAIT, polling: 50 });
+    assert.deepEqual(await demoAt(page), { step, hash: rec.steps[step - 1].hash, position: "replayed" });
+    assert.equal(await page.isVisible("#notice"), false, "no notice: everything in the link was used");
+    assert.deepEqual(await page.evaluate((words) => words.filter((w) => document.documentElement.outerHTML.includes(w)), words), [], "nothing of the goal in the seat");
   } finally {
     await close();
   }
