@@ -6,7 +6,7 @@
 import { describe, expect, test } from "vitest";
 import type { BeliefView, OptionSpec, View } from "../core/nopa";
 import { checkLesson, evaluate, type Lesson, type Shown } from "../lessons/format";
-import { demoHref, differingSettings, recordingInfo } from "../lessons/links";
+import { demoHref, differingSettings, recordedPosition, recordingInfo } from "../lessons/links";
 
 const LESSON: Lesson = {
   id: "x",
@@ -46,6 +46,25 @@ describe("checkLesson", () => {
     );
     expect(checkLesson({ ...LESSON, question: { ...LESSON.question, check: { selector: "" } } } as unknown as Lesson)).toMatch(/^the question's check: /);
     expect(checkLesson({ ...LESSON, teacher: { goal: "g", minutes: "ten", ask: [], answers: [] } } as unknown as Lesson)).toMatch(/^the teacher notes need/);
+  });
+
+  test("a part that hides the goal: no zone of the panel, no count of the belief, never the last part", () => {
+    const hidden = { step: 2, text: "What does it want?", goalHidden: true, checks: [{ count: "held", object: "plate", by: "main", equals: 1 }] };
+    const shownPart = LESSON.parts[0]!;
+    expect(checkLesson({ ...LESSON, parts: [hidden, shownPart] } as unknown as Lesson)).toBeNull();
+    expect(checkLesson({ ...LESSON, parts: [shownPart, hidden] } as unknown as Lesson)).toBe("the last part (2) hides the goal, but its question is answered from the belief panel");
+    expect(checkLesson({ ...LESSON, parts: [{ ...hidden, highlight: "posterior" }, shownPart] } as unknown as Lesson)).toBe('part 1 hides the goal, so it has no belief panel to highlight ("posterior")');
+    expect(checkLesson({ ...LESSON, parts: [{ ...hidden, checks: [{ selector: "#you-last", contains: "Grab" }, { count: "f1", atLeast: 0.5 }] }, shownPart] } as unknown as Lesson)).toBe(
+      "part 1, check 2: the part hides the goal, so it cannot count f1 (the belief panel is not shown)",
+    );
+    expect(checkLesson({ ...LESSON, parts: [{ ...hidden, goalHidden: "yes" }, shownPart] } as unknown as Lesson)).toBe("part 1: goalHidden must be true or false");
+  });
+
+  test("an exercise in the helper seat takes no settings", () => {
+    const ex = { text: "", explain: "", seat: true, options: {}, until: { count: "done", equals: 1 } };
+    expect(checkLesson({ ...LESSON, exercise: ex } as unknown as Lesson)).toBeNull();
+    expect(checkLesson({ ...LESSON, exercise: { ...ex, options: { k: 2 } } } as unknown as Lesson)).toBe("the exercise is played in the helper seat, which takes no settings: its options must be {} (it has k)");
+    expect(checkLesson({ ...LESSON, exercise: { ...ex, seat: 1 } } as unknown as Lesson)).toBe("the exercise's seat must be true or false");
   });
 });
 
@@ -104,7 +123,11 @@ describe("demo links", () => {
     task: "setup_table",
     seed: 2,
     options: { k: 20, t_prop: 15, main_view: false },
-    steps: [{ main: { type: "grab", obj: 8 }, hash: "0852828faf924d2d" }],
+    steps: [
+      { main: { type: "grab", obj: 8 }, helper: { type: "noop" }, hash: "0852828faf924d2d" },
+      { main: { type: "walktowards", target: { furniture: 4 } }, helper: { type: "noop" }, hash: "1c6b8d4e0a9f2b37" },
+      { main: { type: "walktowards", target: { furniture: 4 } }, helper: { type: "grab", obj: 3 }, hash: "77aa00c3e5d1f9b2" },
+    ],
   });
   const specs = [
     { key: "k", label: "K" },
@@ -125,6 +148,17 @@ describe("demo links", () => {
     const s = differingSettings(r.options, specs, { k: 20, t_prop: 5, main_view: true });
     const href = demoHref(new URL("https://x.test/"), r, s, { over: { k: 2 }, position: { actions: [r.steps[0]!.main], hash: r.steps[0]!.hash } });
     expect(href).toBe("https://x.test/?apartment=3&task=setup_table&seed=2&helper=nopa&mode=play&t_prop=15&main_view=0&k=2#at=1.0852828faf924d2d.g8");
+  });
+
+  test("in the helper seat: role=helper, Play mode, no helper settings, the helper's actions as the position", () => {
+    const r = recordingInfo(rec);
+    const s = differingSettings(r.options, specs, { k: 20, t_prop: 5, main_view: true });
+    const pos = recordedPosition(r, 3, "helper", "77aa00c3e5d1f9b2");
+    expect(pos.actions).toEqual([{ type: "noop" }, { type: "noop" }, { type: "grab", obj: 3 }]);
+    expect(demoHref(new URL("https://x.test/"), r, s, { mode: "watch", role: "helper", position: pos })).toBe(
+      "https://x.test/?apartment=3&task=setup_table&seed=2&helper=nopa&mode=play&role=helper#at=3.77aa00c3e5d1f9b2.n*2.g3",
+    );
+    expect(recordedPosition(r, 2, "main", "1c6b8d4e0a9f2b37").actions).toEqual([{ type: "grab", obj: 8 }, { type: "walktowards", target: { furniture: 4 } }]);
   });
 
   test("a recording without its episode's names is refused by name", () => {

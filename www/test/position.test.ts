@@ -1,10 +1,12 @@
 /**
  * The position in a link (core/position.ts): a hand-worked fragment, round trips of every
- * kind of action, and the notices for fragments that do not read.
+ * kind of action, the notices for fragments that do not read, and the position the demo
+ * copies from the steps played (demo/resume.ts) in either seat.
  */
 import { describe, expect, test } from "vitest";
 import type { Action } from "../core/nopa";
 import { decodePosition, encodePosition, positionFragment, readPositionFragment } from "../core/position";
+import { playedPosition } from "../demo/resume";
 
 const HASH = "c2ddc48c373b18ec";
 const walk8: Action = { type: "walktowards", target: { object: 8 } };
@@ -79,5 +81,23 @@ describe("fragments that do not read", () => {
     expect(() => decodePosition(`2.${HASH}.wo8*0`)).toThrow(/piece 1, "wo8\*0", is not an action/);
     expect(() => decodePosition(`3.${HASH}.wo8*2`)).toThrow(/it says 3 steps but its actions make 2/);
     expect(() => readPositionFragment(`#at=1.${HASH}.bp8`)).toThrow(/"bp8", is not an action/);
+  });
+});
+
+describe("playedPosition (the demo's Copy link, either seat)", () => {
+  const walk = { type: "walktowards", target: { object: 8 } } as const;
+  const records = [
+    { actions: [walk, { type: "noop" }], hash: "00000000000000a1" },
+    { actions: [walk, { type: "noop" }], hash: "00000000000000a2" },
+    { actions: [{ type: "grab", obj: 8 }, { type: "open", furniture: 10 }], hash: "00000000000000a3" },
+  ] as Parameters<typeof playedPosition>[0];
+
+  test("the main seat's link holds the main agent's actions, the helper seat's the helper's, each with the last hash", () => {
+    expect(encodePosition(playedPosition(records, "main", "ffffffffffffffff"))).toBe("3.00000000000000a3.wo8*2.g8");
+    expect(encodePosition(playedPosition(records, "helper", "ffffffffffffffff"))).toBe("3.00000000000000a3.n*2.o10");
+  });
+
+  test("no step played: the hash before the first step", () => {
+    expect(encodePosition(playedPosition([], "helper", "ffffffffffffffff"))).toBe("0.ffffffffffffffff");
   });
 });
