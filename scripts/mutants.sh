@@ -20,10 +20,10 @@ case "$f" in
   src/world/*) tests="actions rules properties planner recording" ;;
   src/nopa/*) tests="goalinf help no_peeking lessons registry" ;;
   src/rollout.rs) tests="rollout rules metrics determinism recording helper_seat" ;;
-  src/session/*) tests="recording helper_seat lessons" ;;
+  src/session/*) tests="recording helper_seat seat_guess lessons" ;;
   src/agents/*) tests="registry no_peeking planner help goalinf lessons" ;;
   src/eval/*) tests="metrics eval_protocol gpn figures rules study rollout" ;;
-  src/study/*) tests="study collect" ;;
+  src/study/*) tests="study collect seat_guess" ;;
   *) tests="" ;;
 esac
 args=()

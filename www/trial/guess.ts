@@ -184,6 +184,8 @@ export class GuessBox {
 
   /** Whether a guess may be composed and saved now (not once the episode is over). */
   setEnabled(on: boolean): void {
+    // Redrawn only on a change: a select the person has open must survive the partner's steps.
+    if (on === this.enabled) return;
     this.enabled = on;
     this.render();
   }
