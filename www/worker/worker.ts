@@ -125,6 +125,17 @@ const handlers: Handlers = {
     if (!(g instanceof HelperSeat)) throw new Error("suggestHelper: only a helper seat's game suggests the helper's next choice");
     return g.suggest(...req.args);
   },
+  guessOptions: (req) => current(req).guessOptions(),
+  checkGuess: (req) => {
+    current(req).checkGuess(req.args[0]);
+    return null;
+  },
+  scoreGuesses: (req) => current(req).scoreGuesses(req.args[0]),
+  beliefReplay: (req) => {
+    const g = current(req);
+    if (!(g instanceof HelperSeat)) throw new Error("beliefReplay: only a helper seat's game replays NOPA beside the visitor's choices");
+    return g.beliefReplay();
+  },
   playEpisode: (req) => playEpisode(...req.args),
   view: (req) => freshView(current(req)),
   options: (req) => current(req).options(req.args[0]),
