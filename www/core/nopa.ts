@@ -545,6 +545,7 @@ export class HelperSeat extends Played {
     return call(() => (this.raw.suggestHelper(kind, seed >>> 0) as HelperSuggestion | undefined) ?? null);
   }
 
+  /**
    * After the end, what NOPA (default settings, this episode's seed), watching the main agent
    * as it played here, believed and would have done at each step where the visitor chose.
    *
