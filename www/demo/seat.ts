@@ -17,7 +17,9 @@ import { message, steps } from "../core/text";
 import { F1Chart } from "../plan/f1chart";
 import { GuessBox, type SavedGuess } from "../trial/guess";
 import { NopaWorker, WorkerGame } from "../worker/client";
+import type { Position } from "../core/position";
 import { GameDriver } from "./driver";
+import { replayPosition } from "./resume";
 import { BeliefReplay, type ReplayElements } from "./seat-replay";
 import type { Params } from "./url-state";
 
@@ -90,8 +92,12 @@ export class Seat {
     return this.box?.saved ?? [];
   }
 
-  /** Starts the seat's game for `p` in `nw` (replacing the worker's game) and draws it. */
-  async start(nw: NopaWorker, p: Params): Promise<void> {
+  /**
+   * Starts the seat's game for `p` in `nw` (replacing the worker's game) and draws it; with
+   * a link's `position` (the helper's actions) it first replays it there. Resolves with why
+   * that position did not replay (the game then starts from step 0), else `null`.
+   */
+  async start(nw: NopaWorker, p: Params, position: Position | null = null): Promise<string | null> {
     this.dispose();
     const t = this.token;
     this.el.end.hidden = true;
@@ -103,12 +109,21 @@ export class Seat {
     this.ended = false;
     this.box = null;
     this.el.guess.replaceChildren();
-    const g = await WorkerGame.createSeat(nw, p.apartment, p.task, p.seed, "planner");
-    if (t !== this.token) return;
+    const create = () => WorkerGame.createSeat(nw, p.apartment, p.task, p.seed, "planner");
+    let g = await create();
+    if (t !== this.token) return null;
+    let why: string | null = null;
+    if (position) {
+      this.hooks.status(`Replaying the link's ${steps(position.actions.length)}…`);
+      why = await replayPosition(g, position, "helper");
+      if (why) g = await create();
+      if (t !== this.token) return null;
+    }
     // The guess box asks the seat's game: its choices are the scene's, its check Rust's.
-    const box = new GuessBox(this.el.guess, g, { step: () => g.lastView.step });
+    const seat = g;
+    const box = new GuessBox(this.el.guess, seat, { step: () => seat.lastView.step });
     await box.load();
-    if (t !== this.token) return;
+    if (t !== this.token) return null;
     this.box = box;
     const d = new GameDriver<HelperView>(g, {
       mode: () => "play",
@@ -121,9 +136,14 @@ export class Seat {
     });
     this.driver = d;
     this.show(g.lastView, true, p, t);
-    this.hooks.status("You are the helper. Your partner starts; watch what it does, then click to help.");
+    this.hooks.status(
+      position && !why
+        ? `You are the helper, at step ${g.lastView.step} of the link. Your turn: click to help, or Wait (W).`
+        : "You are the helper. Your partner starts; watch what it does, then click to help.",
+    );
     // The 2-step warm-up plays by itself (the helper waits in it, as every helper does).
     d.pump();
+    return why;
   }
 
   /** Queues a choice of the visitor's (the helper's action). */

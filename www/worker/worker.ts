@@ -158,6 +158,7 @@ const handlers: Handlers = {
   episodeJson: (req) => mainSeat(req).episodeJson(),
   // A seat's recording holds the goal: HelperSeat gives it only once the episode is over.
   recordingJson: (req) => current(req).recordingJson(),
+  history: (req) => current(req).history(),
   stepBack: (req) => {
     const g = current(req);
     const step = g.stepBack();
