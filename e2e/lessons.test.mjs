@@ -426,14 +426,16 @@ test("You are the helper: while a part hides the goal the page holds nothing of 
     assert.ok(words.length >= 2, `the demo's main seat shows the goal (${words})`);
     /** What of the goal, or of NOPA's belief about it, the lesson page holds now. */
     const held = () =>
-      page.evaluate((words) => {
+      page.evaluate(({ words, question }) => {
         const html = document.documentElement.outerHTML;
         const found = words.filter((w) => html.includes(w));
+        // The question names a part of the goal (which objects, where): held back too.
+        if (html.includes(question.slice(0, 60))) found.push("the question's text");
         for (const sel of ["#posterior li", "#particles li", "#chosen *", "#f1-chart path, #f1-chart circle, #f1-chart polyline", "#quiz-choices button", "#sheet-choices li"]) if (document.querySelector(sel)) found.push(sel);
         if (/Helper /.test(document.querySelector("#events")?.textContent ?? "")) found.push("the helper's log");
         if (!document.querySelector("#belief").hidden) found.push("the belief panel is shown");
         return found;
-      }, words);
+      }, { words, question: lesson.question.text });
     for (let i = 0; i < lesson.parts.length; i++) {
       if (i > 0) await page.click("#lesson-next");
       await waitPart(page, i);

@@ -348,7 +348,7 @@ impl RawGame {
     #[wasm_bindgen(js_name = suggestHelper)]
     pub fn suggest_helper(&mut self, kind: &str, seed: u32) -> Result<JsValue, JsError> {
         let k = HelperKind::parse(kind).ok_or_else(|| JsError::new(&format!("suggestHelper: {}", HelperKind::unknown(kind))))?;
-        to_js(&self.s.suggest_helper(k, seed as u64))
+        to_js(&self.s.suggest_helper(k, seed as u64).map_err(|e| JsError::new(&format!("suggestHelper: {e}")))?)
     }
 
     /// What a guess of the goal may be composed of in this episode: `{classes, containers}`

@@ -204,9 +204,9 @@ fn a_suggested_helper_answers_from_the_episode_so_far_not_from_the_questions_ask
         if every.finished() {
             break;
         }
-        let a = every.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action;
+        let a = every.suggest_helper(HelperKind::Nopa, c.seed).unwrap().expect("a suggestion").choice.action;
         if i % 5 == 0 {
-            assert_eq!(sometimes.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action, a, "step {i}");
+            assert_eq!(sometimes.suggest_helper(HelperKind::Nopa, c.seed).unwrap().expect("a suggestion").choice.action, a, "step {i}");
             asked += 1;
         }
         if i >= WARMUP {
@@ -226,7 +226,7 @@ fn a_suggested_helper_answers_from_the_episode_so_far_not_from_the_questions_ask
     for _ in 0..3 {
         sometimes.step_back();
     }
-    assert_eq!(sometimes.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action, nopa[n - 3]);
+    assert_eq!(sometimes.suggest_helper(HelperKind::Nopa, c.seed).unwrap().expect("a suggestion").choice.action, nopa[n - 3]);
     // `every` was asked at every step: back three steps, then two waits nobody asked about.
     // Its shadow must answer from the branch played, as one that saw only this branch does.
     for _ in 0..3 {
@@ -247,17 +247,20 @@ fn a_suggested_helper_answers_from_the_episode_so_far_not_from_the_questions_ask
     }
     assert_eq!(every.state().hash_hex(), branch.state().hash_hex());
     assert_eq!(
-        every.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action,
-        branch.suggest_helper(HelperKind::Nopa, c.seed).expect("a suggestion").choice.action,
+        every.suggest_helper(HelperKind::Nopa, c.seed).unwrap().expect("a suggestion").choice.action,
+        branch.suggest_helper(HelperKind::Nopa, c.seed).unwrap().expect("a suggestion").choice.action,
         "after a step back and steps not asked about"
     );
     // Another helper or seed is another shadow: HP_RG's first choice after the warm-up.
     let mut fresh = start();
     for _ in 0..WARMUP {
-        assert_eq!(fresh.suggest_helper(HelperKind::HpRg, c.seed).expect("waits").choice.action, Action::Noop);
+        assert_eq!(fresh.suggest_helper(HelperKind::HpRg, c.seed).unwrap().expect("waits").choice.action, Action::Noop);
         fresh.tick().expect("warm-up");
     }
-    assert_eq!(fresh.suggest_helper(HelperKind::HpRg, c.seed).expect("a suggestion").choice.action, actions_of(c, HelperKind::HpRg)[WARMUP as usize]);
+    assert_eq!(fresh.suggest_helper(HelperKind::HpRg, c.seed).unwrap().expect("a suggestion").choice.action, actions_of(c, HelperKind::HpRg)[WARMUP as usize]);
+    // HP_GT is given the true goal: the seat's answers never carry it, so it is refused, in words.
+    let e = fresh.suggest_helper(HelperKind::HpGt, c.seed).expect_err("HP_GT reads the goal");
+    assert!(e.contains("hp_gt") && e.contains("true goal"), "{e}");
 }
 
 /// The seat with `main` played to the end, taking `helper`'s action at every step after the warm-up.

@@ -182,7 +182,7 @@ fn play_the_helper_seat(t: &nopa::study::TrialPlan) -> (nopa::session::Session, 
     let mut s = t.session().unwrap();
     let mut chosen = Vec::new();
     while !s.finished() {
-        let sug = s.suggest_helper(nopa::agents::HelperKind::HpRg, t.rollout_seed).expect("a suggestion while the episode runs");
+        let sug = s.suggest_helper(nopa::agents::HelperKind::HpRg, t.rollout_seed).unwrap().expect("a suggestion while the episode runs");
         if let Some(e) = sug.entity {
             assert!(s.helper_options(e).contains(&sug.choice), "{:?} is not on the helper's menu of {e:?}", sug.choice);
         }

@@ -134,4 +134,5 @@ fn the_seats_suggested_helper_plays_that_helpers_golden_trajectory_in_wasm() {
     }
     let mut g = RawGame::as_helper(c.apartment, &c.task, c.seed as u32, "planner").unwrap_or_else(|_| panic!("seat"));
     assert!(g.suggest_helper("hp_nobody", 1).is_err(), "an unknown helper kind is refused");
+    assert!(g.suggest_helper("hp_gt", 1).is_err(), "HP_GT, given the true goal, is refused in the seat");
 }

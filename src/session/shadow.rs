@@ -40,13 +40,19 @@ pub struct HelperSuggestion {
 impl Session {
     /// What helper policy `kind` (default settings), seeded as a rollout with seed `seed`
     /// seeds its helper, would do now in the helper seat; `None` once the episode is over.
+    /// A helper that is given the true goal (HP_GT, `reads_goal` in the registry) is refused:
+    /// the seat's answers carry nothing of the goal. A policy that cannot be built is an
+    /// error naming why, never a quiet `None`.
     /// In the warm-up it is to wait, as every helper does. Taking its choice at every step
     /// (one queued action per step, beside the same main agent and rollout seed) plays that
     /// helper's own rollout; taking it only when the seat waits lets a walk go on where the
     /// policy might have turned.
-    pub fn suggest_helper(&mut self, kind: HelperKind, seed: u64) -> Option<HelperSuggestion> {
+    pub fn suggest_helper(&mut self, kind: HelperKind, seed: u64) -> Result<Option<HelperSuggestion>, String> {
+        if kind.info().reads_goal {
+            return Err(format!("{}: it is given the true goal, which the helper seat is never told; simulate the seat with a helper that infers it (hp_rg, nopa, …)", kind.key()));
+        }
         if self.finished() {
-            return None;
+            return Ok(None);
         }
         let now = self.state().step;
         let fresh = match &self.shadow {
@@ -55,14 +61,14 @@ impl Session {
         };
         if fresh {
             let ep = self.now.episode();
-            let policy = make_helper_with(kind, &HelperOptions::default(), &ep.scene, &ep.init, &OracleGoal(ep.goal.clone()), crate::rollout::seeds::helper(seed)).ok()?;
+            let policy = make_helper_with(kind, &HelperOptions::default(), &ep.scene, &ep.init, &OracleGoal(ep.goal.clone()), crate::rollout::seeds::helper(seed)).map_err(|e| format!("{}: {e}", kind.key()))?;
             self.shadow = Some(Shadow { kind, seed, policy, seen: 0, last: None });
         }
-        let mut sh = self.shadow.take()?;
+        let Some(mut sh) = self.shadow.take() else { return Ok(None) };
         while sh.seen <= now {
             let t = sh.seen;
             // The state at step t: an undo snapshot for a past step, the session now for this one.
-            let at = if t == now { &self.now } else { &self.undo.get(t as usize)?.before };
+            let at = if t == now { &self.now } else { &self.undo.get(t as usize).ok_or_else(|| format!("the helper seat has no snapshot of step {t} to show {}", kind.key()))?.before };
             sh.last = (t >= crate::task::WARMUP).then(|| {
                 let last = at.last();
                 let obs = Observation { scene: at.scene(), state: at.state(), me: AgentId::Helper, own_last: last[1], other_last: last[0] };
@@ -72,7 +78,7 @@ impl Session {
         }
         let a = sh.last.unwrap_or(Action::Noop);
         self.shadow = Some(sh);
-        Some(self.helper_suggestion(a))
+        Ok(Some(self.helper_suggestion(a)))
     }
 
     /// Drops the shadow policy if it has seen states past the step now (after a step back):

@@ -91,7 +91,8 @@ pub struct SeatResult {
     /// NOPA's run length per episode (a failure counts its limit).
     pub nopa_length: BTreeMap<String, u32>,
     pub answers: BTreeMap<String, SampleMean>,
-    /// Mean F1 of the participants' goal guesses at each step they were given (none without guesses).
+    /// Mean F1 of the participants' goal guesses at each step they were given, one per trial
+    /// (the last guess of that step), over trials (none without guesses).
     pub guess_f1: BTreeMap<u32, SampleMean>,
 }
 
@@ -332,8 +333,14 @@ fn seat_results(trials: &[&TrialRow], episodes: &[String], protocol: Option<&Pro
                     answers.entry(q.clone()).or_default().push(*n as f64);
                 }
             }
+            // One value per trial and step, so the SE is over trials: a guess revised at the
+            // same step counts as its last revision.
+            let mut last: BTreeMap<u32, f64> = BTreeMap::new();
             for g in &t.guesses {
-                f1.entry(g.step).or_default().push(g.f1);
+                last.insert(g.step, g.f1);
+            }
+            for (step, v) in last {
+                f1.entry(step).or_default().push(v);
             }
         }
         s.answers = answers.into_iter().filter_map(|(q, v)| Some((q, sample_mean_se(&v)?))).collect();
@@ -719,7 +726,8 @@ mod tests {
     /// Person in the seat: test:0 40 and 60 steps, test:1 30, test:2 a failure (limit 100).
     fn seat_rows() -> Vec<TrialRow> {
         vec![
-            seat_row("h1", 1, E0, 40, true, &[(5, 0.5), (10, 1.0)]),
+            // At step 5 h1 first saved a guess of F1 0, then revised it: the revision counts.
+            seat_row("h1", 1, E0, 40, true, &[(5, 0.0), (5, 0.5), (10, 1.0)]),
             seat_row("h1", 2, E1, 30, true, &[]),
             seat_row("h2", 1, E0, 60, true, &[(5, 0.25)]),
             seat_row("h2", 2, E2, 77, false, &[]),
@@ -779,7 +787,8 @@ mod tests {
         assert_eq!((t.df, t.n), (2, 3));
         close(t.mean, 0.25);
         close(t.t, 0.25 / (7.0f64 / 48.0).sqrt());
-        // Guesses: step 5 F1 1/2 and 1/4 → 3/8 ± √((1/32)/2) = 1/8; step 10 one guess, no SE.
+        // Guesses, one per trial and step (h1's revision at step 5, not its first try): step 5
+        // F1 1/2 and 1/4 → 3/8 ± √((1/32)/2) = 1/8; step 10 one guess, no SE.
         mean_se(s.guess_f1.get(&5).copied(), 0.375, Some(0.125), 2);
         mean_se(s.guess_f1.get(&10).copied(), 1.0, None, 1);
         // Answers after a helper-role trial count as after a trial with a partner.

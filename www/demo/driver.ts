@@ -38,6 +38,12 @@ export interface DriverHooks<V extends AnyView = View> {
   onStatus(text: string): void;
   /** What can be pressed may have changed ({@link GameDriver.running}, the step count, the game over). */
   onControls(): void;
+  /**
+   * Whether a Step back may still be sent from view `v` (default: always). Asked when it is
+   * sent, not when it is pressed: the step in flight at the press may be the one that ends
+   * the episode (the helper seat's end card reveals the goal, and must not be stepped back into).
+   */
+  mayStepBack?(v: V): boolean;
 }
 
 /** An input waiting for the next tick. */
@@ -263,6 +269,12 @@ export class GameDriver<V extends AnyView = View> {
 
   private async back(): Promise<void> {
     this.backsWanted -= 1;
+    if (this.hooks.mayStepBack && !this.hooks.mayStepBack(this.v)) {
+      this.backsWanted = 0;
+      this.hooks.onControls();
+      this.pump();
+      return;
+    }
     this.sending = true;
     let step: number;
     try {

@@ -133,6 +133,8 @@ export class Seat {
       onRecord: (rec, v) => this.hooks.status(this.news(rec, v)),
       onStatus: (text) => this.hooks.status(text),
       onControls: () => this.hooks.controls(),
+      // The end card holds the goal: an episode that has ended stays ended.
+      mayStepBack: (v) => !v.finished,
     });
     this.driver = d;
     this.show(g.lastView, true, p, t);
@@ -203,6 +205,9 @@ export class Seat {
     this.el.end.hidden = false;
     this.el.score.textContent = `You helped: ${steps(you)}. Playing the same episode alone and with NOPA…`;
     this.el.goal.textContent = "";
+    // A guess whose check was under way when the last step came is scored with the rest.
+    await this.box?.settled();
+    if (t !== this.token) return;
     const saved = [...this.guesses];
     let scored: Guess[] = [];
     try {

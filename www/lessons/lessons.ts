@@ -166,7 +166,7 @@ function showTeacher(l: Lesson, open: boolean): void {
  */
 function showWorksheet(l: Lesson, open: boolean): void {
   ui.sheetParts.replaceChildren(...l.parts.filter((p) => open || p.goalHidden).map((p) => li(`Step ${p.step}: ${p.text}`)));
-  ui.sheetQ.textContent = l.question.text;
+  ui.sheetQ.textContent = open ? l.question.text : HELD_BACK;
   ui.sheetChoices.replaceChildren(...(open ? l.question.choices : []).map((c) => li(`☐ ${c}`)));
   ui.sheetExercise.textContent = l.exercise ? `Exercise: ${l.exercise.text} Step: ______` : "";
 }
@@ -360,9 +360,15 @@ async function main(): Promise<void> {
   await show(0);
 }
 
-/** The question and its choices; while a part hides the goal (`open` false), no choices (one of them is the answer). */
+/**
+ * While a part hides the goal, the question is held back with its choices: its words may
+ * name a part of the goal (which objects, where) that the hidden parts ask students to infer.
+ */
+const HELD_BACK = "The question comes after the parts that hide the goal.";
+
+/** The question and its choices; while a part hides the goal (`open` false), neither. */
 function showQuiz(l: Lesson, open: boolean): void {
-  ui.quizQ.textContent = l.question.text;
+  ui.quizQ.textContent = open ? l.question.text : HELD_BACK;
   ui.quizResult.textContent = "";
   ui.quizChoices.replaceChildren(
     ...(open ? l.question.choices : []).map((c, i) => {

@@ -107,13 +107,15 @@ export function predText(o: GuessOptions, r: GuessRow): string {
 
 /** Checks the draft in Rust; the guess to keep, or the check's words. */
 export async function checkDraft(d: GuessDraft, source: GuessSource): Promise<{ ok: true; goal: Goal; text: string } | { ok: false; error: string }> {
+  // Read before the check: the draft may change while Rust answers.
   const goal = d.goal();
+  const text = d.text();
   try {
     await source.checkGuess(goal);
   } catch (e) {
     return { ok: false, error: message(e) };
   }
-  return { ok: true, goal, text: d.text() };
+  return { ok: true, goal, text };
 }
 
 /** What the box asks of its page. */
@@ -134,6 +136,7 @@ export class GuessBox {
   /** The guesses saved, oldest first. */
   readonly saved: SavedGuess[] = [];
   private draft: GuessDraft | null = null;
+  private saving: Promise<SavedGuess | null> | null = null;
   private readonly rowsEl: HTMLElement;
   private readonly errorEl: HTMLElement;
   private readonly listEl: HTMLOListElement;
@@ -215,22 +218,36 @@ export class GuessBox {
     if (!d || !this.enabled || this.busy) return null;
     this.busy = true;
     this.render();
+    const saving = this.saveNow(d);
+    this.saving = saving;
     try {
-      const r = await checkDraft(d, this.source);
-      if (!r.ok) {
-        this.errorEl.textContent = `This guess was not saved: ${r.error}`;
-        return null;
-      }
-      const g: SavedGuess = { step: this.hooks.step(), goal: r.goal, text: r.text };
-      this.saved.push(g);
-      this.errorEl.textContent = "";
-      this.renderSaved();
-      this.hooks.onSave?.(g);
-      return g;
+      return await saving;
     } finally {
+      this.saving = null;
       this.busy = false;
       this.render();
     }
+  }
+
+  /** Resolves once a save under way is kept or refused (at once if none is). */
+  async settled(): Promise<void> {
+    await this.saving;
+  }
+
+  private async saveNow(d: GuessDraft): Promise<SavedGuess | null> {
+    // The step of the click, not of the check's answer (the world may play on meanwhile).
+    const step = this.hooks.step();
+    const r = await checkDraft(d, this.source);
+    if (!r.ok) {
+      this.errorEl.textContent = `This guess was not saved: ${r.error}`;
+      return null;
+    }
+    const g: SavedGuess = { step, goal: r.goal, text: r.text };
+    this.saved.push(g);
+    this.errorEl.textContent = "";
+    this.renderSaved();
+    this.hooks.onSave?.(g);
+    return g;
   }
 
   private render(): void {
@@ -252,7 +269,8 @@ export class GuessBox {
           const s = doc.createElement("select");
           s.dataset.field = field;
           s.setAttribute("aria-label", `${label} (predicate ${i + 1})`);
-          s.disabled = off;
+          // Fixed while a save is checked: what is saved is what was shown.
+          s.disabled = off || this.busy;
           for (const [v, t] of opts) s.append(Object.assign(doc.createElement("option"), { value: v, textContent: t }));
           s.value = value;
           s.addEventListener("change", () => {

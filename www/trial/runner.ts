@@ -61,6 +61,8 @@ export class TrialRunner<V extends AnyView = View> {
   private v: V;
   private taking = false;
   private readyAt = 0;
+  /** When the input a {@link hold} put off became due (its think time counts from then). */
+  private readyLater = 0;
   private waiters: (() => void)[] = [];
   private resumed: Resumed | null;
   /** Work that keeps input refused (a guess being stored), and whether input waits for it. */
@@ -108,9 +110,15 @@ export class TrialRunner<V extends AnyView = View> {
   accept(): void {
     if (this.held > 0) {
       this.acceptLater = true;
+      this.readyLater = performance.now();
       return;
     }
-    this.readyAt = performance.now();
+    this.take(performance.now());
+  }
+
+  /** Takes input with the think time counted from `readyAt`. */
+  private take(readyAt: number): void {
+    this.readyAt = readyAt;
     this.setTaking(true);
     for (const w of this.waiters.splice(0)) w();
   }
@@ -121,7 +129,10 @@ export class TrialRunner<V extends AnyView = View> {
    */
   async hold<T>(work: () => Promise<T>): Promise<T> {
     if (this.taking) {
+      // The think time goes on through a guess: the next step's rt counts from when input
+      // was first taken, the time spent on the guess included.
       this.acceptLater = true;
+      this.readyLater = this.readyAt;
       this.setTaking(false);
     }
     this.held += 1;
@@ -131,7 +142,7 @@ export class TrialRunner<V extends AnyView = View> {
       this.held -= 1;
       if (this.held === 0 && this.acceptLater && !this.v.finished && !this.s.stopped?.()) {
         this.acceptLater = false;
-        this.accept();
+        this.take(this.readyLater);
       }
     }
   }
