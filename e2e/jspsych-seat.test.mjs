@@ -35,12 +35,27 @@ test("a person helps the main agent from the helper seat in a jsPsych timeline, 
   try {
     await page.evaluate((ep) => {
       window.rows = [];
+      window.guessRows = [];
       const jsPsych = initJsPsych();
       window.jsPsych = jsPsych;
       const base = { type: window.jsPsychOwah, ...ep, participant: "p1", study: "s1", on_step: (r) => void window.rows.push(r) };
       window.finished = jsPsych.run([
         { ...base, helper: "none", max_steps: 1 },
-        { ...base, role: "helper", main: "planner", guess: true, max_steps: 40 },
+        {
+          ...base,
+          role: "helper",
+          main: "planner",
+          guess: true,
+          max_steps: 40,
+          // The page's store refuses the first guess (offline), then takes them.
+          on_guess: (g) => {
+            if (!window.guessRefused) {
+              window.guessRefused = true;
+              throw new Error("the store is offline");
+            }
+            window.guessRows.push(g);
+          },
+        },
       ]).then(() => "done", (e) => `failed: ${e.message}`);
     }, EP);
     // The main agent's seat first: its task card says the goal.
@@ -69,9 +84,18 @@ test("a person helps the main agent from the helper seat in a jsPsych timeline, 
     await page.selectOption(sel("rel"), p0.rel);
     await page.selectOption(sel("count"), String(p0.count));
     await page.click(`${HOST} [data-part=guess-card] button[data-act=save]`);
+    // on_guess refused it: the box says so and keeps nothing; saved again, it is taken.
+    await page.waitForFunction((sel) => /not saved.*offline/.test(document.querySelector(".nopa-owah-host").shadowRoot.querySelector(sel)?.textContent ?? ""), "[data-part=guess-card]", { timeout: WAIT });
+    assert.equal(await page.$(`${HOST} [data-part=guess-card] .guess-saved li`), null, "a refused guess is not shown as saved");
+    await accepting(page);
+    await page.click(`${HOST} [data-part=guess-card] button[data-act=save]`);
     await page.waitForSelector(`${HOST} [data-part=guess-card] .guess-saved li`, { timeout: WAIT });
     await accepting(page);
     assert.equal(Number(await host.getAttribute("data-step")), guessStep, "the world waited for the guess");
+    const handed = await page.evaluate(() => window.guessRows);
+    assert.equal(handed.length, 1, "on_guess took the guess once, before the next input");
+    assert.deepEqual([handed[0].study, handed[0].participant, handed[0].step, handed[0].goal], ["s1", "p1", guessStep, { preds: [p0] }]);
+    assert.ok(!("f1" in handed[0]) && handed[0].text.length > 0, "handed over in words, unscored");
     for (let turn = 0; turn < 200; turn++) {
       const state = await page.waitForFunction((h) => (!h.isConnected ? "ended" : h.dataset.accepting === "true" ? "turn" : null), host, { timeout: WAIT, polling: 50 });
       if ((await state.jsonValue()) === "ended") break;

@@ -59,6 +59,8 @@ export type { Goal } from "../gen/Goal";
 export type { GoalPred } from "../gen/GoalPred";
 export type { GoalClass } from "../gen/GoalClass";
 export type { Rel } from "../gen/Rel";
+export type { GuessHandOver } from "./run";
+export type { GuessAt } from "../gen/GuessAt";
 
 /** How jsPsych simulates a trial: drawn and clicked, or data alone. */
 export type SimulationMode = "visual" | "data-only";
@@ -104,6 +106,7 @@ function checkPageParams(trial: Record<string, unknown>, description: Record<str
   // In the helper seat the participant is the helper: there is no helper's belief or name to show.
   if (trial.role === "helper") for (const k of ["show_belief", "show_helper_name"]) if (trial[k]) throw bad(k, "not in the helper seat (role 'helper'): the participant is the helper");
   if (typeof trial.on_step !== "function") throw bad("on_step", "is not a function");
+  if (typeof trial.on_guess !== "function") throw bad("on_guess", "is not a function");
   if (typeof trial.study !== "string" || !/^[\w.-]{1,64}$/.test(trial.study)) throw bad("study", "use 1–64 letters, digits, '_', '-' or '.'");
   if (typeof trial.participant !== "string" || !/^[\w.-]{0,64}$/.test(trial.participant)) throw bad("participant", "use up to 64 letters, digits, '_', '-' or '.' (empty: an id for this page load)");
 }
@@ -140,6 +143,7 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
       showBelief: t.show_belief as boolean,
       showHelperName: t.show_helper_name as boolean,
       onStep: t.on_step as RunSettings["onStep"],
+      onGuess: t.on_guess as RunSettings["onGuess"],
       stepMs,
     };
   }

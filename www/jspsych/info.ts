@@ -100,6 +100,13 @@ export const info = {
      * ends with `error` set, the row kept in `steps` and named in `unsaved_steps`.
      */
     on_step: { type: T.FUNCTION, default: (() => undefined) as (row: import("../gen/StepRow").StepRow) => void | Promise<void> },
+    /**
+     * Helper seat with `guess` only: called with each goal guess as it is saved
+     * (`{study, participant, session, trial_index, step, goal, text}`, unscored: the F1 is
+     * the data's, at the end). A returned Promise is awaited before the next input is taken;
+     * if it rejects, the box says the guess was not saved and the participant may save it again.
+     */
+    on_guess: { type: T.FUNCTION, default: (() => undefined) as (guess: import("./run").GuessHandOver) => void | Promise<void> },
   },
   data: {
     /** "a3/setup_table/7", "test:3", or "file:" and a hash of the `episode_json` given. */
@@ -144,4 +151,4 @@ export const info = {
  * The parameters only the page uses; every other one of `info.parameters` goes to Rust,
  * which refuses one it does not know (so the two lists cannot drift apart unnoticed).
  */
-export const PAGE_PARAMETERS: readonly string[] = ["show_belief", "show_helper_name", "study", "participant", "on_step"];
+export const PAGE_PARAMETERS: readonly string[] = ["show_belief", "show_helper_name", "study", "participant", "on_step", "on_guess"];

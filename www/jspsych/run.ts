@@ -72,8 +72,24 @@ export interface RunSettings {
   showBelief: boolean;
   showHelperName: boolean;
   onStep: (row: StepRow) => void | Promise<void>;
+  /** Hears each goal guess as it is saved, before the next input (helper seat with `guess`). */
+  onGuess?: (guess: GuessHandOver) => void | Promise<void>;
   /** Milliseconds between the steps of a walk (each is animated); 0 without a screen. */
   stepMs: number;
+}
+
+/** A goal guess as `on_guess` gets it: whose, at which step, its predicates and their words; unscored. */
+export interface GuessHandOver extends GuessAt {
+  /** The trial's `study`. */
+  study: string;
+  /** The trial's `participant`. */
+  participant: string;
+  /** This page load's session (the rows' `session`). */
+  session: string;
+  /** The trial's index in the timeline (the rows' `trial_index`). */
+  trial_index: number;
+  /** The guess in the scene's words ("3 plates on the kitchen table; …"). */
+  text: string;
 }
 
 const pause = (ms: number) => new Promise<void>((res) => setTimeout(res, ms));
@@ -167,7 +183,11 @@ export class OwahRun {
       const runner = run.runner;
       const tv = run.screen?.trial.view;
       if (helper && plan.guess && tv) {
-        const box = await mountGuesses(tv, run.game as WorkerGame<HelperView>, runner as TrialRunner<HelperView>, async (g) => void run.guesses.push(g), []);
+        const box = await mountGuesses(tv, run.game as WorkerGame<HelperView>, runner as TrialRunner<HelperView>, async (g) => {
+          // Handed over first: a guess the page's store refused is not kept as saved.
+          await run.s.onGuess?.({ study: run.s.study, participant: run.s.participant, session: run.s.session, trial_index: run.s.trialIndex, ...g });
+          run.guesses.push(g);
+        }, []);
         run.check();
         runner.onTaking = (on) => box.setEnabled(on);
         box.setEnabled(false);
