@@ -39,6 +39,10 @@ pub mod seeds {
     pub fn main_lapse(seed: u64) -> u64 {
         sub(seed, 4)
     }
+    /// A simulated participant's noise in the helper seat (a noisy helper's waits), at `step`.
+    pub fn seat_noise(seed: u64, step: u32) -> u64 {
+        sub(sub(seed, 5), step as u64)
+    }
 }
 
 /// One played step: the joint action and what came of it.

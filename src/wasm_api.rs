@@ -345,10 +345,12 @@ impl RawGame {
     /// would do now in the helper seat, watching every step so far (`Session::suggest_helper`
     /// in `src/session/shadow.rs`): a simulated participant's next choice. `null` once the
     /// episode is over; throws for an unknown kind.
+    /// With `epsilon` (a probability), a wait instead of the policy's choice that often: a
+    /// noisy simulated helper (`Session::simulated_helper`, drawn from the seed and the step).
     #[wasm_bindgen(js_name = suggestHelper)]
-    pub fn suggest_helper(&mut self, kind: &str, seed: u32) -> Result<JsValue, JsError> {
+    pub fn suggest_helper(&mut self, kind: &str, seed: u32, epsilon: Option<f64>) -> Result<JsValue, JsError> {
         let k = HelperKind::parse(kind).ok_or_else(|| JsError::new(&format!("suggestHelper: {}", HelperKind::unknown(kind))))?;
-        to_js(&self.s.suggest_helper(k, seed as u64).map_err(|e| JsError::new(&format!("suggestHelper: {e}")))?)
+        to_js(&self.s.simulated_helper(k, seed as u64, epsilon.unwrap_or(0.0)).map_err(|e| JsError::new(&format!("suggestHelper: {e}")))?)
     }
 
     /// What a guess of the goal may be composed of in this episode: `{classes, containers}`

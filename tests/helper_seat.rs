@@ -308,3 +308,40 @@ fn a_seat_trial_replayed_from_its_stored_steps_goes_on_as_it_would_have() {
         assert!(s.replay_steps(&other).is_err());
     }
 }
+
+/// A noisy simulated helper (`Session::simulated_helper`): ε = 0 is the policy's choice, ε = 1
+/// always a wait; in between, whether it waits at a step depends on the seed and the step
+/// alone, not on how often the seat was asked.
+#[test]
+fn a_noisy_simulated_helper_waits_by_the_step_not_by_the_question() {
+    let c = &cases()[0];
+    let start = || Session::start(&episode(c), RolloutConfig { seed: c.seed, external_helper: true, ..Default::default() }, MainKind::Planner).expect("session");
+    let (mut a, mut b) = (start(), start());
+    let mut waits = Vec::new();
+    for i in 0..40u32 {
+        if a.finished() {
+            break;
+        }
+        let plain = a.suggest_helper(HelperKind::Nopa, c.seed).unwrap().expect("a suggestion").choice.action;
+        assert_eq!(a.simulated_helper(HelperKind::Nopa, c.seed, 0.0).unwrap().expect("a suggestion").choice.action, plain, "ε = 0 at step {i}");
+        assert_eq!(a.simulated_helper(HelperKind::Nopa, c.seed, 1.0).unwrap().expect("a suggestion").choice.action, Action::Noop, "ε = 1 at step {i}");
+        let noisy = a.simulated_helper(HelperKind::Nopa, c.seed, 0.5).unwrap().expect("a suggestion").choice.action;
+        // Asked again, and in the other session only now: the same answer.
+        assert_eq!(a.simulated_helper(HelperKind::Nopa, c.seed, 0.5).unwrap().unwrap().choice.action, noisy);
+        if i % 3 == 0 {
+            assert_eq!(b.simulated_helper(HelperKind::Nopa, c.seed, 0.5).unwrap().unwrap().choice.action, noisy, "step {i}");
+        }
+        if i >= WARMUP {
+            waits.push(noisy == Action::Noop && plain != Action::Noop);
+            a.choose_helper(plain).expect("legal");
+            b.choose_helper(plain).expect("legal");
+        }
+        a.tick().expect("a step");
+        b.tick().expect("a step");
+    }
+    // Seeded draws at ε = 1/2 over the steps played: some waits, and not all.
+    let n = waits.iter().filter(|&&w| w).count();
+    assert!(n >= 3 && n + 3 <= waits.len(), "{n} waits of {}", waits.len());
+    let e = a.simulated_helper(HelperKind::Nopa, c.seed, 1.5).expect_err("no probability");
+    assert!(e.contains("1.5"), "{e}");
+}

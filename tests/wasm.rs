@@ -114,7 +114,7 @@ fn the_seats_suggested_helper_plays_that_helpers_golden_trajectory_in_wasm() {
         let mut g = RawGame::as_helper(c.apartment, &c.task, c.seed as u32, "planner").unwrap_or_else(|_| panic!("seat"));
         let mut steps = 0u32;
         loop {
-            let s = g.suggest_helper(h, c.seed as u32).unwrap_or_else(|_| panic!("suggestHelper {h}"));
+            let s = g.suggest_helper(h, c.seed as u32, None).unwrap_or_else(|_| panic!("suggestHelper {h}"));
             if s.is_null() || s.is_undefined() {
                 break;
             }
@@ -133,6 +133,7 @@ fn the_seats_suggested_helper_plays_that_helpers_golden_trajectory_in_wasm() {
         assert_eq!((steps, g.hash()), (want.steps, want.final_hash.clone()), "{h} suggested in the seat");
     }
     let mut g = RawGame::as_helper(c.apartment, &c.task, c.seed as u32, "planner").unwrap_or_else(|_| panic!("seat"));
-    assert!(g.suggest_helper("hp_nobody", 1).is_err(), "an unknown helper kind is refused");
-    assert!(g.suggest_helper("hp_gt", 1).is_err(), "HP_GT, given the true goal, is refused in the seat");
+    assert!(g.suggest_helper("hp_nobody", 1, None).is_err(), "an unknown helper kind is refused");
+    assert!(g.suggest_helper("hp_gt", 1, None).is_err(), "HP_GT, given the true goal, is refused in the seat");
+    assert!(g.suggest_helper("nopa", 1, Some(1.5)).is_err(), "an epsilon that is no probability is refused");
 }

@@ -81,6 +81,28 @@ impl Session {
         Ok(Some(self.helper_suggestion(a)))
     }
 
+    /// A simulated participant in the helper seat: helper policy `kind`'s choice now (as
+    /// [`Session::suggest_helper`]), or, with probability `epsilon`, a wait instead (a noisy
+    /// helper, e.g. the plugin's "noisy NOPA"). The draw at a step comes from a generator
+    /// seeded by the rollout seed and that step, so it depends on the step alone, never on how
+    /// often or in which mode (data-only, visual) the seat was asked. The warm-up is waited
+    /// out as always.
+    pub fn simulated_helper(&mut self, kind: HelperKind, seed: u64, epsilon: f64) -> Result<Option<HelperSuggestion>, String> {
+        if !(0.0..=1.0).contains(&epsilon) {
+            return Err(format!("epsilon {epsilon} is not a probability from 0 to 1"));
+        }
+        let Some(s) = self.suggest_helper(kind, seed)? else { return Ok(None) };
+        let step = self.state().step;
+        if epsilon > 0.0 && step >= crate::task::WARMUP {
+            use rand::{RngExt, SeedableRng};
+            let mut rng = rand_pcg::Pcg32::seed_from_u64(crate::rollout::seeds::seat_noise(seed, step));
+            if rng.random::<f64>() < epsilon {
+                return Ok(Some(self.helper_suggestion(Action::Noop)));
+            }
+        }
+        Ok(Some(s))
+    }
+
     /// Drops the shadow policy if it has seen states past the step now (after a step back):
     /// the steps played from here on may differ from those it saw.
     pub(super) fn rewind_shadow(&mut self) {

@@ -573,12 +573,13 @@ export class HelperSeat extends Played {
    * What helper policy `kind` would do now in this seat (default settings, its RNG seeded as
    * in a rollout with seed `seed`), having watched every step so far: a simulated
    * participant's next choice. Click `entity` and take `choice`, or (`entity` null) send
-   * `choice.action` as it is. `null` once the episode is over.
+   * `choice.action` as it is. `null` once the episode is over. With `epsilon`, a wait instead
+   * that often (a noisy simulated helper; drawn in Rust from the seed and the step).
    *
-   * @throws Error if `kind` is not a helper key
+   * @throws Error if `kind` is not a helper key, is HP_GT (it is given the goal), or `epsilon` is no probability
    */
-  suggest(kind: HelperKind, seed: number): HelperSuggestion | null {
-    return call(() => (this.raw.suggestHelper(kind, seed >>> 0) as HelperSuggestion | undefined) ?? null);
+  suggest(kind: HelperKind, seed: number, epsilon = 0): HelperSuggestion | null {
+    return call(() => (this.raw.suggestHelper(kind, seed >>> 0, epsilon) as HelperSuggestion | undefined) ?? null);
   }
 
   /**

@@ -31,8 +31,8 @@
  * pass. Simulated, a helper policy plays that seat (`Session::suggest_helper`, seeded with the
  * trial's `rollout_seed`): `simulation_options.helper` is `"nopa"` (default) or `"hp_rg"`, and
  * `simulation_options.epsilon` (0–1, default 0) makes NOPA noisy: at each turn, with that
- * probability, the simulated person waits instead of taking NOPA's choice (the draws come from
- * a generator seeded with the rollout seed, never `Math.random`, so a simulation repeats).
+ * probability, the simulated person waits instead of taking NOPA's choice (drawn in Rust,
+ * `Session::simulated_helper`, from the rollout seed and the step, so a simulation repeats).
  *
  * @module
  */
@@ -43,8 +43,7 @@ import { STEP_MS } from "../trial/runner";
 import { newSessionId } from "../trial/step-row";
 import { OwahRun, TrialEnded, type OwahData, type RunSettings } from "./run";
 import { showError } from "./stage";
-import { draws, simulatedHelper, waitsInstead, type SimulatedHelper } from "./simulated-helper";
-import { WAIT_CHOICE } from "../trial/seat";
+import { simulatedHelper, type SimulatedHelper } from "./simulated-helper";
 
 /** The plugin's `info`: its name, version, parameters and data. */
 export type OwahInfo = typeof info;
@@ -241,7 +240,6 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
    * probability ε, drawn from the trial's rollout seed). A failure ends the trial with it.
    */
   private async play(run: OwahRun, helper: SimulatedHelper | null, move: (s: { entity: Entity | null; choice: Choice }) => Promise<void>): Promise<void> {
-    const draw = draws(run.rolloutSeed);
     try {
       for (;;) {
         await Promise.race([run.whenAccepting(), run.done]);
@@ -250,8 +248,8 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
         if (v.finished) return;
         let s: { entity: Entity | null; choice: Choice } | null;
         if (helper) {
-          s = await run.suggestHelper(helper.kind, run.rolloutSeed);
-          if (s && waitsInstead(helper, draw)) s = { entity: null, choice: WAIT_CHOICE };
+          // A noisy NOPA's waits are drawn in Rust, from the rollout seed and the step.
+          s = await run.suggestHelper(helper.kind, run.rolloutSeed, helper.epsilon);
         } else s = await run.suggest(v.step);
         if (!s) throw new Error(`jsPsychOwah simulation: ${helper ? helper.kind : "the planner"} has no move at step ${v.step}`);
         const step = v.step;

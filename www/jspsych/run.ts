@@ -311,8 +311,8 @@ export class OwahRun {
   }
 
   /** A helper policy's next move in the helper seat (the entity to click, absent for Wait, and the choice), or `null` once over. */
-  suggestHelper(kind: HelperKind, seed: number): Promise<HelperSuggestion | null> {
-    return this.game!.suggestHelper(kind, seed);
+  suggestHelper(kind: HelperKind, seed: number, epsilon = 0): Promise<HelperSuggestion | null> {
+    return this.game!.suggestHelper(kind, seed, epsilon);
   }
 
   /** The built-in planner's next move as the main agent: the entity to click and the menu choice there. */

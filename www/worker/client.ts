@@ -429,8 +429,8 @@ export class WorkerGame<V extends AnyView = View> {
    * seed `seed`), having watched every step: a simulated participant's next choice, or `null`
    * once the episode is over.
    */
-  suggestHelper(kind: HelperKind, seed: number): Promise<HelperSuggestion | null> {
-    return this.call("suggestHelper", [kind, seed]);
+  suggestHelper(kind: HelperKind, seed: number, epsilon = 0): Promise<HelperSuggestion | null> {
+    return this.call("suggestHelper", [kind, seed, epsilon]);
   }
 
   /** What a guess of the goal may be made of in this game's scene (never the goal). */

@@ -147,7 +147,7 @@ export interface Ops {
   /** The helper seat's goal in words once its episode is over, else `null`. */
   revealedGoal: { args: []; result: string | null };
   /** A helper seat: what helper policy `kind` (seeded by rollout seed `seed`) would do now; `null` once over. */
-  suggestHelper: { args: [kind: HelperKind, seed: number]; result: HelperSuggestion | null };
+  suggestHelper: { args: [kind: HelperKind, seed: number, epsilon?: number]; result: HelperSuggestion | null };
   /** What a guess of the goal may be made of in the game's scene (either seat: it is not the goal). */
   guessOptions: { args: []; result: GuessOptions };
   /** Checks a guess without scoring it; fails naming the predicate. */
