@@ -4,7 +4,7 @@
 export default {
   testRunner: "vitest",
   vitest: { configFile: "vitest.config.mjs" },
-  mutate: ["www/demo/url-state.ts", "www/plan/goal-keys.ts", "www/trial/step-row.ts", "www/experiment/outbox.ts", "www/experiment/resume.ts", "www/experiment/link.ts"],
+  mutate: ["www/demo/url-state.ts", "www/plan/goal-keys.ts", "www/experiment/outbox.ts", "www/experiment/resume.ts", "www/experiment/link.ts"],
   coverageAnalysis: "perTest",
   // The sandbox needs www/ and the configs only; the API report test reads the build's output.
   ignorePatterns: ["target", "dist", "pkg", "npm", "artifacts", "e2e", "src", "tests", "data", "assets", "docs", "examples", "scripts", "www/test/api-report.test.ts"],

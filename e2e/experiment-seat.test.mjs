@@ -231,8 +231,8 @@ test("a participant plays a helper-seat study to owah analyze; a reload mid-tria
   // test's, not the participant's page). None of its words was ever in the page.
   for (const tr of trials) {
     const goal = await page.evaluate(async (rec) => {
-      const c = await window.nopaClient.call("fromRecording", [rec]);
-      return { hash: c.view.hash, words: [c.view.goal_text, c.view.task_title, ...c.view.goal.map((g) => g.text)] };
+      const v = (await window.nopaClient.main.fromRecording(rec)).lastView;
+      return { hash: v.hash, words: [v.goal_text, v.task_title, ...v.goal.map((g) => g.text)] };
     }, tr.recording);
     assert.equal(goal.hash, tr.hash, "the recording replays to the trial's hash");
     // The guesses, scored once the trial was over: F1 worked by hand from the revealed goal

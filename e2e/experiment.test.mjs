@@ -148,7 +148,7 @@ test("a participant plays the pilot study; the exported rows are what was played
   assert.ok(csv.includes('"it said ""hi"", then, left"'));
   // Each trial's recording replays in the worker (the demo's importer), to the same hash.
   for (const tr of trials) {
-    const hash = await page.evaluate(async (rec) => (await window.nopaClient.call("fromRecording", [rec])).view.hash, tr.recording);
+    const hash = await page.evaluate(async (rec) => (await window.nopaClient.main.fromRecording(rec)).lastView.hash, tr.recording);
     assert.equal(hash, tr.hash);
   }
   // The page's exports are what `owah analyze` reads (built by `cargo test`, which npm test runs first).

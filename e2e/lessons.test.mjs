@@ -309,18 +309,18 @@ test("the demo's Copy link carries the position: step 30 of a watched episode an
     // played in the page's worker, imported as a recording, then linked.
     const json = await page.evaluate(async () => {
       const nw = window.nopaClient;
-      const c = await nw.call("create", [0, "setup_table", 1, "none", {}]);
-      const rooms = c.view.apartment.rooms.map((_, i) => i);
+      const g = await nw.main.create(0, "setup_table", 1, "none", {});
+      const rooms = g.lastView.apartment.rooms.map((_, i) => i);
       let r = 0;
       let step = 0;
       while (step < 250) {
         r = (r + 1) % rooms.length;
-        const t = await nw.call("exchange", [{ inputs: [{ kind: "choose", action: { type: "walktowards", target: { room: rooms[r] } } }], step: true }], c.game);
+        const t = await g.exchange([{ kind: "choose", action: { type: "walktowards", target: { room: rooms[r] } } }], true);
         if (t.applied[0].ok === false || !t.record) continue;
         step = t.view.step;
-        for (let k = 0; k < 40 && t.view.busy && step < 250; k++) step = (await nw.call("exchange", [{ inputs: [], step: true }], c.game)).view.step;
+        for (let k = 0; k < 40 && t.view.busy && step < 250; k++) step = (await g.exchange([], true)).view.step;
       }
-      return nw.call("recordingJson", [], c.game);
+      return g.recordingJson();
     });
     const recording = JSON.parse(json);
     assert.equal(recording.steps.length, 250);

@@ -32,7 +32,7 @@ const PROTOCOL = {
 /** One choice of the noisy planner: 10 % a random room or piece of furniture, else the planner's. */
 async function choose(page, rnd) {
   const step = await page.evaluate(() => window.nopaStudy.step);
-  const s = rnd() < 0.1 ? null : await page.evaluate((seed) => window.nopaClient.call("suggest", [seed]), step);
+  const s = rnd() < 0.1 ? null : await page.evaluate((seed) => window.nopaTrialGame.suggest(seed), step);
   const sel = s && `#plan [data-kind="${s.entity.kind}"][data-id="${s.entity.id}"]`;
   if (s && (await page.$(sel))) return studyTake(page, sel, s.choice.label);
   const all = await page.$$eval('#plan [data-kind="room"], #plan [data-kind="furniture"]', (els) =>

@@ -69,7 +69,7 @@ function newest(paths) {
 
 function rustInputs() {
   // data/ and assets/ (the GPN weights) are include_str!/include_bytes!'d by the crate.
-  const inputs = ["src", "data", "assets", "Cargo.toml", "Cargo.lock", "build.rs", ".cargo/config.toml", "rust-toolchain.toml", "rust-toolchain"];
+  const inputs = ["src", "data", "assets", "Cargo.toml", "Cargo.lock", ".cargo/config.toml"];
   return inputs.map((p) => path.join(ROOT, p));
 }
 

@@ -58,7 +58,7 @@ export async function pack() {
     ],
   });
   // The jsPsych plugin (nopa-owah/jspsych): no bare import, so it also loads unbundled;
-  // its worker next to the glue, where core/nopa.ts finds nopa_bg.wasm; its stylesheet.
+  // its worker next to the glue, where the worker (www/worker/worker.ts) finds nopa_bg.wasm; its stylesheet.
   await esbuild.build({
     absWorkingDir: ROOT,
     entryPoints: [path.join(ROOT, "www", "jspsych", "index.ts")],

@@ -3,7 +3,7 @@
 //!
 //! Layers, imports pointing one way (`tests/layers.rs` checks it): [`world`] → [`task`] →
 //! [`planner`] → [`gpn`] → [`nopa`] → [`agents`] → [`rollout`] → [`eval`] → [`session`] →
-//! [`study`] → the wasm facade and the CLI.
+//! [`study`] → the wasm facade (`wasm`, mirrored by `www/core/`) and the CLI.
 
 pub mod agents;
 #[cfg(not(target_arch = "wasm32"))]
@@ -20,6 +20,4 @@ pub mod task;
 pub mod world;
 
 #[cfg(target_arch = "wasm32")]
-pub mod wasm_api;
-#[cfg(target_arch = "wasm32")]
-pub mod wasm_raw;
+pub mod wasm;

@@ -230,9 +230,9 @@ impl Visitor {
 
 /// Who fills the helper seat: a policy of the registry, or choices from outside (a
 /// person playing the helper, a script). The external seat is never handed the goal:
-/// what it is shown is the page's `HelperView` (src/session/view.rs).
+/// what it is shown is the `Seat`'s (src/session/seat.rs).
 #[derive(Clone)]
-enum HelperSeat {
+enum Helper {
     Policy(Box<dyn Policy>),
     External(Visitor),
 }
@@ -290,7 +290,7 @@ pub struct Rollout {
     state: State,
     main: Main,
     main_kind: MainKind,
-    helper: HelperSeat,
+    helper: Helper,
     last: [Option<(Action, Outcome)>; 2],
     repeats: u32,
     end: Option<End>,
@@ -331,9 +331,9 @@ impl Rollout {
                 return Err(RolloutError::ExternalHelperKind(cfg.helper));
             }
             cfg.options.check_for(HelperKind::None).map_err(|e| RolloutError::Helper(BuildError::Options(e)))?;
-            HelperSeat::External(Visitor::default())
+            Helper::External(Visitor::default())
         } else {
-            HelperSeat::Policy(make_helper_with(cfg.helper, &cfg.options, &ep.scene, &ep.init, &oracle, seeds::helper(cfg.seed))?)
+            Helper::Policy(make_helper_with(cfg.helper, &cfg.options, &ep.scene, &ep.init, &oracle, seeds::helper(cfg.seed))?)
         };
         let mut r = Rollout {
             main: Main::Visitor(Visitor::default()),
@@ -442,7 +442,7 @@ impl Rollout {
     /// step); refused with the reason if it cannot be done now. Chosen during the warm-up,
     /// it waits until the warm-up is over.
     pub fn choose_helper(&mut self, a: Action) -> Result<(), ChooseError> {
-        let HelperSeat::External(v) = &mut self.helper else { return Err(ChooseError::HelperPolicyPlays(self.cfg.helper)) };
+        let Helper::External(v) = &mut self.helper else { return Err(ChooseError::HelperPolicyPlays(self.cfg.helper)) };
         check(&self.ep.scene, &self.state, AgentId::Helper, &a).map_err(ChooseError::Illegal)?;
         v.pending = Some(a);
         Ok(())
@@ -452,14 +452,14 @@ impl Rollout {
     /// recording: a walk towards an object the other agent took meanwhile failed then, and
     /// must fail again; the state hashes check the rest). External helper only.
     pub(crate) fn replay_helper(&mut self, a: Action) -> Result<(), ChooseError> {
-        let HelperSeat::External(v) = &mut self.helper else { return Err(ChooseError::HelperPolicyPlays(self.cfg.helper)) };
+        let Helper::External(v) = &mut self.helper else { return Err(ChooseError::HelperPolicyPlays(self.cfg.helper)) };
         v.pending = Some(a);
         Ok(())
     }
 
     /// Drops the helper's queued action (external helper).
     pub fn cancel_helper(&mut self) {
-        if let HelperSeat::External(v) = &mut self.helper {
+        if let Helper::External(v) = &mut self.helper {
             v.pending = None;
         }
     }
@@ -467,14 +467,14 @@ impl Rollout {
     /// The helper's queued action, if any (external helper).
     pub fn pending_helper(&self) -> Option<Action> {
         match &self.helper {
-            HelperSeat::External(v) => v.pending,
-            HelperSeat::Policy(_) => None,
+            Helper::External(v) => v.pending,
+            Helper::Policy(_) => None,
         }
     }
 
     /// Whether the helper seat is played from outside ([`RolloutConfig::external_helper`]).
     pub fn external_helper(&self) -> bool {
-        matches!(self.helper, HelperSeat::External(_))
+        matches!(self.helper, Helper::External(_))
     }
 
     /// The seat whose action the next step waits for (an external seat with nothing
@@ -484,7 +484,7 @@ impl Rollout {
             return Some(AgentId::Main);
         }
         match &self.helper {
-            HelperSeat::External(v) if v.pending.is_none() && self.state.step >= WARMUP => Some(AgentId::Helper),
+            Helper::External(v) if v.pending.is_none() && self.state.step >= WARMUP => Some(AgentId::Helper),
             _ => None,
         }
     }
@@ -509,11 +509,12 @@ impl Rollout {
             Main::Noisy(n) => n.act(&obs(AgentId::Main)),
             Main::Visitor(v) => v.pending.ok_or(Halt::AwaitingInput)?,
         };
-        let t0 = self.clock.map(|c| c());
+        // Only a policy decides: a seat played from outside has no decision time.
+        let t0 = self.clock.filter(|_| matches!(self.helper, Helper::Policy(_))).map(|c| c());
         let a_help = match &mut self.helper {
             _ if state.step < WARMUP => Action::Noop,
-            HelperSeat::Policy(h) => h.act(&obs(AgentId::Helper)),
-            HelperSeat::External(v) => v.pending.ok_or(Halt::AwaitingHelper)?,
+            Helper::Policy(h) => h.act(&obs(AgentId::Helper)),
+            Helper::External(v) => v.pending.ok_or(Halt::AwaitingHelper)?,
         };
         self.helper_us = self.clock.zip(t0).map(|(c, t)| c() - t);
         if a_help != Action::Noop {
@@ -527,7 +528,7 @@ impl Rollout {
         if let Main::Visitor(v) = &mut self.main {
             v.played(a_main, outcomes[0]);
         }
-        if let HelperSeat::External(v) = &mut self.helper {
+        if let Helper::External(v) = &mut self.helper {
             // Warm-up steps played no choice of the seat: a queued one waits for its turn.
             if self.state.step > WARMUP {
                 v.played(a_help, outcomes[1]);
@@ -596,8 +597,8 @@ impl Rollout {
     /// The helper's belief after its last decision (NOPA-family helpers), else `None`.
     pub fn belief(&self) -> Option<Belief> {
         match &self.helper {
-            HelperSeat::Policy(h) => h.belief(&self.ep.scene),
-            HelperSeat::External(_) => None,
+            Helper::Policy(h) => h.belief(&self.ep.scene),
+            Helper::External(_) => None,
         }
     }
 }
@@ -770,7 +771,7 @@ mod tests {
         let mut r = rollout(&ep);
         let decided_at = Arc::new(Mutex::new(Vec::new()));
         let walk = Action::Walktowards { target: Target::Room(ep.init.agent(AgentId::Main).room) };
-        r.helper = HelperSeat::Policy(Box::new(Script { plan: vec![walk; 10], decided_at: decided_at.clone() }));
+        r.helper = Helper::Policy(Box::new(Script { plan: vec![walk; 10], decided_at: decided_at.clone() }));
         let recs: Vec<StepRecord> = (0..5).map(|_| play(&mut r, Action::Noop)).collect();
         assert_eq!(recs[0].actions[1], Action::Noop, "step 1: the helper waits");
         assert_eq!(recs[1].actions[1], Action::Noop, "step 2: the helper waits");
@@ -796,7 +797,7 @@ mod tests {
         stand_at(&mut r, AgentId::Main, fridge);
         stand_at(&mut r, AgentId::Helper, fridge);
         let decided_at = Arc::new(Mutex::new(Vec::new()));
-        r.helper = HelperSeat::Policy(Box::new(Script { plan: vec![Action::Grab { obj: d }, Action::Grab { obj: g }], decided_at }));
+        r.helper = Helper::Policy(Box::new(Script { plan: vec![Action::Grab { obj: d }, Action::Grab { obj: g }], decided_at }));
         play(&mut r, Action::Noop);
         play(&mut r, Action::Noop);
         // Step 3: the helper takes the distractor out (not a goal place for it: 0 undone)

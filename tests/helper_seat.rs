@@ -345,3 +345,48 @@ fn a_noisy_simulated_helper_waits_by_the_step_not_by_the_question() {
     let e = a.simulated_helper(HelperKind::Nopa, c.seed, 1.5).expect_err("no probability");
     assert!(e.contains("1.5"), "{e}");
 }
+
+/// The `Seat` (what the page's seat game wraps) withholds everything that derives from the
+/// goal until the episode is over: the goal in words, the recording (it holds the episode
+/// file) and NOPA's belief replay; then it gives them. Each assertion before the end is the
+/// test of one guard (docs/testing.md, "The helper seat's guards").
+#[test]
+fn the_seat_gives_nothing_of_the_goal_before_the_end_and_all_of_it_after() {
+    use nopa::session::Seat;
+    let c = &cases()[0];
+    let ep = episode(c);
+    let mut seat = Seat::start(&ep, c.seed, MainKind::Planner).expect("seat");
+    let helper = actions_of(c, HelperKind::HpRg);
+    while !seat.finished() {
+        assert_eq!(seat.revealed_goal(), None, "step {}: the goal in words before the end", seat.step());
+        let e = seat.recording().expect_err("the recording before the end");
+        assert!(e.contains("holds the goal"), "{e}");
+        assert!(seat.belief_replay().is_err(), "step {}: NOPA's belief replay before the end", seat.step());
+        let json = serde_json::to_string(&seat.view()).expect("view");
+        assert!(!json.contains(&describe(&ep.scene, &ep.goal)), "the seat's view holds the goal text");
+        if seat.step() >= WARMUP {
+            seat.choose(helper.get(seat.step() as usize).copied().unwrap_or(Action::Noop)).expect("legal");
+        }
+        seat.tick().expect("a step");
+    }
+    assert_eq!(seat.revealed_goal(), Some(describe(&ep.scene, &ep.goal)), "the end card's reveal");
+    let rec = seat.recording().expect("the recording once over");
+    assert!(rec.external_helper && rec.steps.len() == seat.history().len());
+    assert_eq!(Seat::from_recording(&rec, None).expect("replays").hash(), seat.hash());
+    assert!(!seat.belief_replay().expect("the replay once over").is_empty());
+}
+
+/// A seat is only ever a seat: a session whose helper is a policy, a recording of one, and a
+/// main agent nobody plays are refused in words.
+#[test]
+fn a_seat_is_refused_for_a_policys_episode_and_a_main_nobody_plays() {
+    use nopa::session::Seat;
+    let c = &cases()[0];
+    let ep = episode(c);
+    let policy = Session::with_options(ep.clone(), HelperKind::Nopa, c.seed, Default::default()).expect("session");
+    let e = Seat::of(policy).err().expect("a policy's episode");
+    assert!(e.contains("'nopa'") && e.contains("main agent's seat"), "{e}");
+    let rec = Session::with_options(ep.clone(), HelperKind::Nopa, c.seed, Default::default()).expect("session").recording().expect("recording");
+    assert!(Seat::from_recording(&rec, None).err().expect("a policy's recording").contains("helper policy"));
+    assert!(Seat::start(&ep, c.seed, MainKind::External).err().expect("an external main").contains("plays by itself"));
+}

@@ -21,8 +21,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("session", 8),
     // Human studies: protocols, assignment, rows, analysis (uses eval and session).
     ("study", 9),
-    ("wasm_raw", 9),
-    ("wasm_api", 10),
+    ("wasm", 10),
 ];
 
 fn layer(m: &str) -> Option<u32> {

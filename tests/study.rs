@@ -176,11 +176,11 @@ fn taking_the_planners_suggestions_on_the_menus_finishes_an_episode() {
 }
 
 /// A person in the helper seat who takes HP_RG's choice at every step (`suggest_helper`,
-/// seeded as the trial's rollout seeds its helper), and guesses the goal's first predicate at
-/// steps 10 and 40. Returns the session and the actions chosen, by step.
-fn play_the_helper_seat(t: &nopa::study::TrialPlan) -> (nopa::session::Session, Vec<(u32, nopa::world::Action)>) {
+/// seeded as the trial's rollout seeds its helper). Returns the session and the actions
+/// chosen, by step; with a `book`, each step's row as the page stores it (times by step).
+fn play_the_helper_seat_with(t: &nopa::study::TrialPlan, mut book: Option<&mut nopa::study::TrialBook>) -> (nopa::session::Session, Vec<(u32, nopa::world::Action)>, Vec<Row>) {
     let mut s = t.session().unwrap();
-    let mut chosen = Vec::new();
+    let (mut chosen, mut rows) = (Vec::new(), Vec::new());
     while !s.finished() {
         let sug = s.suggest_helper(nopa::agents::HelperKind::HpRg, t.rollout_seed).unwrap().expect("a suggestion while the episode runs");
         if let Some(e) = sug.entity {
@@ -192,8 +192,16 @@ fn play_the_helper_seat(t: &nopa::study::TrialPlan) -> (nopa::session::Session, 
         } else {
             assert_eq!(sug.choice.action, nopa::world::Action::Noop, "every helper waits in the warm-up");
         }
-        s.tick().expect("a step");
+        let step = s.tick().expect("a step").step;
+        if let Some(b) = book.as_deref_mut() {
+            rows.push(Row::Step(b.step_row(&s, step, nopa::study::StepTimes { time_elapsed: 500.0 * step as f64, rt: 300.0, away_ms: None }).unwrap()));
+        }
     }
+    (s, chosen, rows)
+}
+
+fn play_the_helper_seat(t: &nopa::study::TrialPlan) -> (nopa::session::Session, Vec<(u32, nopa::world::Action)>) {
+    let (s, chosen, _) = play_the_helper_seat_with(t, None);
     (s, chosen)
 }
 
@@ -207,7 +215,7 @@ fn rollout_of(ep: &nopa::task::Episode, main: MainKind, helper: nopa::agents::He
 #[test]
 fn a_simulated_helper_seat_study_goes_through_rows_and_owah_analyze() {
     use nopa::agents::HelperKind;
-    use nopa::study::{Guess, Role, StepRow};
+    use nopa::study::{Guess, Role};
     use nopa::task::{Goal, WARMUP};
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/protocols/helper-seat.json")).unwrap();
     let p = Protocol::parse(&text).unwrap();
@@ -222,7 +230,8 @@ fn a_simulated_helper_seat_study_goes_through_rows_and_owah_analyze() {
         for t in assign(&p, n).into_iter().filter(|t| !t.practice) {
             assert_eq!((t.role, t.helper, t.guess), (Role::Helper, HelperKind::None, true));
             let main = t.main.expect("a helper-role plan names its main");
-            let (s, chosen) = play_the_helper_seat(&t);
+            let mut book = nopa::study::TrialBook::new(t.clone(), nopa::study::Owner { study: p.study_id.clone(), participant: pid.clone(), session: session.clone() }).unwrap();
+            let (s, chosen, step_rows) = play_the_helper_seat_with(&t, Some(&mut book));
             let ep = t.episode.episode().unwrap();
             // Taking HP_RG's choice at every step is HP_RG's own rollout beside the same main.
             let mut same = Rollout::new(&ep, main, RolloutConfig { helper: HelperKind::HpRg, ..Default::default() }).unwrap();
@@ -242,32 +251,17 @@ fn a_simulated_helper_seat_study_goes_through_rows_and_owah_analyze() {
                     if at == 10 {
                         f1_at_10.push(g.f1);
                     }
-                    guesses.push(g);
+                    guesses.push(nopa::study::GuessAt { step: g.step, goal: g.goal });
                 }
             }
-            // The step rows as www/trial/step-row.ts builds them from the records.
-            for rec in s.history() {
-                rows.push(Row::Step(StepRow {
-                    row_id: row_id(&p.study_id, &pid, &session, t.trial_index, Some(rec.step)),
-                    study: p.study_id.clone(), participant: pid.clone(), session: session.clone(), trial_index: t.trial_index, practice: false,
-                    episode: t.episode.id.clone(), condition: t.condition.clone(), helper: t.helper, step: rec.step,
-                    main_action: rec.actions[0], helper_action: rec.actions[1], main_outcome: rec.outcomes[0], helper_outcome: rec.outcomes[1],
-                    hash: rec.hash.clone(), time_elapsed: 500.0 * rec.step as f64, rt: 300.0, resumed: false, away_ms: 0.0, helper_ms: None,
-                    belief_top3: Vec::new(), role: t.role,
-                }));
-            }
-            let recording = serde_json::to_string(&s.recording().unwrap()).unwrap();
-            let back = nopa::session::Session::replay(&nopa::session::Recording::parse(&recording).unwrap(), None).unwrap();
+            // The rows as the page stores them, made by Rust from the session.
+            assert_eq!(step_rows.len(), s.history().len());
+            rows.extend(step_rows);
+            let times: nopa::study::TrialTimes = serde_json::from_value(serde_json::json!({"started_at": 1.7e12 + 1e6 * (10 * n + t.trial_index as u64) as f64, "time_elapsed": 500.0 * s.state().step as f64, "away_ms": 0.0})).unwrap();
+            let row = book.trial_row(&s, [("understood".to_string(), Answer::Rating(4 + n as i64 % 3))].into(), guesses, times).unwrap();
+            let back = nopa::session::Session::replay(&nopa::session::Recording::parse(&row.recording).unwrap(), None).unwrap();
             assert_eq!(back.state().hash_hex(), s.state().hash_hex(), "the trial's recording replays");
-            rows.push(Row::Trial(TrialRow {
-                row_id: row_id(&p.study_id, &pid, &session, t.trial_index, None),
-                study: p.study_id.clone(), participant: pid.clone(), session: session.clone(), trial_index: t.trial_index, practice: false,
-                episode: t.episode.id.clone(), condition: t.condition.clone(), helper: t.helper,
-                length: s.state().step, success: s.success(), max_steps: t.max_steps,
-                started_at: 1.7e12 + 1e6 * (10 * n + t.trial_index as u64) as f64, time_elapsed: 500.0 * s.state().step as f64, away_ms: 0.0,
-                answers: [("understood".to_string(), Answer::Rating(4 + n as i64 % 3))].into(),
-                hash: s.state().hash_hex(), recording, role: t.role, main: t.main, rollout_seed: t.rollout_seed, guesses,
-            }));
+            rows.push(Row::Trial(row));
             let counted = |(len, ok): (u32, bool)| if ok { len as f64 } else { t.max_steps as f64 };
             let person = counted((s.state().step, s.success()));
             let alone = counted(rollout_of(&ep, main, HelperKind::None));
@@ -320,4 +314,154 @@ fn a_simulated_helper_seat_study_goes_through_rows_and_owah_analyze() {
     assert!((at10.iter().sum::<f64>() - f1_at_10.iter().sum::<f64>()).abs() < 1e-9, "{at10:?} vs {f1_at_10:?}");
     assert!(md.contains("## The participant as the helper") && md.contains("Goal guesses in `help_noisy`"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn protocol(name: &str) -> Protocol {
+    Protocol::parse(&std::fs::read_to_string(format!("{}/examples/protocols/{name}.json", env!("CARGO_MANIFEST_DIR"))).unwrap()).unwrap()
+}
+
+fn owner(p: &Protocol) -> nopa::study::Owner {
+    nopa::study::Owner { study: p.study_id.clone(), participant: "p-1.x".into(), session: "k7Hq2mZx".into() }
+}
+
+fn times(time_elapsed: f64, rt: f64, away_ms: Option<f64>) -> nopa::study::StepTimes {
+    nopa::study::StepTimes { time_elapsed, rt, away_ms }
+}
+
+fn trial_times() -> nopa::study::TrialTimes {
+    serde_json::from_value(serde_json::json!({ "started_at": 1.7e12, "time_elapsed": 9000.5, "away_ms": 1200.0 })).unwrap()
+}
+
+/// The rows of a trial come from Rust (`TrialBook`): a step row is the last step the session
+/// played, keyed `{study}/{participant}/{session}/{trial_index}/{step}`, with the page's times
+/// (rt and the time away rounded to whole ms, as the page rounded them); the helper seat's rows
+/// say `role: helper` and carry no decision time (a person decided).
+#[test]
+fn a_step_row_is_the_last_step_played_with_the_pages_times() {
+    use nopa::study::{Role, TrialBook};
+    use nopa::world::Action;
+    let p = protocol("helper-seat");
+    let t = assign(&p, 0).into_iter().find(|t| !t.practice).unwrap();
+    let ti = t.trial_index;
+    let mut book = TrialBook::new(t, owner(&p)).unwrap();
+    let mut s = book.session(&[]).unwrap();
+    assert!(book.step_row(&s, 1, times(1.0, 1.0, None)).unwrap_err().contains("no step has been played"));
+    s.tick().expect("step 1 (the warm-up)");
+    let r = book.step_row(&s, 1, times(1234.5, 812.6, None)).unwrap();
+    assert_eq!(r.row_id, format!("helper-seat/p-1.x/k7Hq2mZx/{ti}/1"));
+    let rec = &s.history()[0];
+    assert_eq!((r.step, r.main_action, r.helper_action, r.hash.as_str()), (1, rec.actions[0], Action::Noop, rec.hash.as_str()));
+    assert_eq!((r.time_elapsed, r.rt, r.resumed, r.away_ms), (1234.5, 813.0, false, 0.0));
+    assert_eq!((r.role, r.helper_ms, r.belief_top3.len()), (Role::Helper, None, 0));
+    s.tick().expect("step 2");
+    assert!(book.step_row(&s, 1, times(1.0, 1.0, None)).unwrap_err().contains("the last step played is 2"));
+    // The first row after a resume says so, with the time away.
+    let r = book.step_row(&s, 2, serde_json::from_str(r#"{"time_elapsed": 70000, "rt": 0, "away_ms": 65000.4}"#).unwrap()).unwrap();
+    assert_eq!((r.resumed, r.away_ms, r.rt), (true, 65000.0, 0.0));
+    assert!(book.step_row(&s, 2, times(f64::NAN, 0.0, None)).unwrap_err().contains("time_elapsed"));
+    let json = serde_json::to_value(Row::Step(r)).unwrap();
+    assert_eq!((json["trial_type"].as_str(), json["role"].as_str()), (Some("nopa-step"), Some("helper")));
+
+    // A main-role trial beside NOPA, its helper timed: the decision time and its top 3 hypotheses.
+    let pilot = protocol("pilot");
+    let t = assign(&pilot, 1).into_iter().find(|t| t.helper == nopa::agents::HelperKind::Nopa).unwrap();
+    let mut book = TrialBook::new(t, owner(&pilot)).unwrap();
+    let mut s = book.session(&[]).unwrap();
+    s.set_clock(|| 7.0);
+    for _ in 0..3 {
+        s.choose(Action::Noop).unwrap();
+        s.tick().expect("a step");
+    }
+    let r = book.step_row(&s, 3, times(10.0, 5.0, None)).unwrap();
+    assert_eq!(r.helper_ms, Some(0.0), "a clock that stands still: 0 ms");
+    assert!(!r.belief_top3.is_empty() && r.belief_top3.len() <= 3, "{:?}", r.belief_top3);
+    assert!(r.belief_top3.windows(2).all(|w| w[0].1 >= w[1].1) && r.belief_top3.iter().all(|(_, p)| *p > 0.0 && *p <= 1.0));
+    assert!(serde_json::to_value(Row::Step(r)).unwrap().get("role").is_none(), "a main-role row has no role");
+}
+
+/// A trial row is written once the episode is over, never before (its recording holds the
+/// goal): the answers in the order asked, the recording of the session, and in the helper
+/// seat the guesses scored against the goal, F1 = 2c/(T + c) for one true predicate of count
+/// c of a goal of T objects (precision 1, recall c/T).
+#[test]
+fn a_trial_row_waits_for_the_end_and_scores_the_seats_guesses() {
+    use nopa::study::{GuessAt, TrialBook};
+    use nopa::task::Goal;
+    let p = protocol("helper-seat");
+    let t = assign(&p, 0).into_iter().find(|t| !t.practice).unwrap();
+    let book = TrialBook::new(t.clone(), owner(&p)).unwrap();
+    let (s, _) = play_the_helper_seat(&t);
+    let goal = t.episode.episode().unwrap().goal.clone();
+    let guess = GuessAt { step: 10, goal: Goal { preds: vec![goal.preds[0]] } };
+    let answers: indexmap::IndexMap<String, Answer> = [("understood".to_string(), Answer::Rating(5)), ("comments".to_string(), Answer::Text("ok".into()))].into();
+    let early = book.session(&s.history().iter().take(5).map(|r| nopa::session::RecordedStep { main: r.actions[0], helper: r.actions[1], hash: r.hash.clone(), belief: None }).collect::<Vec<_>>()).unwrap();
+    let e = book.trial_row(&early, answers.clone(), vec![guess.clone()], trial_times()).unwrap_err();
+    assert!(e.contains("once the episode is over"), "{e}");
+    let row = book.trial_row(&s, answers, vec![guess], trial_times()).unwrap();
+    let (c, total) = (goal.preds[0].count as f64, goal.preds.iter().map(|p| p.count as f64).sum::<f64>());
+    assert_eq!(row.guesses.len(), 1);
+    assert!((row.guesses[0].f1 - 2.0 * c / (total + c)).abs() < 1e-12, "{} vs 2·{c}/({total} + {c})", row.guesses[0].f1);
+    assert_eq!((row.length, row.success, row.hash.clone()), (s.state().step, s.success(), s.state().hash_hex()));
+    assert_eq!(row.recording, serde_json::to_string(&s.recording().unwrap()).unwrap());
+    assert_eq!((row.row_id.as_str(), row.main, row.started_at, row.time_elapsed, row.away_ms), (format!("helper-seat/p-1.x/k7Hq2mZx/{}/trial", t.trial_index).as_str(), t.main, 1.7e12, 9000.5, 1200.0));
+    let text = serde_json::to_string(&Row::Trial(row)).unwrap();
+    assert!(text.contains(r#""answers":{"understood":5,"comments":"ok"}"#), "the answers in the order asked: {text}");
+}
+
+/// The plugin's data: at the end as the trial row's, and for a trial that stopped early the
+/// step rows made with those after the first `handed` named unsaved; a helper-seat trial that
+/// stopped early carries no recording and its guesses unscored.
+#[test]
+fn the_plugins_data_of_a_stopped_seat_trial_hold_nothing_of_the_goal() {
+    use nopa::study::{GuessAt, StepTimes, TrialBook};
+    use nopa::task::Goal;
+    use nopa::world::Action;
+    let p = protocol("helper-seat");
+    let t = assign(&p, 0).into_iter().find(|t| !t.practice).unwrap();
+    let goal = t.episode.episode().unwrap().goal.clone();
+    let guess = GuessAt { step: 3, goal: Goal { preds: vec![goal.preds[0]] } };
+    let mut book = TrialBook::new(t.clone(), owner(&p)).unwrap();
+    let mut s = book.session(&[]).unwrap();
+    for k in 1..=4u32 {
+        if s.state().step >= nopa::task::WARMUP {
+            s.choose_helper(Action::Noop).unwrap();
+        }
+        s.tick().expect("a step");
+        book.step_row(&s, k, StepTimes { time_elapsed: k as f64, rt: 0.0, away_ms: None }).unwrap();
+    }
+    let d = book.trial_data(&s, 3, Some("on_step failed".into()), vec![guess.clone()]).unwrap();
+    assert_eq!((d.recording.as_str(), d.length, d.success), ("", 4, false));
+    assert_eq!((d.steps.len(), d.unsaved_steps.clone(), d.error.as_deref()), (4, vec![4], Some("on_step failed")));
+    assert_eq!((d.guesses.clone(), d.unscored_guesses.clone()), (Some(Vec::new()), Some(vec![guess.clone()])));
+    let v = serde_json::to_value(&d).unwrap();
+    assert_eq!((v["role"].as_str(), v["rollout_seed"].as_u64()), (Some("helper"), Some(t.rollout_seed)));
+    // Played to its end: the recording and the guesses scored, nothing unscored.
+    let (end, _) = play_the_helper_seat(&t);
+    let d = book.trial_data(&end, 4, None, vec![guess]).unwrap();
+    assert!(d.recording.contains("nopa-recording/1") && d.unscored_guesses.is_none());
+    assert_eq!(d.guesses.map(|g| g.len()), Some(1));
+    // A main-role trial stopped early keeps its recording (the participant knew the goal) and
+    // has none of the seat's fields.
+    let pilot = protocol("pilot");
+    let t = assign(&pilot, 0).into_iter().find(|t| !t.practice).unwrap();
+    let book = TrialBook::new(t, owner(&pilot)).unwrap();
+    let s = book.session(&[]).unwrap();
+    let v = serde_json::to_value(book.trial_data(&s, 0, Some("stopped".into()), Vec::new()).unwrap()).unwrap();
+    assert!(v["recording"].as_str().unwrap().contains("nopa-recording/1"));
+    for k in ["role", "main", "rollout_seed", "guesses", "unscored_guesses"] {
+        assert!(v.get(k).is_none(), "{k} in a main-role trial's data");
+    }
+}
+
+#[test]
+fn a_trials_owner_is_refused_for_ids_a_row_key_cannot_carry() {
+    use nopa::study::{Owner, TrialBook};
+    let p = protocol("pilot");
+    let t = assign(&p, 0).remove(0);
+    let ok = owner(&p);
+    assert!(TrialBook::new(t.clone(), Owner { session: String::new(), ..ok.clone() }).is_ok(), "a participant who started before sessions");
+    for (bad, field) in [(Owner { participant: "a/b".into(), ..ok.clone() }, "participant"), (Owner { session: "short".into(), ..ok.clone() }, "session"), (Owner { study: String::new(), ..ok }, "study")] {
+        let e = TrialBook::new(t.clone(), bad).unwrap_err();
+        assert!(e.starts_with(field), "{e}");
+    }
 }

@@ -46,6 +46,10 @@ fn export_the_boundary_types_to_www_gen() {
         nopa::study::TrialPlan,
         nopa::study::Row,
         nopa::study::GuessAt,
+        nopa::study::Owner,
+        nopa::study::StepTimes,
+        nopa::study::TrialTimes,
+        nopa::study::TrialData,
         nopa::study::balance::SlotEntry,
         nopa::study::balance::Verdict,
     );

@@ -30,12 +30,14 @@ mod guess;
 mod partner;
 mod recording;
 mod replay;
+mod seat;
 mod shadow;
 mod view;
 pub use belief::{BeliefSummary, BeliefView, CandidateView, LogEntry, ParticleView, PosteriorRow};
 pub use guess::{check_guess, GuessClass, GuessContainer, GuessOptions};
 pub use recording::{RecordedStep, Recording, RECORDING_FORMAT};
 pub use replay::{BeliefPoint, Hypothesis};
+pub use seat::Seat;
 pub use shadow::HelperSuggestion;
 pub use view::{AgentView, ApartmentView, FurnitureView, GoalView, HelperView, LastView, ObjectView, RoomView, SceneView, View};
 

@@ -59,29 +59,10 @@ impl Session {
         };
         let mut s = Session::start(&ep, cfg, crate::rollout::MainKind::External).map_err(|e| format!("recording: {e}"))?;
         let n = upto.unwrap_or(rec.steps.len()).min(rec.steps.len());
-        for (i, st) in rec.steps.iter().take(n).enumerate() {
-            if s.finished() {
-                return Err(format!("recording: step {}: the episode had already ended", i + 1));
-            }
-            s.choose(st.main).map_err(|e| format!("recording: step {}: the main agent's action cannot be done: {e}", i + 1))?;
-            if rec.external_helper && s.state().step >= crate::task::WARMUP {
-                s.replay_helper(st.helper).map_err(|e| format!("recording: step {}: {e}", i + 1))?;
-            }
-            let Some(r) = s.tick() else {
-                return Err(format!("recording: step {}: the episode had already ended", i + 1));
-            };
-            if r.actions[1] != st.helper {
-                return Err(format!("recording: step {}: the helper chose {:?}, the recording says {:?}", i + 1, r.actions[1], st.helper));
-            }
-            if r.hash != st.hash {
-                return Err(format!("recording: step {}: state hash {} differs from the recording's {}", i + 1, r.hash, st.hash));
-            }
-        }
+        s.replay_steps(&rec.steps[..n]).map_err(|e| format!("recording: {e}"))?;
         Ok(s)
     }
-}
 
-impl Session {
     /// Plays `steps` (each step's two actions and its state hash, as a study's step rows
     /// keep them) on from where this session is: a seat played from outside takes its
     /// recorded action, a seat played by a policy (the helper, or the helper seat's planner
@@ -104,13 +85,13 @@ impl Session {
                 return Err(format!("step {n}: no step could be played"));
             };
             if r.actions[0] != st.main {
-                return Err(format!("step {n}: the main agent chose {:?}, the stored step says {:?}", r.actions[0], st.main));
+                return Err(format!("step {n}: the main agent chose {:?}, the recorded step says {:?}", r.actions[0], st.main));
             }
             if r.actions[1] != st.helper {
-                return Err(format!("step {n}: the helper chose {:?}, the stored step says {:?}", r.actions[1], st.helper));
+                return Err(format!("step {n}: the helper chose {:?}, the recorded step says {:?}", r.actions[1], st.helper));
             }
             if r.hash != st.hash {
-                return Err(format!("step {n}: state hash {} differs from the stored {}", r.hash, st.hash));
+                return Err(format!("step {n}: state hash {} differs from the recorded {}", r.hash, st.hash));
             }
         }
         Ok(())

@@ -6,7 +6,7 @@ use super::rows::Guess;
 use crate::session::Session;
 use crate::task::Goal;
 use crate::world::Scene;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// F1 of one goal against the true goal: a belief of one particle, scored by the belief's own
 /// rule ([`crate::agents::Belief::f1`]).
@@ -22,7 +22,7 @@ pub fn guess(scene: &Scene, truth: &Goal, step: u32, goal: Goal) -> Result<Guess
 }
 
 /// A guess as the page keeps it before the end: the step it was given at and its predicates.
-#[derive(Clone, Debug, PartialEq, Deserialize, ts_rs::TS)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
 #[serde(deny_unknown_fields)]
 pub struct GuessAt {
     pub step: u32,

@@ -16,6 +16,7 @@ mod protocol;
 mod rows;
 pub mod sessions;
 pub mod stats;
+mod trial;
 pub mod trial_params;
 
 pub use assign::{assign, participant_number, sanitize_participant, TrialPlan};
@@ -25,3 +26,4 @@ pub use protocol::{
 };
 pub use rows::{is_session_id, row_id, rows_from_json, to_csv, trials_from_csv, Answer, Guess, Row, StepRow, TrialRow};
 pub use guess::{guess, guess_f1, score_guesses, GuessAt};
+pub use trial::{Owner, StepTimes, TrialBook, TrialData, TrialTimes};

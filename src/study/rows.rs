@@ -15,7 +15,7 @@ use crate::rollout::MainKind;
 use crate::task::Goal;
 use crate::world::{Action, Outcome};
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
+use indexmap::IndexMap;
 
 /// A stored row; `trial_type` says which kind.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ts_rs::TS)]
@@ -144,8 +144,8 @@ pub struct TrialRow {
     /// Ms the page was away during the trial (the sum of its rows' `away_ms`).
     #[serde(default)]
     pub away_ms: f64,
-    /// By question id.
-    pub answers: BTreeMap<String, Answer>,
+    /// By question id, in the order they were asked.
+    pub answers: IndexMap<String, Answer>,
     /// Final state hash.
     pub hash: String,
     /// The trial as a `nopa-recording/1` file (JSON text): the demo's Import replays it.
@@ -326,7 +326,7 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
         let boolean = |k: usize| at(k).parse::<bool>().map_err(|_| format!("row {line}: {} '{}' is not true/false", head[idx[k]], at(k)));
         let ms = |v: &str, name: &str| v.parse::<f64>().map_err(|_| format!("row {line}: {name} '{v}' is not a number of milliseconds"));
         let helper = HelperKind::parse(at(8)).ok_or_else(|| format!("row {line}: {}", HelperKind::unknown(at(8))))?;
-        let mut answers = BTreeMap::new();
+        let mut answers = IndexMap::new();
         for (i, q) in &qcols {
             let v = r.get(*i).map(String::as_str).unwrap_or("");
             if !v.is_empty() {

@@ -1,5 +1,5 @@
 //! The 7 canonical apartments (ids 0–6) with the original split: train 0, 1, 2, 4, 5;
-//! test 3, 6. They were made once by [`super::gen::generate`] (seeds in `data/apartments/README.md`)
+//! test 3, 6. They were made once by [`super::gen::generate`] (seeds and layouts in docs/world.md, "Apartments")
 //! and are committed as data so later changes to the generator cannot move them.
 
 use super::apartment::{Apartment, ApartmentSpec};

@@ -20,7 +20,7 @@
  *
  * @module
  */
-import type { Action } from "./nopa";
+import type { Action } from "./types";
 
 /** The fragment key (`#at=…`). */
 export const POSITION_KEY = "at";

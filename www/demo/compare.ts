@@ -4,9 +4,9 @@
 // when the page's game does. Once the page's game is over it plays on (at the page's
 // speed) until it is finished too, so both step counts can be read. A small copy of the
 // floor plan (the same renderer, inert) shows its state.
-import type { HelperKind, TaskType, View } from "../core/nopa";
+import type { HelperKind, TaskType, View } from "../core/types";
 import { Plan } from "../plan/plan";
-import { NopaWorker, WorkerGame } from "../worker/client";
+import { NopaWorker, type MainGame } from "../worker/client";
 import { byId } from "../core/dom";
 import { capital, message } from "../core/text";
 
@@ -25,7 +25,7 @@ export class Compare {
   private readonly mainSteps = byId<HTMLElement>("compare-main");
   private readonly plan: Plan;
   private nw: NopaWorker | null = null;
-  private game: WorkerGame | null = null;
+  private game: MainGame | null = null;
   private helper: HelperKind | null = null;
   private titles = new Map<string, string>();
   private token = 0;
@@ -76,12 +76,12 @@ export class Compare {
     this.last.textContent = "—";
     if (!this.nw) this.nw = NopaWorker.start(this.workerUrl);
     const nw = this.nw;
-    let g: WorkerGame;
+    let g: MainGame;
     let v: View;
     try {
       await nw.ready;
-      g = await WorkerGame.create(nw, ep.apartment, ep.task, ep.seed, helper);
-      v = await g.setAutopilot(true);
+      g = await nw.main.create(ep.apartment, ep.task, ep.seed, helper);
+      v = (await g.setAutopilot(true)).view;
     } catch (e) {
       if (token === this.token) this.fail(e);
       return;
@@ -129,7 +129,7 @@ export class Compare {
     }
   }
 
-  private async stepOnce(g: WorkerGame): Promise<void> {
+  private async stepOnce(g: MainGame): Promise<void> {
     this.inFlight = true;
     let v: View;
     try {
@@ -147,17 +147,17 @@ export class Compare {
   }
 
   /** Goes back to step `n` (replaying its recording, in one go). */
-  private async rewind(g: WorkerGame, n: number): Promise<void> {
+  private async rewind(g: MainGame, n: number): Promise<void> {
     const token = this.token;
     this.inFlight = true;
-    let g2: WorkerGame;
+    let g2: MainGame;
     let v: View;
     try {
       const json = await g.recordingJson();
       // A reset came meanwhile: its game must not be replaced by this replay.
       if (token !== this.token || g !== this.game) return;
-      g2 = await WorkerGame.fromRecording(this.nw!, json, n);
-      v = await g2.setAutopilot(true);
+      g2 = await this.nw!.main.fromRecording(json, n);
+      v = (await g2.setAutopilot(true)).view;
     } catch (e) {
       if (token === this.token) {
         this.inFlight = false;

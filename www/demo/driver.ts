@@ -1,5 +1,5 @@
 /**
- * Drives one {@link WorkerGame}: the visitor's input queue and the loop that talks to the
+ * Drives one {@link MainGame}: the visitor's input queue and the loop that talks to the
  * worker. At most one request is in flight; what the visitor does meanwhile (choices,
  * Stop, mode switches, Step presses) waits in the queue and goes with the next tick, in
  * order, so nothing is lost and the page redraws from the view that comes back. When the
@@ -16,14 +16,14 @@
  *
  * @module
  */
-import type { Choice, StepRecord, View } from "../core/nopa";
-import type { AnyView, Input, TickResult } from "../worker/messages";
+import type { Choice, StepRecord, View } from "../core/types";
+import type { AnyView, Input, MainGame, TickResult } from "../worker/client";
 import type { Mode } from "./url-state";
-import type { WorkerGame } from "../worker/client";
+import type { PlayedGame } from "../worker/client";
 import { message } from "../core/text";
 
 /** What the driver asks of the page, and tells it. */
-export interface DriverHooks<V extends AnyView = View> {
+export interface DriverHooks<V extends AnyView = View, G extends PlayedGame<V> = MainGame & PlayedGame<V>> {
   /** The page's mode now. */
   mode(): Mode;
   /** Steps per second when the world plays on. */
@@ -31,7 +31,7 @@ export interface DriverHooks<V extends AnyView = View> {
   /** A reply brought a fresh view: after a tick, or after a step back (`back`). */
   onView(v: V, back: boolean): void;
   /** The helper's belief, log and F1 of that reply are in the game's `last*` getters. */
-  onBelief(g: WorkerGame<V>): void;
+  onBelief(g: G): void;
   /** A step was played (and no choice sent with it was refused). */
   onRecord(rec: StepRecord, v: V): void;
   /** A line for the status bar. */
@@ -58,10 +58,10 @@ interface Queued {
  * seat (`V` = {@link View}) or the helper seat (a `HelperView`, where Play mode's
  * choices are the helper's and the world plays on while the warm-up or a walk goes on).
  */
-export class GameDriver<V extends AnyView = View> {
+export class GameDriver<V extends AnyView = View, G extends PlayedGame<V> = MainGame & PlayedGame<V>> {
   /** The game driven. */
-  readonly game: WorkerGame<V>;
-  private readonly hooks: DriverHooks<V>;
+  readonly game: G;
+  private readonly hooks: DriverHooks<V, G>;
   private v: V;
   private queue: Queued[] = [];
   /** Steps asked for (a choice in Play mode, a Step press, the timer) and not yet sent. */
@@ -75,7 +75,7 @@ export class GameDriver<V extends AnyView = View> {
   private disposed = false;
 
   /** Drives `game` from its last view; sends nothing until asked. */
-  constructor(game: WorkerGame<V>, hooks: DriverHooks<V>) {
+  constructor(game: G, hooks: DriverHooks<V, G>) {
     this.game = game;
     this.hooks = hooks;
     this.v = game.lastView;

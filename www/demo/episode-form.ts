@@ -6,8 +6,8 @@
  *
  * @module
  */
-import type { HelperEntry } from "../core/nopa";
-import type { Meta } from "../worker/messages";
+import type { HelperEntry } from "../core/types";
+import type { Meta } from "../core/meta";
 import { DEFAULTS, MAX_SEED, helperOf, seedOfField, type Catalog, type Params } from "./url-state";
 
 /** The elements of the selectors (the page's ids in brackets). */

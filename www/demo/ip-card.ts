@@ -7,7 +7,7 @@
  * @module
  */
 import { byId } from "../core/dom";
-import type { HelperOptions } from "../core/nopa";
+import type { HelperOptions } from "../core/types";
 import { message } from "../core/text";
 import { f1At, measureInversePlanning, type InversePlanningRuns, type MeasuredEpisode } from "./ip-measure";
 

@@ -7,8 +7,8 @@
  *
  * @module
  */
-import type { HelperKind, HelperOptions, TaskType } from "../core/nopa";
-import { NopaWorker, WorkerGame } from "../worker/client";
+import type { HelperKind, HelperOptions, TaskType } from "../core/types";
+import { NopaWorker } from "../worker/client";
 
 export interface MeasuredEpisode {
   apartment: number;
@@ -39,7 +39,7 @@ export async function measureInversePlanning(
   try {
     await nw.ready;
     const run = async (on: boolean): Promise<number[]> => {
-      const g = await WorkerGame.create(nw, ep.apartment, ep.task, ep.seed, ep.helper, { ...options, inverse_planning: on });
+      const g = await nw.main.create(ep.apartment, ep.task, ep.seed, ep.helper, { ...options, inverse_planning: on });
       await g.setAutopilot(true);
       while (!g.lastView.finished && g.lastView.step < steps) {
         const r = await g.exchange([], true);

@@ -14,7 +14,7 @@ import { EpisodeForm, helperTitle } from "./episode-form";
 import { F1Chart } from "../plan/f1chart";
 import { chooseLayout, planSize } from "../plan/layout";
 import { ModeControls } from "./mode-controls";
-import type { Choice, Entity, HelperKind, View } from "../core/nopa";
+import type { Choice, Entity, HelperKind, View } from "../core/types";
 import { SidePanel, stepMessage } from "../plan/panel";
 import { SuccessDialog } from "./success";
 import { findEntity, focusedKey, restoreFocus, wireEntityButtons, wirePlan } from "../plan/input";
@@ -29,8 +29,8 @@ import { message, steps } from "../core/text";
 import { DEFAULTS, readUrlState, writeUrlState, type Catalog, type Mode, type Params, type Role } from "./url-state";
 import { Seat } from "./seat";
 import { HELPER_NAMES, SEAT_NAMES } from "../plan/words";
-import type { HelperView } from "../core/nopa";
-import { NopaWorker, WorkerGame } from "../worker/client";
+import type { HelperView } from "../core/types";
+import { NopaWorker, type MainGame } from "../worker/client";
 import { registerOffline } from "../offline/register";
 import { readPositionFragment, type Position } from "../core/position";
 import { currentFragment, replayPosition } from "./resume";
@@ -195,7 +195,7 @@ const hooks: DriverHooks = {
 };
 
 /** The belief panel and the F1 chart, from the game's last reply. */
-function renderBelief(g: WorkerGame): void {
+function renderBelief(g: MainGame): void {
   beliefPanel.render(g.lastBelief, g.lastLog);
   f1Chart.render(g.lastF1, g.lastView.step);
 }
@@ -281,10 +281,10 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
     await startSeat(nw, p, token, notices, formNotices);
     return;
   }
-  let g: WorkerGame;
+  let g: MainGame;
   let v: View;
   try {
-    g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper, teach.options());
+    g = await nw.main.create(p.apartment, p.task, p.seed, p.helper, teach.options());
     const pos = linkPosition;
     linkPosition = null;
     if (pos) {
@@ -293,10 +293,10 @@ async function start(p: Params, { run = false, notices = [] as string[], formNot
       document.body.dataset.position = why ? "failed" : "replayed";
       if (why) {
         notices = [...notices, positionNotice(why)];
-        g = await WorkerGame.create(nw, p.apartment, p.task, p.seed, p.helper, teach.options());
+        g = await nw.main.create(p.apartment, p.task, p.seed, p.helper, teach.options());
       }
     }
-    v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
+    v = mode === "watch" ? (await g.setAutopilot(true)).view : g.lastView;
   } catch (e) {
     if (token === startToken) setStatus(`Could not start this episode: ${message(e)}`);
     return;
@@ -416,7 +416,7 @@ function forget(): void {
 }
 
 /** Makes `g` (with its view `v`) the page's game and draws it. */
-function show(g: WorkerGame, v: View): GameDriver {
+function show(g: MainGame, v: View): GameDriver {
   const d = new GameDriver(g, hooks);
   driver = d;
   view = v;
@@ -457,11 +457,11 @@ async function importRecording(json: string, name: string): Promise<void> {
   success.close();
   ui.importError.hidden = true;
   setStatus(`Replaying ${name}…`);
-  let g: WorkerGame;
+  let g: MainGame;
   let v: View;
   try {
-    g = await WorkerGame.fromRecording(nw, json);
-    v = mode === "watch" ? await g.setAutopilot(true) : g.lastView;
+    g = await nw.main.fromRecording(json);
+    v = mode === "watch" ? (await g.setAutopilot(true)).view : g.lastView;
   } catch (e) {
     if (token !== startToken) return;
     ui.importError.textContent = `Could not import ${name}: ${message(e)}`;

@@ -8,10 +8,10 @@
  *
  * @module
  */
-import type { Action, StepRecord } from "../core/nopa";
+import type { Action, StepRecord } from "../core/types";
 import { positionFragment, type Position } from "../core/position";
-import type { WorkerGame } from "../worker/client";
-import type { AnyView } from "../worker/messages";
+import type { PlayedGame } from "../worker/client";
+import type { AnyView } from "../worker/client";
 import type { Role } from "./url-state";
 
 /** Whose actions a position holds, in words for its messages. */
@@ -25,7 +25,7 @@ const same = (a: Action, b: Action) => JSON.stringify(a) === JSON.stringify(b);
  * (the step that could not be played, or the hash that differs). `progress` hears each
  * step played.
  */
-export async function replayPosition<V extends AnyView>(g: WorkerGame<V>, pos: Position, role: Role = "main", progress?: (done: number) => void): Promise<string | null> {
+export async function replayPosition<V extends AnyView>(g: PlayedGame<V>, pos: Position, role: Role = "main", progress?: (done: number) => void): Promise<string | null> {
   let last: Action | null = null;
   for (const [i, a] of pos.actions.entries()) {
     if (g.lastView.finished) return `the episode had already ended before step ${i + 1} of ${pos.actions.length}`;
@@ -55,7 +55,7 @@ export function playedPosition(records: readonly Pick<StepRecord, "actions" | "h
 }
 
 /** `#at=…` for the game now, in the seat `role` (the steps as the worker has them). */
-export async function currentFragment<V extends AnyView>(g: WorkerGame<V>, role: Role = "main"): Promise<string> {
+export async function currentFragment<V extends AnyView>(g: PlayedGame<V>, role: Role = "main"): Promise<string> {
   const start = g.lastView.hash;
   return positionFragment(playedPosition(await g.history(), role, start));
 }

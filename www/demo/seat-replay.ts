@@ -6,7 +6,7 @@
  *
  * @module
  */
-import type { BeliefPoint } from "../core/nopa";
+import type { BeliefPoint } from "../core/types";
 
 /** The replay's elements (the page's ids in brackets). */
 export interface ReplayElements {

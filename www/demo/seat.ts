@@ -1,7 +1,7 @@
 /**
  * The demo's helper seat (`role=helper`): the visitor helps the built-in planner, which plays
  * the main agent towards a goal the visitor is never told. The worker's game is a seat game
- * ({@link WorkerGame} of a `HelperView`): every reply carries the scene and what the partner
+ * ({@link MainGame} of a `HelperView`): every reply carries the scene and what the partner
  * did, in words, and nothing of the goal, so this module cannot show it by mistake. The
  * visitor may save guesses of the goal at any step (`trial/guess.ts`), kept here with their
  * step and scored only at the end. When the episode is over, the goal is revealed, the
@@ -12,11 +12,11 @@
  *
  * @module
  */
-import type { Choice, Guess, HelperView, LogEntry, StepRecord } from "../core/nopa";
+import type { Choice, Guess, HelperView, LogEntry, StepRecord } from "../core/types";
 import { message, steps } from "../core/text";
 import { F1Chart } from "../plan/f1chart";
 import { GuessBox, type SavedGuess } from "../trial/guess";
-import { NopaWorker, WorkerGame } from "../worker/client";
+import { NopaWorker, type SeatGame } from "../worker/client";
 import type { Position } from "../core/position";
 import { GameDriver } from "./driver";
 import { replayPosition } from "./resume";
@@ -70,7 +70,7 @@ export interface SeatScore {
 /** The helper seat of the demo: one game at a time. */
 export class Seat {
   /** The driver of the seat's game, or `null` before one starts. */
-  driver: GameDriver<HelperView> | null = null;
+  driver: GameDriver<HelperView, SeatGame> | null = null;
   private scorer: NopaWorker | null = null;
   private token = 0;
   private ended = false;
@@ -109,7 +109,7 @@ export class Seat {
     this.ended = false;
     this.box = null;
     this.el.guess.replaceChildren();
-    const create = () => WorkerGame.createSeat(nw, p.apartment, p.task, p.seed, "planner");
+    const create = () => nw.seat.create(p.apartment, p.task, p.seed, "planner");
     let g = await create();
     if (t !== this.token) return null;
     let why: string | null = null;
@@ -125,7 +125,7 @@ export class Seat {
     await box.load();
     if (t !== this.token) return null;
     this.box = box;
-    const d = new GameDriver<HelperView>(g, {
+    const d = new GameDriver<HelperView, SeatGame>(g, {
       mode: () => "play",
       speed: () => this.hooks.speed(),
       onView: (v) => this.show(v, false, p, t),
@@ -253,7 +253,7 @@ export class Seat {
   }
 
   /** NOPA's belief at each step where you acted, from the seat's game (Rust replays it). */
-  private async replayBelief(d: GameDriver<HelperView>, t: number): Promise<void> {
+  private async replayBelief(d: GameDriver<HelperView, SeatGame>, t: number): Promise<void> {
     try {
       const points = await d.game.beliefReplay();
       if (t === this.token) this.replay.show(points);

@@ -5,7 +5,7 @@
  *
  * @module
  */
-import type { View } from "../core/nopa";
+import type { View } from "../core/types";
 import { message, steps } from "../core/text";
 import { MAX_SEED, type Catalog, type Params } from "./url-state";
 

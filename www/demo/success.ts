@@ -4,7 +4,7 @@
  *
  * @module
  */
-import type { View } from "../core/nopa";
+import type { View } from "../core/types";
 import { steps } from "../core/text";
 
 /** The dialog's elements (the page's ids in brackets). */

@@ -7,7 +7,7 @@
 // settings that differ from the helper's own values go into the options and the URL, so
 // a shared link reproduces the setup; a URL value out of range is reported, not used.
 // This module computes no world rule, it only says which overrides to send.
-import type { HelperKind, HelperEntry, HelperOptions, OptionSpec } from "../core/nopa";
+import type { HelperKind, HelperEntry, HelperOptions, OptionSpec } from "../core/types";
 import { byId } from "../core/dom";
 
 type Key = keyof HelperOptions;

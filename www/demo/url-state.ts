@@ -11,7 +11,7 @@
  *
  * @module
  */
-import type { HelperKind, TaskType, TaskInfo } from "../core/nopa";
+import type { HelperKind, TaskType, TaskInfo } from "../core/types";
 
 /** "play": the visitor chooses the main agent's actions; "watch": the built-in planner does. */
 export type Mode = "play" | "watch";

@@ -8,7 +8,7 @@
  *
  * @module
  */
-import type { Protocol, SlotEntry, Verdict } from "../core/nopa";
+import type { Protocol, SlotEntry, Verdict } from "../core/types";
 
 /** How the row was chosen (kept with the participant's progress). */
 export type AssignedBy = "link" | "server" | "jatos" | "hash";

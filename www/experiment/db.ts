@@ -9,7 +9,7 @@
  */
 import type { KeptGuess } from "../trial/guesses";
 import { openDB, type DBSchema, type IDBPDatabase } from "idb";
-import type { Row } from "../core/nopa";
+import type { Row } from "../core/types";
 import type { AssignedBy } from "./balance";
 
 /** Where a participant is in the protocol. */

@@ -9,12 +9,12 @@ import { ActionMenu } from "../plan/menu";
 import { byId } from "../core/dom";
 import { chooseLayout, planSize } from "../plan/layout";
 import type { Assigned, CheckedProtocol } from "../core/study";
-import type { Answer, Choice, Entity, HelperView, Row, StepRow, TrialPlan, TrialRow, View } from "../core/nopa";
+import type { Answer, Choice, Entity, HelperView, Row, StepRow, TrialPlan, View } from "../core/types";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { StudyDb, type Progress } from "./db";
 import { generatedId, idFromUrl, participantNumber, protocolUrl } from "./link";
 import { PostSink, post } from "./outbox";
-import { checkResumed, resume, stepRowsOf } from "./resume";
+import { resume, stepRowsOf } from "./resume";
 import { download, jatos, loadJatos, postJson, rowsJson, withJatosQuery } from "./sinks";
 import { markComplete, place, type BalanceDeps } from "./balance";
 import { draftKey, fillAnswers, questionField, readAnswers } from "./questions";
@@ -22,13 +22,20 @@ import { fail, pageState, show, showSaving } from "./screens";
 import { holdTabLock } from "./tab-lock";
 import { message } from "../core/text";
 import { STEP_MS, TrialRunner } from "../trial/runner";
-import { newSessionId, rowId } from "../trial/step-row";
+import { newSessionId } from "../trial/session-id";
 import { mountTrial } from "../trial/view";
 import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, wireWait, type TrialSeat } from "../trial/seat";
 import { mountGuesses, toScore } from "../trial/guesses";
-import { NopaWorker, WorkerGame } from "../worker/client";
-import type { AnyView } from "../worker/messages";
+import { NopaWorker, type PlayedGame, type SeatGame } from "../worker/client";
+import type { AnyView } from "../worker/client";
 import { registerOffline } from "../offline/register";
+
+declare global {
+  interface Window {
+    /** The trial being played, for tools and simulated participants (its seat's operations). */
+    nopaTrialGame?: PlayedGame<AnyView>;
+  }
+}
 
 const state = pageState();
 const view = mountTrial(byId("s-trial"));
@@ -58,7 +65,7 @@ interface Study {
 /** The trial being played (in either seat), with the study and the plan it belongs to. */
 interface Current {
   runner: TrialRunner<AnyView>;
-  game: WorkerGame<AnyView>;
+  game: PlayedGame<AnyView>;
   s: Study;
   t: TrialPlan;
 }
@@ -312,29 +319,18 @@ async function run(s: Study): Promise<void> {
 }
 
 /** The game of the trial just played on this page (its row needs the recording), if any. */
-let finished: { trial: number; game: WorkerGame<AnyView> } | null = null;
+let finished: { trial: number; game: PlayedGame<AnyView> } | null = null;
 
 /**
  * The trial's game: started fresh, then (after a reload) replayed from its stored steps. A
  * helper seat is played on in the worker from its steps (its recording holds the goal, so
  * the page gets none before the end), the main agent deciding again as it did.
  */
-async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: WorkerGame<AnyView>; replayed: number }> {
+async function loadTrial(s: Study, t: TrialPlan): Promise<{ game: PlayedGame<AnyView>; replayed: number }> {
   const steps = stepRowsOf(await s.db.rowsOf(s.progress.study, s.progress.participant), t.trial_index);
-  if (t.role === "helper") {
-    const game = await WorkerGame.seatForTrial(nw, t, steps.map((r) => ({ main: r.main_action, helper: r.helper_action, hash: r.hash })));
-    checkResumed(game.lastView, steps);
-    return { game, replayed: steps.length };
-  }
-  return resume(
-    {
-      fresh: await WorkerGame.forTrial(nw, t),
-      recordingJson: (g) => g.recordingJson(),
-      replay: (json) => WorkerGame.fromRecording(nw, json),
-      reached: (g) => g.lastView,
-    },
-    steps,
-  );
+  const pr = s.progress;
+  const owner = { study: pr.study, participant: pr.participant, session: pr.session ?? "" };
+  return resume<PlayedGame<AnyView>>((played) => (t.role === "helper" ? nw.seat.forTrial(t, owner, played) : nw.main.forTrial(t, owner, played)), steps);
 }
 
 /**
@@ -346,7 +342,7 @@ async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<vo
   const helper = t.role === "helper";
   view.namePartner(t.partner, helper);
   view.setAlone(!helper && t.helper === "none");
-  let loaded: { game: WorkerGame<AnyView>; replayed: number };
+  let loaded: { game: PlayedGame<AnyView>; replayed: number };
   byId("s-loading").textContent = "Getting the episode ready…";
   show(state, "s-loading");
   try {
@@ -372,8 +368,6 @@ async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<vo
   const runner = new TrialRunner<AnyView>({
     game: loaded.game,
     seat,
-    owner: { study: pr.study, participant: pr.participant, session: pr.session ?? "" },
-    trial: t,
     startedAt: pr.trialStartedAt,
     awayMs: pr.awayMs ?? 0,
     resumed: resuming ? { awayMs } : null,
@@ -389,10 +383,11 @@ async function startTrial(s: Study, t: TrialPlan, resuming: boolean): Promise<vo
     },
   });
   current = { runner, game: loaded.game, s, t };
+  window.nopaTrialGame = loaded.game;
   runner.draw(v);
   if (helper && t.guess && !v.finished) {
     try {
-      const box = await mountGuesses(view, loaded.game as WorkerGame<HelperView>, runner as TrialRunner<HelperView>, (g) => saveProgress(s, { ...s.progress, guesses: [...(s.progress.guesses ?? []), g] }), s.progress.guesses ?? []);
+      const box = await mountGuesses(view, loaded.game as SeatGame, runner as TrialRunner<HelperView>, (g) => saveProgress(s, { ...s.progress, guesses: [...(s.progress.guesses ?? []), g] }), s.progress.guesses ?? []);
       runner.onTaking = (on) => box.setEnabled(on);
       box.setEnabled(runner.accepting);
     } catch (e) {
@@ -434,7 +429,7 @@ async function storeStep(s: Study, step: StepRow, v: View | HelperView): Promise
   state.played.push({ trial: row.trial_index, step: row.step, hash: row.hash });
 }
 
-async function endTrial(s: Study, t: TrialPlan, runner: TrialRunner<AnyView>, game: WorkerGame<AnyView>): Promise<void> {
+async function endTrial(s: Study, t: TrialPlan, runner: TrialRunner<AnyView>, game: PlayedGame<AnyView>): Promise<void> {
   runner.stop();
   const v = runner.view;
   ui.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;
@@ -497,31 +492,10 @@ async function finishTrial(s: Study, t: TrialPlan, answers: Record<string, Answe
   // its stored rows.
   const game = finished?.trial === t.trial_index ? finished.game : (await loadTrial(s, t)).game;
   finished = null;
-  const v = game.lastView;
   const pr = s.progress;
-  const row: Row & TrialRow = {
-    trial_type: "nopa-trial",
-    row_id: rowId(pr.study, pr.participant, pr.session ?? "", t.trial_index, "trial"),
-    study: pr.study,
-    participant: pr.participant,
-    session: pr.session ?? "",
-    trial_index: t.trial_index,
-    practice: t.practice,
-    episode: t.episode.id,
-    condition: t.condition,
-    helper: t.helper,
-    length: v.step,
-    success: v.success,
-    max_steps: t.max_steps,
-    started_at: pr.trialStartedAt,
-    time_elapsed: (pr.trialEndedAt || Date.now()) - pr.trialStartedAt - (pr.awayMs ?? 0),
-    away_ms: pr.awayMs ?? 0,
-    answers,
-    hash: v.hash,
-    recording: await game.recordingJson(),
-    // Scored by the worker now the trial is over (the F1 derives from the goal).
-    ...(t.role === "helper" ? { role: "helper" as const, main: t.main ?? null, rollout_seed: t.rollout_seed, guesses: await game.scoreGuesses(toScore(pr.guesses ?? [])) } : {}),
-  };
+  // Rust makes the row (src/study/trial.rs), scoring the guesses now the trial is over; the page gives its times.
+  const times = { started_at: pr.trialStartedAt, time_elapsed: (pr.trialEndedAt || Date.now()) - pr.trialStartedAt - (pr.awayMs ?? 0), away_ms: pr.awayMs ?? 0 };
+  const row: Row = { trial_type: "nopa-trial", ...(await game.trialRow(answers, toScore(pr.guesses ?? []), times)) };
   // The next trial follows this one (not the progress, which a retry may have moved on already).
   await store(s, row, { ...pr, stage: "trial", trial: t.trial_index + 1, trialStartedAt: 0, trialEndedAt: 0, awayMs: 0, guesses: [] });
   sessionStorage.removeItem(draftKey(pr.study, pr.participant, pr.session ?? "", t.trial_index));

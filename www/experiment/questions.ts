@@ -4,7 +4,7 @@
  *
  * @module
  */
-import type { Answer, Question } from "../core/nopa";
+import type { Answer, Question } from "../core/types";
 
 /** The field of question `q` (the `i`-th). */
 export function questionField(q: Question, i: number): HTMLElement {

@@ -1,22 +1,22 @@
 /**
- * Going on after a reload: the trial's stored step rows are replayed in the worker from
- * the trial's start, every state hash checked there, and the replay must end where the
- * rows end (same step, same state hash), or the trial is not restored at all.
+ * Going on after a reload: the trial's stored step rows are played on in the worker from the
+ * trial's start (`forTrial` with its steps: every action and state hash checked there, the
+ * helper and the main agent deciding again), and the game must end where the rows end (same
+ * step, same state hash), or the trial is not restored at all. The page never rebuilds a
+ * recording: in the helper seat a recording holds the goal.
  *
  * @module
  */
-import type { Row, StepRow } from "../core/nopa";
+import type { PlayedStep, Row, StepRow } from "../core/types";
 
 /** The step rows of trial `trialIndex` among a participant's rows, in the order stored. */
 export function stepRowsOf(rows: Row[], trialIndex: number): (Row & StepRow)[] {
   return rows.filter((r): r is Row & StepRow => r.trial_type === "nopa-step" && r.trial_index === trialIndex);
 }
 
-/** The recording of a fresh trial (`startJson`, the worker's) with the stored steps as its steps. */
-export function recordingOf(startJson: string, steps: StepRow[]): string {
-  const rec = JSON.parse(startJson) as { steps: unknown[] };
-  rec.steps = steps.map((r) => ({ main: r.main_action, helper: r.helper_action, hash: r.hash }));
-  return JSON.stringify(rec);
+/** The stored steps as the worker plays them on: each step's two actions and state hash. */
+export function playedSteps(steps: StepRow[]): PlayedStep[] {
+  return steps.map((r) => ({ main: r.main_action, helper: r.helper_action, hash: r.hash }));
 }
 
 /** Throws unless the replay ended where the stored rows end. */
@@ -28,18 +28,12 @@ export function checkResumed(reached: { step: number; hash: string }, steps: Ste
   }
 }
 
-/** What resuming needs of the worker: the fresh trial's recording, and a replay of one. */
-export interface Replayer<G> {
-  fresh: G;
-  recordingJson(g: G): Promise<string>;
-  replay(json: string): Promise<G>;
-  reached(g: G): { step: number; hash: string };
-}
-
-/** The trial's game as the rows left it: the fresh game if none were stored, else the checked replay. */
-export async function resume<G>(r: Replayer<G>, steps: StepRow[]): Promise<{ game: G; replayed: number }> {
-  if (!steps.length) return { game: r.fresh, replayed: 0 };
-  const game = await r.replay(recordingOf(await r.recordingJson(r.fresh), steps));
-  checkResumed(r.reached(game), steps);
+/**
+ * The trial's game as the rows left it: `open` starts it with the stored steps played on (none:
+ * a fresh trial), and the game it gives must have reached the last row.
+ */
+export async function resume<G extends { lastView: { step: number; hash: string } }>(open: (steps: PlayedStep[]) => Promise<G>, steps: StepRow[]): Promise<{ game: G; replayed: number }> {
+  const game = await open(playedSteps(steps));
+  checkResumed(game.lastView, steps);
   return { game, replayed: steps.length };
 }

@@ -4,7 +4,7 @@
  *
  * @module
  */
-import type { Row } from "../core/nopa";
+import type { Row } from "../core/types";
 import type { JatosBatch } from "./balance";
 
 interface Jatos {

@@ -39,7 +39,7 @@ time_elapsed: number,
  */
 away_ms: number, 
 /**
- * By question id.
+ * By question id, in the order they were asked.
  */
 answers: { [key in string]: Answer }, 
 /**

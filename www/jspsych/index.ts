@@ -37,10 +37,10 @@
  * @module
  */
 import type { JsPsych, JsPsychPlugin, TrialType } from "jspsych";
-import type { Choice, Entity } from "../core/nopa";
+import type { Choice, Entity } from "../core/types";
 import { info, PAGE_PARAMETERS } from "./info";
 import { STEP_MS } from "../trial/runner";
-import { newSessionId } from "../trial/step-row";
+import { newSessionId } from "../trial/session-id";
 import { OwahRun, TrialEnded, type OwahData, type RunSettings } from "./run";
 import { showError } from "./stage";
 import { simulatedHelper, type SimulatedHelper } from "./simulated-helper";
@@ -52,7 +52,7 @@ export type OwahTrial = TrialType<OwahInfo>;
 export type { OwahData, OwahPlugin };
 export type { StepRow } from "../gen/StepRow";
 // The types a StepRow names.
-export type { Action, Effect, Failure, Guess, HelperKind, MainKind } from "../core/nopa";
+export type { Action, Effect, Failure, Guess, HelperKind, MainKind } from "../core/types";
 // The types a helper seat's guess names.
 export type { Goal } from "../gen/Goal";
 export type { GoalPred } from "../gen/GoalPred";
@@ -60,6 +60,9 @@ export type { GoalClass } from "../gen/GoalClass";
 export type { Rel } from "../gen/Rel";
 export type { GuessHandOver } from "./run";
 export type { GuessAt } from "../gen/GuessAt";
+// The types the trial's data (Rust's TrialData) names.
+export type { TrialData } from "../gen/TrialData";
+export type { Role } from "../gen/Role";
 
 /** How jsPsych simulates a trial: drawn and clicked, or data alone. */
 export type SimulationMode = "visual" | "data-only";

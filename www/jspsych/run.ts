@@ -10,47 +10,23 @@
 import { mountBelief, type BeliefPanel } from "../plan/belief";
 import { ActionMenu } from "../plan/menu";
 import { planSize } from "../plan/layout";
-import type { Choice, Entity, Guess, GuessAt, HelperKind, HelperSuggestion, HelperView, MainKind, StepRow, TrialPlan } from "../core/nopa";
+import type { Choice, Entity, GuessAt, HelperKind, HelperSuggestion, HelperView, StepRow, Suggestion, TrialData, TrialPlan } from "../core/types";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { message } from "../core/text";
 import { TrialRunner, type TrialScreen } from "../trial/runner";
 import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, wireWait, type TrialSeat } from "../trial/seat";
-import type { AnyView } from "../worker/messages";
+import type { AnyView } from "../worker/client";
 import type { WalkEnd } from "../trial/walk";
 import { mountGuesses, toScore, type KeptGuess } from "../trial/guesses";
 import { mountTrial } from "../trial/view";
-import { WorkerGame, type NopaWorker } from "../worker/client";
+import type { MainGame, NopaWorker, PlayedGame, SeatGame } from "../worker/client";
 import { startWorker, stylesheetUrl } from "./files";
 import { handOver, type Failure } from "./hand-over";
 import { leaseWorker, type WorkerLease } from "./page-worker";
 import { openStage, showError, type Stage } from "./stage";
 
-/** What the plugin writes to jsPsych's data for one trial (`info.data`). */
-export interface OwahData {
-  episode: string;
-  condition: string;
-  helper: string;
-  length: number;
-  success: boolean;
-  max_steps: number;
-  hash: string;
-  recording: string;
-  steps: StepRow[];
-  /** The steps whose row `on_step` never took (their rows are in `steps`); empty unless `error` says why. */
-  unsaved_steps: number[];
-  /** Why the trial stopped before its end (`on_step` kept failing, or the worker did), else `null`. */
-  error: string | null;
-  /** Helper seat only: the participant's seat, `"helper"`. */
-  role?: "helper";
-  /** Helper seat only: who played the main agent. */
-  main?: MainKind | null;
-  /** Helper seat only: the rollout seed (the analysis's planner runs use it). */
-  rollout_seed?: number;
-  /** Helper seat only: the participant's goal guesses with their F1, scored once the trial is over. */
-  guesses?: Guess[];
-  /** Helper seat only, on a trial that stopped before its end: the guesses given, unscored (no F1 before the end). */
-  unscored_guesses?: GuessAt[];
-}
+/** What the plugin writes to jsPsych's data for one trial (`info.data`): made in Rust (`TrialData`, src/study/trial.rs). */
+export type OwahData = TrialData;
 
 /** The trial was ended from outside (jsPsych's `finishTrial`, `abortExperiment`): nothing more is played or stored. */
 export class TrialEnded extends Error {
@@ -106,13 +82,17 @@ export class OwahRun {
   private readonly nw: NopaWorker;
   private stage: Stage | null = null;
   private screen: { root: HTMLElement; trial: TrialScreen } | null = null;
-  private game: WorkerGame<AnyView> | null = null;
+  private game: PlayedGame<AnyView> | null = null;
+  /** The same game, by its seat: the main agent's (`suggest`) or the helper's (guesses, the simulated helper). */
+  private mainGame: MainGame | null = null;
+  private seatGame: SeatGame | null = null;
   private plan: TrialPlan | null = null;
   private runner: TrialRunner<AnyView> | null = null;
-  private readonly steps: StepRow[] = [];
+  /** How many step rows were made (Rust keeps them for the data). */
+  private made = 0;
   /** The helper seat's goal guesses so far (`guess: true`), scored into the data at the end. */
   private readonly guesses: KeptGuess[] = [];
-  /** How many of {@link steps} `on_step` has taken. */
+  /** How many of the rows made `on_step` has taken, in order. */
   private handed = 0;
   private menuWaiters: ((menu: HTMLElement | null) => void)[] = [];
   private destroyed = false;
@@ -157,7 +137,9 @@ export class OwahRun {
       run.check();
       run.plan = plan;
       const helper = plan.role === "helper";
-      run.game = helper ? await WorkerGame.seatForTrial(run.nw, plan) : await WorkerGame.forTrial(run.nw, plan);
+      const owner = { study: s.study, participant: s.participant, session: s.session };
+      if (helper) run.game = run.seatGame = await run.nw.seat.forTrial(plan, owner);
+      else run.game = run.mainGame = await run.nw.main.forTrial(plan, owner);
       run.check();
       if (run.stage) await run.mount(run.stage);
       run.check();
@@ -165,8 +147,6 @@ export class OwahRun {
       run.runner = new TrialRunner<AnyView>({
         game: run.game,
         seat: (helper ? HELPER_SEAT : MAIN_SEAT) as TrialSeat<AnyView>,
-        owner: { study: s.study, participant: s.participant, session: s.session },
-        trial: plan,
         startedAt: Date.now(),
         screen: run.screen?.trial ?? null,
         stepMs: s.stepMs,
@@ -183,7 +163,7 @@ export class OwahRun {
       const runner = run.runner;
       const tv = run.screen?.trial.view;
       if (helper && plan.guess && tv) {
-        const box = await mountGuesses(tv, run.game as WorkerGame<HelperView>, runner as TrialRunner<HelperView>, async (g) => {
+        const box = await mountGuesses(tv, run.seatGame!, runner as TrialRunner<HelperView>, async (g) => {
           // Handed over first: a guess the page's store refused is not kept as saved.
           await run.s.onGuess?.({ study: run.s.study, participant: run.s.participant, session: run.s.session, trial_index: run.s.trialIndex, ...g });
           run.guesses.push(g);
@@ -312,12 +292,13 @@ export class OwahRun {
 
   /** A helper policy's next move in the helper seat (the entity to click, absent for Wait, and the choice), or `null` once over. */
   suggestHelper(kind: HelperKind, seed: number, epsilon = 0): Promise<HelperSuggestion | null> {
-    return this.game!.suggestHelper(kind, seed, epsilon);
+    if (!this.seatGame) return Promise.reject(new Error("suggestHelper: not in the helper seat"));
+    return this.seatGame.simulatedHelper(kind, seed, epsilon);
   }
 
   /** The built-in planner's next move as the main agent: the entity to click and the menu choice there. */
-  suggest(seed: number): Promise<{ entity: Entity; choice: Choice } | null> {
-    return this.nw.suggest(seed);
+  suggest(seed: number): Promise<Suggestion | null> {
+    return this.mainGame ? this.mainGame.suggest(seed) : Promise.resolve(null);
   }
 
   /** The plan element of an entity (for simulated clicks). */
@@ -367,44 +348,20 @@ export class OwahRun {
   }
 
   /**
-   * The data of a trial that stopped early: the steps played so far (those `on_step` did
-   * not take among them, named in `unsaved_steps`), the state they reached, and why; the
-   * recording too while the worker can still give it (a store failed, not the worker).
+   * The data of a trial that stopped early (made in Rust): the steps played so far (those
+   * `on_step` did not take among them, named in `unsaved_steps`), the state they reached, and
+   * why; a helper-seat trial's guesses unscored and no recording (it holds the goal). `null`
+   * when the worker cannot be asked (it failed): the rows went to `on_step`, the error is thrown.
    */
   async failedData(e: unknown): Promise<OwahData | null> {
-    const p = this.plan;
-    const game = this.game;
-    if (!p || !game) return null;
-    const v = this.lastView;
-    const recording = this.nw.alive ? await game.recordingJson().catch(() => "") : "";
-    return {
-      episode: p.episode.id,
-      condition: p.condition,
-      helper: p.helper,
-      length: v.step,
-      success: false,
-      max_steps: p.max_steps,
-      hash: v.hash,
-      recording,
-      steps: this.steps.slice(),
-      unsaved_steps: this.steps.slice(this.handed).map((r) => r.step),
-      error: message(e),
-      ...this.seatData([]),
-      ...(this.guesses.length ? { unscored_guesses: toScore(this.guesses) } : {}),
-    };
-  }
-
-  /** The helper seat's fields of the data (none for the main agent's seat). */
-  private seatData(guesses: Guess[]): Partial<OwahData> {
-    const p = this.plan;
-    if (p?.role !== "helper") return {};
-    return { role: "helper", main: p.main ?? null, rollout_seed: p.rollout_seed, guesses };
+    if (!this.plan || !this.game || !this.nw.alive) return null;
+    return this.game.trialData(this.handed, message(e), toScore(this.guesses)).catch(() => null);
   }
 
   /** Hands the row to `on_step` and waits until it takes it (retried; see hand-over.ts). */
   private async keep(row: StepRow): Promise<void> {
-    this.steps.push(row);
-    if (await handOver(row, this.s.onStep, (f) => this.retryPause(f), () => this.destroyed)) this.handed = this.steps.length;
+    this.made += 1;
+    if (await handOver(row, this.s.onStep, (f) => this.retryPause(f), () => this.destroyed)) this.handed = this.made;
   }
 
   /**
@@ -434,22 +391,8 @@ export class OwahRun {
   }
 
   private async end(v: AnyView): Promise<void> {
-    const p = this.plan!;
-    const data: OwahData = {
-      episode: p.episode.id,
-      condition: p.condition,
-      helper: p.helper,
-      length: v.step,
-      success: v.success,
-      max_steps: p.max_steps,
-      hash: v.hash,
-      recording: await this.game!.recordingJson(),
-      steps: this.steps.slice(),
-      unsaved_steps: [],
-      error: null,
-      // Scored by the worker now the trial is over (the F1 derives from the goal).
-      ...this.seatData(this.plan?.role === "helper" ? await this.game!.scoreGuesses(toScore(this.guesses)) : []),
-    };
+    // Made in Rust, the guesses scored now the trial is over (the F1 derives from the goal).
+    const data = await this.game!.trialData(this.handed, null, toScore(this.guesses));
     if (this.destroyed) return;
     if (this.screen) {
       this.screen.trial.view.status.textContent = v.success ? `Task complete in ${v.step} steps.` : `The ${v.max_steps} steps are up.`;

@@ -6,7 +6,7 @@
  *
  * @module
  */
-import type { BeliefView, View } from "../core/nopa";
+import type { BeliefView, View } from "../core/types";
 
 /** The belief panel's zones a part can highlight. */
 export const ZONES = { posterior: "hl-posterior", chosen: "hl-chosen", particles: "hl-particles", log: "hl-log", f1: "hl-f1" } as const;

@@ -12,9 +12,9 @@ import { byId } from "../core/dom";
 import { F1Chart } from "../plan/f1chart";
 import { Plan } from "../plan/plan";
 import { capital, message } from "../core/text";
-import type { HelperKind } from "../core/nopa";
-import type { Meta } from "../worker/messages";
-import { NopaWorker, WorkerGame } from "../worker/client";
+import type { HelperKind } from "../core/types";
+import type { Meta } from "../core/meta";
+import { NopaWorker, type MainGame } from "../worker/client";
 import { registerOffline } from "../offline/register";
 import { ZONES, checkLesson, countOf, evaluate, meets, type Check, type CheckResult, type Exercise, type Lesson, type Shown } from "./format";
 import { demoHref, differingSettings, recordedPosition, recordingInfo, valueWords, type RecordingInfo, type Setting } from "./links";
@@ -183,13 +183,13 @@ async function exerciseAnswer(r: RecordingInfo, settings: Setting[], e: Exercise
     const options: Record<string, number | boolean> = {};
     for (const s of settings) options[s.key] = s.value;
     Object.assign(options, e.options);
-    const g = await WorkerGame.create(nw, r.apartment, r.task, r.seed, r.helper as HelperKind, options);
+    const g = await nw.main.create(r.apartment, r.task, r.seed, r.helper as HelperKind, options);
     await g.setAutopilot(true);
     for (;;) {
       const shown: Shown = { view: g.lastView, belief: g.lastBelief, f1: g.lastF1, text: () => null };
       if (meets(e.until, countOf(e.until, shown))) return g.lastView.step;
       if (g.lastView.finished) return null;
-      if (!(await g.tick())) return null;
+      if (!(await g.exchange([], true)).record) return null;
     }
   } finally {
     nw.terminate();
@@ -250,7 +250,7 @@ async function main(): Promise<void> {
   const defaults = (meta.helpers.find((h) => h.kind === info.helper)?.defaults ?? {}) as Record<string, unknown>;
   // The settings the worker replays the recording with (every one, ε included for a
   // recording made before ε existed), not only those the file names.
-  const g0 = await WorkerGame.fromRecording(nw, rec, 0);
+  const g0 = await nw.main.fromRecording(rec, 0);
   const used = recordingInfo(await g0.recordingJson()).options;
   await g0.free();
   const settings = differingSettings(used, meta.options, defaults);
@@ -261,13 +261,13 @@ async function main(): Promise<void> {
   let token = 0;
   let drawn = false;
   /** The game shown now: each part replays into a new one, and the old one is freed. */
-  let shown: WorkerGame | null = null;
+  let shown: MainGame | null = null;
   const show = async (i: number) => {
     const t = ++token;
     ui.back.disabled = true;
     ui.next.disabled = true;
     const part = lesson.parts[i]!;
-    const g = await WorkerGame.fromRecording(nw, rec, part.step);
+    const g = await nw.main.fromRecording(rec, part.step);
     if (t !== token) {
       await g.free();
       return;

@@ -6,7 +6,7 @@
  *
  * @module
  */
-import type { Action, OptionSpec } from "../core/nopa";
+import type { Action, OptionSpec } from "../core/types";
 import { positionFragment } from "../core/position";
 
 /** The parts of a recording file the links need. */

@@ -3,7 +3,7 @@
 // terms of its value, and its event log (newest first) with an ARIA live region that
 // announces the newest event. It only displays what Rust returns (BeliefView, LogEntry):
 // no world rule is computed here.
-import type { BeliefView, CandidateView, LogEntry } from "../core/nopa";
+import type { BeliefView, CandidateView, LogEntry } from "../core/types";
 import { capital } from "../core/text";
 
 function pct(p: number): string {

@@ -5,7 +5,7 @@
  *
  * @module
  */
-import type { Entity } from "../core/nopa";
+import type { Entity } from "../core/types";
 
 /** Key of an entity, "furniture:3", used to find it again after a redraw. */
 export function entityKey(e: Entity): string {

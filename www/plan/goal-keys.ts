@@ -3,7 +3,7 @@
  *
  * @module
  */
-import type { View } from "../core/nopa";
+import type { View } from "../core/types";
 
 /**
  * What the `G` key goes through: for each goal part not done yet, the objects of its

@@ -7,7 +7,7 @@
  * @module
  */
 import { focusedElement } from "../core/dom";
-import type { Entity } from "../core/nopa";
+import type { Entity } from "../core/types";
 import { entityKey, entityOf } from "./entity";
 import type { Plan } from "./plan";
 

@@ -5,7 +5,7 @@
  *
  * @module
  */
-import type { FurnitureView, GoalView, RoomView, SceneView } from "../core/nopa";
+import type { FurnitureView, GoalView, RoomView, SceneView } from "../core/types";
 import { placeIn, roomOfFurniture, type Rect } from "./words";
 
 /** Header padding and the indent of a tray of icons under it, px. */

@@ -4,7 +4,7 @@
  *
  * @module
  */
-import type { SceneView } from "../core/nopa";
+import type { SceneView } from "../core/types";
 
 /** Height kept for the panels under a wide plan, px. */
 const WIDE_PANELS = 250;

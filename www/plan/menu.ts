@@ -2,7 +2,7 @@
 // Keyboard: the first item is focused on open; ArrowUp/ArrowDown/Home/End move; Enter or
 // Space chooses; Escape (or Tab) closes and gives focus back to where the menu came from.
 // menuHeading says what the menu of an entity is headed with, from the View alone.
-import type { Choice, Entity, SceneView } from "../core/nopa";
+import type { Choice, Entity, SceneView } from "../core/types";
 import { openWord, placeWords, roomOfFurniture, type AgentNames } from "./words";
 import { capital } from "../core/text";
 

@@ -6,7 +6,7 @@
  *
  * @module
  */
-import type { HelperView, SceneView, StepRecord, View } from "../core/nopa";
+import type { HelperView, SceneView, StepRecord, View } from "../core/types";
 import { capital } from "../core/text";
 import { HELPER_NAMES, type AgentNames } from "./words";
 

@@ -4,7 +4,7 @@
 // (room names, furniture headers, slots for object icons): the labels layer is re-emitted
 // at the same places when objects move or something opens/closes; the agents layer (dots
 // with what they hold) moves every step.
-import type { AgentView, FurnitureView, ObjectView, RoomView } from "../core/nopa";
+import type { AgentView, FurnitureView, ObjectView, RoomView } from "../core/types";
 import { focusedElement, svgEl as el } from "../core/dom";
 import { entityKey, entityOf } from "./entity";
 import { defineIcons, drawFurnitureShape, iconId } from "./icons";

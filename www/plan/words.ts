@@ -5,7 +5,7 @@
  *
  * @module
  */
-import type { AgentId, FurnitureView, ObjectView, Placement, RoomView, SceneView } from "../core/nopa";
+import type { AgentId, FurnitureView, ObjectView, Placement, RoomView, SceneView } from "../core/types";
 import { capital } from "../core/text";
 
 /**

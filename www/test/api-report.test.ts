@@ -35,7 +35,7 @@ describe("npm API report", () => {
   test("the rolled-up types hold no page module and no internal member", () => {
     const api = readFileSync(path.join(ROOT, "npm", "types", "api.d.ts"), "utf8");
     // Page modules the entry's imports reach (the worker client, the plan) stay out.
-    expect(api).not.toMatch(/class (NopaWorker|WorkerGame|Plan|SidePanel)\b/);
+    expect(api).not.toMatch(/\b(NopaWorker|WorkerLink|GameHandle)\b|class (Plan|SidePanel)\b/);
     // @internal members are trimmed: a wrapper's raw wasm object is not part of the surface.
     expect(api).not.toMatch(/^\s+raw: /m);
     expect(api).toMatch(/export declare class Rollout\b/);

@@ -6,7 +6,7 @@
  * they were asked.
  */
 import { describe, expect, test } from "vitest";
-import type { Protocol, SlotEntry, Verdict } from "../core/nopa";
+import type { Protocol, SlotEntry, Verdict } from "../core/types";
 import { jatosKey, markComplete, place, type BalanceDeps, type JatosBatch } from "../experiment/balance";
 
 const who = { study: "s", participant: "p1", session: "abcdefgh12345678" };

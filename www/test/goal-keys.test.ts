@@ -4,7 +4,7 @@
  * furniture; each entity once. Worked out by hand on a small view.
  */
 import { expect, test } from "vitest";
-import type { FurnitureView, GoalView, ObjectView, View } from "../core/nopa";
+import type { FurnitureView, GoalView, ObjectView, View } from "../core/types";
 import { goalKeys } from "../plan/goal-keys";
 
 const furn = (id: number, openable = false, open = false): FurnitureView => ({ id, class: "f", label: `f${id}`, rect: [0, 0, 1, 1], stand: [0, 0], openable, open });

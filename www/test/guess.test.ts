@@ -1,6 +1,6 @@
 /** Composing a guess of the goal (trial/guess.ts): rows stay within the choices Rust offers, and the check's refusal is shown, not the guess kept. */
 import { expect, test } from "vitest";
-import type { Goal, GuessOptions } from "../core/nopa";
+import type { Goal, GuessOptions } from "../core/types";
 import { checkDraft, GuessDraft, predText, type GuessSource } from "../trial/guess";
 
 /** A scene with 3 plates and 1 fork; a kitchen table (on), a fridge (in) and a stove (either). */

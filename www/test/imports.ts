@@ -26,27 +26,35 @@ export function tsFiles(dir = WWW): string[] {
 
 /** The module specifiers of a file's `import … from`, `export … from` and `import("…")`, comments ignored. */
 export function specifiers(text: string): string[] {
+  return imports(text).map((i) => i.spec);
+}
+
+/** Each import of a file's code: its specifier, and whether it brings types only (`import type`, `export type`). */
+export function imports(text: string): { spec: string; typeOnly: boolean }[] {
   const code = text.replace(/\/\*[\s\S]*?\*\//g, "").replace(/(^|[^:"'`])\/\/.*$/gm, "$1");
-  const out: string[] = [];
-  for (const m of code.matchAll(/(?:\bfrom\s*|\bimport\s*\(\s*|\bimport\s+)(["'])([^"']+)\1/g)) out.push(m[2]!);
+  const out: { spec: string; typeOnly: boolean }[] = [];
+  for (const m of code.matchAll(/(\b(?:import|export)\s+type\b[^;]*?)?(?:\bfrom\s*|\bimport\s*\(\s*|\bimport\s+)(["'])([^"']+)\2/g)) out.push({ spec: m[3]!, typeOnly: m[1] !== undefined });
   return out;
 }
 
-/** An import of a www/ file: the importer, the imported file (www/ relative, no extension). */
+/**
+ * An import of a file by a www/ file: the importer, the imported file (www/ relative, no
+ * extension; one outside www/ starts with `../`), and whether it brings types only.
+ */
 export interface Edge {
   from: string;
   to: string;
+  typeOnly?: boolean;
 }
 
-/** The imports between www/ files of `files` (bare and out-of-www/ specifiers are left out). */
+/** The imports of `files` (bare specifiers, packages of node_modules, are left out). */
 export function edges(files: string[], read: (f: string) => string = (f) => readFileSync(path.join(WWW, f), "utf8")): Edge[] {
   const out: Edge[] = [];
   for (const f of files) {
-    for (const s of specifiers(read(f))) {
-      if (!s.startsWith(".")) continue;
-      const to = path.posix.normalize(path.posix.join(path.posix.dirname(f), s)).replace(/\.(ts|js)$/, "");
-      if (to.startsWith("..")) continue;
-      out.push({ from: f, to });
+    for (const { spec, typeOnly } of imports(read(f))) {
+      if (!spec.startsWith(".")) continue;
+      const to = path.posix.normalize(path.posix.join(path.posix.dirname(f), spec)).replace(/\.(ts|js)$/, "");
+      out.push({ from: f, to, typeOnly });
     }
   }
   return out;

@@ -2,7 +2,7 @@
 // overlaps or touches its furniture, however crowded the furniture around it, and stays in
 // its room when there is space for it there. e2e/phone.test.mjs checks the 7 apartments as drawn.
 import { describe, expect, it } from "vitest";
-import type { FurnitureView, View } from "../core/nopa";
+import type { FurnitureView, View } from "../core/types";
 import { PITCH, layoutLabels, overlap, type Box, type Metrics } from "../plan/labels";
 
 type Rect = [number, number, number, number];

@@ -30,6 +30,18 @@ describe("www/ layers", () => {
     expect(violations([{ from: "experiment/main.ts", to: "experiment/db" }])).toEqual([]);
   });
 
+  test("only the raw layer imports the wasm glue, and a page imports the wasm side's types only", () => {
+    expect(violations([{ from: "package/api.ts", to: "../pkg/nopa", typeOnly: false }])).toEqual([
+      "package/api.ts imports ../pkg/nopa: only core/raw.ts may import the wasm glue (../pkg/nopa.js), and nothing else outside www/",
+    ]);
+    expect(violations([{ from: "core/raw.ts", to: "../pkg/nopa", typeOnly: false }])).toEqual([]);
+    expect(violations([{ from: "demo/main.ts", to: "core/game", typeOnly: false }])).toHaveLength(1);
+    expect(violations([{ from: "demo/main.ts", to: "core/game", typeOnly: true }])).toEqual([]);
+    // The reader tells a type import from a value import.
+    expect(edges(["worker/client.ts"]).filter((e) => e.to === "core/game").map((e) => e.typeOnly)).toEqual([true]);
+    expect(edges(["core/raw.ts"]).some((e) => e.to === "../pkg/nopa" && !e.typeOnly)).toBe(true);
+  });
+
   test("the import reader sees what the layer check rests on", () => {
     const found = edges(["trial/runner.ts"]);
     expect(found.map((e) => e.to)).toContain("plan/menu");

@@ -4,7 +4,7 @@
  * and position (www/lessons/links.ts). Expected values are worked out by hand.
  */
 import { describe, expect, test } from "vitest";
-import type { BeliefView, OptionSpec, View } from "../core/nopa";
+import type { BeliefView, OptionSpec, View } from "../core/types";
 import { checkLesson, evaluate, type Lesson, type Shown } from "../lessons/format";
 import { demoHref, differingSettings, recordedPosition, recordingInfo } from "../lessons/links";
 

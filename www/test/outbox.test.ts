@@ -4,7 +4,7 @@
  * more. The store, the network and the clock are stand-ins kept in memory.
  */
 import { afterEach, describe, expect, test, vi } from "vitest";
-import type { Row } from "../core/nopa";
+import type { Row } from "../core/types";
 import type { Pending } from "../experiment/db";
 import { PostSink, backoff, post, type OutboxDeps } from "../experiment/outbox";
 

@@ -4,7 +4,7 @@
  * copies from the steps played (demo/resume.ts) in either seat.
  */
 import { describe, expect, test } from "vitest";
-import type { Action } from "../core/nopa";
+import type { Action } from "../core/types";
 import { decodePosition, encodePosition, positionFragment, readPositionFragment } from "../core/position";
 import { playedPosition } from "../demo/resume";
 

@@ -3,8 +3,8 @@
  * trial is restored only if the replay ends where the rows end.
  */
 import { describe, expect, test } from "vitest";
-import type { Row, StepRow } from "../core/nopa";
-import { checkResumed, recordingOf, resume, stepRowsOf, type Replayer } from "../experiment/resume";
+import type { Row, StepRow } from "../core/types";
+import { checkResumed, playedSteps, resume, stepRowsOf } from "../experiment/resume";
 
 const step = (trial: number, n: number, hash: string) =>
   ({ trial_type: "nopa-step", trial_index: trial, step: n, hash, main_action: { type: "noop" }, helper_action: { type: "grab", obj: n } }) as unknown as Row & StepRow;
@@ -18,17 +18,12 @@ describe("stepRowsOf", () => {
   });
 });
 
-describe("recordingOf", () => {
-  test("the fresh recording with the rows' actions and hashes as its steps", () => {
-    const json = recordingOf(JSON.stringify({ format: "r/1", episode: { a: 1 }, steps: [] }), [step(0, 1, "h1"), step(0, 2, "h2")]);
-    expect(JSON.parse(json)).toEqual({
-      format: "r/1",
-      episode: { a: 1 },
-      steps: [
-        { main: { type: "noop" }, helper: { type: "grab", obj: 1 }, hash: "h1" },
-        { main: { type: "noop" }, helper: { type: "grab", obj: 2 }, hash: "h2" },
-      ],
-    });
+describe("playedSteps", () => {
+  test("the rows' actions and hashes, in order, as the worker plays them on", () => {
+    expect(playedSteps([step(0, 1, "h1"), step(0, 2, "h2")])).toEqual([
+      { main: { type: "noop" }, helper: { type: "grab", obj: 1 }, hash: "h1" },
+      { main: { type: "noop" }, helper: { type: "grab", obj: 2 }, hash: "h2" },
+    ]);
   });
 });
 
@@ -45,34 +40,29 @@ describe("checkResumed", () => {
 });
 
 describe("resume", () => {
-  /** A worker stand-in whose replay reaches `reach`. */
-  function replayer(reach: { step: number; hash: string }): Replayer<string> & { replayed: string[] } {
-    const replayed: string[] = [];
-    return {
-      replayed,
-      fresh: "fresh",
-      recordingJson: async () => JSON.stringify({ steps: [] }),
-      replay: async (json) => {
-        replayed.push(json);
-        return "replayed";
-      },
-      reached: (g) => (g === "replayed" ? reach : { step: 0, hash: "start" }),
+  /** A worker stand-in whose game, opened with stored steps, reaches `reach` (with none: step 0). */
+  function opener(reach: { step: number; hash: string }) {
+    const opened: unknown[][] = [];
+    const open = async (steps: unknown[]) => {
+      opened.push(steps);
+      return { lastView: steps.length ? reach : { step: 0, hash: "start" } };
     };
+    return { opened, open };
   }
 
-  test("no rows: the fresh game, nothing replayed", async () => {
-    const r = replayer({ step: 0, hash: "" });
-    expect(await resume(r, [])).toEqual({ game: "fresh", replayed: 0 });
-    expect(r.replayed).toEqual([]);
+  test("no rows: the fresh game, nothing played on", async () => {
+    const o = opener({ step: 0, hash: "" });
+    expect(await resume(o.open, [])).toEqual({ game: { lastView: { step: 0, hash: "start" } }, replayed: 0 });
+    expect(o.opened).toEqual([[]]);
   });
 
-  test("rows whose replay matches: the replayed game", async () => {
-    const r = replayer({ step: 2, hash: "h2" });
-    expect(await resume(r, [step(0, 1, "h1"), step(0, 2, "h2")])).toEqual({ game: "replayed", replayed: 2 });
-    expect(JSON.parse(r.replayed[0]!).steps).toHaveLength(2);
+  test("rows whose replay matches: the game with them played on", async () => {
+    const o = opener({ step: 2, hash: "h2" });
+    expect(await resume(o.open, [step(0, 1, "h1"), step(0, 2, "h2")])).toEqual({ game: { lastView: { step: 2, hash: "h2" } }, replayed: 2 });
+    expect(o.opened[0]).toHaveLength(2);
   });
 
   test("rows whose replay ends elsewhere: no game at all", async () => {
-    await expect(resume(replayer({ step: 2, hash: "other" }), [step(0, 1, "h1"), step(0, 2, "h2")])).rejects.toThrow(/stored rows end at step 2 with h2/);
+    await expect(resume(opener({ step: 2, hash: "other" }).open, [step(0, 1, "h1"), step(0, 2, "h2")])).rejects.toThrow(/stored rows end at step 2 with h2/);
   });
 });

@@ -4,7 +4,7 @@
  * naming the key, the value and what is used instead".
  */
 import { describe, expect, test } from "vitest";
-import type { TaskInfo } from "../core/nopa";
+import type { TaskInfo } from "../core/types";
 import { DEFAULTS, MAX_SEED, helperOf, readUrlState, seedOfField, taskOf, writeUrlState, type Catalog } from "../demo/url-state";
 
 const TASKS: TaskInfo[] = [

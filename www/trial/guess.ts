@@ -13,17 +13,17 @@
  *
  * @module
  */
-import type { Goal, GoalPred, GuessOptions } from "../core/nopa";
+import type { Goal, GoalPred, GuessOptions } from "../core/types";
 import { message } from "../core/text";
 
 type GoalClass = GoalPred["obj"];
 type Rel = GoalPred["rel"];
 
-/** Where the box gets its choices and its check: a `WorkerGame` of either seat. */
+/** Where the box gets its choices and its check: the helper seat's game (`SeatGame`). */
 export interface GuessSource {
   guessOptions(): Promise<GuessOptions>;
   /** Resolves if the goal could be one of this scene's; rejects naming the predicate otherwise. */
-  checkGuess(goal: Goal): Promise<void>;
+  checkGuess(goal: Goal): Promise<unknown>;
 }
 
 /** One predicate being composed. */

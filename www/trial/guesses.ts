@@ -7,8 +7,8 @@
  *
  * @module
  */
-import type { GuessAt, HelperView } from "../core/nopa";
-import type { WorkerGame } from "../worker/client";
+import type { GuessAt, HelperView } from "../core/types";
+import type { SeatGame } from "../worker/client";
 import { GuessBox, type SavedGuess } from "./guess";
 import type { TrialRunner } from "./runner";
 import type { TrialView } from "./view";
@@ -23,7 +23,7 @@ export type KeptGuess = SavedGuess;
  */
 export async function mountGuesses(
   view: TrialView,
-  game: WorkerGame<HelperView>,
+  game: SeatGame,
   runner: TrialRunner<HelperView>,
   keep: (g: KeptGuess) => Promise<void>,
   kept: readonly KeptGuess[],
@@ -44,7 +44,7 @@ export async function mountGuesses(
   return box;
 }
 
-/** The guesses to score (`WorkerGame.scoreGuesses`): their steps and predicates. */
+/** The guesses to score (the seat game's `scoreGuesses`, its `trialRow` and `trialData`): their steps and predicates. */
 export function toScore(kept: readonly KeptGuess[]): GuessAt[] {
   return kept.map(({ step, goal }) => ({ step, goal }));
 }

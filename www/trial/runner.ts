@@ -3,23 +3,28 @@
  * for either seat (`seat.ts`: the main agent's, or the helper's beside a main agent that
  * knows the goal): draw the worker's reply, take the participant's next input, open the menu
  * of what they clicked, play the choice and the rest of its walk (each step's
- * {@link StepRow} stored, and awaited, before the next input). Where rows go and what happens at the end are the
+ * {@link StepRow}, made in Rust by the trial's game, stored and awaited before the next input). Where rows
+ * go and what happens at the end are the
  * caller's: IndexedDB and the questions on the page, `on_step` and jsPsych's data in the
  * plugin.
  *
  * @module
  */
-import type { Choice, Entity, StepRow, TrialPlan, View } from "../core/nopa";
-import type { AnyView } from "../worker/messages";
+import type { Choice, Entity, StepRow, View } from "../core/types";
+import type { AnyView } from "../worker/client";
 import type { TrialSeat } from "./seat";
 import { entityKey } from "../plan/entity";
 import type { BeliefPanel } from "../plan/belief";
 import { findEntity, focusedKey, restoreFocus } from "../plan/input";
 import { menuHeading, type ActionMenu } from "../plan/menu";
-import type { WorkerGame } from "../worker/client";
-import { stepRow, type Resumed, type StepOwner } from "./step-row";
+import type { PlayedGame } from "../worker/client";
 import type { TrialView } from "./view";
 import { playChoice, playOn, type WalkEnd, type WalkHooks } from "./walk";
+
+/** A resumed trial's first row: how long the page was away (ms). */
+export interface Resumed {
+  awayMs: number;
+}
 
 /** Milliseconds between the steps of a walk in a study's trial (the plan animates each). */
 export const STEP_MS = 180;
@@ -32,11 +37,9 @@ export interface TrialScreen {
 }
 
 export interface RunnerSettings<V extends AnyView = View> {
-  game: WorkerGame<V>;
+  game: PlayedGame<V>;
   /** The participant's seat (`MAIN_SEAT`, `HELPER_SEAT`): how its replies are drawn. */
   seat: TrialSeat<V>;
-  owner: Omit<StepOwner, "trial">;
-  trial: TrialPlan;
   /** When the trial started (ms since the epoch): each row's `time_elapsed` counts from it. */
   startedAt: number;
   /** Ms the page was away during this trial so far (left out of `time_elapsed`). */
@@ -221,8 +224,10 @@ export class TrialRunner<V extends AnyView = View> {
     const status = s.screen?.view.status;
     return {
       draw: (v) => this.draw(v),
-      store: async (rec, think, helperMs, top3, v) => {
-        const row = stepRow({ ...s.owner, trial: s.trial }, rec, Date.now() - s.startedAt - (s.awayMs ?? 0), think, helperMs, top3, this.resumed);
+      store: async (rec, think, v) => {
+        // Rust makes the row (src/study/trial.rs); the page gives its clock's times.
+        const away = this.resumed;
+        const row = await s.game.stepRow(rec.step, { time_elapsed: Date.now() - s.startedAt - (s.awayMs ?? 0), rt: think, ...(away ? { away_ms: away.awayMs } : {}) });
         await s.store(row, v);
         this.resumed = null;
       },

@@ -7,9 +7,9 @@
  *
  * @module
  */
-import type { Action, Choice, HelperView, StepRecord, View } from "../core/nopa";
+import type { Action, Choice, HelperView, StepRecord, View } from "../core/types";
 import { seatStepMessage, stepMessage } from "../plan/panel";
-import type { AnyView } from "../worker/messages";
+import type { AnyView } from "../worker/client";
 import type { TrialView } from "./view";
 
 /** How one seat's replies are shown. */

@@ -10,7 +10,7 @@
  */
 import { SidePanel } from "../plan/panel";
 import { Plan } from "../plan/plan";
-import type { LogEntry } from "../core/nopa";
+import type { LogEntry } from "../core/types";
 import { partnerNames } from "../plan/words";
 
 const HTML = `

@@ -6,15 +6,15 @@
  *
  * @module
  */
-import type { Choice, StepRecord } from "../core/nopa";
-import type { WorkerGame } from "../worker/client";
-import type { AnyView, TickResult } from "../worker/messages";
+import type { Choice, StepRecord } from "../core/types";
+import type { PlayedGame } from "../worker/client";
+import type { AnyView, TickResult } from "../worker/client";
 
 export interface WalkHooks<V extends AnyView> {
   /** Draws the worker's reply. */
   draw(v: V): void;
   /** Stores one step's row; the walk waits for it. `think` is the reaction time (ms) on the choice's first step, 0 after. */
-  store(rec: StepRecord, think: number, helperMs: number | null, top3: [string, number][], v: V): Promise<void>;
+  store(rec: StepRecord, think: number, v: V): Promise<void>;
   /** Shows a line in the status bar. */
   status(text: string): void;
   /** What the status bar says after a step (`null`: leave it as it is), by the seat's rule. */
@@ -29,7 +29,7 @@ export interface WalkHooks<V extends AnyView> {
 export type WalkEnd<V extends AnyView> = { end: "refused"; error: string } | { end: "finished"; view: V } | { end: "idle"; view: V } | { end: "stopped" };
 
 /** Plays `c` and the rest of its walk; a worker or storage failure rejects. */
-export async function playChoice<V extends AnyView>(game: WorkerGame<V>, c: Choice, think: number, h: WalkHooks<V>): Promise<WalkEnd<V>> {
+export async function playChoice<V extends AnyView>(game: PlayedGame<V>, c: Choice, think: number, h: WalkHooks<V>): Promise<WalkEnd<V>> {
   const stopped = h.stopped ?? (() => false);
   h.status(`${c.label}…`);
   const r = await game.exchange([{ kind: "choose", action: c.action }], true);
@@ -47,17 +47,17 @@ export async function playChoice<V extends AnyView>(game: WorkerGame<V>, c: Choi
  * Plays the steps that need no input (the helper seat's warm-up, a walk under way) until the
  * world waits for the participant or the episode is over.
  */
-export async function playOn<V extends AnyView>(game: WorkerGame<V>, h: WalkHooks<V>): Promise<WalkEnd<V>> {
+export async function playOn<V extends AnyView>(game: PlayedGame<V>, h: WalkHooks<V>): Promise<WalkEnd<V>> {
   const r = await game.exchange([], true);
   if (h.stopped?.()) return { end: "stopped" };
   return goOn(game, r, 0, h);
 }
 
-async function goOn<V extends AnyView>(game: WorkerGame<V>, r: TickResult<V>, think: number, h: WalkHooks<V>): Promise<WalkEnd<V>> {
+async function goOn<V extends AnyView>(game: PlayedGame<V>, r: TickResult<V>, think: number, h: WalkHooks<V>): Promise<WalkEnd<V>> {
   const stopped = h.stopped ?? (() => false);
   while (r.record) {
     h.draw(r.view);
-    await h.store(r.record, think, r.helperMs, r.top3, r.view);
+    await h.store(r.record, think, r.view);
     if (stopped()) return { end: "stopped" };
     think = 0;
     const text = h.said(r.record, r.view);

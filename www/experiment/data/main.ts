@@ -3,7 +3,7 @@
 // as CSV (jsPsych-style columns, made by the Rust code in the worker) or JSON (what
 // `owah analyze` reads), and cleared after confirmation.
 import { byId } from "../../core/dom";
-import type { Row } from "../../core/nopa";
+import type { Row } from "../../core/types";
 import { StudyDb } from "../db";
 import { download, rowsJson } from "../sinks";
 import { message } from "../../core/text";

@@ -1,22 +1,20 @@
-//! The `Raw*` classes behind the npm package's facade (`www/package/api.ts`: `Episode`, `World`,
-//! `Helper`, `Planner`, as rapier.js mirrors its raw layer): the world as a plain step
-//! function a script drives, with any helper and the built-in planner as policies. Each
-//! class owns wasm memory until its `free()`; errors are JS `Error`s naming what is wrong.
+//! The O-WAH world as a plain step function a script drives (`www/core/world.ts`, the npm
+//! package's `Episode`, `World`, `Helper`, `Planner`): any helper and the built-in planner as
+//! policies. Each class owns wasm memory until its `free()`; errors are JS `Error`s naming
+//! what is wrong.
 
+use super::{sample_episode, to_js};
 use crate::agents::{make_helper_with, HelperKind, HelperOptions, Observation, OracleGoal, PlannerAgent, Policy};
-use crate::rollout::{seeds, MainKind, Rollout, RolloutConfig};
-use crate::task::{describe, Episode, TaskType};
+use crate::rollout::seeds;
+use crate::task::{describe, Episode};
 use crate::world::{check, step_mut, Action, AgentId, Outcome, State};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
-fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
-    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
-}
-
-fn action(v: JsValue, who: &str) -> Result<Action, JsError> {
-    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{who}: not an action: {e}")))
+/// A JS value read as an action of `who`.
+pub(super) fn action(v: JsValue, who: &str) -> Result<Action, JsError> {
+    super::from_js(v, &format!("{who}: not an action"))
 }
 
 fn agent(name: &str) -> Result<AgentId, JsError> {
@@ -30,14 +28,14 @@ fn agent(name: &str) -> Result<AgentId, JsError> {
 /// An episode: apartment, objects, initial state and the main agent's goal.
 #[wasm_bindgen]
 pub struct RawEpisode {
-    ep: Episode,
+    pub(super) ep: Episode,
 }
 
 #[wasm_bindgen]
 impl RawEpisode {
     /// Samples an episode of a canonical apartment (0–6) and task type.
     pub fn sample(apartment: u32, task: &str, seed: u32) -> Result<RawEpisode, JsError> {
-        sample_episode(apartment, task, seed).map(|ep| RawEpisode { ep }).map_err(|e| JsError::new(&e))
+        sample_episode(apartment, task, seed).map(|ep| RawEpisode { ep })
     }
     /// Reads an episode file (as `toJson` writes it); the error names the bad field.
     #[wasm_bindgen(js_name = fromJson)]
@@ -182,114 +180,5 @@ impl RawPlanner {
     /// The main agent's next action in `world`.
     pub fn act(&mut self, world: &RawWorld) -> Result<JsValue, JsError> {
         to_js(&self.p.act(&world.obs(AgentId::Main)))
-    }
-}
-
-/// A canonical apartment's episode by task name (code or paper name); the error names
-/// the bad value and what is accepted.
-pub(crate) fn sample_episode(apartment: u32, task: &str, seed: u32) -> Result<Episode, String> {
-    let t = TaskType::parse(task).ok_or_else(|| TaskType::unknown(task))?;
-    Episode::canonical(apartment, t, seed as u64)
-}
-
-/// A whole episode played by the one episode loop (the same as `owah run` and the page
-/// for the same episode, helper and seed): the built-in planner, a noisy main or the script
-/// plays the main agent, the helper the other, with the warm-up, step limit and stuck rule.
-#[wasm_bindgen]
-pub struct RawRollout {
-    r: Rollout,
-    history: Vec<crate::rollout::StepRecord>,
-}
-
-#[wasm_bindgen]
-impl RawRollout {
-    /// `main` is "planner", "external" (the script chooses with `choose`) or a noisy
-    /// main, "boltzmann[:T]", "distracted[:p]" or "human[:T,p]" (docs/mains.md); `config`
-    /// is JSON `{helper, seed, options, helper_speed, max_steps, external_helper}`, every
-    /// field optional (`external_helper: true`: the script plays the helper with
-    /// `chooseHelper`).
-    #[wasm_bindgen(constructor)]
-    pub fn new(episode: &RawEpisode, main: &str, config: &str) -> Result<RawRollout, JsError> {
-        let main = MainKind::parse(main).map_err(|e| JsError::new(&e))?;
-        let cfg: RolloutConfig = serde_json::from_str(config).map_err(|e| JsError::new(&format!("rollout config: {e}")))?;
-        cfg.options.validate().map_err(|e| JsError::new(&e))?;
-        let r = Rollout::new(&episode.ep, main, cfg).map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(RawRollout { r, history: Vec::new() })
-    }
-    /// Queues the main agent's next action (external main); throws if it cannot be done.
-    pub fn choose(&mut self, action: JsValue) -> Result<(), JsError> {
-        let a = self::action(action, "main")?;
-        self.r.choose(a).map_err(|e| JsError::new(&e.to_string()))
-    }
-    /// Queues the helper's next action (`external_helper: true` in the config;
-    /// `{type: "noop"}` waits a step); throws if it cannot be done.
-    #[wasm_bindgen(js_name = chooseHelper)]
-    pub fn choose_helper(&mut self, action: JsValue) -> Result<(), JsError> {
-        let a = self::action(action, "helper")?;
-        self.r.choose_helper(a).map_err(|e| JsError::new(&e.to_string()))
-    }
-    /// "main" or "helper": the seat whose action the next step waits for, or `null`.
-    pub fn awaiting(&self) -> Option<String> {
-        self.r.awaiting().map(|a| if a == AgentId::Main { "main" } else { "helper" }.to_string())
-    }
-    /// Plays one step: the record `{step, actions, outcomes, hash}`, or `null` if the
-    /// episode has ended or an external seat has no action queued (see `awaiting`).
-    pub fn step(&mut self) -> Result<JsValue, JsError> {
-        match self.r.step() {
-            Ok(rec) => {
-                let v = to_js(&rec);
-                self.history.push(rec);
-                v
-            }
-            Err(_) => Ok(JsValue::NULL),
-        }
-    }
-    /// Plays to the end (planner main); returns the number of steps played.
-    pub fn run(&mut self) -> u32 {
-        let recs = self.r.run();
-        let n = recs.len() as u32;
-        self.history.extend(recs);
-        n
-    }
-    /// The state hash now.
-    pub fn hash(&self) -> String {
-        self.r.state().hash_hex()
-    }
-    /// One hash over every step's state hash so far (`owah run --json`'s trajectory hash).
-    #[wasm_bindgen(js_name = trajectoryHash)]
-    pub fn trajectory_hash(&self) -> String {
-        crate::eval::hash_of_records(&self.history)
-    }
-    #[wasm_bindgen(getter)]
-    pub fn steps(&self) -> u32 {
-        self.r.state().step
-    }
-    /// "success", "step_limit", "stuck", or `null` while it goes on.
-    pub fn end(&self) -> Option<String> {
-        self.r.end().map(|e| serde_json::to_value(e).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default())
-    }
-    pub fn success(&self) -> bool {
-        self.r.success()
-    }
-    /// Steps counted for the speedup (the step limit on failure).
-    pub fn length(&self) -> u32 {
-        self.r.length()
-    }
-    /// The helper's belief after its last decision, or `null`.
-    pub fn belief(&self) -> Result<JsValue, JsError> {
-        match self.r.belief() {
-            Some(b) => to_js(&b),
-            None => Ok(JsValue::NULL),
-        }
-    }
-    /// The helper's belief's F1 against the episode's goal now (paper Fig. 4b), or `null`
-    /// for a helper without a belief: called after each `step`, NOPA's F1 curve.
-    #[wasm_bindgen(js_name = beliefF1)]
-    pub fn belief_f1(&self) -> Option<f64> {
-        self.r.belief().map(|b| b.f1(self.r.scene(), &self.r.episode().goal))
-    }
-    /// Every step record so far.
-    pub fn history(&self) -> Result<JsValue, JsError> {
-        to_js(&self.history)
     }
 }
