@@ -40,8 +40,9 @@ import type { JsPsych, JsPsychPlugin, TrialType } from "jspsych";
 import type { Choice, Entity } from "../core/types";
 import { info, PAGE_PARAMETERS } from "./info";
 import { STEP_MS } from "../trial/runner";
-import { newSessionId } from "../trial/session-id";
-import { OwahRun, TrialEnded, type OwahData, type RunSettings } from "./run";
+import { PAGE_IDS } from "./page-ids";
+import { OwahRun, TrialEnded, type OwahData } from "./run";
+import type { RunSettings } from "./settings";
 import { showError } from "./stage";
 import { simulatedHelper, type SimulatedHelper } from "./simulated-helper";
 
@@ -58,7 +59,7 @@ export type { Goal } from "../gen/Goal";
 export type { GoalPred } from "../gen/GoalPred";
 export type { GoalClass } from "../gen/GoalClass";
 export type { Rel } from "../gen/Rel";
-export type { GuessHandOver } from "./run";
+export type { GuessHandOver } from "./settings";
 export type { GuessAt } from "../gen/GuessAt";
 // The types the trial's data (Rust's TrialData) names.
 export type { TrialData } from "../gen/TrialData";
@@ -79,23 +80,6 @@ const JSPSYCH_KEYS: readonly string[] = [
   "timeline_variables", "conditional_function", "loop_function", "repetitions", "randomize_order", "sample",
   "on_timeline_start", "on_timeline_finish",
 ];
-
-/** This page load's session id: in every row and `row_id`, so two loads never share a key. */
-let pageSession: string | null = null;
-function session(): string {
-  pageSession ??= newSessionId(crypto.getRandomValues(new Uint8Array(12)));
-  return pageSession;
-}
-
-/** A participant id for this page load, when the timeline gives none (row ids stay unique across loads). */
-let pageParticipant: string | null = null;
-function anonymous(): string {
-  if (!pageParticipant) {
-    const b = crypto.getRandomValues(new Uint8Array(6));
-    pageParticipant = "anon-" + Array.from(b, (x) => x.toString(16).padStart(2, "0")).join("");
-  }
-  return pageParticipant;
-}
 
 const bad = (name: string, why: string) => new Error(`jsPsychOwah: parameter '${name}': ${why}`);
 
@@ -140,8 +124,8 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
       params: planParams(trial),
       trialIndex: this.jsPsych.getProgress().current_trial_global,
       study: t.study as string,
-      participant: (t.participant as string) || anonymous(),
-      session: session(),
+      participant: (t.participant as string) || PAGE_IDS.anonymous(),
+      session: PAGE_IDS.session(),
       showBelief: t.show_belief as boolean,
       showHelperName: t.show_helper_name as boolean,
       onStep: t.on_step as RunSettings["onStep"],

@@ -106,7 +106,7 @@ export const info = {
      * the data's, at the end). A returned Promise is awaited before the next input is taken;
      * if it rejects, the box says the guess was not saved and the participant may save it again.
      */
-    on_guess: { type: T.FUNCTION, default: (() => undefined) as (guess: import("./run").GuessHandOver) => void | Promise<void> },
+    on_guess: { type: T.FUNCTION, default: (() => undefined) as (guess: import("./settings").GuessHandOver) => void | Promise<void> },
   },
   data: {
     /** "a3/setup_table/7", "test:3", or "file:" and a hash of the `episode_json` given. */

@@ -18,28 +18,28 @@ export interface WorkerLease {
   release(stop: boolean): void;
 }
 
-let shared: NopaWorker | null = null;
-let holder: WorkerLease | null = null;
+/** The page's worker, and the lease of the trial that holds it now. */
+const page: { shared: NopaWorker | null; holder: WorkerLease | null } = { shared: null, holder: null };
 
 /** The page's worker, started by `start` if there is none that can still answer. */
 export function leaseWorker(start: () => NopaWorker): WorkerLease {
-  if (!shared?.alive) {
+  if (!page.shared?.alive) {
     // One whose wasm module was refused still runs, idle: stopped, not left behind.
-    shared?.terminate();
-    shared = start();
+    page.shared?.terminate();
+    page.shared = start();
   }
-  const worker = shared;
+  const worker = page.shared;
   const lease: WorkerLease = {
     worker,
     release(stop) {
-      if (holder !== lease) return;
-      holder = null;
-      if (stop && shared === worker) {
+      if (page.holder !== lease) return;
+      page.holder = null;
+      if (stop && page.shared === worker) {
         worker.terminate();
-        shared = null;
+        page.shared = null;
       }
     },
   };
-  holder = lease;
+  page.holder = lease;
   return lease;
 }

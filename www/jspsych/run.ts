@@ -7,22 +7,19 @@
  *
  * @module
  */
-import { mountBelief, type BeliefPanel } from "../plan/belief";
-import { ActionMenu } from "../plan/menu";
-import { planSize } from "../plan/layout";
-import type { Choice, Entity, GuessAt, HelperKind, HelperSuggestion, HelperView, StepRow, Suggestion, TrialData, TrialPlan } from "../core/types";
-import { wireEntityButtons, wirePlan } from "../plan/input";
+import type { Choice, Entity, HelperKind, HelperSuggestion, HelperView, StepRow, Suggestion, TrialData, TrialPlan } from "../core/types";
 import { message } from "../core/text";
-import { TrialRunner, type TrialScreen } from "../trial/runner";
-import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, wireWait, type TrialSeat } from "../trial/seat";
-import type { AnyView } from "../worker/client";
+import { TrialRunner } from "../trial/runner";
+import { HELPER_SEAT, MAIN_SEAT, WAIT_CHOICE, type TrialSeat } from "../trial/seat";
 import type { WalkEnd } from "../trial/walk";
 import { mountGuesses, toScore, type KeptGuess } from "../trial/guesses";
-import { mountTrial } from "../trial/view";
-import type { MainGame, NopaWorker, PlayedGame, SeatGame } from "../worker/client";
+import type { AnyView, MainGame, NopaWorker, PlayedGame, SeatGame } from "../worker/client";
 import { startWorker, stylesheetUrl } from "./files";
 import { handOver, type Failure } from "./hand-over";
 import { leaseWorker, type WorkerLease } from "./page-worker";
+import { retryPause } from "./retry-pause";
+import { mountScreen, showLoading, type Screen } from "./screen";
+import type { RunSettings } from "./settings";
 import { openStage, showError, type Stage } from "./stage";
 
 /** What the plugin writes to jsPsych's data for one trial (`info.data`): made in Rust (`TrialData`, src/study/trial.rs). */
@@ -33,39 +30,6 @@ export class TrialEnded extends Error {
   constructor() {
     super("jsPsychOwah: the trial was ended by jsPsych");
   }
-}
-
-export interface RunSettings {
-  /** Where to draw; `null` plays without a screen (simulation, data-only). */
-  display: HTMLElement | null;
-  /** The trial's parameters that Rust checks and reads (see `info.ts`). */
-  params: Record<string, unknown>;
-  trialIndex: number;
-  study: string;
-  participant: string;
-  /** This page load's session (every row's `session`). */
-  session: string;
-  showBelief: boolean;
-  showHelperName: boolean;
-  onStep: (row: StepRow) => void | Promise<void>;
-  /** Hears each goal guess as it is saved, before the next input (helper seat with `guess`). */
-  onGuess?: (guess: GuessHandOver) => void | Promise<void>;
-  /** Milliseconds between the steps of a walk (each is animated); 0 without a screen. */
-  stepMs: number;
-}
-
-/** A goal guess as `on_guess` gets it: whose, at which step, its predicates and their words; unscored. */
-export interface GuessHandOver extends GuessAt {
-  /** The trial's `study`. */
-  study: string;
-  /** The trial's `participant`. */
-  participant: string;
-  /** This page load's session (the rows' `session`). */
-  session: string;
-  /** The trial's index in the timeline (the rows' `trial_index`). */
-  trial_index: number;
-  /** The guess in the scene's words ("3 plates on the kitchen table; …"). */
-  text: string;
 }
 
 const pause = (ms: number) => new Promise<void>((res) => setTimeout(res, ms));
@@ -81,7 +45,7 @@ export class OwahRun {
   private readonly abort = new AbortController();
   private readonly nw: NopaWorker;
   private stage: Stage | null = null;
-  private screen: { root: HTMLElement; trial: TrialScreen } | null = null;
+  private screen: Screen | null = null;
   private game: PlayedGame<AnyView> | null = null;
   /** The same game, by its seat: the main agent's (`suggest`) or the helper's (guesses, the simulated helper). */
   private mainGame: MainGame | null = null;
@@ -123,57 +87,7 @@ export class OwahRun {
   static async start(s: RunSettings): Promise<OwahRun> {
     const run = new OwahRun(s, leaseWorker(startWorker));
     try {
-      if (s.display) {
-        run.stage = openStage(s.display, stylesheetUrl());
-        const note = document.createElement("p");
-        note.className = "nopa-owah-loading";
-        note.textContent = "Getting the episode ready…";
-        run.stage.root.appendChild(note);
-        run.watch(s.display, run.stage.host);
-      }
-      await Promise.all([run.nw.ready, run.stage?.styled]);
-      run.check();
-      const plan = await run.nw.trialPlan(s.params, s.trialIndex);
-      run.check();
-      run.plan = plan;
-      const helper = plan.role === "helper";
-      const owner = { study: s.study, participant: s.participant, session: s.session };
-      if (helper) run.game = run.seatGame = await run.nw.seat.forTrial(plan, owner);
-      else run.game = run.mainGame = await run.nw.main.forTrial(plan, owner);
-      run.check();
-      if (run.stage) await run.mount(run.stage);
-      run.check();
-      const host = run.stage?.host;
-      run.runner = new TrialRunner<AnyView>({
-        game: run.game,
-        seat: (helper ? HELPER_SEAT : MAIN_SEAT) as TrialSeat<AnyView>,
-        startedAt: Date.now(),
-        screen: run.screen?.trial ?? null,
-        stepMs: s.stepMs,
-        store: (row) => run.keep(row),
-        onAccepting: (on) => {
-          if (host) host.dataset.accepting = String(on);
-        },
-        onDraw: (v) => {
-          if (host) host.dataset.step = String(v.step);
-        },
-        stopped: () => run.destroyed,
-      });
-      run.runner.draw(run.game.lastView);
-      const runner = run.runner;
-      const tv = run.screen?.trial.view;
-      if (helper && plan.guess && tv) {
-        const box = await mountGuesses(tv, run.seatGame!, runner as TrialRunner<HelperView>, async (g) => {
-          // Handed over first: a guess the page's store refused is not kept as saved.
-          await run.s.onGuess?.({ study: run.s.study, participant: run.s.participant, session: run.s.session, trial_index: run.s.trialIndex, ...g });
-          run.guesses.push(g);
-        }, []);
-        run.check();
-        runner.onTaking = (on) => box.setEnabled(on);
-        box.setEnabled(false);
-      }
-      // The helper seat's warm-up plays by itself; then (in either seat) input is taken.
-      void run.play(() => runner.start());
+      await run.begin();
       return run;
     } catch (e) {
       const ended = run.destroyed;
@@ -184,6 +98,32 @@ export class OwahRun {
       if (s.display) showError(s.display, e);
       throw e instanceof Error ? e : new Error(message(e));
     }
+  }
+
+  /** Opens the stage, gets the plan, starts the game in its seat, draws it and starts play. */
+  private async begin(): Promise<void> {
+    const s = this.s;
+    if (s.display) {
+      this.stage = openStage(s.display, stylesheetUrl());
+      showLoading(this.stage);
+      this.watch(s.display, this.stage.host);
+    }
+    await Promise.all([this.nw.ready, this.stage?.styled]);
+    this.check();
+    const plan = await this.nw.trialPlan(s.params, s.trialIndex);
+    this.check();
+    this.plan = plan;
+    const owner = { study: s.study, participant: s.participant, session: s.session };
+    if (plan.role === "helper") this.game = this.seatGame = await this.nw.seat.forTrial(plan, owner);
+    else this.game = this.mainGame = await this.nw.main.forTrial(plan, owner);
+    this.check();
+    if (this.stage) this.screen = await this.mount(this.stage, plan, this.game);
+    this.check();
+    const runner = (this.runner = this.newRunner(this.game, plan));
+    runner.draw(this.game.lastView);
+    if (this.seatGame && plan.guess && this.screen) await this.mountGuessBox(this.seatGame, runner as TrialRunner<HelperView>, this.screen);
+    // The helper seat's warm-up plays by itself; then (in either seat) input is taken.
+    void this.play(() => runner.start());
   }
 
   /** Ends this run if jsPsych empties its display element (the trial was ended from outside). */
@@ -199,58 +139,53 @@ export class OwahRun {
     if (this.destroyed) throw new TrialEnded();
   }
 
-  private async mount(stage: Stage): Promise<void> {
-    const s = this.s;
-    const plan = this.plan!;
-    const root = document.createElement("div");
-    root.className = "nopa-owah study";
-    const layout = document.createElement("div");
-    layout.className = "layout";
-    root.appendChild(layout);
-    stage.root.querySelector(".nopa-owah-loading")?.remove();
-    stage.root.appendChild(root);
-    const tv = mountTrial(layout);
-    let belief: BeliefPanel | null = null;
-    if (s.showBelief) {
-      const mind = document.createElement("aside");
-      mind.className = "mind";
-      mind.setAttribute("aria-label", "The helper's mind");
-      const sec = document.createElement("section");
-      sec.id = "belief";
-      sec.className = "card belief";
-      mind.appendChild(sec);
-      layout.appendChild(mind);
-      root.classList.add("with-belief");
-      belief = mountBelief(sec);
-      // The F1 chart needs the true goal: the demo's, not a participant's.
-      sec.querySelector<HTMLElement>("figure.f1")?.setAttribute("hidden", "");
-    }
-    let name = plan.partner;
-    if (s.showHelperName) {
+  /** The trial's screen on the stage, its input going to this run. */
+  private mount(stage: Stage, plan: TrialPlan, game: PlayedGame<AnyView>): Promise<Screen> {
+    const helperName = async () => {
       const meta = await this.nw.meta();
       this.check();
-      name = meta.helpers.find((h) => h.kind === plan.helper)?.label ?? plan.helper;
-    }
-    const helper = plan.role === "helper";
-    tv.namePartner(name, helper);
-    tv.setAlone(!helper && plan.helper === "none");
-    // The menu is placed over the plan, in the coordinates of the trial's root (the stylesheet
-    // positions that root), so it stays on the stage and under its stylesheet.
-    const menuEl = document.createElement("div");
-    menuEl.id = "menu";
-    menuEl.className = "menu";
-    menuEl.setAttribute("role", "menu");
-    root.appendChild(menuEl);
-    const signal = this.abort.signal;
-    const menu = new ActionMenu(menuEl, (c) => void this.choose(c), signal);
-    this.screen = { root, trial: { view: tv, menu, belief } };
-    tv.plan.stepMs = s.stepMs;
-    tv.plan.draw(this.game!.lastView, planSize(tv.planBox));
-    const open = (entity: Entity, anchor: DOMRect) => void this.openMenu(entity, anchor);
-    wirePlan(tv.svg, tv.plan, open, () => [], signal);
-    wireEntityButtons(tv.youHolds, open);
-    wireWait(tv, () => this.wait(), signal);
-    tv.status.textContent = helper ? `${tv.plan.names.partner} starts; watch what it does, then click to help.` : MAIN_SEAT.turn;
+      return meta.helpers.find((h) => h.kind === plan.helper)?.label ?? plan.helper;
+    };
+    const input = {
+      helperName: this.s.showHelperName ? helperName : null,
+      choose: (c: Choice) => void this.choose(c),
+      open: (entity: Entity, anchor: DOMRect) => void this.openMenu(entity, anchor),
+      wait: () => this.wait(),
+    };
+    return mountScreen(stage, plan, game.lastView, this.s, input, this.abort.signal);
+  }
+
+  /** The runner of the trial's seat: it draws on the screen (if any) and hands each row to {@link keep}. */
+  private newRunner(game: PlayedGame<AnyView>, plan: TrialPlan): TrialRunner<AnyView> {
+    const host = this.stage?.host;
+    return new TrialRunner<AnyView>({
+      game,
+      seat: (plan.role === "helper" ? HELPER_SEAT : MAIN_SEAT) as TrialSeat<AnyView>,
+      startedAt: Date.now(),
+      screen: this.screen?.trial ?? null,
+      stepMs: this.s.stepMs,
+      store: (row) => this.keep(row),
+      onAccepting: (on) => {
+        if (host) host.dataset.accepting = String(on);
+      },
+      onDraw: (v) => {
+        if (host) host.dataset.step = String(v.step);
+      },
+      stopped: () => this.destroyed,
+    });
+  }
+
+  /** The helper seat's guess box (`guess: true`): each guess goes to `on_guess`, then is kept for the data. */
+  private async mountGuessBox(game: SeatGame, runner: TrialRunner<HelperView>, screen: Screen): Promise<void> {
+    const s = this.s;
+    const box = await mountGuesses(screen.trial.view, game, runner, async (g) => {
+      // Handed over first: a guess the page's store refused is not kept as saved.
+      await s.onGuess?.({ study: s.study, participant: s.participant, session: s.session, trial_index: s.trialIndex, ...g });
+      this.guesses.push(g);
+    }, []);
+    this.check();
+    runner.onTaking = (on) => box.setEnabled(on);
+    box.setEnabled(false);
   }
 
   /** Wait in the helper seat (its button, W): a step passes. */
@@ -263,11 +198,6 @@ export class OwahRun {
   /** The helper seat's Wait button (for simulated clicks), or `null`. */
   waitButton(): HTMLButtonElement | null {
     return this.screen?.trial.view.wait ?? null;
-  }
-
-  /** Whether the participant plays the helper seat. */
-  get helperSeat(): boolean {
-    return this.plan?.role === "helper";
   }
 
   /** The plan's rollout seed (a simulated helper is seeded with it). */
@@ -361,33 +291,8 @@ export class OwahRun {
   /** Hands the row to `on_step` and waits until it takes it (retried; see hand-over.ts). */
   private async keep(row: StepRow): Promise<void> {
     this.made += 1;
-    if (await handOver(row, this.s.onStep, (f) => this.retryPause(f), () => this.destroyed)) this.handed = this.made;
-  }
-
-  /**
-   * The wait before `on_step` is tried again: on screen, what failed, when it is tried
-   * again, and a button to try at once. Ends early if the trial is ended.
-   */
-  private retryPause(f: Failure): Promise<void> {
-    const status = this.screen?.trial.view.status;
-    const signal = this.abort.signal;
-    return new Promise((res) => {
-      const go = () => {
-        clearTimeout(timer);
-        signal.removeEventListener("abort", go);
-        if (status && !this.destroyed) status.textContent = `Saving step ${f.step} again…`;
-        res();
-      };
-      const timer = setTimeout(go, f.delayMs);
-      signal.addEventListener("abort", go);
-      if (!status) return;
-      status.replaceChildren(`Could not save step ${f.step}: ${f.error}. Trying again in ${Math.round(f.delayMs / 1000)} s (attempt ${f.attempt + 1} of ${f.attempts}). `);
-      const now = document.createElement("button");
-      now.type = "button";
-      now.textContent = "Try again now";
-      now.addEventListener("click", go, { once: true });
-      status.appendChild(now);
-    });
+    const wait = (f: Failure) => retryPause(f, this.screen?.trial.view.status ?? null, this.abort.signal, () => this.destroyed);
+    if (await handOver(row, this.s.onStep, wait, () => this.destroyed)) this.handed = this.made;
   }
 
   private async end(v: AnyView): Promise<void> {
