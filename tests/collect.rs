@@ -162,7 +162,7 @@ fn trial(participant: &str, trial_index: u32, condition: &str, helper: HelperKin
         started_at: 1.7e12, time_elapsed: 9000.0, away_ms: 0.0,
         answers: [("helpful".to_string(), Answer::Rating(6)), ("notes".to_string(), Answer::Text("it said \"hi\", then,\nleft".into()))].into(),
         hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(),
-        role: Default::default(), main: None, rollout_seed: 0, guesses: Vec::new(),
+        role: Default::default(), main: None, rollout_seed: None, guesses: None,
     }
 }
 

@@ -359,8 +359,8 @@ fn the_seat_gives_nothing_of_the_goal_before_the_end_and_all_of_it_after() {
     let helper = actions_of(c, HelperKind::HpRg);
     while !seat.finished() {
         assert_eq!(seat.revealed_goal(), None, "step {}: the goal in words before the end", seat.step());
-        let e = seat.recording().expect_err("the recording before the end");
-        assert!(e.contains("holds the goal"), "{e}");
+        let e = seat.recording().err();
+        assert!(e.as_deref().is_some_and(|e| e.contains("holds the goal")), "step {}: the recording before the end ({e:?})", seat.step());
         assert!(seat.belief_replay().is_err(), "step {}: NOPA's belief replay before the end", seat.step());
         let json = serde_json::to_string(&seat.view()).expect("view");
         assert!(!json.contains(&describe(&ep.scene, &ep.goal)), "the seat's view holds the goal text");

@@ -59,8 +59,8 @@ fn owah_analyze_reads_simulated_participants_and_writes_the_table_and_fig_4d() {
                 recording: String::new(),
                 role: Default::default(),
                 main: None,
-                rollout_seed: 0,
-                guesses: Vec::new(),
+                rollout_seed: None,
+                guesses: None,
             }));
         }
     }
@@ -395,12 +395,17 @@ fn a_trial_row_waits_for_the_end_and_scores_the_seats_guesses() {
     let guess = GuessAt { step: 10, goal: Goal { preds: vec![goal.preds[0]] } };
     let answers: indexmap::IndexMap<String, Answer> = [("understood".to_string(), Answer::Rating(5)), ("comments".to_string(), Answer::Text("ok".into()))].into();
     let early = book.session(&s.history().iter().take(5).map(|r| nopa::session::RecordedStep { main: r.actions[0], helper: r.actions[1], hash: r.hash.clone(), belief: None }).collect::<Vec<_>>()).unwrap();
-    let e = book.trial_row(&early, answers.clone(), vec![guess.clone()], trial_times()).unwrap_err();
-    assert!(e.contains("once the episode is over"), "{e}");
+    // Without guesses too: the refusal is the row's, not the scoring's.
+    for g in [vec![], vec![guess.clone()]] {
+        let e = book.trial_row(&early, answers.clone(), g, trial_times()).unwrap_err();
+        assert!(e.starts_with("the trial row is written once the episode is over"), "{e}");
+    }
     let row = book.trial_row(&s, answers, vec![guess], trial_times()).unwrap();
     let (c, total) = (goal.preds[0].count as f64, goal.preds.iter().map(|p| p.count as f64).sum::<f64>());
-    assert_eq!(row.guesses.len(), 1);
-    assert!((row.guesses[0].f1 - 2.0 * c / (total + c)).abs() < 1e-12, "{} vs 2·{c}/({total} + {c})", row.guesses[0].f1);
+    assert_eq!(row.guesses().len(), 1);
+    assert!((row.guesses()[0].f1 - 2.0 * c / (total + c)).abs() < 1e-12, "{} vs 2·{c}/({total} + {c})", row.guesses()[0].f1);
+    // A helper-seat row always says its seed and its guesses, 0 and none included.
+    assert_eq!(row.rollout_seed, Some(t.rollout_seed));
     assert_eq!((row.length, row.success, row.hash.clone()), (s.state().step, s.success(), s.state().hash_hex()));
     assert_eq!(row.recording, serde_json::to_string(&s.recording().unwrap()).unwrap());
     assert_eq!((row.row_id.as_str(), row.main, row.started_at, row.time_elapsed, row.away_ms), (format!("helper-seat/p-1.x/k7Hq2mZx/{}/trial", t.trial_index).as_str(), t.main, 1.7e12, 9000.5, 1200.0));

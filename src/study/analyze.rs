@@ -154,7 +154,7 @@ fn asked_after(protocol: Option<&Protocol>, q: &str, condition: &str, alone: boo
 /// planner run replays the cell's setting, so the cell must have one.
 fn step_limit(cell: &[&TrialRow], cond: &str, ep: &str) -> Result<Option<(u32, u64)>, String> {
     let limits: BTreeSet<u32> = cell.iter().map(|t| t.max_steps).collect();
-    let seeds: BTreeSet<u64> = cell.iter().map(|t| t.rollout_seed).collect();
+    let seeds: BTreeSet<u64> = cell.iter().map(|t| t.seed()).collect();
     let listed = |v: Vec<String>| v.join(" and ");
     if limits.len() > 1 {
         return Err(format!("condition '{cond}', episode {ep}: trials with step limits {}; a speedup compares trials under one limit", listed(limits.iter().map(u32::to_string).collect())));
@@ -336,7 +336,7 @@ fn seat_results(trials: &[&TrialRow], episodes: &[String], protocol: Option<&Pro
             // One value per trial and step, so the SE is over trials: a guess revised at the
             // same step counts as its last revision.
             let mut last: BTreeMap<u32, f64> = BTreeMap::new();
-            for g in &t.guesses {
+            for g in t.guesses() {
                 last.insert(g.step, g.f1);
             }
             for (step, v) in last {
@@ -500,7 +500,7 @@ mod tests {
             row_id: row_id("s", p, session, index, None), study: "s".into(), participant: p.into(), session: session.into(), trial_index: index, practice: false,
             episode: ep.into(), condition: cond.into(), helper: helper_of(cond), length: len, success: ok, max_steps: 100, started_at, time_elapsed: 0.0, away_ms: 0.0,
             answers: answers.iter().map(|(q, a)| (q.to_string(), Answer::Rating(*a))).collect(), hash: String::new(), recording: String::new(),
-            role: Default::default(), main: None, rollout_seed: 0, guesses: Vec::new(),
+            role: Default::default(), main: None, rollout_seed: None, guesses: None,
         }
     }
 
@@ -718,8 +718,8 @@ mod tests {
         t.helper = HelperKind::None;
         t.role = Role::Helper;
         t.main = Some(BOLTZMANN);
-        t.rollout_seed = 7;
-        t.guesses = guesses.iter().map(|&(step, f1)| crate::study::Guess { step, goal: Default::default(), f1 }).collect();
+        t.rollout_seed = Some(7);
+        t.guesses = Some(guesses.iter().map(|&(step, f1)| crate::study::Guess { step, goal: Default::default(), f1 }).collect());
         t
     }
 
@@ -830,7 +830,7 @@ mod tests {
         rows[0].helper = HelperKind::Nopa;
         assert!(analyze(&rows, None, None).unwrap_err().contains("helper-role trial with helper nopa"));
         let mut rows = seat_rows();
-        rows[2].rollout_seed = 8;
+        rows[2].rollout_seed = Some(8);
         let e = analyze(&rows, None, Some(&fake_seat_planner(&calls))).unwrap_err();
         assert!(e.contains("condition 'seat', episode test:0") && e.contains("rollout seeds 7 and 8"), "{e}");
     }

@@ -156,17 +156,27 @@ pub struct TrialRow {
     /// Helper role: who played the main agent (absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub main: Option<MainKind>,
-    /// The trial's rollout seed (the plan's `rollout_seed`; absent: 0, as every protocol trial):
-    /// the analysis's planner runs use it.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub rollout_seed: u64,
-    /// Goal guesses given during the trial, in order (helper role with `guess`).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub guesses: Vec<Guess>,
+    /// Helper role: the trial's rollout seed (the plan's `rollout_seed`, 0 for every protocol
+    /// trial), which the analysis's planner runs use; absent otherwise (read as 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub rollout_seed: Option<u64>,
+    /// Helper role: the goal guesses given during the trial, in order (none without `guess`);
+    /// absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub guesses: Option<Vec<Guess>>,
 }
 
-fn is_zero(x: &u64) -> bool {
-    *x == 0
+impl TrialRow {
+    /// The rollout seed the trial played (0 when the row has none).
+    pub fn seed(&self) -> u64 {
+        self.rollout_seed.unwrap_or(0)
+    }
+    /// The goal guesses of a helper-role trial (none for others).
+    pub fn guesses(&self) -> &[Guess] {
+        self.guesses.as_deref().unwrap_or(&[])
+    }
 }
 
 /// The CSV columns of step and trial rows, in order; `q_<id>` columns follow for answers.
@@ -224,7 +234,7 @@ pub fn to_csv(rows: &[Row]) -> String {
                 t.episode.clone(), t.condition.clone(), t.helper.key().into(), String::new(), String::new(), String::new(), String::new(), String::new(),
                 t.hash.clone(), t.time_elapsed.to_string(), String::new(), String::new(), t.away_ms.to_string(), String::new(), String::new(), t.length.to_string(), t.success.to_string(),
                 t.max_steps.to_string(), t.started_at.to_string(), t.recording.clone(), t.role.key().into(), t.main.map(|m| m.to_string()).unwrap_or_default(),
-                t.rollout_seed.to_string(), if t.guesses.is_empty() { String::new() } else { json(&t.guesses) },
+                t.seed().to_string(), if t.guesses().is_empty() { String::new() } else { json(&t.guesses()) },
             ],
         };
         for q in &qs {
@@ -326,6 +336,10 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
         let boolean = |k: usize| at(k).parse::<bool>().map_err(|_| format!("row {line}: {} '{}' is not true/false", head[idx[k]], at(k)));
         let ms = |v: &str, name: &str| v.parse::<f64>().map_err(|_| format!("row {line}: {name} '{v}' is not a number of milliseconds"));
         let helper = HelperKind::parse(at(8)).ok_or_else(|| format!("row {line}: {}", HelperKind::unknown(at(8))))?;
+        let role = match role_col.and_then(|i| r.get(i)) {
+            Some(v) if !v.is_empty() => Role::parse(v).map_err(|e| format!("row {line}: role {e}"))?,
+            _ => Role::Main,
+        };
         let mut answers = IndexMap::new();
         for (i, q) in &qcols {
             let v = r.get(*i).map(String::as_str).unwrap_or("");
@@ -358,21 +372,20 @@ pub fn trials_from_csv(text: &str) -> Result<Vec<TrialRow>, String> {
             },
             answers,
             recording: rec_col.and_then(|i| r.get(i)).cloned().unwrap_or_default(),
-            role: match role_col.and_then(|i| r.get(i)) {
-                Some(v) if !v.is_empty() => Role::parse(v).map_err(|e| format!("row {line}: role {e}"))?,
-                _ => Role::Main,
-            },
+            role,
             main: match main_col.and_then(|i| r.get(i)) {
                 Some(v) if !v.is_empty() => Some(MainKind::parse(v).map_err(|e| format!("row {line}: main: {e}"))?),
                 _ => None,
             },
             rollout_seed: match seed_col.and_then(|i| r.get(i)) {
-                Some(v) if !v.is_empty() => v.parse().map_err(|_| format!("row {line}: rollout_seed '{v}' is not a whole number"))?,
-                _ => 0,
+                _ if role != Role::Helper => None,
+                Some(v) if !v.is_empty() => Some(v.parse().map_err(|_| format!("row {line}: rollout_seed '{v}' is not a whole number"))?),
+                _ => Some(0),
             },
             guesses: match guesses_col.and_then(|i| r.get(i)) {
-                Some(v) if !v.is_empty() => serde_json::from_str(v).map_err(|e| format!("row {line}: guesses: {e}"))?,
-                _ => Vec::new(),
+                _ if role != Role::Helper => None,
+                Some(v) if !v.is_empty() => Some(serde_json::from_str(v).map_err(|e| format!("row {line}: guesses: {e}"))?),
+                _ => Some(Vec::new()),
             },
         });
     }
@@ -399,7 +412,7 @@ mod tests {
             row_id: "s/p1/k7Hq2mZx/1/trial".into(), study: "s".into(), participant: "p1".into(), session: "k7Hq2mZx".into(), trial_index: 1, practice: false,
             episode: "test:0".into(), condition: "nopa".into(), helper: HelperKind::Nopa, length: 40, success: true, max_steps: 250,
             started_at: 1.7e12, time_elapsed: 9000.0, away_ms: 65000.0, answers: [("helpful".to_string(), Answer::Rating(6)), ("notes".to_string(), Answer::Text("it said \"hi\", then,\nleft".into()))].into(),
-            hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(), role: Role::Main, main: None, rollout_seed: 0, guesses: Vec::new(),
+            hash: "cd".into(), recording: "{\"format\":\"nopa-recording/1\"}".into(), role: Role::Main, main: None, rollout_seed: None, guesses: None,
         }
     }
 
@@ -435,8 +448,8 @@ mod tests {
             helper: HelperKind::None,
             role: Role::Helper,
             main: Some(MainKind::Boltzmann { temperature: 10.0 }),
-            rollout_seed: 7,
-            guesses: vec![Guess { step: 5, goal: Goal { preds: vec![pred(1)] }, f1: 0.5 }, Guess { step: 20, goal: Goal { preds: vec![pred(2)] }, f1: 1.0 }],
+            rollout_seed: Some(7),
+            guesses: Some(vec![Guess { step: 5, goal: Goal { preds: vec![pred(1)] }, f1: 0.5 }, Guess { step: 20, goal: Goal { preds: vec![pred(2)] }, f1: 1.0 }]),
             ..trial()
         }
     }
@@ -478,7 +491,7 @@ mod tests {
         let t = trials_from_csv(csv).unwrap();
         assert_eq!((t[0].session.as_str(), t[0].row_id.as_str(), t[0].length, t[0].away_ms), ("", "s/p1/1/trial", 40, 0.0));
         assert_eq!(t[0].answers["helpful"], Answer::Rating(6));
-        assert_eq!((t[0].role, t[0].main, t[0].rollout_seed, t[0].guesses.len()), (Role::Main, None, 0, 0));
+        assert_eq!((t[0].role, t[0].main, t[0].rollout_seed, t[0].guesses.is_none()), (Role::Main, None, None, true));
         assert_eq!(s.role, Role::Main);
     }
 

@@ -118,7 +118,7 @@ mod tests {
             row_id: crate::study::row_id("s", p, session, index, None), study: "s".into(), participant: p.into(), session: session.into(), trial_index: index,
             practice: index == 0, episode: format!("test:{index}"), condition: "alone".into(), helper: HelperKind::None, length: 10, success: true, max_steps: 100,
             started_at, time_elapsed: 0.0, away_ms: 0.0, answers: Default::default(), hash: String::new(), recording: String::new(),
-            role: Default::default(), main: None, rollout_seed: 0, guesses: Vec::new(),
+            role: Default::default(), main: None, rollout_seed: None, guesses: None,
         }
     }
 

@@ -219,8 +219,8 @@ impl TrialBook {
             recording: serde_json::to_string(&s.recording()?).map_err(|e| format!("recording: {e}"))?,
             role: p.role,
             main: if seat { p.main } else { None },
-            rollout_seed: if seat { p.rollout_seed } else { 0 },
-            guesses: if seat { score_guesses(s, guesses)? } else { Vec::new() },
+            rollout_seed: seat.then_some(p.rollout_seed),
+            guesses: if seat { Some(score_guesses(s, guesses)?) } else { None },
         })
     }
 

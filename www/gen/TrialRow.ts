@@ -59,11 +59,12 @@ role?: Role,
  */
 main?: MainKind | null, 
 /**
- * The trial's rollout seed (the plan's `rollout_seed`; absent: 0, as every protocol trial):
- * the analysis's planner runs use it.
+ * Helper role: the trial's rollout seed (the plan's `rollout_seed`, 0 for every protocol
+ * trial), which the analysis's planner runs use; absent otherwise (read as 0).
  */
 rollout_seed?: number, 
 /**
- * Goal guesses given during the trial, in order (helper role with `guess`).
+ * Helper role: the goal guesses given during the trial, in order (none without `guess`);
+ * absent otherwise.
  */
 guesses?: Array<Guess>, };

@@ -79,11 +79,14 @@ interface Pending {
   reject: (e: Error) => void;
 }
 
-/** Methods by name, sent as operations (`then` is left out, so a proxy is never taken for a promise). */
+/** Names a proxy never sends: a promise's `then` (so it is never taken for one) and `toJSON`. */
+const NOT_OPS = new Set(["then", "toJSON"]);
+
+/** Methods by name, sent as operations; the target's own members stay its own. */
 function sender<T extends object>(target: T, send: (op: string, args: unknown[]) => Promise<unknown>): T {
   return new Proxy(target, {
     get(t, k, r) {
-      if (typeof k !== "string" || k in t || k === "then") return Reflect.get(t, k, r);
+      if (typeof k !== "string" || k in t || NOT_OPS.has(k)) return Reflect.get(t, k, r);
       return (...args: unknown[]) => send(k, args);
     },
   });
