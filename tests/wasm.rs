@@ -171,7 +171,7 @@ fn the_seat_class_has_only_the_seat_safe_methods_and_withholds_the_goal_until_th
     assert!(seat.recording_json().is_err(), "the recording before the end");
     assert!(seat.score_guesses("[]").is_err(), "scores before the end");
     assert!(seat.belief_replay().is_err(), "the belief replay before the end");
-    assert!(seat.trial_row("{}", "[]", r#"{"started_at":0,"time_elapsed":0,"away_ms":0}"#).is_err(), "no trial: no row");
+    assert!(seat.trial_row("{}", "[]", 0.0, 0.0, 0.0).is_err(), "no trial: no row");
     // Played to the end (waiting), everything is given.
     for _ in 0..=250 {
         if seat_finished(&seat) {
@@ -206,10 +206,10 @@ fn a_trial_is_started_only_in_its_own_seat() {
         let v = nopa::wasm::study::raw_trial_plan(&params, 0).unwrap_or_else(|_| panic!("plan"));
         js_sys::JSON::stringify(&v).unwrap().as_string().unwrap()
     };
-    let owner = r#"{"study": "s", "participant": "p", "session": "k7Hq2mZx"}"#;
-    assert!(RawGame::for_trial(&plan("helper"), owner, None).is_err(), "a helper-role plan in the main seat");
-    assert!(RawSeat::for_trial(&plan("main"), owner, None).is_err(), "a main-role plan in the helper seat");
-    assert!(RawSeat::for_trial(&plan("helper"), owner, None).is_ok());
-    assert!(RawGame::for_trial(&plan("main"), owner, None).is_ok());
-    assert!(RawGame::for_trial(&plan("main"), r#"{"study": "s", "participant": "a/b", "session": ""}"#, None).is_err(), "a participant id a row key cannot carry");
+    let owner = ("s", "p", "k7Hq2mZx");
+    assert!(RawGame::for_trial(&plan("helper"), owner.0, owner.1, owner.2, None).is_err(), "a helper-role plan in the main seat");
+    assert!(RawSeat::for_trial(&plan("main"), owner.0, owner.1, owner.2, None).is_err(), "a main-role plan in the helper seat");
+    assert!(RawSeat::for_trial(&plan("helper"), owner.0, owner.1, owner.2, None).is_ok());
+    assert!(RawGame::for_trial(&plan("main"), owner.0, owner.1, owner.2, None).is_ok());
+    assert!(RawGame::for_trial(&plan("main"), "s", "a/b", "", None).is_err(), "a participant id a row key cannot carry");
 }

@@ -46,18 +46,20 @@ impl RawGame {
         Ok(RawGame::of(s))
     }
 
-    /// A main-role study trial (`plan`: a `TrialPlan` as JSON) played by `owner` (`Owner` as
-    /// JSON): its episode, helper, options, rollout seed and step limit; every helper decision
-    /// is timed for the rows. `steps` (JSON `[{main, helper, hash}]`, the trial's stored step
-    /// rows) are played on first, every action and hash checked. A helper-role plan is refused:
-    /// it is played in the helper seat (`RawSeat.forTrial`), which is not shown the goal.
+    /// A main-role study trial (`plan`: a `TrialPlan` as JSON) played by `study`, `participant`
+    /// and `session` (the `Owner`): its episode, helper, options, rollout seed and step limit;
+    /// every helper decision is timed for the rows. `steps` (JSON `[{main, helper, hash}]`, the
+    /// trial's stored step rows) are played on first, every action and hash checked. A
+    /// helper-role plan is refused: it is played in the helper seat (`RawSeat.forTrial`), which
+    /// is not shown the goal.
     #[wasm_bindgen(js_name = forTrial)]
-    pub fn for_trial(plan: &str, owner: &str, steps: Option<String>) -> Result<RawGame, JsError> {
+    pub fn for_trial(plan: &str, study: &str, participant: &str, session: &str, steps: Option<String>) -> Result<RawGame, JsError> {
         let plan: TrialPlan = from_json(plan, "trial")?;
         if plan.role == Role::Helper {
             return Err(err("trial: a helper-role trial is played in the helper seat (RawSeat.forTrial), which is not shown the goal"));
         }
-        let book = TrialBook::new(plan, from_json::<Owner>(owner, "trial: owner")?).map_err(|e| err(format!("trial: {e}")))?;
+        let owner = Owner { study: study.into(), participant: participant.into(), session: session.into() };
+        let book = TrialBook::new(plan, owner).map_err(|e| err(format!("trial: {e}")))?;
         let steps: Vec<RecordedStep> = steps.map(|j| from_json(&j, "trial: the stored steps")).transpose()?.unwrap_or_default();
         let mut s = book.session(&steps).map_err(|e| err(format!("trial: {e}")))?;
         s.set_clock(now_us);

@@ -122,23 +122,25 @@ macro_rules! played {
                 $crate::wasm::to_js(&$crate::wasm::played::Inner::session(&self.inner).log().get(from as usize..).unwrap_or(&[]))
             }
 
-            /// A study trial: the row of step `step` (the last one played) with the page's times
-            /// (`StepTimes` as JSON); throws for a game that is no trial, or another step.
+            /// A study trial: the row of step `step` (the last one played) with the page's times in
+            /// ms (`StepTimes`: `away_ms` on the first row after a resume); throws for a game that
+            /// is no trial, or another step.
             #[wasm_bindgen(js_name = stepRow)]
-            pub fn step_row(&mut self, step: u32, times: &str) -> Result<JsValue, JsError> {
-                let t: $crate::study::StepTimes = $crate::wasm::from_json(times, "step times")?;
+            pub fn step_row(&mut self, step: u32, time_elapsed: f64, rt: f64, away_ms: Option<f64>) -> Result<JsValue, JsError> {
+                let t = $crate::study::StepTimes { time_elapsed, rt, away_ms };
                 let book = self.book.as_mut().ok_or_else(|| $crate::wasm::err("stepRow: this game is no study trial"))?;
                 $crate::wasm::to_js(&book.step_row($crate::wasm::played::Inner::session(&self.inner), step, t).map_err($crate::wasm::err)?)
             }
 
             /// A study trial's row once it is over: `answers` (JSON, by question id, in the
             /// order asked), the helper seat's `guesses` (JSON `GuessAt[]`, scored here) and the
-            /// page's times (`TrialTimes` as JSON); throws before the end.
+            /// page's times in ms (`TrialTimes`); throws before the end.
             #[wasm_bindgen(js_name = trialRow)]
-            pub fn trial_row(&self, answers: &str, guesses: &str, times: &str) -> Result<JsValue, JsError> {
+            pub fn trial_row(&self, answers: &str, guesses: &str, started_at: f64, time_elapsed: f64, away_ms: f64) -> Result<JsValue, JsError> {
                 let book = self.book.as_ref().ok_or_else(|| $crate::wasm::err("trialRow: this game is no study trial"))?;
+                let times = $crate::study::TrialTimes { started_at, time_elapsed, away_ms };
                 let row = book
-                    .trial_row($crate::wasm::played::Inner::session(&self.inner), $crate::wasm::from_json(answers, "answers")?, $crate::wasm::from_json(guesses, "guesses")?, $crate::wasm::from_json(times, "trial times")?)
+                    .trial_row($crate::wasm::played::Inner::session(&self.inner), $crate::wasm::from_json(answers, "answers")?, $crate::wasm::from_json(guesses, "guesses")?, times)
                     .map_err($crate::wasm::err)?;
                 $crate::wasm::to_js(&row)
             }

@@ -39,17 +39,19 @@ impl RawSeat {
         Ok(RawSeat { inner: Seat::from_recording(&rec, upto.map(|n| n as usize)).map_err(err)?, book: None })
     }
 
-    /// A helper-role study trial (`plan`: a `TrialPlan` as JSON) played by `owner` (`Owner` as
-    /// JSON): its episode, main agent, rollout seed and step limit. `steps` (JSON
-    /// `[{main, helper, hash}]`, the trial's stored step rows) are played on first, every
-    /// action and hash checked, the main agent deciding again. A main-role plan is refused.
+    /// A helper-role study trial (`plan`: a `TrialPlan` as JSON) played by `study`, `participant`
+    /// and `session` (the `Owner`): its episode, main agent, rollout seed and step limit.
+    /// `steps` (JSON `[{main, helper, hash}]`, the trial's stored step rows) are played on
+    /// first, every action and hash checked, the main agent deciding again. A main-role plan is
+    /// refused.
     #[wasm_bindgen(js_name = forTrial)]
-    pub fn for_trial(plan: &str, owner: &str, steps: Option<String>) -> Result<RawSeat, JsError> {
+    pub fn for_trial(plan: &str, study: &str, participant: &str, session: &str, steps: Option<String>) -> Result<RawSeat, JsError> {
         let plan: TrialPlan = from_json(plan, "trial")?;
         if plan.role != Role::Helper {
             return Err(err("trial: a main-role trial is played in the main agent's seat (RawGame.forTrial)"));
         }
-        let book = TrialBook::new(plan, from_json::<Owner>(owner, "trial: owner")?).map_err(|e| err(format!("trial: {e}")))?;
+        let owner = Owner { study: study.into(), participant: participant.into(), session: session.into() };
+        let book = TrialBook::new(plan, owner).map_err(|e| err(format!("trial: {e}")))?;
         let steps: Vec<RecordedStep> = steps.map(|j| from_json(&j, "trial: the stored steps")).transpose()?.unwrap_or_default();
         let mut inner = Seat::of(book.session(&steps).map_err(|e| err(format!("trial: {e}")))?).map_err(err)?;
         inner.set_clock(now_us);

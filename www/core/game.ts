@@ -30,7 +30,7 @@ export const GAME = {
      * A main-role study trial played by `owner`; `steps` (its stored steps) are played on first,
      * every action and hash checked. A helper-role plan fails: it is the helper seat's.
      */
-    forTrial: (plan: TrialPlan, owner: Owner, steps?: PlayedStep[]) => RawGame.forTrial(JSON.stringify(plan), JSON.stringify(owner), steps && JSON.stringify(steps)),
+    forTrial: (plan: TrialPlan, owner: Owner, steps?: PlayedStep[]) => RawGame.forTrial(JSON.stringify(plan), owner.study, owner.participant, owner.session, steps && JSON.stringify(steps)),
   },
   ops: {
     ...playedOps<RawGame>((g, on) => g.setAutopilot(on)),

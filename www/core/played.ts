@@ -95,8 +95,8 @@ export interface RawPlayed {
   history(): unknown;
   stepBack(): number;
   log(from: number): unknown;
-  stepRow(step: number, times: string): unknown;
-  trialRow(answers: string, guesses: string, times: string): unknown;
+  stepRow(step: number, timeElapsed: number, rt: number, awayMs?: number | null): unknown;
+  trialRow(answers: string, guesses: string, startedAt: number, timeElapsed: number, awayMs: number): unknown;
   trialData(handed: number, error: string | null | undefined, guesses: string): unknown;
   free(): void;
 }
@@ -156,10 +156,10 @@ export function playedOps<G extends RawPlayed>(autopilot?: (g: G, on: boolean) =
     /** Hex hash of the world state now (identical natively and in wasm). */
     hash: (g: G) => g.hash(),
     /** A study trial: the row of step `step` (the last one played) with the page's times. */
-    stepRow: (g: G, step: number, times: StepTimes) => g.stepRow(u32(step), JSON.stringify(times)) as StepRow,
+    stepRow: (g: G, step: number, times: StepTimes) => g.stepRow(u32(step), times.time_elapsed, times.rt, times.away_ms) as StepRow,
     /** A study trial's row once it is over: the answers (in the order asked), the helper seat's guesses (scored in Rust), the page's times. */
     trialRow: (g: G, answers: Record<string, Answer>, guesses: GuessAt[], times: TrialTimes) =>
-      g.trialRow(JSON.stringify(answers), JSON.stringify(guesses), JSON.stringify(times)) as TrialRow,
+      g.trialRow(JSON.stringify(answers), JSON.stringify(guesses), times.started_at, times.time_elapsed, times.away_ms) as TrialRow,
     /** The jsPsych plugin's data of the trial: at its end, or when it stopped early (`error`), `handed` rows taken by `on_step`. */
     trialData: (g: G, handed: number, error: string | null, guesses: GuessAt[]) => g.trialData(u32(handed), error, JSON.stringify(guesses)) as TrialData,
   };

@@ -22,7 +22,7 @@ export const SEAT = {
      * A helper-role study trial played by `owner`; `steps` (its stored steps) are played on first,
      * every action and hash checked, the main agent deciding again. A main-role plan fails.
      */
-    forTrial: (plan: TrialPlan, owner: Owner, steps?: PlayedStep[]) => RawSeat.forTrial(JSON.stringify(plan), JSON.stringify(owner), steps && JSON.stringify(steps)),
+    forTrial: (plan: TrialPlan, owner: Owner, steps?: PlayedStep[]) => RawSeat.forTrial(JSON.stringify(plan), owner.study, owner.participant, owner.session, steps && JSON.stringify(steps)),
   },
   ops: {
     ...playedOps<RawSeat>(),
