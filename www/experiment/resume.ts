@@ -7,7 +7,9 @@
  *
  * @module
  */
-import type { PlayedStep, Row, StepRow } from "../core/types";
+import type { PlayedStep, Row, StepRow, TrialPlan } from "../core/types";
+import type { AnyView, NopaWorker, PlayedGame } from "../worker/client";
+import type { Study } from "./study";
 
 /** The step rows of trial `trialIndex` among a participant's rows, in the order stored. */
 export function stepRowsOf(rows: Row[], trialIndex: number): (Row & StepRow)[] {
@@ -36,4 +38,16 @@ export async function resume<G extends { lastView: { step: number; hash: string 
   const game = await open(playedSteps(steps));
   checkResumed(game.lastView, steps);
   return { game, replayed: steps.length };
+}
+
+/**
+ * The game of trial `t` of the study: started fresh, then (after a reload) replayed from its
+ * stored steps. A helper seat is played on in the worker from its steps (its recording holds
+ * the goal, so the page gets none before the end), the main agent deciding again as it did.
+ */
+export async function loadTrial(nw: NopaWorker, s: Study, t: TrialPlan): Promise<{ game: PlayedGame<AnyView>; replayed: number }> {
+  const steps = stepRowsOf(await s.db.rowsOf(s.progress.study, s.progress.participant), t.trial_index);
+  const pr = s.progress;
+  const owner = { study: pr.study, participant: pr.participant, session: pr.session ?? "" };
+  return resume<PlayedGame<AnyView>>((played) => (t.role === "helper" ? nw.seat.forTrial(t, owner, played) : nw.main.forTrial(t, owner, played)), steps);
 }
