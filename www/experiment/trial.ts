@@ -11,7 +11,7 @@ import { message } from "../core/text";
 import type { Choice, HelperView, Row, StepRow, TrialPlan, View } from "../core/types";
 import { chooseLayout, planSize } from "../plan/layout";
 import { mountGuesses } from "../trial/guesses";
-import { STEP_MS, TrialRunner } from "../trial/runner";
+import { STEP_MS, TrialRunner, type Resumed } from "../trial/runner";
 import { HELPER_SEAT, MAIN_SEAT, type TrialSeat } from "../trial/seat";
 import type { AnyView, PlayedGame, SeatGame } from "../worker/client";
 import { askQuestions } from "./after-trial";
@@ -30,8 +30,8 @@ declare global {
 export class TrialPlay {
   constructor(
     private readonly page: StudyPage,
-    readonly t: TrialPlan,
-    readonly game: PlayedGame<AnyView>,
+    private readonly t: TrialPlan,
+    private readonly game: PlayedGame<AnyView>,
     readonly runner: TrialRunner<AnyView>,
   ) {}
 
@@ -111,25 +111,8 @@ export async function playTrial(page: StudyPage, t: TrialPlan, resuming: boolean
   show(state, "s-trial");
   chooseLayout(v, view.planBox);
   view.plan.draw(v, planSize(view.planBox));
-  const pr = s.progress;
   const seat = (helper ? HELPER_SEAT : MAIN_SEAT) as TrialSeat<AnyView>;
-  const runner = new TrialRunner<AnyView>({
-    game: loaded.game,
-    seat,
-    startedAt: pr.trialStartedAt,
-    awayMs: pr.awayMs ?? 0,
-    resumed: resuming ? { awayMs } : null,
-    screen: { view, menu: page.menu, belief: null },
-    stepMs: STEP_MS,
-    store: (row, after) => storeStep(page, row, after),
-    onAccepting: (on) => (state.accepting = on),
-    onDraw: (d) => {
-      window.nopaReplies = (window.nopaReplies ?? 0) + 1;
-      state.step = d.step;
-      state.hash = d.hash;
-      state.trial = t.trial_index;
-    },
-  });
+  const runner = trialRunner(page, t, loaded.game, seat, resuming ? { awayMs } : null);
   const play = new TrialPlay(page, t, loaded.game, runner);
   page.trial = play;
   window.nopaTrialGame = loaded.game;
@@ -142,6 +125,29 @@ export async function playTrial(page: StudyPage, t: TrialPlan, resuming: boolean
       ? `${view.plan.names.partner} starts; watch what it does, then click to help.`
       : seat.turn;
   await play.go(() => runner.start());
+}
+
+/** The runner of trial `t` on the page's screen, its rows stored by the page, what it draws told to tools. */
+function trialRunner(page: StudyPage, t: TrialPlan, game: PlayedGame<AnyView>, seat: TrialSeat<AnyView>, resumed: Resumed | null): TrialRunner<AnyView> {
+  const { state, view } = page;
+  const pr = page.study.progress;
+  return new TrialRunner<AnyView>({
+    game,
+    seat,
+    startedAt: pr.trialStartedAt,
+    awayMs: pr.awayMs ?? 0,
+    resumed,
+    screen: { view, menu: page.menu, belief: null },
+    stepMs: STEP_MS,
+    store: (row, after) => storeStep(page, row, after),
+    onAccepting: (on) => (state.accepting = on),
+    onDraw: (d) => {
+      window.nopaReplies = (window.nopaReplies ?? 0) + 1;
+      state.step = d.step;
+      state.hash = d.hash;
+      state.trial = t.trial_index;
+    },
+  });
 }
 
 /**
