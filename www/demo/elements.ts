@@ -66,7 +66,7 @@ export function demoElements() {
   return {
     ui,
     stage: { svg, planBox: ui.planBox, menu: byId<HTMLElement>("menu"), side: byId<HTMLElement>("side") },
-    main: { panel: ui, stop: ui.stop, svg, belief: byId<HTMLElement>("belief"), f1Chart: svgById("f1-chart"), f1Caption: byId<HTMLElement>("f1-caption") },
+    main: { panel: ui, stop: ui.stop, svg, belief: byId<HTMLElement>("belief") },
     helper: {
       seat: {
         card: byId<HTMLElement>("seat-card"),

@@ -15,8 +15,8 @@ import { SEAT_NAMES } from "../plan/words";
 import { overWords, type PageContext, type SeatController, type StartRequest } from "./controller";
 import type { TransportState } from "./mode-controls";
 import { positionNotice } from "./notice";
-import { currentFragment } from "./resume";
 import type { MenuBody } from "./plan-stage";
+import { currentFragment } from "./resume";
 import { Seat, type SeatElements } from "./seat";
 import { clearEpisode, countReply, signalEpisode, signalPosition } from "./signals";
 
@@ -143,26 +143,23 @@ export class HelperSeat implements SeatController {
     if (!this.view?.finished) this.seat.driver?.stepBack();
   }
 
-  play(): void {
-    // No Watch mode: the planner always plays the partner.
-  }
+  /** No Watch mode here: the planner always plays the partner. */
+  play(): void {}
 
   pause(): void {}
 
   stepOnce(): void {}
 
-  setMode(): void {
-    // The mode stays in the link for the main seat; the helper seat plays the same either way.
-  }
+  /** The mode stays in the link for the main seat; this seat plays the same in either. */
+  setMode(): void {}
 
-  setCompare(): void {
-    // No second game beside the seat.
-  }
+  /** No second game beside the seat: it would play the main seat's episode (its plan reserves the goal's slots). */
+  setCompare(): void {}
 
   transport(): TransportState {
     const d = this.seat.driver;
     const v = this.view;
-    // Once over, the end card has told the goal: the seat's episode cannot be stepped back into.
+    // Step back is off once over (see stepBack).
     return { game: !!d, over: !!v?.finished, running: false, step: v?.finished ? 0 : (v?.step ?? 0), busy: !v || v.busy || (d?.choicePending() ?? false) };
   }
 
@@ -170,8 +167,8 @@ export class HelperSeat implements SeatController {
     return this.view;
   }
 
+  /** The goal is not told in this seat. */
   goalKeys(): string[] {
-    // The goal is not told in this seat.
     return [];
   }
 

@@ -9,6 +9,7 @@
  * @module
  */
 import type { Choice, Entity, HelperKind, HelperOptions, View } from "../core/types";
+import { byId } from "../core/dom";
 import type { Position } from "../core/position";
 import { message, steps } from "../core/text";
 import { mountBelief, type BeliefPanel } from "../plan/belief";
@@ -42,10 +43,8 @@ export interface MainSeatElements {
   panel: PanelElements;
   stop: HTMLButtonElement;
   svg: SVGSVGElement;
-  /** The belief panel's box (#belief), the F1 chart (#f1-chart) and its caption (#f1-caption). */
+  /** The belief panel's box (#belief), which it fills, the F1 chart included. */
   belief: HTMLElement;
-  f1Chart: SVGSVGElement;
-  f1Caption: HTMLElement;
 }
 
 /** What the main seat asks of the page besides the {@link PageContext}. */
@@ -88,7 +87,8 @@ export class MainSeat implements SeatController {
   ) {
     this.panel = new SidePanel(el.panel);
     this.belief = mountBelief(el.belief);
-    this.f1 = new F1Chart(el.f1Chart, el.f1Caption);
+    // The chart and its caption are parts of the panel just mounted.
+    this.f1 = new F1Chart(document.getElementById("f1-chart") as unknown as SVGSVGElement, byId<HTMLElement>("f1-caption"));
     this.hooks = {
       mode: () => ctx.mode(),
       speed: () => ctx.speed(),
