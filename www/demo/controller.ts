@@ -40,8 +40,10 @@ export interface SeatController {
   start(req: StartRequest): Promise<string[] | null>;
   /** Opens the action menu of `entity` (clicked at `anchor`). */
   openMenu(entity: Entity, anchor: DOMRect): Promise<void>;
-  /** The visitor chose `c` (in the menu, or Wait). */
+  /** The visitor chose `c` in the menu. */
   choose(c: Choice): void;
+  /** The visitor lets one step pass without acting (the other agent and the world go on). */
+  wait(): void;
   /** Stop walking. */
   stop(): void;
   /** Undoes the visitor's last choice. */
@@ -98,7 +100,7 @@ export interface PageContext {
   controlsChanged(): void;
 }
 
-/** The choice that lets one step pass. */
+/** The choice that lets one step pass ({@link SeatController.wait}). */
 export function waitChoice(): Choice {
   return { label: "Wait", action: { type: "noop" } };
 }

@@ -12,7 +12,7 @@ import { message } from "../core/text";
 import { entityKey } from "../plan/entity";
 import { menuHeading } from "../plan/menu";
 import { SEAT_NAMES } from "../plan/words";
-import { overWords, type PageContext, type SeatController, type StartRequest } from "./controller";
+import { overWords, waitChoice, type PageContext, type SeatController, type StartRequest } from "./controller";
 import type { TransportState } from "./mode-controls";
 import { positionNotice } from "./notice";
 import type { MenuBody } from "./plan-stage";
@@ -132,6 +132,10 @@ export class HelperSeat implements SeatController {
 
   choose(c: Choice): void {
     this.seat.choose(c);
+  }
+
+  wait(): void {
+    this.seat.choose(waitChoice());
   }
 
   stop(): void {

@@ -21,12 +21,13 @@ import { SidePanel, stepMessage, type PanelElements } from "../plan/panel";
 import { HELPER_NAMES } from "../plan/words";
 import type { MainGame, NopaWorker } from "../worker/client";
 import type { Compare } from "./compare";
-import { overWords, type PageContext, type SeatController, type StartRequest } from "./controller";
+import { overWords, waitChoice, type PageContext, type SeatController, type StartRequest } from "./controller";
 import { GameDriver, type DriverHooks } from "./driver";
 import type { TransportState } from "./mode-controls";
 import { positionNotice } from "./notice";
 import type { MenuBody } from "./plan-stage";
 import { currentFragment, replayPosition } from "./resume";
+import { fileStem } from "./share";
 import { countReply, signalEpisode, signalPosition } from "./signals";
 import type { SuccessDialog } from "./success";
 import type { Mode, Params } from "./url-state";
@@ -59,11 +60,6 @@ export interface MainContext extends PageContext {
 
 /** A game made from a recording, and its view in the page's mode. */
 export type Replayed = { game: MainGame; view: View };
-
-/** A file name for the episode `p`. */
-function fileStem(p: Params): string {
-  return `nopa-apartment${p.apartment}-${p.task}-seed${p.seed}`;
-}
 
 /** The controller of the main agent's seat (see the module comment). */
 export class MainSeat implements SeatController {
@@ -244,6 +240,10 @@ export class MainSeat implements SeatController {
   choose(c: Choice): void {
     // A walk can be stopped before its first step has come back (the Stop goes with the next tick).
     if (this.driver?.choose(c)) this.el.stop.disabled = false;
+  }
+
+  wait(): void {
+    this.choose(waitChoice());
   }
 
   stop(): void {

@@ -13,7 +13,7 @@ import { message, steps } from "../core/text";
 import { wireEntityButtons, wirePlan } from "../plan/input";
 import { NopaWorker } from "../worker/client";
 import { Compare } from "./compare";
-import { waitChoice, type SeatController } from "./controller";
+import type { SeatController } from "./controller";
 import type { DemoElements } from "./elements";
 import { EpisodeForm, helperTitle } from "./episode-form";
 import { HelperSeat } from "./helper-seat";
@@ -302,7 +302,7 @@ export class DemoPage {
       stepOnce: () => this.ctl.stepOnce(),
       stop: () => this.ctl.stop(),
       // The world waits while you decide; Wait lets one step pass (the other agent acts, you do not).
-      wait: () => this.ctl.choose(waitChoice()),
+      wait: () => this.ctl.wait(),
       stepBack: () => this.ctl.stepBack(),
       setSpeed: (s) => {
         this.speed = s;

@@ -76,6 +76,11 @@ export function wireFiles(el: FileElements, hooks: FileHooks): void {
   });
 }
 
+/** The start of the names of episode `p`'s files. */
+export function fileStem(p: Params): string {
+  return `nopa-apartment${p.apartment}-${p.task}-seed${p.seed}`;
+}
+
 /** Offers `json` as a download named `name`. */
 export function saveFile(json: string, name: string): void {
   const blob = new Blob([json], { type: "application/json" });
