@@ -9,8 +9,6 @@
  */
 import type { Choice, Entity, HelperView } from "../core/types";
 import { message } from "../core/text";
-import { entityKey } from "../plan/entity";
-import { menuHeading } from "../plan/menu";
 import { SEAT_NAMES } from "../plan/words";
 import { overWords, waitChoice, type PageContext, type SeatController, type StartRequest } from "./controller";
 import type { TransportState } from "./mode-controls";
@@ -43,7 +41,7 @@ export interface HelperSeatElements {
 type SeatDriver = NonNullable<Seat["driver"]>;
 
 /** The controller of the helper seat (see the module comment). */
-export class HelperSeat implements SeatController {
+export class HelperSeatController implements SeatController {
   readonly role = "helper";
   readonly names = SEAT_NAMES;
   readonly watches = false;
@@ -104,14 +102,8 @@ export class HelperSeat implements SeatController {
     const d = this.seat.driver;
     const v = this.view;
     if (!d || !v) return;
-    const stage = this.ctx.stage;
-    const current = stage.menuRequest();
-    const key = entityKey(entity);
-    const h = menuHeading(v, entity, stage.plan.names);
-    if (!h) return;
     const extra = v.busy && v.step >= 2 ? [{ label: "Stop walking", run: () => d.stop() }] : [];
-    const body = this.fixedMenu(v, extra) ?? (await this.askMenu(d, entity, { choices: [], empty: h.empty, extra }, current));
-    if (body) stage.openMenu(h, key, anchor, body);
+    await this.ctx.stage.openMenu(v, entity, anchor, async (h, current) => this.fixedMenu(v, extra) ?? (await this.askMenu(d, entity, { choices: [], empty: h.empty, extra }, current)));
   }
 
   /** The menu in view `v` when there is nothing to ask the worker (the warm-up, the episode over), else `null`. */

@@ -15,8 +15,6 @@ import { message, steps } from "../core/text";
 import { mountBelief, type BeliefPanel } from "../plan/belief";
 import { F1Chart } from "../plan/f1chart";
 import { goalKeys } from "../plan/goal-keys";
-import { entityKey } from "../plan/entity";
-import { menuHeading } from "../plan/menu";
 import { SidePanel, stepMessage, type PanelElements } from "../plan/panel";
 import { HELPER_NAMES } from "../plan/words";
 import type { MainGame, NopaWorker } from "../worker/client";
@@ -62,7 +60,7 @@ export interface MainContext extends PageContext {
 export type Replayed = { game: MainGame; view: View };
 
 /** The controller of the main agent's seat (see the module comment). */
-export class MainSeat implements SeatController {
+export class MainSeatController implements SeatController {
   readonly role = "main";
   readonly names = HELPER_NAMES;
   readonly watches = true;
@@ -205,13 +203,7 @@ export class MainSeat implements SeatController {
     const d = this.driver;
     const v = this.view;
     if (!d || !v) return;
-    const stage = this.ctx.stage;
-    const current = stage.menuRequest();
-    const key = entityKey(entity);
-    const h = menuHeading(v, entity, stage.plan.names);
-    if (!h) return;
-    const body = this.fixedMenu(v) ?? (await this.askMenu(d, entity, h.empty, current));
-    if (body) stage.openMenu(h, key, anchor, body);
+    await this.ctx.stage.openMenu(v, entity, anchor, async (h, current) => this.fixedMenu(v) ?? (await this.askMenu(d, entity, h.empty, current)));
   }
 
   /** The menu in view `v` when there is nothing to ask the worker (Watch mode, the episode over), else `null`. */

@@ -16,11 +16,11 @@ import { Compare } from "./compare";
 import type { SeatController } from "./controller";
 import type { DemoElements } from "./elements";
 import { EpisodeForm, helperTitle } from "./episode-form";
-import { HelperSeat } from "./helper-seat";
+import { HelperSeatController } from "./helper-seat";
 import { wireHowto } from "./howto";
 import { InversePlanningCard } from "./ip-card";
 import { PageLink } from "./link";
-import { MainSeat, type MainContext } from "./main-seat";
+import { MainSeatController, type MainContext } from "./main-seat";
 import { ModeControls } from "./mode-controls";
 import { showUnused } from "./notice";
 import { PlanStage } from "./plan-stage";
@@ -46,7 +46,7 @@ export class DemoPage {
   private readonly success: SuccessDialog;
   private readonly teach: TeachPanel;
   private readonly compare: Compare;
-  private readonly main: MainSeat;
+  private readonly main: MainSeatController;
   private readonly seats: Record<Role, SeatController>;
   /** The controller of the visitor's seat. */
   private ctl: SeatController;
@@ -80,8 +80,8 @@ export class DemoPage {
       compareWith: () => this.link.compare,
       setMode: (m) => this.setMode(m),
     };
-    this.main = new MainSeat(ctx, el.main, this.compare, this.success);
-    this.seats = { main: this.main, helper: new HelperSeat(ctx, el.helper, workerUrl) };
+    this.main = new MainSeatController(ctx, el.main, this.compare, this.success);
+    this.seats = { main: this.main, helper: new HelperSeatController(ctx, el.helper, workerUrl) };
     this.ctl = this.main;
     // The Teach card's inverse-planning note: measures the episode shown (NOPA's if its helper has no inverse planning).
     const teach = this.teach;

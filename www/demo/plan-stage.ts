@@ -5,10 +5,11 @@
  *
  * @module
  */
-import type { AnyView, Choice } from "../core/types";
+import type { AnyView, Choice, Entity } from "../core/types";
+import { entityKey } from "../plan/entity";
 import { chooseLayout, planSize } from "../plan/layout";
 import { findEntity, focusedKey, restoreFocus } from "../plan/input";
-import { ActionMenu, type MenuHeading, type MenuRequest } from "../plan/menu";
+import { ActionMenu, menuHeading, type MenuHeading, type MenuRequest } from "../plan/menu";
 import { Plan } from "../plan/plan";
 
 /** The stage's elements (the page's ids in brackets). */
@@ -84,15 +85,19 @@ export class PlanStage {
     });
   }
 
-  /** Starts a menu request: the check it returns fails once another click has started one. */
-  menuRequest(): () => boolean {
+  /**
+   * Opens the menu of `entity` as view `v` shows it, by `anchor`, under its heading, with what
+   * `body` puts below it (`null`: no menu). `current` fails once another click has started a
+   * menu, so a slow reply cannot open a stale one. Closing it gives the entity focus again.
+   */
+  async openMenu(v: AnyView, entity: Entity, anchor: DOMRect, body: (h: MenuHeading, current: () => boolean) => Promise<MenuBody | null>): Promise<void> {
     const token = ++this.menuToken;
-    return () => token === this.menuToken;
-  }
-
-  /** Opens the menu of the entity `key` under heading `h`, by `anchor`; closing it gives the entity focus again. */
-  openMenu(h: MenuHeading, key: string, anchor: DOMRect, body: MenuBody): void {
-    this.menu.open({ title: h.title, detail: h.detail, ...body, anchor, restoreFocus: () => this.find(key)?.focus({ preventScroll: true }) });
+    const h = menuHeading(v, entity, this.plan.names);
+    if (!h) return;
+    const b = await body(h, () => token === this.menuToken);
+    if (!b) return;
+    const key = entityKey(entity);
+    this.menu.open({ title: h.title, detail: h.detail, ...b, anchor, restoreFocus: () => this.find(key)?.focus({ preventScroll: true }) });
   }
 
   /** After a redraw, puts focus back on the same entity if it was lost (not while a menu or dialog has it). */

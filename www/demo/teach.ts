@@ -1,8 +1,8 @@
 // The "Teach" card: controls for the settings of a helper that takes options (NOPA and
 // its variants: K, T_prop, w_r, w_c, w_m, sims, threshold and the ablation toggles;
 // AF_GPN: its GoalInf ones). Everything it shows comes from the Rust helper registry
-// (`helpers()`: which options each helper takes and their defaults) and option specs
-// (`helperOptions()`: label, description, range), so the ranges are the Rust ones.
+// (`meta().helpers`: which options each helper takes and their defaults) and option specs
+// (`meta().options`: label, description, range), so the ranges are the Rust ones.
 // Changing a control calls `onChange` (the page restarts the episode with it). Only
 // settings that differ from the helper's own values go into the options and the URL, so
 // a shared link reproduces the setup; a URL value out of range is reported, not used.

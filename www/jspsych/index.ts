@@ -236,7 +236,7 @@ class OwahPlugin implements JsPsychPlugin<OwahInfo> {
         let s: { entity: Entity | null; choice: Choice } | null;
         if (helper) {
           // A noisy NOPA's waits are drawn in Rust, from the rollout seed and the step.
-          s = await run.suggestHelper(helper.kind, run.rolloutSeed, helper.epsilon);
+          s = await run.simulatedHelper(helper.kind, run.rolloutSeed, helper.epsilon);
         } else s = await run.suggest(v.step);
         if (!s) throw new Error(`jsPsychOwah simulation: ${helper ? helper.kind : "the planner"} has no move at step ${v.step}`);
         const step = v.step;

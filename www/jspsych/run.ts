@@ -221,8 +221,8 @@ export class OwahRun {
   }
 
   /** A helper policy's next move in the helper seat (the entity to click, absent for Wait, and the choice), or `null` once over. */
-  suggestHelper(kind: HelperKind, seed: number, epsilon = 0): Promise<HelperSuggestion | null> {
-    if (!this.seatGame) return Promise.reject(new Error("suggestHelper: not in the helper seat"));
+  simulatedHelper(kind: HelperKind, seed: number, epsilon = 0): Promise<HelperSuggestion | null> {
+    if (!this.seatGame) return Promise.reject(new Error("simulatedHelper: not in the helper seat"));
     return this.seatGame.simulatedHelper(kind, seed, epsilon);
   }
 
