@@ -390,3 +390,53 @@ fn a_seat_is_refused_for_a_policys_episode_and_a_main_nobody_plays() {
     assert!(Seat::from_recording(&rec, None).err().expect("a policy's recording").contains("helper policy"));
     assert!(Seat::start(&ep, c.seed, MainKind::External).err().expect("an external main").contains("plays by itself"));
 }
+
+/// The `Seat` plays by its own methods: NOPA's suggested choice taken at every step (from the
+/// menu of the entity it names) plays NOPA's golden trajectory; a choice makes the next tick
+/// play, Stop ends a walk, a step back undoes a whole walk, the log says what the helper did, a
+/// guess of a class the scene lacks is refused, and stored steps that do not replay are refused.
+#[test]
+fn the_seat_plays_nopas_golden_trajectory_by_its_own_methods() {
+    use nopa::session::{RecordedStep, Seat};
+    let c = &cases()[0];
+    let ep = episode(c);
+    let mut seat = Seat::start(&ep, c.seed, MainKind::Planner).expect("seat");
+    while let Some(s) = seat.simulated_helper(HelperKind::Nopa, c.seed, 0.0).expect("a policy") {
+        if seat.step() >= WARMUP {
+            if let Some(e) = s.entity {
+                assert!(seat.options(e).contains(&s.choice), "step {}: {:?} is on the menu of {e:?}", seat.step(), s.choice);
+            }
+            seat.choose(s.choice.action).expect("legal");
+            assert!(seat.busy(), "a chosen action plays at the next tick");
+        }
+        seat.tick().expect("a step");
+    }
+    let want = &c.helpers["nopa"];
+    assert_eq!((seat.step(), seat.hash(), seat.finished()), (want.steps, want.final_hash.clone(), true));
+    assert!(seat.log().iter().any(|e| e.text.starts_with("Helper ")), "the log says what the helper did: {:?}", seat.log());
+
+    // A walk, stopped: the seat waits again. Then a step back undoes the walk's steps.
+    let mut seat = Seat::start(&ep, c.seed, MainKind::Planner).expect("seat");
+    while seat.step() < WARMUP {
+        seat.tick().expect("warm-up");
+    }
+    assert!(!seat.busy(), "after the warm-up the world waits for the seat");
+    seat.choose(far_room(&ep.scene, &ep.init, AgentId::Helper)).expect("a walk");
+    seat.tick().expect("step 3");
+    seat.tick().expect("step 4");
+    assert!(seat.busy(), "the walk goes on by itself");
+    seat.cancel();
+    assert!(!seat.busy(), "Stop: the seat waits again");
+    assert_eq!(seat.step_back(), WARMUP, "the whole walk undone: back at the end of the warm-up");
+    assert_eq!(seat.history().len(), WARMUP as usize);
+
+    let lacking = nopa::world::GoalClass::ALL.iter().copied().find(|&k| ep.scene.object_ids().all(|o| ep.scene.goal_class(o) != Some(k))).expect("a class the scene lacks");
+    let container = ep.goal.preds[0].container;
+    let guess = nopa::task::Goal { preds: vec![nopa::task::GoalPred { rel: ep.goal.preds[0].rel, obj: lacking, container, count: 1 }] };
+    assert!(seat.check_guess(&guess).is_err(), "a guess of {lacking:?}, which the scene lacks");
+    assert!(seat.check_guess(&nopa::task::Goal { preds: vec![ep.goal.preds[0]] }).is_ok());
+
+    let mut fresh = Seat::start(&ep, c.seed, MainKind::Planner).expect("seat");
+    let bad = [RecordedStep { main: Action::Noop, helper: Action::Noop, hash: "0".repeat(16), belief: None }];
+    assert!(fresh.replay_steps(&bad).is_err(), "stored steps that do not replay");
+}

@@ -367,13 +367,15 @@ fn a_step_row_is_the_last_step_played_with_the_pages_times() {
     let t = assign(&pilot, 1).into_iter().find(|t| t.helper == nopa::agents::HelperKind::Nopa).unwrap();
     let mut book = TrialBook::new(t, owner(&pilot)).unwrap();
     let mut s = book.session(&[]).unwrap();
-    s.set_clock(|| 7.0);
+    // A clock that moves 1500 µs each time it is read: each decision (read before and after) takes 1.5 ms.
+    static NOW: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    s.set_clock(|| NOW.fetch_add(1500, std::sync::atomic::Ordering::SeqCst) as f64);
     for _ in 0..3 {
         s.choose(Action::Noop).unwrap();
         s.tick().expect("a step");
     }
     let r = book.step_row(&s, 3, times(10.0, 5.0, None)).unwrap();
-    assert_eq!(r.helper_ms, Some(0.0), "a clock that stands still: 0 ms");
+    assert_eq!(r.helper_ms, Some(1.5), "1500 µs of the helper's decision, in ms");
     assert!(!r.belief_top3.is_empty() && r.belief_top3.len() <= 3, "{:?}", r.belief_top3);
     assert!(r.belief_top3.windows(2).all(|w| w[0].1 >= w[1].1) && r.belief_top3.iter().all(|(_, p)| *p > 0.0 && *p <= 1.0));
     assert!(serde_json::to_value(Row::Step(r)).unwrap().get("role").is_none(), "a main-role row has no role");

@@ -102,9 +102,6 @@ impl Seat {
     pub fn replay_steps(&mut self, steps: &[RecordedStep]) -> Result<(), String> {
         self.s.replay_steps(steps)
     }
-    pub fn set_clock(&mut self, clock: crate::rollout::Clock) {
-        self.s.set_clock(clock);
-    }
 
     /// The goal in words once the episode is over (the end card's reveal), else `None`.
     pub fn revealed_goal(&self) -> Option<String> {

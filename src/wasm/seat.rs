@@ -6,7 +6,7 @@
 //! returns the main seat's `View`, the belief, its F1 or the episode file.
 
 use super::played::played;
-use super::{err, from_json, now_us, sample_episode, to_js};
+use super::{err, from_json, sample_episode, to_js};
 use crate::agents::HelperKind;
 use crate::rollout::MainKind;
 use crate::session::{RecordedStep, Recording, Seat};
@@ -53,8 +53,8 @@ impl RawSeat {
         let owner = Owner { study: study.into(), participant: participant.into(), session: session.into() };
         let book = TrialBook::new(plan, owner).map_err(|e| err(format!("trial: {e}")))?;
         let steps: Vec<RecordedStep> = steps.map(|j| from_json(&j, "trial: the stored steps")).transpose()?.unwrap_or_default();
-        let mut inner = Seat::of(book.session(&steps).map_err(|e| err(format!("trial: {e}")))?).map_err(err)?;
-        inner.set_clock(now_us);
+        // No clock: the seat's decisions are a person's (the rows' helper_ms is null).
+        let inner = Seat::of(book.session(&steps).map_err(|e| err(format!("trial: {e}")))?).map_err(err)?;
         Ok(RawSeat { inner, book: Some(book) })
     }
 

@@ -4,7 +4,10 @@
  */
 import { describe, expect, test } from "vitest";
 import type { Row, StepRow } from "../core/types";
-import { checkResumed, playedSteps, resume, stepRowsOf } from "../experiment/resume";
+import { checkResumed, loadTrial, playedSteps, resume, stepRowsOf } from "../experiment/resume";
+import type { NopaWorker } from "../worker/client";
+import type { Study } from "../experiment/study";
+import type { TrialPlan } from "../core/types";
 
 const step = (trial: number, n: number, hash: string) =>
   ({ trial_type: "nopa-step", trial_index: trial, step: n, hash, main_action: { type: "noop" }, helper_action: { type: "grab", obj: n } }) as unknown as Row & StepRow;
@@ -64,5 +67,37 @@ describe("resume", () => {
 
   test("rows whose replay ends elsewhere: no game at all", async () => {
     await expect(resume(opener({ step: 2, hash: "other" }).open, [step(0, 1, "h1"), step(0, 2, "h2")])).rejects.toThrow(/stored rows end at step 2 with h2/);
+  });
+});
+
+describe("loadTrial", () => {
+  /** A worker stand-in whose seats note what they were asked to start and reach the last row given. */
+  function worker() {
+    const asked: { seat: string; plan: unknown; owner: unknown; steps: unknown[] }[] = [];
+    const start = (seat: string) => ({
+      forTrial: async (plan: unknown, owner: unknown, steps: { hash: string }[]) => {
+        asked.push({ seat, plan, owner, steps });
+        return { lastView: steps.length ? { step: steps.length, hash: steps[steps.length - 1]!.hash } : { step: 0, hash: "start" } };
+      },
+    });
+    return { asked, nw: { main: start("main"), seat: start("helper") } as unknown as NopaWorker };
+  }
+  const study = (rows: Row[], session?: string) =>
+    ({ progress: { study: "s1", participant: "p1", ...(session === undefined ? {} : { session }) }, db: { rowsOf: async (st: string, p: string) => (st === "s1" && p === "p1" ? rows : []) } }) as unknown as Study;
+  const rows = [step(2, 1, "h1"), step(3, 1, "x"), step(2, 2, "h2")];
+
+  test("a helper-role trial starts in the helper seat, with its own stored steps and the participant's session", async () => {
+    const w = worker();
+    const plan = { trial_index: 2, role: "helper" } as TrialPlan;
+    const got = await loadTrial(w.nw, study(rows, "k7Hq2mZxk7Hq2mZx"), plan);
+    expect(got.replayed).toBe(2);
+    expect(w.asked).toEqual([{ seat: "helper", plan, owner: { study: "s1", participant: "p1", session: "k7Hq2mZxk7Hq2mZx" }, steps: playedSteps([rows[0]!, rows[2]!]) }]);
+  });
+
+  test("a main-role trial starts in the main agent's seat; a progress from before sessions has session \"\"", async () => {
+    const w = worker();
+    const plan = { trial_index: 3 } as TrialPlan;
+    await loadTrial(w.nw, study(rows), plan);
+    expect(w.asked.map((a) => [a.seat, (a.owner as { session: string }).session, a.steps.length])).toEqual([["main", "", 1]]);
   });
 });
