@@ -1,7 +1,7 @@
 // Same seed, same episode, on every surface (PettingZoo's api_test is the model): for every
 // helper of the registry, the npm package (its Rollout, and a loop of World, Planner and
 // Helper) and the demo page played in Watch mode give the golden trajectories of
-// tests/golden/helpers.json, which `cargo test --test conformance` checks natively against
+// tests/golden/helpers.json, which `cargo test --test it conformance::` checks natively against
 // the rollout, `owah run --json` and the page's session. Plus Step back as a visitor uses
 // it: undo then step again is the same step, in Watch and in Play mode, past a walk.
 //

@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# file @@ the guard's code @@ its mutant @@ cargo test target @@ test name (empty: all of the target)
+# file @@ the guard's code @@ its mutant @@ module of tests/it @@ test name (empty: all of the module)
 GUARDS=(
   "src/session/view.rs@@self.finished().then(|| describe(self.scene(), self.goal()))@@Some(describe(self.scene(), self.goal()))@@helper_seat@@the_seat_gives_nothing_of_the_goal_before_the_end_and_all_of_it_after"
   "src/session/seat.rs@@if !self.finished() {@@if false {@@helper_seat@@the_seat_gives_nothing_of_the_goal_before_the_end_and_all_of_it_after"
@@ -41,7 +41,7 @@ s = open(p).read()
 open(p, "w").write(s.replace(code, mutant, 1))
 PY
   echo "== $file: '$code' -> '$mutant' ($target ${name:-every test})"
-  if cargo test -q --test "$target" -- $name >"target/seat-guard.log" 2>&1 || ! grep -q "panicked at" target/seat-guard.log; then
+  if cargo test -q --test it -- "${target}::${name}" >"target/seat-guard.log" 2>&1 || ! grep -q "panicked at" target/seat-guard.log; then
     echo "   SURVIVED: the guard is not pinned (or the test did not run: target/seat-guard.log)"
     fail=1
   else

@@ -1,7 +1,7 @@
 //! nopa: the Online Watch-And-Help world and the NOPA helper (Puig, Shu, Tenenbaum,
 //! Torralba, ICRA 2023), for native use and WebAssembly.
 //!
-//! Layers, imports pointing one way (`tests/layers.rs` checks it): [`world`] → [`task`] →
+//! Layers, imports pointing one way (`tests/it/layers.rs` checks it): [`world`] → [`task`] →
 //! [`planner`] → [`gpn`] → [`nopa`] → [`agents`] → [`rollout`] → [`eval`] → [`session`] →
 //! [`study`] → the wasm facade (`wasm`, mirrored by `www/core/`) and the CLI.
 

@@ -161,7 +161,7 @@ pub fn one_hot(batch: &[Counts], dev: &Device) -> Result<Tensor> {
 }
 
 /// The tensors of a safetensors file, as f32 on the CPU: what candle's safetensors reader
-/// and `to_dtype(F32)` give (tests/weights.rs compares the two bit for bit), without
+/// and `to_dtype(F32)` give (tests/it/weights.rs compares the two bit for bit), without
 /// linking that reader's conversions between every pair of dtypes into the wasm (~180 KB).
 /// f16, bf16 and f32 widen exactly; f64 rounds as `as f32` does. The file must be whole:
 /// the header's offsets in bounds, each tensor's bytes its shape's worth, the tensors

@@ -6,7 +6,7 @@
 //! bytes after, the transport gzip shrinks one shipped model from ~272 KB to ~255 KB. The
 //! transform is a permutation of the bytes, done at compile time (`const fn`) from
 //! `assets/*.safetensors`, which stay the source of truth; [`unpack`] restores the file
-//! bit for bit before [`super::Gpn::load`] reads it (tests/gpn.rs checks both files).
+//! bit for bit before [`super::Gpn::load`] reads it (tests/it/gpn.rs checks both files).
 //!
 //! Layout of a packed file of `n` bytes whose header (8-byte length + JSON) ends at `h`:
 //! bytes `0..h` as in the file, then the `p = (n - h) / 2` bytes at even offsets of the

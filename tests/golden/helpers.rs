@@ -4,7 +4,7 @@
 //! browser (the npm package and the page). Regenerate on purpose, after a change of a
 //! helper's behaviour, with:
 //!
-//!     UPDATE_GOLDEN=1 cargo test --test conformance
+//!     UPDATE_GOLDEN=1 cargo test --test it conformance::
 use nopa::agents::HelperKind;
 use nopa::rollout::{MainKind, Rollout, RolloutConfig};
 use nopa::task::{Episode, TaskType};

@@ -1,6 +1,6 @@
 /**
  * The boundary types of www/: every value that crosses from Rust, generated from the Rust
- * types by ts-rs (`cargo test --test ts_types` writes www/gen/; none is written again by
+ * types by ts-rs (`cargo test --test it ts_types` writes www/gen/; none is written again by
  * hand here), and the few shapes made of them. Types only: importing this module loads
  * nothing.
  *

@@ -1,6 +1,6 @@
 /**
  * The simulated participant of a helper-seat trial (www/jspsych/simulated-helper.ts): which
- * helper and how noisy. Its waits are drawn in Rust (tests/helper_seat.rs, the noisy helper).
+ * helper and how noisy. Its waits are drawn in Rust (tests/it/helper_seat.rs, the noisy helper).
  */
 import { describe, expect, test } from "vitest";
 import { simulatedHelper } from "../jspsych/simulated-helper";

@@ -1,7 +1,6 @@
 //! Goal space, sampling rules, predicates and episodes.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 use nopa::task::*;
 use nopa::world::*;
 use rand::SeedableRng;

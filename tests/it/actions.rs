@@ -1,9 +1,8 @@
 //! Precondition/effect tables for every action (original code: docs/original.md §2.2): each
 //! case gives the state before, the main agent's action, the expected outcome and the state
 //! after.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 use common::*;
 use nopa::world::*;
 

@@ -1,7 +1,6 @@
 //! The layering the README promises, enforced: every `crate::` path in `src/` points down
 //! the order world → task → planner → gpn → nopa → agents → rollout → eval → session →
 //! study → the wasm facades, and no two submodules of one layer import each other in a cycle.
-#![cfg(not(target_arch = "wasm32"))]
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -97,7 +96,7 @@ fn violations() -> Vec<String> {
     let mut bad = Vec::new();
     for (file, module, _, text) in sources() {
         let Some(mine) = layer(&module) else {
-            bad.push(format!("{file}: module '{module}' has no layer in tests/layers.rs"));
+            bad.push(format!("{file}: module '{module}' has no layer in tests/it/layers.rs"));
             continue;
         };
         for used in paths_after(&text, "crate") {

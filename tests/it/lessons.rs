@@ -1,7 +1,6 @@
 //! The guided lessons (www/lessons/) replay their recordings exactly: every step's
 //! helper action and state hash, and the steps each part points at exist. A change of
 //! a helper's behaviour that would break a lesson on the page fails here, naming the step.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::session::{Recording, Session};
 use serde_json::Value;

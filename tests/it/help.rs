@@ -1,8 +1,7 @@
 //! HelpPlanner on hand-built states: disturbance, candidate set, values worked by hand
 //! (Eq. 1 with w_m and p < 1), the commitment to last step's edge, the choice.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 use common::*;
 use nopa::nopa::candidates::candidates;
 use nopa::nopa::{choose, disturbance, Candidate, Edge, HelpConfig, HelpEdge, HelpInput};

@@ -3,9 +3,8 @@
 //! length of the successful alone runs, L_helped = the mean length of all helped runs (a
 //! failure counting 250), then the mean ± standard error over episodes with numpy's std
 //! (ddof 0) over √N.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
 use nopa::agents::{HelperKind, HelperOptions};
 use nopa::eval::evaluate::{summarise_runs, Cell, RawRuns, RunStats};

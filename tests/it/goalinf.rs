@@ -1,8 +1,7 @@
 //! GoalInf: the "contains" rule case by case, open / close and grabs rejecting particles, the
 //! T_prop clock counted by hand, and survivors that explain the observed actions.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 use common::*;
 use nopa::agents::HelperKind;
 use nopa::eval::{run_episode, testset, RunConfig};

@@ -1,7 +1,6 @@
 //! The episode rules of the one loop, each on a case worked by hand.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
 use nopa::agents::{HelperKind, HelperOptions};
 use nopa::rollout::{ChooseError, End, Halt, MainKind, Rollout, RolloutConfig, RolloutError};

@@ -1,6 +1,5 @@
 //! The helper registry is the one list: every helper once, its options named in the
 //! option specs, the ranges enforced, and each helper's defaults the paper's settings.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::agents::{defaults, HelperKind, HelperOptions, OptionRange, OPTIONS, REGISTRY};
 

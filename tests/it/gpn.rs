@@ -1,10 +1,8 @@
 //! The GPN: training lowers the loss, proposals respect grabbed classes and depend on
 //! the observed changes, not the true goal, and the shipped weights give the golden forward pass (which the wasm
 //! test checks too).
-#![cfg(not(target_arch = "wasm32"))]
 
-#[path = "golden/gpn_forward.rs"]
-mod gpn_forward;
+use crate::gpn_forward;
 
 use nopa::gpn::data::load_dir;
 use nopa::gpn::{covers, propose, Uniform};
@@ -80,7 +78,7 @@ fn proposals_depend_on_the_observed_changes_not_on_the_true_goal() {
     let (a, b) = (with_goal(table), with_goal(stove));
     assert_eq!((&a.scene, &a.init), (&b.scene, &b.init));
     assert_ne!(a.goal, b.goal);
-    let model = Gpn::load(include_bytes!("../assets/gpn.safetensors")).unwrap();
+    let model = Gpn::load(include_bytes!("../../assets/gpn.safetensors")).unwrap();
     let run = |ep: &Episode, st: &State| {
         let mut rng = rand_pcg::Pcg32::seed_from_u64(8);
         propose(&model, &ep.scene, &ep.init, st, &[], 20, &mut rng)
@@ -121,11 +119,11 @@ fn shipped_weights_give_the_golden_forward_pass() {
     }
 }
 
-/// Regenerates tests/golden/gpn_forward.json after retraining: `cargo test --test gpn -- --ignored`.
+/// Regenerates tests/golden/gpn_forward.json after retraining: `cargo test --test it gpn:: -- --ignored`.
 #[test]
 #[ignore]
 fn write_golden_forward() {
-    let model = Gpn::load(include_bytes!("../assets/gpn.safetensors")).unwrap();
+    let model = Gpn::load(include_bytes!("../../assets/gpn.safetensors")).unwrap();
     let p: Vec<f32> = model.probs(&gpn_forward::input()).unwrap().into_iter().flatten().collect();
     std::fs::write("tests/golden/gpn_forward.json", serde_json::to_string(&p).unwrap()).unwrap();
 }

@@ -1,7 +1,6 @@
 //! Property tests: random joint steps over random episodes never panic, keep every
 //! object in exactly one place (one hand slot per object, at most 2 per agent, valid
 //! furniture), and a seeded rollout repeated gives the same state hash.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::task::{Episode, TaskType};
 use nopa::world::random::{random_action, random_rollout};

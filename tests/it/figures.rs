@@ -8,9 +8,8 @@
 //!   tenths, with a tick every 0.1, or every 0.2 beyond 12 tenths.
 //! - F1 over time (Fig. 4b): 640 × 400 with the plot at x 60…490 and y 20…350 (430 × 330),
 //!   bin k of 20 at x = 60 + 430 · (k + ½) / 20 and F1 f at y = 350 − 330 · f.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
 use nopa::agents::HelperKind;
 use nopa::eval::evaluate::{summarise_runs, Results};
@@ -53,7 +52,7 @@ fn results(lengths: &[(HelperKind, &[u32])]) -> Results {
     summarise_runs(&common::runs::one_run_each(lengths)).unwrap()
 }
 
-/// The paired table's set (tests/metrics.rs): alone 100 steps on 3 episodes; NOPA 50
+/// The paired table's set (tests/it/metrics.rs): alone 100 steps on 3 episodes; NOPA 50
 /// (speedup 1 ± 0), HP_GT 100 (0 ± 0), HP_RG 25 (3 ± 0), HP_GPN 40, 60, 50 (1.5, 2/3, 1:
 /// mean 1.0556, np.std 0.34247 over √3 = SE 0.19772). The axis is 0…3, x(v) = 130 + 490·v/3.
 #[test]

@@ -1,9 +1,8 @@
 //! The episode rules and the per-run counts of the evaluation, on hand-built cases.
 //! (The stuck rule, the warm-up and the undone count need the loop's private parts and
-//! are tested in `src/rollout.rs`; the step limit's own tests are in tests/rollout.rs.)
-#![cfg(not(target_arch = "wasm32"))]
+//! are tested in `src/rollout.rs`; the step limit's own tests are in tests/it/rollout.rs.)
 
-mod common;
+use crate::common;
 
 use nopa::agents::HelperKind;
 use nopa::eval::{run_episode, unnecessary_changes, RunConfig};

@@ -1,6 +1,5 @@
 //! The built-in planner: solves the test set alone, its predictions re-simulate in the
-//! world, HP_GT never undoes a satisfied goal edge. (Determinism: tests/conformance.rs.)
-#![cfg(not(target_arch = "wasm32"))]
+//! world, HP_GT never undoes a satisfied goal edge. (Determinism: tests/it/conformance.rs.)
 
 use nopa::agents::HelperKind;
 use nopa::eval::{run_episode, testset, RunConfig};

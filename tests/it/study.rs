@@ -3,7 +3,6 @@
 //! Latin-square sequences, their rows are exported as CSV, and `owah analyze` turns them
 //! into the table, analysis.json and the Fig. 4d SVG (one participant's earlier, incomplete
 //! session left out); `owah protocol check` names a bad field.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::rollout::{MainKind, Rollout, RolloutConfig};
 use nopa::study::{assign, row_id, to_csv, Answer, Protocol, Row, TrialRow};

@@ -1,7 +1,6 @@
 //! The wasm ships the GPN weights as byte planes (src/gpn/packed.rs), not as the files in
 //! assets/. What it restores must be those files, bit for bit, tensor by tensor.
 
-#![cfg(not(target_arch = "wasm32"))]
 
 use candle_core::{safetensors::load_buffer, DType, Device};
 

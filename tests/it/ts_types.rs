@@ -4,7 +4,6 @@
 //! first; this test rewrites them and fails if they were stale (commit the new ones).
 //! `npm test` runs it before `tsc`, so a Rust field rename fails here, and then in `tsc`
 //! wherever `www/` does not follow it.
-#![cfg(not(target_arch = "wasm32"))]
 
 use ts_rs::{Config, TS};
 

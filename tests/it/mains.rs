@@ -2,7 +2,6 @@
 //! reads, and each kind's rule on canonical and hand-built episodes. Expectations come from
 //! the rules (a cost counted here by hand from the floor plan, uniform frequencies, the
 //! planner's own trajectory), not from the agents' code.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::agents::noisy_main::open_subgoals;
 use nopa::agents::{BoltzmannMain, HelperKind, Observation, Policy};

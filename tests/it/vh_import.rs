@@ -1,10 +1,9 @@
-#![cfg(not(target_arch = "wasm32"))]
 //! VirtualHome environment-graph importer: a small hand-written fixture and malformed inputs.
 
 use nopa::world::vh::{import_vh, VhError, VhImport};
 use nopa::world::{FurnId, Placement, RoomId, RoomKind, Scene, Vec2};
 
-const SMALL: &str = include_str!("fixtures/vh_small.json");
+const SMALL: &str = include_str!("../fixtures/vh_small.json");
 
 fn small() -> VhImport {
     match import_vh(SMALL) {

@@ -1,6 +1,5 @@
 //! The evaluation protocol: a validation set apart from the test apartments, paired
 //! differences worked by hand, and shards that merge into exactly one run's tables.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::agents::HelperKind;
 use nopa::eval::evaluate::{merge, paired, play, summarise_runs};

@@ -3,10 +3,8 @@
 //! seat is shown: the scene and the main agent's actions, never the goal. Expectations are
 //! the rules' (docs/original.md §2.4 for the warm-up) or another path to the same
 //! trajectory (a policy choosing the same actions).
-#![cfg(not(target_arch = "wasm32"))]
 
-#[path = "golden/helpers.rs"]
-mod helpers;
+use crate::helpers;
 
 use helpers::{cases, episode, external_helper, play, play_external};
 use nopa::agents::HelperKind;

@@ -3,11 +3,8 @@
 //! scene alone, a guess is scored only once the episode is over (by the hand-counted F1 of
 //! one true predicate), and NOPA replayed beside the episode as played says, at each step the
 //! visitor chose, what NOPA itself chose there when the visitor's choices were NOPA's.
-#![cfg(not(target_arch = "wasm32"))]
 
-#[path = "golden/helpers.rs"]
-#[allow(dead_code)]
-mod helpers;
+use crate::helpers;
 
 use helpers::{cases, episode};
 use nopa::agents::HelperKind;

@@ -1,4 +1,3 @@
-#![cfg(not(target_arch = "wasm32"))]
 //! `owah collect` end to end: the real binary on a free port, a temporary site and
 //! database, HTTP spoken by hand over std::net.
 

@@ -3,10 +3,8 @@
 //! watch mode give the golden trajectory of `tests/golden/helpers.json`. The wasm test
 //! and the browser tests (`e2e/conformance.test.mjs`: the npm package and the page)
 //! check the same file.
-#![cfg(not(target_arch = "wasm32"))]
 
-#[path = "golden/helpers.rs"]
-mod helpers;
+use crate::helpers;
 
 use helpers::{cases, episode, external_helper, play, play_external, Outcome};
 use nopa::agents::HelperKind;
@@ -33,7 +31,7 @@ fn every_helper_replays_its_golden_trajectory_through_the_rollout() {
     }
     assert!(
         changed.is_empty(),
-        "{} trajectories differ from tests/golden/helpers.json (if a helper changed on purpose: UPDATE_GOLDEN=1 cargo test --test conformance):\n{}",
+        "{} trajectories differ from tests/golden/helpers.json (if a helper changed on purpose: UPDATE_GOLDEN=1 cargo test --test it conformance::):\n{}",
         changed.len(),
         changed.join("\n")
     );

@@ -1,9 +1,7 @@
 //! The reference rollout's state hash is a golden value: the wasm test checks the same
 //! value in the browser, so native and wasm must agree bit for bit.
-#![cfg(not(target_arch = "wasm32"))]
 
-#[path = "golden/rollout.rs"]
-mod rollout;
+use crate::golden_rollout as rollout;
 
 #[test]
 fn reference_rollout_matches_the_golden_hash() {

@@ -1,6 +1,5 @@
 //! Exported recordings replay exactly, survive a JavaScript JSON round trip, and say
 //! which step differs when they do not.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::agents::HelperKind;
 use nopa::session::{Recording, Session};

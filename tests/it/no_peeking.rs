@@ -2,15 +2,12 @@
 //! actions. The type says so (an `Observation` has no goal; only HP_GT is built from
 //! an `OracleGoal`), and behaviour confirms it: handing every other helper in the
 //! registry a decoy goal changes nothing it does, over a whole episode.
-#![cfg(not(target_arch = "wasm32"))]
 
 use nopa::agents::{HelperKind, OracleGoal};
 use nopa::rollout::{MainKind, Rollout, RolloutConfig};
 use nopa::task::{Episode, Goal, GoalPred, Rel};
 
-#[path = "golden/helpers.rs"]
-#[allow(dead_code)]
-mod helpers;
+use crate::helpers;
 use nopa::world::{Action, GoalClass};
 
 /// Plays `ep` to its end with the main planner and `kind` built from `oracle`: the
